@@ -1,0 +1,157 @@
+//! `turret`: the command line of turret-repro.
+//!
+//! `reproduce` runs stages and writes the ledger and report; `check` re-reads
+//! the ledger and fails on an undocumented deviation; `list`, `stage`,
+//! `report` and `view` are the small conveniences around them. Exit codes:
+//! 0 success, 1 a failed stage or check, 2 bad input.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use turret_pipeline::check;
+use turret_pipeline::config::{Profile, StageConfig};
+use turret_pipeline::error::{InputError, PipelineError};
+use turret_pipeline::runner::{self, Options, Outcome, Paths};
+
+#[derive(Parser)]
+#[command(name = "turret", version, about = "Reproduce the claims of the drones-vs-turret paper, stage by stage")]
+struct Cli {
+    /// Repo root holding pipelines/ and paper/ (default: found from the current dir).
+    #[arg(long, global = true)]
+    root: Option<PathBuf>,
+    /// Results directory (default: <root>/results).
+    #[arg(long, global = true)]
+    out: Option<PathBuf>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run every stage (or those named with --only), skipping up-to-date ones.
+    Reproduce {
+        #[arg(long, default_value = "full")]
+        profile: String,
+        /// Run only this stage (repeatable).
+        #[arg(long)]
+        only: Vec<String>,
+        /// Rerun stages even when their results are current.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Run one stage, always (same as `reproduce --only NAME --force`).
+    Stage {
+        name: String,
+        #[arg(long, default_value = "full")]
+        profile: String,
+    },
+    /// List the stages and the claims each checks.
+    List,
+    /// Print the claim ledger; exit 1 on any undocumented deviation or failure.
+    Check,
+    /// Re-render results/REPORT.md from paper/*.md and the existing results.
+    Report,
+    /// Open a stage's recording in the rerun viewer.
+    View { name: String },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let root = cli.root.clone().unwrap_or_else(runner::find_root);
+    let out = cli.out.clone().unwrap_or_else(|| root.join("results"));
+    let paths = Paths { root, out };
+    match run(cli.command, &paths) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+fn run(command: Command, paths: &Paths) -> Result<ExitCode, PipelineError> {
+    match command {
+        Command::Reproduce { profile, only, force } => {
+            let opts = Options { profile: profile.parse()?, only, force };
+            reproduce(paths, &opts)
+        }
+        Command::Stage { name, profile } => {
+            let opts = Options { profile: profile.parse()?, only: vec![name], force: true };
+            reproduce(paths, &opts)
+        }
+        Command::List => list(paths),
+        Command::Check => check_cmd(paths),
+        Command::Report => {
+            runner::write_ledger_and_report(paths)?;
+            println!("wrote {}", paths.out.join("REPORT.md").display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::View { name } => view(paths, &name),
+    }
+}
+
+fn reproduce(paths: &Paths, opts: &Options) -> Result<ExitCode, PipelineError> {
+    let outcomes = runner::reproduce(paths, opts)?;
+    let ran = outcomes.iter().filter(|(_, o)| matches!(o, Outcome::Ran { .. })).count();
+    println!(
+        "{ran} stage(s) ran, {} skipped; ledger {} and report {}",
+        outcomes.len() - ran,
+        paths.out.join("claims.csv").display(),
+        paths.out.join("REPORT.md").display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn list(paths: &Paths) -> Result<ExitCode, PipelineError> {
+    for s in runner::resolve(&[])? {
+        println!("{:<18} {}", s.name(), s.title());
+        match StageConfig::load(&paths.stage_file(s.name())) {
+            Ok(cfg) => cfg.claims.iter().for_each(|c| println!("{:<18}   {}/{}: {}", "", s.name(), c.id, c.statement)),
+            Err(e) => println!("{:<18}   (cannot read its TOML: {e})", ""),
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn check_cmd(paths: &Paths) -> Result<ExitCode, PipelineError> {
+    if !paths.out.join("claims.parquet").exists() {
+        return Err(InputError::new(format!(
+            "no ledger at {}: run `turret reproduce` first",
+            paths.out.join("claims.parquet").display()
+        ))
+        .into());
+    }
+    let claims = check::read_ledger(&paths.out)?;
+    println!("{}", check::format_table(&claims));
+    let problems = check::problems(&claims);
+    let known = claims.iter().filter(|c| !c.status.is_success() && c.known_deviation.is_some()).count();
+    if problems.is_empty() {
+        println!("\n{} claims: all reproduce or hold, or deviate with a documented reason ({known} known deviation(s)).", claims.len());
+        Ok(ExitCode::SUCCESS)
+    } else {
+        for p in &problems {
+            eprintln!("check: {p}");
+        }
+        eprintln!("check failed: {} problem(s) in {} claims", problems.len(), claims.len());
+        Ok(ExitCode::from(1))
+    }
+}
+
+fn view(paths: &Paths, name: &str) -> Result<ExitCode, PipelineError> {
+    runner::resolve(&[name.to_string()])?;
+    let rrd = paths.stage_dir(name).join(format!("{name}.rrd"));
+    if !rrd.exists() {
+        return Err(InputError::new(format!("no recording at {}: run `turret stage {name}` first", rrd.display())).into());
+    }
+    match std::process::Command::new("rerun").arg(&rrd).status() {
+        Ok(s) => Ok(if s.success() { ExitCode::SUCCESS } else { ExitCode::from(1) }),
+        Err(_) => {
+            eprintln!(
+                "the rerun viewer is not on PATH; install it with `pip install rerun-sdk==0.36.3`, then run:\n  rerun {}",
+                rrd.display()
+            );
+            Ok(ExitCode::from(1))
+        }
+    }
+}

@@ -1,0 +1,381 @@
+//! Running stages: resolve, prepare all (so bad input fails before any write),
+//! skip what is current, run the rest into temp dirs, rename into place, and
+//! rebuild the ledger and the report over every stage that has results.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, anyhow};
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+
+use crate::claims::{ClaimResult, judge};
+use crate::config::{Profile, StageConfig};
+use crate::context::StageContext;
+use crate::error::{InputError, PipelineError};
+use crate::manifest::{self, Manifest};
+use crate::stage::{DynStage, PreparedStage};
+use crate::{report, stages};
+
+/// Where the project's inputs (`pipelines/`, `paper/`) live and results go.
+#[derive(Debug, Clone)]
+pub struct Paths {
+    pub root: PathBuf,
+    pub out: PathBuf,
+}
+
+impl Paths {
+    pub fn pipelines(&self) -> PathBuf {
+        self.root.join("pipelines")
+    }
+    pub fn paper(&self) -> PathBuf {
+        self.root.join("paper")
+    }
+    pub fn stage_file(&self, stage: &str) -> PathBuf {
+        self.pipelines().join(format!("{stage}.toml"))
+    }
+    pub fn stage_dir(&self, stage: &str) -> PathBuf {
+        self.out.join(stage)
+    }
+}
+
+/// Finds the repo root: `$TURRET_ROOT`, else the nearest ancestor of the
+/// current dir holding `pipelines/`, else the checkout this binary was built from.
+pub fn find_root() -> PathBuf {
+    if let Some(r) = std::env::var_os("TURRET_ROOT") {
+        return PathBuf::from(r);
+    }
+    if let Ok(cwd) = std::env::current_dir() {
+        if let Some(found) = cwd.ancestors().find(|d| d.join("pipelines").is_dir()) {
+            return found.to_path_buf();
+        }
+    }
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+#[derive(Debug, Clone)]
+pub struct Options {
+    pub profile: Profile,
+    pub only: Vec<String>,
+    pub force: bool,
+}
+
+/// What happened to one stage in a run.
+#[derive(Debug, Clone)]
+pub enum Outcome {
+    Ran { wall_time_s: f64, claims: Vec<ClaimResult> },
+    Skipped { claims: Vec<ClaimResult> },
+}
+
+/// Looks up stage names; an unknown one is an input error listing the known.
+pub fn resolve(names: &[String]) -> Result<Vec<&'static dyn DynStage>, InputError> {
+    let all = stages::registry();
+    if names.is_empty() {
+        return Ok(all);
+    }
+    names
+        .iter()
+        .map(|n| {
+            all.iter().copied().find(|s| s.name() == n).ok_or_else(|| {
+                let known: Vec<_> = all.iter().map(|s| s.name()).collect();
+                InputError::new(format!("unknown stage `{n}` (known stages: {})", known.join(", ")))
+            })
+        })
+        .collect()
+}
+
+/// Loads and validates every selected stage's TOML, before anything runs.
+pub fn prepare(paths: &Paths, stages: &[&'static dyn DynStage], profile: Profile) -> Result<Vec<PreparedStage>, InputError> {
+    stages
+        .iter()
+        .map(|s| {
+            let cfg = StageConfig::load(&paths.stage_file(s.name()))?;
+            s.prepare(cfg, profile)
+        })
+        .collect()
+}
+
+/// Makes sure the out dir exists and takes files, before any stage runs.
+pub fn ensure_writable(out: &Path) -> Result<(), InputError> {
+    let fail = |e: std::io::Error| InputError::new(format!("out dir {} is not writable: {e}", out.display()));
+    std::fs::create_dir_all(out).map_err(fail)?;
+    let probe = out.join(format!(".write-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(fail)?;
+    std::fs::remove_file(&probe).map_err(fail)?;
+    Ok(())
+}
+
+/// `turret reproduce`: run (or skip) the selected stages, then the ledger and report.
+pub fn reproduce(paths: &Paths, opts: &Options) -> Result<Vec<(String, Outcome)>, PipelineError> {
+    let selected = resolve(&opts.only)?;
+    let prepared = prepare(paths, &selected, opts.profile)?;
+    ensure_writable(&paths.out)?;
+    let commit = manifest::git_commit(&paths.root);
+
+    let multi = MultiProgress::new();
+    let overall = multi.add(ProgressBar::new(prepared.len() as u64));
+    overall.set_style(
+        ProgressStyle::with_template("{prefix:>18} [{bar:30}] {pos}/{len} stages {msg}")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    overall.set_prefix("reproduce");
+    let mut outcomes = Vec::new();
+    for p in &prepared {
+        overall.set_message(p.name);
+        let outcome = match current_manifest(paths, p) {
+            Some(m) if !opts.force => {
+                say(&multi, &format!("{:<18} up to date (params and tool unchanged), skipped; --force reruns it", p.name));
+                Outcome::Skipped { claims: m.claims }
+            }
+            _ => {
+                say(&multi, &format!("{:<18} running ({} profile)", p.name, p.profile.as_str()));
+                let o = run_prepared(paths, p, &commit, &multi)?;
+                if let Outcome::Ran { wall_time_s, claims } = &o {
+                    let ok = claims.iter().filter(|c| c.status.is_success()).count();
+                    say(&multi, &format!("{:<18} done in {wall_time_s:.1} s, {ok}/{} claims reproduce or hold", p.name, claims.len()));
+                }
+                o
+            }
+        };
+        outcomes.push((p.name.to_string(), outcome));
+        overall.inc(1);
+    }
+    overall.finish_and_clear();
+    write_ledger_and_report(paths)?;
+    Ok(outcomes)
+}
+
+fn say(multi: &MultiProgress, line: &str) {
+    multi.suspend(|| eprintln!("{line}"));
+}
+
+/// The stage's manifest, if it was made from these params by this build.
+fn current_manifest(paths: &Paths, p: &PreparedStage) -> Option<Manifest> {
+    let m = Manifest::read(&paths.stage_dir(p.name)).ok()?;
+    (m.params_hash == p.params_hash && m.tool_version == manifest::tool_version()).then_some(m)
+}
+
+/// Runs one prepared stage into a temp dir and renames it into place.
+pub fn run_prepared(paths: &Paths, p: &PreparedStage, commit: &str, multi: &MultiProgress) -> Result<Outcome, PipelineError> {
+    let tmp = paths.out.join(format!(".tmp-{}-{}", p.name, std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    std::fs::create_dir_all(&tmp).map_err(|e| InputError::new(format!("cannot create {}: {e}", tmp.display())))?;
+    let result = run_into(p, &tmp, commit, multi);
+    match result {
+        Ok((manifest, wall_time_s)) => {
+            install(&tmp, &paths.stage_dir(p.name)).map_err(PipelineError::Failed)?;
+            Ok(Outcome::Ran { wall_time_s, claims: manifest.claims })
+        }
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&tmp);
+            Err(PipelineError::Failed(e.context(format!("stage `{}` failed; previous results left untouched", p.name))))
+        }
+    }
+}
+
+fn run_into(p: &PreparedStage, dir: &Path, commit: &str, multi: &MultiProgress) -> anyhow::Result<(Manifest, f64)> {
+    let title = stages::registry().into_iter().find(|s| s.name() == p.name).map_or("", |s| s.title());
+    let mut ctx = StageContext::new(p.name, title, p.profile, p.config.seed, dir.to_path_buf(), multi.clone());
+    let start = Instant::now();
+    p.run(&mut ctx)?;
+    let (reports, files) = ctx.finish()?;
+    let wall_time_s = start.elapsed().as_secs_f64();
+
+    for id in reports.keys() {
+        if !p.config.claims.iter().any(|c| &c.id == id) {
+            return Err(anyhow!("reported claim `{id}` is not declared in {}", p.config.path.display()));
+        }
+    }
+    let claims = p
+        .config
+        .claims
+        .iter()
+        .map(|spec| {
+            let got = reports.get(&spec.id).ok_or_else(|| {
+                anyhow!("claim `{}` declared in {} was never reported by the stage", spec.id, p.config.path.display())
+            })?;
+            judge(p.name, spec, got).map_err(|e| anyhow!(e))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let manifest = Manifest {
+        stage: p.name.to_string(),
+        title: title.to_string(),
+        profile: p.profile.as_str().to_string(),
+        params_hash: p.params_hash.clone(),
+        params: p.params_json.clone(),
+        git_commit: commit.to_string(),
+        tool_version: manifest::tool_version(),
+        seed: p.config.seed,
+        wall_time_s,
+        files,
+        claims,
+    };
+    // Written last: a stage dir with a manifest is a complete one.
+    manifest.write(dir)?;
+    Ok((manifest, wall_time_s))
+}
+
+/// Swaps `tmp` into `dest`, moving any previous results aside first.
+fn install(tmp: &Path, dest: &Path) -> anyhow::Result<()> {
+    let old = dest.with_file_name(format!(
+        ".old-{}-{}",
+        dest.file_name().and_then(|s| s.to_str()).unwrap_or("stage"),
+        std::process::id()
+    ));
+    if dest.exists() {
+        std::fs::rename(dest, &old).with_context(|| format!("moving aside {}", dest.display()))?;
+    }
+    std::fs::rename(tmp, dest).with_context(|| format!("installing {}", dest.display()))?;
+    if old.exists() {
+        std::fs::remove_dir_all(&old).with_context(|| format!("removing {}", old.display()))?;
+    }
+    Ok(())
+}
+
+/// The ledger over every stage that has results in the out dir, in registry order.
+pub fn collect_ledger(paths: &Paths) -> Vec<(Manifest, PathBuf)> {
+    stages::registry()
+        .into_iter()
+        .filter_map(|s| {
+            let dir = paths.stage_dir(s.name());
+            Manifest::read(&dir).ok().map(|m| (m, dir))
+        })
+        .collect()
+}
+
+/// Writes `claims.parquet`, `claims.csv` and `REPORT.md` (each via temp + rename).
+pub fn write_ledger_and_report(paths: &Paths) -> Result<(), PipelineError> {
+    let manifests = collect_ledger(paths);
+    let claims: Vec<ClaimResult> = manifests.iter().flat_map(|(m, _)| m.claims.clone()).collect();
+    let tmp = paths.out.join(format!(".tmp-ledger-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).map_err(|e| anyhow!("creating {}: {e}", tmp.display()))?;
+    let mut df = crate::check::ledger_frame(&claims)?;
+    crate::tables::write_table(&tmp, "claims", &mut df)?;
+    let text = report::render(paths, &manifests)?;
+    std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
+    for f in ["claims.parquet", "claims.csv", "REPORT.md"] {
+        std::fs::rename(tmp.join(f), paths.out.join(f)).map_err(|e| anyhow!("installing {f}: {e}"))?;
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::claims::{Reproduced, Status};
+    use crate::prelude::*;
+
+    #[derive(Debug, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct P {
+        v: f64,
+        report_second: bool,
+    }
+    impl Validate for P {
+        fn validate(&self) -> Result<(), Invalid> {
+            ensure_positive("v", self.v)
+        }
+    }
+    #[derive(Default)]
+    struct Dummy;
+    impl Stage for Dummy {
+        type Params = P;
+        const NAME: &'static str = "dummy";
+        const TITLE: &'static str = "test stage";
+        fn run(&self, p: &P, ctx: &mut StageContext) -> anyhow::Result<()> {
+            let mut df = df!("v" => [p.v])?;
+            ctx.write_table("t", &mut df)?;
+            ctx.report("first", Reproduced::Value(2.0 * p.v));
+            if p.report_second {
+                ctx.report("second", Reproduced::holds(true, "ok"));
+            }
+            Ok(())
+        }
+    }
+
+    const TOML: &str = r#"
+seed = 3
+[params]
+v = 1.0
+report_second = true
+[profiles.quick]
+report_second = false
+[[claims]]
+id = "first"
+statement = "twice v"
+published = 2.0
+tolerance = 0.01
+paper_ref = "none"
+[[claims]]
+id = "second"
+statement = "it holds"
+published = "holds"
+paper_ref = "none"
+"#;
+
+    fn setup(profile: Profile) -> (tempfile::TempDir, Paths, PreparedStage) {
+        let dir = tempfile::tempdir().unwrap();
+        let paths = Paths { root: dir.path().to_path_buf(), out: dir.path().join("results") };
+        std::fs::create_dir_all(&paths.out).unwrap();
+        let cfg = StageConfig::parse(Path::new("dummy.toml"), TOML).unwrap();
+        let prepared = Dummy.prepare(cfg, profile).unwrap();
+        (dir, paths, prepared)
+    }
+
+    #[test]
+    fn complete_stage_is_installed_with_manifest_and_tables() {
+        let (_d, paths, p) = setup(Profile::Full);
+        let out = run_prepared(&paths, &p, "abc", &MultiProgress::new()).unwrap();
+        let Outcome::Ran { claims, .. } = out else { panic!("expected a run") };
+        assert_eq!(claims.iter().map(|c| c.status).collect::<Vec<_>>(), [Status::Reproduced, Status::Holds]);
+        let dir = paths.stage_dir("dummy");
+        for f in ["manifest.json", "t.parquet", "t.csv", "dummy.rrd"] {
+            assert!(dir.join(f).exists(), "{f} missing");
+        }
+        assert_eq!(Manifest::read(&dir).unwrap().params_hash, p.params_hash);
+    }
+
+    #[test]
+    fn unreported_claim_is_an_error_and_leaves_previous_results() {
+        let (_d, paths, full) = setup(Profile::Full);
+        run_prepared(&paths, &full, "abc", &MultiProgress::new()).unwrap();
+        let before = std::fs::read_to_string(paths.stage_dir("dummy").join("manifest.json")).unwrap();
+        let cfg = StageConfig::parse(Path::new("dummy.toml"), TOML).unwrap();
+        let quick = Dummy.prepare(cfg, Profile::Quick).unwrap();
+        let err = run_prepared(&paths, &quick, "abc", &MultiProgress::new()).unwrap_err();
+        assert!(format!("{err}").contains("never reported"), "{err}");
+        let after = std::fs::read_to_string(paths.stage_dir("dummy").join("manifest.json")).unwrap();
+        assert_eq!(before, after);
+        let leftovers: Vec<_> = std::fs::read_dir(&paths.out).unwrap().flatten().map(|e| e.file_name()).collect();
+        assert_eq!(leftovers.len(), 1, "temp dirs left behind: {leftovers:?}");
+    }
+
+    #[test]
+    fn invalid_params_name_file_field_and_rule() {
+        let bad = TOML.replace("v = 1.0", "v = -2.0");
+        let cfg = StageConfig::parse(Path::new("dummy.toml"), &bad).unwrap();
+        let err = Dummy.prepare(cfg, Profile::Full).err().unwrap();
+        assert_eq!(err.field.as_deref(), Some("params.v"));
+        assert!(err.to_string().contains("dummy.toml") && err.to_string().contains("positive"), "{err}");
+
+        let unknown = TOML.replace("v = 1.0", "v = 1.0\nspeed = 3");
+        let cfg = StageConfig::parse(Path::new("dummy.toml"), &unknown).unwrap();
+        let err = Dummy.prepare(cfg, Profile::Full).err().unwrap();
+        assert!(err.to_string().contains("unknown field `speed`"), "{err}");
+
+        let wrong = TOML.replace("v = 1.0", "v = \"fast\"");
+        let cfg = StageConfig::parse(Path::new("dummy.toml"), &wrong).unwrap();
+        let err = Dummy.prepare(cfg, Profile::Full).err().unwrap();
+        assert_eq!(err.field.as_deref(), Some("params.v"), "{err}");
+    }
+
+    #[test]
+    fn params_hash_depends_on_profile_and_values() {
+        let (_d, _p, full) = setup(Profile::Full);
+        let (_d2, _p2, quick) = setup(Profile::Quick);
+        assert_ne!(full.params_hash, quick.params_hash);
+        let (_d3, _p3, full2) = setup(Profile::Full);
+        assert_eq!(full.params_hash, full2.params_hash);
+    }
+}
