@@ -1,0 +1,267 @@
+//! Quadrotor point-mass model and its force-direction controller.
+//!
+//! The paper's force balance (Sec. III-B): thrust `T` plus weight `F_w` gives
+//! the net force `F_n`; at top speed the drag `F_d` cancels it. The strategy
+//! only decides the *direction* of the desired net force; [`DroneModel`] turns
+//! it into the largest feasible net force along that direction (thrust bounded
+//! by thrust-to-weight, thrust axis tilted at most `max_tilt`), and then into a
+//! thrust magnitude and attitude. The attitude follows its command at a
+//! bounded tilt rate, which is the model's inertia.
+
+use nalgebra::Vector3;
+
+use crate::config::{DroneConfig, GRAVITY};
+
+/// The kinematic state of one drone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DroneState {
+    pub position: Vector3<f64>,
+    pub velocity: Vector3<f64>,
+    /// Unit thrust axis (body z).
+    pub thrust_axis: Vector3<f64>,
+    /// Current thrust magnitude, N.
+    pub thrust: f64,
+    /// Heading, rad.
+    pub yaw: f64,
+}
+
+impl DroneState {
+    /// Hovering at rest at `position`, facing `yaw`.
+    pub fn hover(position: Vector3<f64>, yaw: f64, weight: f64) -> Self {
+        Self { position, velocity: Vector3::zeros(), thrust_axis: Vector3::z(), thrust: weight, yaw }
+    }
+
+    /// Angle of the thrust axis from vertical, rad.
+    pub fn tilt(&self) -> f64 {
+        self.thrust_axis.z.clamp(-1.0, 1.0).acos()
+    }
+}
+
+/// What the controller asks of the motors for one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Command {
+    /// Desired thrust vector, N (its direction is the attitude command).
+    pub thrust: Vector3<f64>,
+}
+
+/// Drone parameters with the derived constants (weight, drag coefficients).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DroneModel {
+    pub config: DroneConfig,
+    pub weight: f64,
+    pub max_thrust: f64,
+    /// Linear drag coefficient, N s/m.
+    pub drag_linear: f64,
+    /// Quadratic drag coefficient, N s^2/m^2.
+    pub drag_quadratic: f64,
+}
+
+impl DroneModel {
+    pub fn new(config: &DroneConfig) -> Self {
+        let weight = config.mass * GRAVITY;
+        let mut model = Self {
+            config: config.clone(),
+            weight,
+            max_thrust: config.thrust_to_weight * weight,
+            drag_linear: 0.0,
+            drag_quadratic: 0.0,
+        };
+        // Drag is chosen so that the largest level net force balances it
+        // exactly at the stated top speed.
+        let level = model.max_net_force(&Vector3::x());
+        let v = config.top_speed;
+        model.drag_linear = config.drag_linear_share * level / v;
+        model.drag_quadratic = (1.0 - config.drag_linear_share) * level / (v * v);
+        model
+    }
+
+    /// Largest `s >= 0` such that `s * dir` is a feasible net force: the thrust
+    /// `s * dir + W z` stays within `max_thrust` and within `max_tilt` of vertical.
+    pub fn max_net_force(&self, dir: &Vector3<f64>) -> f64 {
+        let w = self.weight;
+        let nz = dir.z;
+        let nh = (dir.x * dir.x + dir.y * dir.y).sqrt();
+        // |s n + W z|^2 <= T_max^2, a quadratic in s with roots of opposite sign.
+        let disc = (w * nz).powi(2) - w * w + self.max_thrust.powi(2);
+        let by_thrust = -w * nz + disc.max(0.0).sqrt();
+        // s nh <= tan(max_tilt) (s nz + W): binding only when the left side grows faster.
+        let tan_tilt = self.config.max_tilt.tan();
+        let slope = nh - tan_tilt * nz;
+        let by_tilt = if slope > 1e-12 { tan_tilt * w / slope } else { f64::INFINITY };
+        by_thrust.min(by_tilt).max(0.0)
+    }
+
+    /// Thrust and attitude that realise the largest net force along `desired`
+    /// (scaled by `effort` in [0, 1]); a zero direction means hover.
+    pub fn command(&self, desired: &Vector3<f64>, effort: f64) -> Command {
+        let net = match desired.try_normalize(1e-12) {
+            Some(dir) => dir * (effort.clamp(0.0, 1.0) * self.max_net_force(&dir)),
+            None => Vector3::zeros(),
+        };
+        Command { thrust: net + Vector3::z() * self.weight }
+    }
+
+    /// Drag force at `velocity` (linear plus quadratic, opposing motion).
+    pub fn drag(&self, velocity: &Vector3<f64>) -> Vector3<f64> {
+        -velocity * (self.drag_linear + self.drag_quadratic * velocity.norm())
+    }
+
+    /// Advances one drone by `dt` under `cmd` (semi-implicit Euler).
+    pub fn step(&self, s: &mut DroneState, cmd: &Command, dt: f64) {
+        let axis_cmd = cmd.thrust.try_normalize(1e-12).unwrap_or_else(Vector3::z);
+        s.thrust_axis = rotate_towards(&s.thrust_axis, &axis_cmd, self.config.max_tilt_rate * dt);
+        s.thrust_axis = clamp_tilt(&s.thrust_axis, self.config.max_tilt);
+        // While the attitude lags its command, thrust only the desired thrust's
+        // component along the actual axis (standard quadrotor practice), so a
+        // turn does not make the drone climb.
+        s.thrust = cmd.thrust.dot(&s.thrust_axis).clamp(0.0, self.max_thrust);
+        let force = s.thrust_axis * s.thrust - Vector3::z() * self.weight + self.drag(&s.velocity);
+        s.velocity += force * (dt / self.config.mass);
+        s.position += s.velocity * dt;
+        s.yaw = self.next_yaw(s, dt);
+    }
+
+    /// The nose turns toward the horizontal velocity at the bounded yaw rate
+    /// (the dynamics are yaw-symmetric, so this only matters for the pose).
+    fn next_yaw(&self, s: &DroneState, dt: f64) -> f64 {
+        let (vx, vy) = (s.velocity.x, s.velocity.y);
+        if vx.hypot(vy) < 0.5 {
+            return s.yaw;
+        }
+        let error = wrap_angle(vy.atan2(vx) - s.yaw);
+        let max_step = self.config.max_yaw_rate * dt;
+        wrap_angle(s.yaw + error.clamp(-max_step, max_step))
+    }
+}
+
+/// Drone-drone repulsion on drone `i`: away from each neighbour within
+/// `radius`, growing linearly from 0 at the radius to 1 at contact.
+pub fn separation_force(i: usize, positions: &[Vector3<f64>], alive: &[bool], radius: f64) -> Vector3<f64> {
+    let mut force = Vector3::zeros();
+    for (j, other) in positions.iter().enumerate() {
+        if j == i || !alive[j] {
+            continue;
+        }
+        let away = positions[i] - other;
+        let dist = away.norm();
+        if dist < radius && dist > 1e-9 {
+            force += away * ((1.0 - dist / radius) / dist);
+        }
+    }
+    force
+}
+
+/// Wraps an angle to (-pi, pi].
+pub fn wrap_angle(a: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let r = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
+    if r <= -std::f64::consts::PI { r + two_pi } else { r }
+}
+
+/// Rotates unit vector `from` toward unit vector `to` by at most `max_angle`.
+fn rotate_towards(from: &Vector3<f64>, to: &Vector3<f64>, max_angle: f64) -> Vector3<f64> {
+    let angle = from.dot(to).clamp(-1.0, 1.0).acos();
+    if angle <= max_angle || angle < 1e-12 {
+        return *to;
+    }
+    // Spherical interpolation by the fraction of the arc allowed this step.
+    let t = max_angle / angle;
+    let sin = angle.sin();
+    ((from * ((1.0 - t) * angle).sin() + to * (t * angle).sin()) / sin).normalize()
+}
+
+/// Pulls a unit axis back onto the cone of half-angle `max_tilt` around +z.
+fn clamp_tilt(axis: &Vector3<f64>, max_tilt: f64) -> Vector3<f64> {
+    if axis.z >= max_tilt.cos() {
+        return *axis;
+    }
+    let horizontal = Vector3::new(axis.x, axis.y, 0.0).try_normalize(1e-12).unwrap_or_else(Vector3::x);
+    horizontal * max_tilt.sin() + Vector3::z() * max_tilt.cos()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model() -> DroneModel {
+        DroneModel::new(&DroneConfig::default())
+    }
+
+    /// Feasibility of a thrust vector, checked directly (not via the closed form).
+    fn feasible(m: &DroneModel, thrust: &Vector3<f64>) -> bool {
+        let tilt = (thrust.z / thrust.norm()).clamp(-1.0, 1.0).acos();
+        thrust.norm() <= m.max_thrust * (1.0 + 1e-9) && thrust.z >= 0.0 && tilt <= m.config.max_tilt + 1e-9
+    }
+
+    #[test]
+    fn max_net_force_matches_a_brute_force_scan() {
+        let m = model();
+        for k in 0..40 {
+            // Directions over a spiral on the sphere, including straight up and down.
+            let z = -1.0 + 2.0 * k as f64 / 39.0;
+            let a = 2.4 * k as f64;
+            let r = (1.0 - z * z).max(0.0).sqrt();
+            let dir = Vector3::new(r * a.cos(), r * a.sin(), z);
+            let step = m.weight * 1e-4;
+            let mut s = 0.0;
+            while feasible(&m, &(dir * (s + step) + Vector3::z() * m.weight)) {
+                s += step;
+            }
+            let closed = m.max_net_force(&dir);
+            assert!((closed - s).abs() <= 2.0 * step, "dir {dir:?}: closed {closed} vs scan {s}");
+        }
+    }
+
+    #[test]
+    fn reaches_top_speed_and_respects_limits() {
+        let m = model();
+        let dt = 0.01;
+        let mut s = DroneState::hover(Vector3::new(0.0, 0.0, 50.0), 2.0, m.weight);
+        let goal_dir = Vector3::new(1.0, 1.0, 0.0).normalize();
+        let mut max_speed: f64 = 0.0;
+        for _ in 0..3000 {
+            let before = s;
+            let cmd = m.command(&goal_dir, 1.0);
+            m.step(&mut s, &cmd, dt);
+            let turned = before.thrust_axis.dot(&s.thrust_axis).clamp(-1.0, 1.0).acos();
+            assert!(turned <= m.config.max_tilt_rate * dt + 1e-9, "tilt rate {}", turned / dt);
+            assert!(s.tilt() <= m.config.max_tilt + 1e-9, "tilt {}", s.tilt());
+            assert!(s.thrust <= m.max_thrust + 1e-9 && s.thrust >= 0.0);
+            assert!(wrap_angle(s.yaw - before.yaw).abs() <= m.config.max_yaw_rate * dt + 1e-9);
+            max_speed = max_speed.max(s.velocity.norm());
+        }
+        let v = m.config.top_speed;
+        assert!((s.velocity.norm() - v).abs() < 0.01 * v, "final speed {}", s.velocity.norm());
+        assert!(max_speed < 1.01 * v, "overshoot {max_speed}");
+        assert!(s.velocity.normalize().dot(&goal_dir) > 0.999, "flies along the net force");
+        assert!((s.position.z - 50.0).abs() < 1.0, "level flight holds height: {}", s.position.z);
+        assert!(wrap_angle(s.yaw - std::f64::consts::FRAC_PI_4).abs() < 0.01, "nose follows velocity");
+    }
+
+    #[test]
+    fn zero_direction_hovers() {
+        let m = model();
+        let mut s = DroneState::hover(Vector3::new(1.0, 2.0, 3.0), 0.0, m.weight);
+        for _ in 0..500 {
+            m.step(&mut s, &m.command(&Vector3::zeros(), 1.0), 0.01);
+        }
+        assert!((s.position - Vector3::new(1.0, 2.0, 3.0)).norm() < 1e-9);
+    }
+
+    #[test]
+    fn separation_pushes_apart_and_ignores_dead_or_far() {
+        let p = [Vector3::zeros(), Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 5.0, 0.0)];
+        let f = separation_force(0, &p, &[true, true, true], 2.0);
+        assert!((f - Vector3::new(-0.5, 0.0, 0.0)).norm() < 1e-12);
+        assert_eq!(separation_force(0, &p, &[true, false, true], 2.0), Vector3::zeros());
+    }
+
+    #[test]
+    fn wrap_angle_range() {
+        for a in [-10.0, -3.2, -1.0, 0.0, 3.2, 7.0, std::f64::consts::PI] {
+            let w = wrap_angle(a);
+            assert!(w > -std::f64::consts::PI - 1e-12 && w <= std::f64::consts::PI + 1e-12);
+            assert!(((a - w) / std::f64::consts::TAU).fract().abs() < 1e-9 || ((a - w) / std::f64::consts::TAU).fract().abs() > 1.0 - 1e-9);
+        }
+    }
+}

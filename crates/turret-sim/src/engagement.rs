@@ -1,0 +1,359 @@
+//! One engagement: a formation of drones against the turret, stepped at a
+//! fixed `dt` until a drone reaches the turret, all drones are shot, or the
+//! horizon passes. Fully deterministic: drones are updated from a snapshot of
+//! the previous step, so the update order does not matter.
+
+use nalgebra::Vector3;
+
+use crate::config::SimConfig;
+use crate::drone::{DroneModel, DroneState, separation_force};
+use crate::formation::{Formation, start_positions};
+use crate::repulsion::{desired_net_force, gun_repulsion};
+use crate::strategy::{Phase, Strategy, goal_direction, phase};
+use crate::turret::{Turret, TurretState};
+
+/// What is simulated: formation, strategy, repulsion weight and start distance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setup {
+    pub formation: Formation,
+    pub strategy: Strategy,
+    /// Repulsion weight xi in [0, 1].
+    pub xi: f64,
+    /// Start distance d, m.
+    pub distance: f64,
+}
+
+/// How an engagement ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Outcome {
+    /// Drone `drone` came within the hit radius: the attack succeeds.
+    TurretHit { drone: usize },
+    /// Every drone was shot down.
+    AllKilled,
+    /// The horizon passed with drones still flying: the attack fails.
+    Timeout,
+}
+
+impl Outcome {
+    pub fn attack_succeeded(&self) -> bool {
+        matches!(self, Outcome::TurretHit { .. })
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Outcome::TurretHit { .. } => "turret-hit",
+            Outcome::AllKilled => "all-killed",
+            Outcome::Timeout => "timeout",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EventKind {
+    /// The gun shot the drone.
+    Kill,
+    /// The drone reached the turret.
+    Hit,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Event {
+    pub time: f64,
+    pub drone: usize,
+    pub kind: EventKind,
+    pub position: Vector3<f64>,
+}
+
+/// A snapshot for recordings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    pub time: f64,
+    pub turret: TurretState,
+    pub target: Option<usize>,
+    pub drones: Vec<DroneState>,
+    pub alive: Vec<bool>,
+    pub phases: Vec<Phase>,
+}
+
+/// Summary (and optional trace) of an engagement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EngagementResult {
+    pub setup: Setup,
+    pub outcome: Outcome,
+    /// Sim time at the end, s.
+    pub time: f64,
+    pub kills: usize,
+    /// Angle swept by the barrel direction, rad.
+    pub aim_path: f64,
+    /// Total pan rotation, rad.
+    pub pan_travel: f64,
+    /// Sum over steps of live drones (the bench's unit of work).
+    pub drone_steps: u64,
+    pub events: Vec<Event>,
+    pub frames: Vec<Frame>,
+}
+
+/// A running engagement.
+pub struct Engagement<'a> {
+    cfg: &'a SimConfig,
+    setup: Setup,
+    model: DroneModel,
+    turret: Turret,
+    safety_radius: f64,
+    horizon: f64,
+    pub time: f64,
+    pub turret_state: TurretState,
+    pub target: Option<usize>,
+    pub drones: Vec<DroneState>,
+    pub alive: Vec<bool>,
+    kills: usize,
+    aim_path: f64,
+    pan_travel: f64,
+    drone_steps: u64,
+    events: Vec<Event>,
+}
+
+impl<'a> Engagement<'a> {
+    /// The formation of `setup`, hovering at rest and facing the turret.
+    pub fn new(cfg: &'a SimConfig, setup: Setup) -> Self {
+        let weight = DroneModel::new(&cfg.drone).weight;
+        let drones = start_positions(setup.formation, setup.distance, &cfg.formation)
+            .into_iter()
+            .map(|p| DroneState::hover(p, (-p.y).atan2(-p.x), weight))
+            .collect();
+        Self::with_drones(cfg, setup, drones)
+    }
+
+    /// An engagement from explicit drone states (`setup.formation` is then
+    /// only a label; `setup.distance` still sets the horizon).
+    pub fn with_drones(cfg: &'a SimConfig, setup: Setup, drones: Vec<DroneState>) -> Self {
+        let model = DroneModel::new(&cfg.drone);
+        let turret = Turret::new(&cfg.turret);
+        let e = &cfg.engagement;
+        Self {
+            cfg,
+            setup,
+            safety_radius: cfg.safety_radius(),
+            horizon: e.horizon_min + e.horizon_transits * setup.distance / cfg.drone.top_speed,
+            time: 0.0,
+            turret_state: turret.initial_state(),
+            target: None,
+            alive: vec![true; drones.len()],
+            drones,
+            model,
+            turret,
+            kills: 0,
+            aim_path: 0.0,
+            pan_travel: 0.0,
+            drone_steps: 0,
+            events: Vec::new(),
+        }
+    }
+
+    /// The strategy leg of each drone now.
+    pub fn phases(&self) -> Vec<Phase> {
+        self.drones.iter().map(|d| phase(self.setup.strategy, &d.position, &self.cfg.indirect, self.safety_radius)).collect()
+    }
+
+    pub fn frame(&self) -> Frame {
+        Frame {
+            time: self.time,
+            turret: self.turret_state,
+            target: self.target,
+            drones: self.drones.clone(),
+            alive: self.alive.clone(),
+            phases: self.phases(),
+        }
+    }
+
+    /// Advances one step; `Some` when the engagement is over.
+    pub fn step(&mut self) -> Option<Outcome> {
+        let dt = self.cfg.engagement.dt;
+        self.time += dt;
+        let before: Vec<Vector3<f64>> = self.drones.iter().map(|d| d.position).collect();
+        self.move_drones(&before, dt);
+        if let Some(hit) = self.first_hit() {
+            return Some(hit);
+        }
+        let turret_before = self.turret_state;
+        self.aim_turret(dt);
+        self.shoot(&turret_before, &before);
+        if self.alive.iter().all(|a| !a) {
+            return Some(Outcome::AllKilled);
+        }
+        (self.time >= self.horizon - 1e-9).then_some(Outcome::Timeout)
+    }
+
+    /// Each live drone steers by its goal, the gun repulsion and its neighbours.
+    fn move_drones(&mut self, before: &[Vector3<f64>], dt: f64) {
+        let gun = self.turret_state.aim();
+        let (cfg, setup) = (self.cfg, self.setup);
+        for i in 0..self.drones.len() {
+            if !self.alive[i] {
+                continue;
+            }
+            let p = before[i];
+            let to_goal = goal_direction(setup.strategy, &p, &gun, &cfg.indirect, self.safety_radius);
+            let repel = gun_repulsion(&gun, &p, cfg.repulsion.cone);
+            let neighbours = separation_force(i, before, &self.alive, cfg.drone.separation_radius);
+            let desired = desired_net_force(&to_goal, &repel, setup.xi) + neighbours * cfg.drone.separation_weight;
+            let effort = if cfg.repulsion.full_effort { 1.0 } else { desired.norm().min(1.0) };
+            let cmd = self.model.command(&desired, effort);
+            self.model.step(&mut self.drones[i], &cmd, dt);
+            self.drone_steps += 1;
+        }
+    }
+
+    fn first_hit(&mut self) -> Option<Outcome> {
+        let r = self.cfg.engagement.hit_radius;
+        let drone = (0..self.drones.len()).find(|&i| self.alive[i] && self.drones[i].position.norm() <= r)?;
+        self.events.push(Event { time: self.time, drone, kind: EventKind::Hit, position: self.drones[drone].position });
+        Some(Outcome::TurretHit { drone })
+    }
+
+    /// Keeps (or re-picks) a target and slews toward where it is now.
+    fn aim_turret(&mut self, dt: f64) {
+        let positions: Vec<Vector3<f64>> = self.drones.iter().map(|d| d.position).collect();
+        let keep = self.target.is_some_and(|t| self.alive[t]) && !self.cfg.turret.retarget_every_step;
+        if !keep {
+            self.target = self.turret.select_target(&self.turret_state, &positions, &self.alive);
+        }
+        if let Some(t) = self.target {
+            let next = self.turret.slew_towards(&self.turret_state, &positions[t], dt);
+            self.aim_path += self.turret_state.aim().dot(&next.aim()).clamp(-1.0, 1.0).acos();
+            self.pan_travel += (next.pan - self.turret_state.pan).abs();
+            self.turret_state = next;
+        }
+    }
+
+    /// Every live drone the barrel passed over this step is destroyed.
+    fn shoot(&mut self, turret_before: &TurretState, before: &[Vector3<f64>]) {
+        for i in 0..self.drones.len() {
+            let p = self.drones[i].position;
+            if self.alive[i] && self.turret.sweeps_over(turret_before, &self.turret_state, &before[i], &p) {
+                self.alive[i] = false;
+                self.kills += 1;
+                self.events.push(Event { time: self.time, drone: i, kind: EventKind::Kill, position: p });
+            }
+        }
+    }
+
+    /// Runs to the end; with `record_stride = Some(k)` keeps every k-th frame
+    /// (plus the first and last).
+    pub fn run(mut self, record_stride: Option<usize>) -> EngagementResult {
+        let mut frames = Vec::new();
+        if record_stride.is_some() {
+            frames.push(self.frame());
+        }
+        let mut step = 0usize;
+        let outcome = loop {
+            step += 1;
+            let done = self.step();
+            if let Some(k) = record_stride
+                && (done.is_some() || step % k.max(1) == 0)
+            {
+                frames.push(self.frame());
+            }
+            if let Some(o) = done {
+                break o;
+            }
+        };
+        EngagementResult {
+            setup: self.setup,
+            outcome,
+            time: self.time,
+            kills: self.kills,
+            aim_path: self.aim_path,
+            pan_travel: self.pan_travel,
+            drone_steps: self.drone_steps,
+            events: self.events,
+            frames,
+        }
+    }
+}
+
+/// Runs one engagement without a trace.
+pub fn simulate(cfg: &SimConfig, setup: Setup) -> EngagementResult {
+    Engagement::new(cfg, setup).run(None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::turret::aim_vector;
+
+    fn lone(cfg: &SimConfig, strategy: Strategy, p: Vector3<f64>, xi: f64) -> EngagementResult {
+        let weight = DroneModel::new(&cfg.drone).weight;
+        let setup = Setup { formation: Formation::Plane, strategy, xi, distance: p.norm() };
+        Engagement::with_drones(cfg, setup, vec![DroneState::hover(p, 0.0, weight)]).run(None)
+    }
+
+    #[test]
+    fn a_lone_drone_flying_straight_at_an_aimed_turret_dies() {
+        let cfg = SimConfig::default();
+        let r = lone(&cfg, Strategy::Direct, Vector3::new(40.0, 0.0, 0.0), 0.0);
+        assert_eq!(r.outcome, Outcome::AllKilled);
+        assert!(r.time <= cfg.engagement.dt + 1e-12);
+    }
+
+    #[test]
+    fn a_lone_off_axis_drone_dies_after_the_slew_time() {
+        // Flying radially, the drone keeps its bearing, so the kill comes when
+        // the gun has slewed onto it: the pan-tilt time, to within the
+        // angular tolerance and a step.
+        let cfg = SimConfig::default();
+        let p = aim_vector(1.2, 0.3) * 40.0;
+        let r = lone(&cfg, Strategy::Direct, p, 0.0);
+        assert_eq!(r.outcome, Outcome::AllKilled);
+        let slew = (1.2 / cfg.turret.pan_rate).max(0.3 / cfg.turret.tilt_rate);
+        assert!((r.time - slew).abs() < 0.03, "killed at {} vs slew {slew}", r.time);
+    }
+
+    #[test]
+    fn a_drone_with_a_turret_far_behind_reaches_it() {
+        // Sanity of the win path: the gun cannot slew 180 deg in the 0.3 s the
+        // drone needs from 3 m.
+        let mut cfg = SimConfig::default();
+        cfg.turret.initial_pan = std::f64::consts::PI;
+        let r = lone(&cfg, Strategy::Direct, Vector3::new(3.0, 0.0, 0.5), 0.0);
+        assert_eq!(r.outcome, Outcome::TurretHit { drone: 0 });
+    }
+
+    /// Indirect strategy held at constant height (k2 = 0, no dive): the drone
+    /// chases the point behind the gun round the pan axis.
+    fn circling(radius: f64) -> EngagementResult {
+        let mut cfg = SimConfig::default();
+        cfg.indirect.k2 = 0.0;
+        cfg.indirect.dive_height = -1.0;
+        cfg.indirect.horizontal_unit_offset = true;
+        cfg.indirect.k1 = radius;
+        cfg.indirect.entry_fraction = 10.0;
+        cfg.engagement.horizon_min = 30.0;
+        cfg.engagement.horizon_transits = 0.0;
+        lone(&cfg, Strategy::Indirect, Vector3::new(0.0, radius, 3.0), 0.0)
+    }
+
+    #[test]
+    fn a_drone_circling_inside_the_safety_cylinder_survives() {
+        let r = circling(3.0);
+        assert_eq!(r.outcome, Outcome::Timeout, "{:?}", r.events);
+        assert!(r.pan_travel > 30.0, "the turret kept chasing: {}", r.pan_travel);
+    }
+
+    #[test]
+    fn the_same_circling_outside_the_cylinder_dies() {
+        // At 20 m the point behind the gun moves at 40 m/s, beyond top speed.
+        assert_eq!(circling(20.0).outcome, Outcome::AllKilled);
+    }
+
+    #[test]
+    fn engagements_are_repeatable_and_recorded() {
+        let cfg = SimConfig { formation: crate::config::FormationConfig { n: 6, rows: 2, ..Default::default() }, ..SimConfig::default() };
+        let setup = Setup { formation: Formation::HalfCylinder, strategy: Strategy::Indirect, xi: 0.3, distance: 25.0 };
+        let a = Engagement::new(&cfg, setup).run(Some(10));
+        let b = Engagement::new(&cfg, setup).run(Some(10));
+        assert_eq!(a, b);
+        assert_eq!(a.frames.last().map(|f| f.time), Some(a.time));
+        assert_eq!(a.kills, a.events.iter().filter(|e| e.kind == EventKind::Kill).count());
+    }
+}

@@ -1,0 +1,61 @@
+//! Repulsion from the gun line and the blend with the goal force (paper
+//! Sec. III-C).
+//!
+//! The direction `(g x p) x p` equals `(g.p) p - g`: the part of `-g`
+//! perpendicular to the drone's bearing, i.e. sideways away from the aim
+//! line. Its magnitude falls linearly from 1 on the aim line to 0 at the cone
+//! edge `psi = cone`. The paper's equation uses a pi/8 cone, its text a pi/4
+//! one; the cone is a parameter ([`crate::config::RepulsionConfig::cone`]).
+
+use nalgebra::Vector3;
+
+/// Gun-line repulsion `F_r` on a drone at `p` (turret at the origin) when the
+/// gun points along unit `gun`.
+pub fn gun_repulsion(gun: &Vector3<f64>, p: &Vector3<f64>, cone: f64) -> Vector3<f64> {
+    let Some(bearing) = p.try_normalize(1e-12) else { return Vector3::zeros() };
+    let psi = gun.dot(&bearing).clamp(-1.0, 1.0).acos();
+    if psi >= cone {
+        return Vector3::zeros();
+    }
+    // On the aim line itself the sideways direction is undefined.
+    match gun.cross(&bearing).cross(&bearing).try_normalize(1e-12) {
+        Some(dir) => dir * (1.0 - psi / cone),
+        None => Vector3::zeros(),
+    }
+}
+
+/// The desired net force `F_n = (1 - xi) F_g + xi F_r` with a unit goal force.
+pub fn desired_net_force(goal_dir: &Vector3<f64>, repulsion: &Vector3<f64>, xi: f64) -> Vector3<f64> {
+    goal_dir * (1.0 - xi) + repulsion * xi
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn pushes_sideways_away_from_the_aim_line_and_fades_at_the_cone() {
+        let gun = Vector3::x();
+        let cone = PI / 8.0;
+        for psi in [0.05f64, 0.2, 0.35] {
+            let p = Vector3::new(psi.cos(), psi.sin() * 0.6, psi.sin() * 0.8) * 30.0;
+            let f = gun_repulsion(&gun, &p, cone);
+            // Independent construction: minus the part of g perpendicular to the bearing.
+            let b = p.normalize();
+            let expected = -(gun - b * gun.dot(&b)).normalize() * (1.0 - psi / cone);
+            assert!((f - expected).norm() < 1e-9, "psi {psi}");
+            assert!(f.dot(&b).abs() < 1e-12 && f.dot(&gun) < 0.0);
+        }
+        assert_eq!(gun_repulsion(&gun, &Vector3::new(1.0, 1.0, 0.0), cone), Vector3::zeros());
+        assert_eq!(gun_repulsion(&gun, &Vector3::new(7.0, 0.0, 0.0), cone), Vector3::zeros());
+    }
+
+    #[test]
+    fn blend_endpoints() {
+        let g = Vector3::x();
+        let r = Vector3::y();
+        assert_eq!(desired_net_force(&g, &r, 0.0), g);
+        assert_eq!(desired_net_force(&g, &r, 1.0), r);
+    }
+}

@@ -1,0 +1,73 @@
+//! Attack strategies: where each drone's goal force points (paper Sec. III-C, III-D).
+//!
+//! * Direct: the goal is the turret.
+//! * Indirect: fly level toward the pan axis until inside the safety cylinder
+//!   of radius `v / omega` (where the turret cannot pan fast enough to follow a
+//!   drone circling the axis), then spiral down toward
+//!   `[-k1 g_x, -k1 g_y, p_z - k2]`, a point behind the gun and below the drone;
+//!   once below `dive_height` the spiral goal would lie under the turret's
+//!   base, so the drone dives at the turret.
+
+use nalgebra::Vector3;
+
+use crate::config::IndirectConfig;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Strategy {
+    Direct,
+    Indirect,
+}
+
+impl Strategy {
+    pub const ALL: [Strategy; 2] = [Strategy::Direct, Strategy::Indirect];
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Strategy::Direct => "direct",
+            Strategy::Indirect => "indirect",
+        }
+    }
+}
+
+/// Which leg of its strategy a drone is on (derived from its position, so the
+/// strategy is stateless and a drone pushed out of the cylinder re-enters it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Direct attack, or the final dive of the indirect one.
+    Dive,
+    /// Level flight toward the safety cylinder.
+    Approach,
+    /// Spiral inside the safety cylinder.
+    Spiral,
+}
+
+/// The phase of a drone at `p` (turret at the origin).
+pub fn phase(strategy: Strategy, p: &Vector3<f64>, cfg: &IndirectConfig, safety_radius: f64) -> Phase {
+    match strategy {
+        Strategy::Direct => Phase::Dive,
+        Strategy::Indirect if p.x.hypot(p.y) > cfg.entry_fraction * safety_radius => Phase::Approach,
+        Strategy::Indirect if p.z > cfg.dive_height => Phase::Spiral,
+        Strategy::Indirect => Phase::Dive,
+    }
+}
+
+/// The goal point of a drone at `p` on `phase`, the gun pointing along unit `gun`.
+pub fn goal(phase: Phase, p: &Vector3<f64>, gun: &Vector3<f64>, cfg: &IndirectConfig) -> Vector3<f64> {
+    match phase {
+        Phase::Dive => Vector3::zeros(),
+        Phase::Approach => Vector3::new(0.0, 0.0, p.z),
+        Phase::Spiral => {
+            let mut behind = Vector3::new(gun.x, gun.y, 0.0);
+            if cfg.horizontal_unit_offset {
+                behind = behind.try_normalize(1e-12).unwrap_or_else(Vector3::zeros);
+            }
+            Vector3::new(-cfg.k1 * behind.x, -cfg.k1 * behind.y, p.z - cfg.k2)
+        }
+    }
+}
+
+/// Unit vector from `p` toward its goal (zero at the goal).
+pub fn goal_direction(strategy: Strategy, p: &Vector3<f64>, gun: &Vector3<f64>, cfg: &IndirectConfig, safety_radius: f64) -> Vector3<f64> {
+    let target = goal(phase(strategy, p, cfg, safety_radius), p, gun, cfg);
+    (target - p).try_normalize(1e-12).unwrap_or_else(Vector3::zeros)
+}

@@ -1,0 +1,219 @@
+//! The pan-tilt turret: rate-limited pointing, target selection and the kill
+//! test (paper Sec. III: 115 deg/s rate of traverse, instant kill on the aim
+//! line, nearest-neighbour target choice).
+
+use nalgebra::Vector3;
+
+use crate::config::TurretConfig;
+use crate::drone::wrap_angle;
+
+/// When a drone counts as hit by the gun.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum KillRule {
+    /// The angle between the aim line and the drone's direction is below
+    /// `tolerance` (rad). The paper's instant-kill model.
+    Angular { tolerance: f64 },
+    /// The drone is in front of the gun and within `radius` (m) of the aim line.
+    MissDistance { radius: f64 },
+}
+
+/// How the turret picks its next target among live drones.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TargetRule {
+    /// Least time to slew onto it, both axes moving at once (the paper's rule).
+    PanTiltTime,
+    /// Least angle between the aim and the drone's direction.
+    Geodesic,
+    /// Closest drone to the turret.
+    Range,
+}
+
+/// Pan and elevation of the gun, rad. Pan is unbounded (continuous rotation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurretState {
+    pub pan: f64,
+    pub tilt: f64,
+}
+
+impl TurretState {
+    /// Unit vector along the barrel.
+    pub fn aim(&self) -> Vector3<f64> {
+        aim_vector(self.pan, self.tilt)
+    }
+}
+
+/// Unit vector for pan `pan` and elevation `tilt`.
+pub fn aim_vector(pan: f64, tilt: f64) -> Vector3<f64> {
+    Vector3::new(tilt.cos() * pan.cos(), tilt.cos() * pan.sin(), tilt.sin())
+}
+
+/// Pan and elevation of the direction to `p` (turret at the origin).
+pub fn pan_tilt_of(p: &Vector3<f64>) -> (f64, f64) {
+    (p.y.atan2(p.x), p.z.atan2(p.x.hypot(p.y)))
+}
+
+/// The turret with its limits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Turret {
+    pub config: TurretConfig,
+}
+
+impl Turret {
+    pub fn new(config: &TurretConfig) -> Self {
+        Self { config: config.clone() }
+    }
+
+    pub fn initial_state(&self) -> TurretState {
+        TurretState { pan: self.config.initial_pan, tilt: self.clamp_tilt(self.config.initial_tilt) }
+    }
+
+    fn clamp_tilt(&self, tilt: f64) -> f64 {
+        let (lo, hi) = self.config.tilt_limits.unwrap_or((-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2));
+        tilt.clamp(lo, hi)
+    }
+
+    /// Signed pan and tilt the gun must turn through to point at `p`.
+    pub fn offsets_to(&self, s: &TurretState, p: &Vector3<f64>) -> (f64, f64) {
+        let (pan, tilt) = pan_tilt_of(p);
+        (wrap_angle(pan - s.pan), self.clamp_tilt(tilt) - s.tilt)
+    }
+
+    /// Time to point at `p`, both axes slewing at their rate limits at once.
+    pub fn pan_tilt_time(&self, s: &TurretState, p: &Vector3<f64>) -> f64 {
+        let (dp, dt) = self.offsets_to(s, p);
+        (dp.abs() / self.config.pan_rate).max(dt.abs() / self.config.tilt_rate)
+    }
+
+    /// The live drone the rule prefers; ties go to the lowest index.
+    pub fn select_target(&self, s: &TurretState, positions: &[Vector3<f64>], alive: &[bool]) -> Option<usize> {
+        let aim = s.aim();
+        let cost = |p: &Vector3<f64>| match self.config.target_rule {
+            TargetRule::PanTiltTime => self.pan_tilt_time(s, p),
+            TargetRule::Geodesic => aim.dot(&p.normalize()).clamp(-1.0, 1.0).acos(),
+            TargetRule::Range => p.norm(),
+        };
+        let mut best: Option<(usize, f64)> = None;
+        for (i, p) in positions.iter().enumerate().filter(|(i, _)| alive[*i]) {
+            let c = cost(p);
+            if best.is_none_or(|(_, b)| c < b) {
+                best = Some((i, c));
+            }
+        }
+        best.map(|(i, _)| i)
+    }
+
+    /// Slews each axis toward `p` by at most its rate times `dt`, stopping on it.
+    pub fn slew_towards(&self, s: &TurretState, p: &Vector3<f64>, dt: f64) -> TurretState {
+        let (dp, dtilt) = self.offsets_to(s, p);
+        let max_pan = self.config.pan_rate * dt;
+        let max_tilt = self.config.tilt_rate * dt;
+        TurretState { pan: s.pan + dp.clamp(-max_pan, max_pan), tilt: self.clamp_tilt(s.tilt + dtilt.clamp(-max_tilt, max_tilt)) }
+    }
+
+    /// Whether a drone at `p` is on the aim line `aim` (unit) under the kill rule.
+    pub fn on_aim_line(&self, aim: &Vector3<f64>, p: &Vector3<f64>) -> bool {
+        let along = aim.dot(p);
+        if along <= 0.0 {
+            return false;
+        }
+        match self.config.kill_rule {
+            KillRule::Angular { tolerance } => along >= p.norm() * tolerance.cos(),
+            KillRule::MissDistance { radius } => (p - aim * along).norm_squared() <= radius * radius,
+        }
+    }
+
+    /// Whether the gun, moving from `s0` to `s1` while the drone moves from
+    /// `p0` to `p1`, passes over it. The gun fires continuously, so the step is
+    /// sub-sampled finely enough that a slew cannot jump over the tolerance.
+    pub fn sweeps_over(&self, s0: &TurretState, s1: &TurretState, p0: &Vector3<f64>, p1: &Vector3<f64>) -> bool {
+        let turned = (s1.pan - s0.pan).abs().max((s1.tilt - s0.tilt).abs());
+        let width = match self.config.kill_rule {
+            KillRule::Angular { tolerance } => tolerance,
+            KillRule::MissDistance { radius } => radius / p1.norm().max(radius),
+        };
+        let samples = ((turned / width).ceil() as usize).clamp(1, 64);
+        (0..=samples).rev().any(|k| {
+            let f = k as f64 / samples as f64;
+            let aim = aim_vector(s0.pan + (s1.pan - s0.pan) * f, s0.tilt + (s1.tilt - s0.tilt) * f);
+            self.on_aim_line(&aim, &(p0 + (p1 - p0) * f))
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn turret() -> Turret {
+        Turret::new(&TurretConfig::default())
+    }
+
+    #[test]
+    fn slew_respects_rate_limits_and_takes_the_pan_tilt_time() {
+        let t = turret();
+        let dt = 0.01;
+        let target = Vector3::new(-3.0, 2.0, 4.0);
+        let mut s = t.initial_state();
+        let expected = t.pan_tilt_time(&s, &target);
+        let mut steps = 0;
+        while t.offsets_to(&s, &target) != (0.0, 0.0) && steps < 10_000 {
+            let next = t.slew_towards(&s, &target, dt);
+            assert!((next.pan - s.pan).abs() <= t.config.pan_rate * dt + 1e-12);
+            assert!((next.tilt - s.tilt).abs() <= t.config.tilt_rate * dt + 1e-12);
+            s = next;
+            steps += 1;
+        }
+        assert!((steps as f64 * dt - expected).abs() <= dt, "{} steps vs {expected} s", steps);
+        assert!(t.on_aim_line(&s.aim(), &target));
+    }
+
+    #[test]
+    fn tilt_limits_hold() {
+        let mut cfg = TurretConfig::default();
+        cfg.tilt_limits = Some((-25f64.to_radians(), 85f64.to_radians()));
+        let t = Turret::new(&cfg);
+        let mut s = t.initial_state();
+        for _ in 0..300 {
+            s = t.slew_towards(&s, &Vector3::new(0.01, 0.0, 10.0), 0.01);
+        }
+        assert!((s.tilt - 85f64.to_radians()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn pan_tilt_rule_prefers_the_quick_slew_over_the_small_angle() {
+        // Gun level at pan 0. Drone a: 30 deg up, 150 deg round in pan (geodesic
+        // about 137 deg, pan-tilt time 1.30 s). Drone b: level, 140 deg round
+        // (geodesic 140 deg, pan-tilt time 1.22 s).
+        let a = aim_vector(150f64.to_radians(), 30f64.to_radians()) * 10.0;
+        let b = aim_vector(140f64.to_radians(), 0.0) * 10.0;
+        let mut cfg = TurretConfig::default();
+        let s = TurretState { pan: 0.0, tilt: 0.0 };
+        assert_eq!(Turret::new(&cfg).select_target(&s, &[a, b], &[true, true]), Some(1));
+        cfg.target_rule = TargetRule::Geodesic;
+        assert_eq!(Turret::new(&cfg).select_target(&s, &[a, b], &[true, true]), Some(0));
+        assert_eq!(Turret::new(&cfg).select_target(&s, &[a, b], &[true, false]), Some(0));
+        assert_eq!(Turret::new(&cfg).select_target(&s, &[a, b], &[false, false]), None);
+    }
+
+    #[test]
+    fn a_fast_slew_past_a_drone_kills_it() {
+        let t = turret();
+        // 0.03 rad from either end (tolerance 1 deg = 0.0175 rad).
+        let p = aim_vector(0.03, 0.0) * 20.0;
+        let s0 = TurretState { pan: 0.0, tilt: 0.0 };
+        let s1 = TurretState { pan: 0.06, tilt: 0.0 };
+        // Neither end of the step is on the drone; the middle is.
+        assert!(!t.on_aim_line(&s0.aim(), &p) && !t.on_aim_line(&s1.aim(), &p));
+        assert!(t.sweeps_over(&s0, &s1, &p, &p));
+        assert!(!t.sweeps_over(&s0, &s0, &p, &p));
+    }
+
+    #[test]
+    fn nothing_behind_the_gun_is_hit() {
+        let t = turret();
+        assert!(!t.on_aim_line(&Vector3::x(), &Vector3::new(-5.0, 0.0, 0.0)));
+        let miss = Turret::new(&TurretConfig { kill_rule: KillRule::MissDistance { radius: 0.5 }, ..TurretConfig::default() });
+        assert!(miss.on_aim_line(&Vector3::x(), &Vector3::new(50.0, 0.4, 0.0)));
+        assert!(!miss.on_aim_line(&Vector3::x(), &Vector3::new(-50.0, 0.4, 0.0)));
+    }
+}
