@@ -1,0 +1,33 @@
+//! Shortest Hamiltonian paths on the sphere of directions (paper Sec. III-A).
+//!
+//! Drones flying radially at the turret keep their directions, so defeating
+//! them all is a shortest Hamiltonian path (SHP) through fixed points on the
+//! unit sphere, from a fixed start (the first target) with a free end.
+//!
+//! * [`points`]: Fibonacci spiral and uniform random point sets.
+//! * [`hull`], [`voronoi`], [`lloyd`]: the 3D convex hull (= spherical
+//!   Delaunay triangulation), exact spherical Voronoi cells, and Lloyd's
+//!   relaxation with its energy history.
+//! * [`metric`]: geodesic and pan-tilt turret metrics, and [`metric::Instance`]
+//!   (a point set with its metric and cached distances).
+//! * [`nn`], [`heuristic`], [`exact`], [`bound`]: nearest neighbour, iterated
+//!   2-opt/Or-opt local search, Held-Karp dynamic programme (n <= 15), and the
+//!   Held-Karp 1-tree lower bound with subgradient ascent.
+//! * [`solve`]: all of them at once, giving a path with a certified gap.
+//!
+//! No I/O.
+
+pub mod bound;
+pub mod exact;
+pub mod heuristic;
+pub mod hull;
+pub mod lloyd;
+pub mod metric;
+pub mod nn;
+pub mod path;
+pub mod points;
+pub mod solve;
+pub mod voronoi;
+
+pub use metric::{Instance, Metric};
+pub use path::ShpPath;
