@@ -12,6 +12,11 @@
 //! turret's pan closes the lead and the drone is caught. A geodesic-rate
 //! turret (Fig. 6A) catches the same inside-cylinder drone, because the drone
 //! is outside the sphere.
+//!
+//! "Caught" is judged by the miss distance, the drone's distance from the
+//! barrel's line of fire (`r sin(error)`), falling below a catch radius (the
+//! drone's size): an angle alone would call a far drone near the axis caught
+//! even though the bound above keeps the miss distance at least `rho`.
 
 use crate::regions_3d::kinematics::{JointState, forward};
 use nalgebra::{Rotation3, Unit, Vector3};
@@ -122,8 +127,8 @@ pub struct EvasionConfig {
     pub tilt_rate: f64,
     pub dt: f64,
     pub horizon: f64,
-    /// The drone counts as caught once the aim error drops below this (rad).
-    pub catch_angle: f64,
+    /// The drone counts as caught once the miss distance drops below this (m).
+    pub catch_distance: f64,
     /// Keep every `record_every`-th step in the trace.
     pub record_every: usize,
 }
@@ -133,6 +138,8 @@ pub struct EvasionConfig {
 pub struct EvasionSample {
     pub t: f64,
     pub aim_error: f64,
+    /// Distance of the drone from the barrel's line of fire (m).
+    pub miss_distance: f64,
     pub drone: Vector3<f64>,
     pub aim: Vector3<f64>,
 }
@@ -144,6 +151,7 @@ pub struct EvasionRun {
     pub caught_at: Option<f64>,
     /// Minimum aim error over the whole run (every step, not just recorded).
     pub min_aim_error: f64,
+    pub min_miss_distance: f64,
     /// Aim error bound the drone's policy guarantees inside the cylinder,
     /// its polar angle `atan(rho / h)`.
     pub polar_angle_bound: f64,
@@ -175,6 +183,12 @@ impl Turret {
     }
 }
 
+/// Distance from `p` to the barrel's ray, given the aim error `err`.
+pub fn miss_distance(p: &Vector3<f64>, err: f64) -> f64 {
+    let r = p.norm();
+    if err < std::f64::consts::FRAC_PI_2 { r * err.sin() } else { r }
+}
+
 /// Runs the chase until caught or the horizon. The turret starts at pan 0,
 /// already at the drone's tilt; the drone starts `lead` ahead.
 pub fn run_evasion(cfg: &EvasionConfig) -> EvasionRun {
@@ -196,14 +210,16 @@ pub fn run_evasion(cfg: &EvasionConfig) -> EvasionRun {
         }),
     };
     let steps = (cfg.horizon / cfg.dt).ceil() as usize;
-    let mut run = EvasionRun { trace: Vec::new(), caught_at: None, min_aim_error: f64::INFINITY, polar_angle_bound: polar };
+    let mut run = EvasionRun { trace: Vec::new(), caught_at: None, min_aim_error: f64::INFINITY, min_miss_distance: f64::INFINITY, polar_angle_bound: polar };
     for n in 0..=steps {
         let t = n as f64 * cfg.dt;
         let err = turret.aim().angle(&drone.position());
+        let miss = miss_distance(&drone.position(), err);
         run.min_aim_error = run.min_aim_error.min(err);
-        let caught = err < cfg.catch_angle;
+        run.min_miss_distance = run.min_miss_distance.min(miss);
+        let caught = miss < cfg.catch_distance;
         if n % cfg.record_every.max(1) == 0 || caught {
-            run.trace.push(EvasionSample { t, aim_error: err, drone: drone.position(), aim: turret.aim() });
+            run.trace.push(EvasionSample { t, aim_error: err, miss_distance: miss, drone: drone.position(), aim: turret.aim() });
         }
         if caught {
             run.caught_at = Some(t);
@@ -234,7 +250,7 @@ mod tests {
             tilt_rate: w,
             dt: 2e-3,
             horizon: 60.0,
-            catch_angle: 0.5f64.to_radians(),
+            catch_distance: 0.2,
             record_every: 100,
         }
     }
@@ -256,6 +272,9 @@ mod tests {
         // bounded away from zero, by the polar-angle bound up to one step's slip
         let slip = (c.drone_speed / c.drone_radius + c.pan_rate) * c.dt;
         assert!(run.min_aim_error > run.polar_angle_bound - slip, "{} vs {}", run.min_aim_error, run.polar_angle_bound);
+        // in distance: at least rho from the line of fire (r sin(polar) = rho)
+        let r = c.drone_radius.hypot(c.drone_height);
+        assert!(run.min_miss_distance > c.drone_radius - r * slip, "{}", run.min_miss_distance);
         // and the drone really circled: its azimuth went round many times
         assert!(run.trace.last().unwrap().t >= c.horizon - c.dt);
     }
@@ -274,5 +293,20 @@ mod tests {
     fn regions_3d_geodesic_turret_catches_inside_cylinder_drone() {
         let run = run_evasion(&cfg(TurretKind::Geodesic, 1.5));
         assert!(run.caught_at.is_some_and(|t| t < 2.0), "{:?}", run.caught_at);
+    }
+
+    /// Outcome follows cylinder membership, not sphere membership, across
+    /// radii on both sides of v / omega and heights well above the sphere.
+    #[test]
+    fn regions_3d_evasion_outcome_follows_cylinder_membership() {
+        let base = cfg(TurretKind::PanTilt, 1.0);
+        let r_safe = base.drone_speed / base.pan_rate;
+        for factor in [0.4, 0.8, 1.25, 2.0] {
+            for height in [0.0, 25.0] {
+                let c = EvasionConfig { drone_radius: factor * r_safe, drone_height: height, horizon: 30.0, ..base };
+                let run = run_evasion(&c);
+                assert_eq!(run.caught_at.is_none(), factor < 1.0, "factor {factor} height {height}");
+            }
+        }
     }
 }
