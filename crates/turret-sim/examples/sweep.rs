@@ -1,0 +1,34 @@
+//! Prints the max-start-distance grid for the default config (a development
+//! aid; the pipeline stage is the real consumer). Args: [n_drones] [xi_step].
+
+use std::time::Instant;
+
+use turret_sim::{SimConfig, Strategy, grid, sweep};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let mut cfg = SimConfig::default();
+    if let Some(n) = args.get(1).and_then(|a| a.parse().ok()) {
+        cfg.formation.n = n;
+    }
+    let step: f64 = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(0.1);
+    let xis: Vec<f64> = (0..=(1.0 / step).round() as usize).map(|k| k as f64 * step).collect();
+    let start = Instant::now();
+    let results = sweep(&cfg, &grid(&xis));
+    let elapsed = start.elapsed().as_secs_f64();
+    let trials: usize = results.iter().map(|r| r.trials.len()).sum();
+    let drone_steps: u64 = results.iter().flat_map(|r| &r.trials).map(|t| t.drone_steps).sum();
+    println!("{} cases, {trials} engagements, {drone_steps} drone-steps in {elapsed:.2} s", results.len());
+    for r in &results {
+        let last = r.trials.last().map(|t| t.outcome.name()).unwrap_or("-");
+        println!(
+            "{:<14} {:<9} xi={:.1}  d_max={:7.2}  trials={:2}  last={last}",
+            r.case.formation.name(),
+            r.case.strategy.name(),
+            r.case.xi,
+            r.max_distance,
+            r.trials.len()
+        );
+        let _ = Strategy::Direct;
+    }
+}
