@@ -87,7 +87,8 @@ pub enum FirstTarget {
     /// against this turret).
     Drone1,
     /// Turn the short way towards the drone with the smaller initial bearing
-    /// gap (ties go to drone 1).
+    /// gap (ties, within 1e-9 rad, go to drone 1: the transition family starts
+    /// the drones at +-alpha1 and must not depend on rounding).
     Nearest,
     /// Try both directions; the drones win only if they win against both.
     BestResponse,
@@ -101,7 +102,7 @@ pub fn turret_options(rule: FirstTarget, legs: &[Leg; 2], v: f64) -> Vec<f64> {
         FirstTarget::Nearest => {
             let a1 = wrap(legs[0].bearing(v, 0.0)).abs();
             let a2 = wrap(legs[1].bearing(v, 0.0)).abs();
-            vec![if a2 < a1 { toward(&legs[1]) } else { toward(&legs[0]) }]
+            vec![if a2 < a1 - 1e-9 { toward(&legs[1]) } else { toward(&legs[0]) }]
         }
         FirstTarget::BestResponse => vec![1.0, -1.0],
     }

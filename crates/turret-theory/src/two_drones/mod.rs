@@ -17,3 +17,5 @@
 pub mod engagement;
 pub mod escape;
 pub mod search;
+pub mod strategies;
+pub mod optimiser;

@@ -1,0 +1,149 @@
+//! The general optimiser: an independent check on the strategy families.
+//!
+//! Free: drone 1's heading, drone 2's start bearing and heading (3 numbers);
+//! the turret replies per [`FirstTarget`]; r_max for fixed parameters is the
+//! BrentRoot of the engagement margin and the parameters are maximised by
+//! multi-start Nelder-Mead (argmin), seeded at every family's optimum and at
+//! a few placements of drone 2. Because the families are special cases, its
+//! curve must lie on or above theirs.
+//!
+//! [`Reaction`] states whether the drones may choose their legs after seeing
+//! the turret's initial turn (their start points are fixed before it).
+
+use super::engagement::{FirstTarget, Leg, drones_margin, engage};
+use super::escape::wrap;
+use super::search::{largest_winning_radius, nelder_mead};
+use super::strategies::{Family, Readings};
+use std::f64::consts::PI;
+
+/// Whether the drones see the turret's first turn before choosing their legs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reaction {
+    /// Legs are fixed at the start: the turret replies to them.
+    Fixed,
+    /// Legs are chosen after the turn direction is known (start points are not).
+    SeeTurn,
+}
+
+/// Parameters: x = [drone 1 heading offset from inward radial, drone 2
+/// start bearing, drone 2 heading offset], mirrored by sign(alpha1).
+pub fn general_legs(alpha1: f64, r: f64, x: &[f64]) -> [Leg; 2] {
+    let s = if alpha1 < 0.0 { -1.0 } else { 1.0 };
+    let a2 = s * x[1];
+    [
+        Leg::from_polar(r, alpha1, alpha1 + PI + s * x[0]),
+        Leg::from_polar(r, a2, a2 + PI + s * x[2]),
+    ]
+}
+
+/// The general parameters that reproduce a family optimum's legs.
+pub fn params_of(alpha1: f64, legs: &[Leg; 2], v: f64) -> Vec<f64> {
+    let s = if alpha1 < 0.0 { -1.0 } else { 1.0 };
+    let a2 = legs[1].bearing(v, 0.0);
+    vec![s * wrap(legs[0].heading - alpha1 - PI), s * wrap(a2), s * wrap(legs[1].heading - a2 - PI)]
+}
+
+fn r_max_for(rd: &Readings, alpha1: f64, x: &[f64], turns: Option<f64>) -> f64 {
+    let margin = |r: f64| {
+        let legs = general_legs(alpha1, r, x);
+        match turns {
+            Some(t) => engage(&legs, rd.v, t, rd.survivor).margin,
+            None => drones_margin(&legs, rd.v, rd.first_target, rd.survivor),
+        }
+    };
+    largest_winning_radius(&margin, rd.v, rd.r_hi).unwrap_or(rd.v)
+}
+
+/// The general optimum at alpha1: (r_max, parameters).
+pub fn general_optimum(rd: &Readings, alpha1: f64, reaction: Reaction) -> (f64, Vec<f64>) {
+    let starts = seeds(rd, alpha1);
+    let best_of = |f: &dyn Fn(&[f64]) -> f64| {
+        starts
+            .iter()
+            .map(|x0| nelder_mead(f, x0, 0.1, 300, 1e-12))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap()
+    };
+    match reaction {
+        Reaction::Fixed => {
+            let (x, f) = best_of(&|x| -r_max_for(rd, alpha1, x, None));
+            (-f, x)
+        }
+        Reaction::SeeTurn => {
+            // Each turn the turret may choose gets its own best legs; drone 2's
+            // start must serve both, so the start found for the first turn is
+            // kept and only the headings are re-optimised for the second.
+            let turns: Vec<f64> = match rd.first_target {
+                FirstTarget::BestResponse => vec![1.0, -1.0],
+                _ => vec![crate::two_drones::engagement::turret_options(
+                    rd.first_target,
+                    &general_legs(alpha1, rd.r_hi, &starts[0]),
+                    rd.v,
+                )[0]],
+            };
+            let (x, f) = best_of(&|x| -r_max_for(rd, alpha1, x, Some(turns[0])));
+            let mut worst = (-f, x.clone());
+            for &t in &turns[1..] {
+                let a2 = x[1];
+                let g = |h: &[f64]| -r_max_for(rd, alpha1, &[h[0], a2, h[1]], Some(t));
+                let (h, fh) = starts
+                    .iter()
+                    .map(|x0| nelder_mead(&g, &[x0[0], x0[2]], 0.1, 300, 1e-12))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .unwrap();
+                if -fh < worst.0 {
+                    worst = (-fh, vec![h[0], a2, h[1]]);
+                }
+            }
+            worst
+        }
+    }
+}
+
+/// Nelder-Mead seeds: every family's optimum plus drone 2 opposite, mirrored
+/// and behind, flying radially.
+fn seeds(rd: &Readings, alpha1: f64) -> Vec<Vec<f64>> {
+    let a = alpha1.abs();
+    let mut out: Vec<Vec<f64>> = Family::ALL
+        .iter()
+        .map(|f| {
+            let o = f.optimum(rd, alpha1);
+            params_of(alpha1, &f.legs(rd, alpha1, o.r_max, &o.x), rd.v)
+        })
+        .collect();
+    for a2 in [wrap(a + PI), -a, PI] {
+        out.push(vec![-0.5, a2, 0.0]);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn params_round_trip_family_legs() {
+        let rd = Readings::default();
+        for &a in &[0.9, -0.9, 2.0] {
+            let o = Family::Transition.optimum(&rd, a);
+            let legs = Family::Transition.legs(&rd, a, o.r_max, &o.x);
+            let back = general_legs(a, o.r_max, &params_of(a, &legs, 1.0));
+            for k in 0..2 {
+                assert!((back[k].start - legs[k].start).norm() < 1e-9);
+                assert!(wrap(back[k].heading - legs[k].heading).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn general_optimum_dominates_the_families() {
+        let rd = Readings { first_target: FirstTarget::Nearest, ..Readings::default() };
+        for &a in &[1.0, 2.0] {
+            let (g, _) = general_optimum(&rd, a, Reaction::Fixed);
+            for f in Family::ALL {
+                let r = f.optimum(&rd, a).r_max;
+                assert!(g >= r - 1e-6, "{f:?} at {a}: family {r} above general {g}");
+            }
+        }
+    }
+}

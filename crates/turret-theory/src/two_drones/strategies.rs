@@ -1,0 +1,289 @@
+//! The paper's four strategy families, each as r_max(alpha1).
+//!
+//! A family maps (alpha1, r, free parameters x) to the two drones' first legs;
+//! r_max for fixed x is the root in r of the engagement margin (argmin
+//! BrentRoot), and free parameters are maximised with argmin (BrentOpt in
+//! 1-D, Nelder-Mead in 2-D). Geometry is mirrored by sigma = sign(alpha1), so
+//! alpha1 -> -alpha1 gives the mirror-image engagement.
+//!
+//! Headings of free legs are parameterised as offsets from the drone's
+//! inward radial direction, positive towards the side drone 1 flees to
+//! (sigma side); reported headings are absolute (CCW from the initial aim).
+
+use super::engagement::{FirstTarget, Leg, drones_margin};
+use super::escape::{SurvivorTest, involute_radius, wrap};
+use super::search::{find_root, largest_winning_radius, minimise_1d, nelder_mead};
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// A strategy family of Sec. II-C.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Family {
+    /// Both drones fly radially in; the survivor keeps flying radially.
+    Radial,
+    /// Both drones fly to their safety-circle tangent point (paper literal).
+    Tangent,
+    /// Drone 1 flies to its tangent point; drone 2's leg until the first kill
+    /// is free (1 parameter).
+    TangentFreeLeg,
+    /// Drone 1 on the stay-alive line (death angle from eq. (betaToStayAlive)),
+    /// drone 2 starts opposite the death point and flies radially.
+    Hybrid,
+    /// Drone 2 at -alpha1; both headings free (2 parameters).
+    Transition,
+}
+
+/// The readings under which a family is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Readings {
+    pub v: f64,
+    pub first_target: FirstTarget,
+    /// Test for the survivor of the first kill (the radial family always uses
+    /// `SurvivorTest::Radial`, by definition).
+    pub survivor: SurvivorTest,
+    /// Upper end of the search bracket in r (must be a loss).
+    pub r_hi: f64,
+}
+
+impl Default for Readings {
+    fn default() -> Self {
+        Self { v: 1.0, first_target: FirstTarget::Drone1, survivor: SurvivorTest::Involute, r_hi: 12.0 }
+    }
+}
+
+/// A family's optimum at one alpha1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Optimum {
+    pub alpha1: f64,
+    pub r_max: f64,
+    /// Free parameters at the optimum (see [`Family`]).
+    pub x: Vec<f64>,
+    /// Absolute headings of the two first legs at r_max, and drone 2's start bearing.
+    pub drone1_heading: f64,
+    pub drone2_start: f64,
+    pub drone2_heading: f64,
+}
+
+fn sigma(alpha1: f64) -> f64 {
+    if alpha1 < 0.0 { -1.0 } else { 1.0 }
+}
+
+/// Drone 2's start bearing in the radial and tangent families: opposite drone
+/// 1 below pi/2, its mirror image -alpha1 from pi/2 on (paper Sec. II-C).
+pub fn paper_drone2_start(alpha1: f64) -> f64 {
+    let s = sigma(alpha1);
+    if alpha1.abs() < FRAC_PI_2 { wrap(alpha1 + s * PI) } else { -alpha1 }
+}
+
+/// Heading from a start bearing to the tangent point on side `side` (+1 CCW).
+pub fn tangent_heading(v: f64, r: f64, bearing: f64, side: f64) -> f64 {
+    bearing + PI - side * (v / r).min(1.0).asin()
+}
+
+/// The distance from the turret at which the second drone must be, directly
+/// behind the aim when drone 1 dies, for the hybrid to be tight: the
+/// single-drone escape radius at relative bearing pi under the survivor test.
+pub fn behind_radius(v: f64, survivor: SurvivorTest) -> f64 {
+    match survivor {
+        SurvivorTest::Radial => v * (1.0 + PI),
+        SurvivorTest::Involute | SurvivorTest::InvoluteOneWay => involute_radius(v, PI),
+    }
+}
+
+/// Drone 1's death angle beta (from the initial aim, on its own side) on the
+/// stay-alive line, from alpha1 = beta - asin(1 / (R / (v beta) + 1)), where R
+/// is the radius that stands in the paper's equation for r_perp.
+pub fn stay_alive_beta(alpha1: f64, v: f64, radius: f64) -> f64 {
+    let a = alpha1.abs();
+    let f = |b: f64| b - (1.0 / (radius / (v * b) + 1.0)).asin() - a;
+    find_root(&f, a.max(1e-12), a + FRAC_PI_2, 1e-14).expect("stay-alive equation is bracketed")
+}
+
+/// The hybrid's r_max in closed form: drone 1 dies at time beta, drone 2 has
+/// then flown v beta inwards and sits behind the aim at R.
+pub fn hybrid_r_max_closed_form(alpha1: f64, v: f64, radius: f64) -> f64 {
+    v * stay_alive_beta(alpha1, v, radius) + radius
+}
+
+/// alpha1 at which the hybrid's drone 2 start (pi + beta) is as close to the
+/// aim as drone 1 (beta + pi = 2 pi - alpha1).
+pub fn hybrid_limit(v: f64, radius: f64) -> f64 {
+    let f = |a: f64| stay_alive_beta(a, v, radius) + a - PI;
+    find_root(&f, 1e-6, FRAC_PI_2, 1e-14).expect("hybrid limit is bracketed")
+}
+
+impl Family {
+    pub const ALL: [Family; 5] =
+        [Family::Radial, Family::Tangent, Family::TangentFreeLeg, Family::Hybrid, Family::Transition];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::Radial => "radial",
+            Family::Tangent => "tangent",
+            Family::TangentFreeLeg => "tangent_free_leg",
+            Family::Hybrid => "hybrid",
+            Family::Transition => "transition",
+        }
+    }
+
+    fn survivor(self, rd: &Readings) -> SurvivorTest {
+        if self == Family::Radial { SurvivorTest::Radial } else { rd.survivor }
+    }
+
+    /// The two first legs for start radius r and free parameters x.
+    pub fn legs(self, rd: &Readings, alpha1: f64, r: f64, x: &[f64]) -> [Leg; 2] {
+        let (v, s) = (rd.v, sigma(alpha1));
+        let inward = |b: f64| b + PI;
+        match self {
+            Family::Radial => {
+                let a2 = paper_drone2_start(alpha1);
+                [Leg::from_polar(r, alpha1, inward(alpha1)), Leg::from_polar(r, a2, inward(a2))]
+            }
+            Family::Tangent => {
+                let a2 = paper_drone2_start(alpha1);
+                let side2 = if wrap(a2) >= 0.0 { 1.0 } else { -1.0 };
+                [
+                    Leg::from_polar(r, alpha1, tangent_heading(v, r, alpha1, s)),
+                    Leg::from_polar(r, a2, tangent_heading(v, r, a2, side2)),
+                ]
+            }
+            Family::TangentFreeLeg => {
+                let a2 = paper_drone2_start(alpha1);
+                [
+                    Leg::from_polar(r, alpha1, tangent_heading(v, r, alpha1, s)),
+                    Leg::from_polar(r, a2, inward(a2) + s * x[0]),
+                ]
+            }
+            Family::Hybrid => {
+                let beta = s * stay_alive_beta(alpha1, v, behind_radius(v, rd.survivor));
+                [
+                    Leg::from_polar(r, alpha1, beta + s * FRAC_PI_2),
+                    Leg::from_polar(r, beta + PI, inward(beta + PI)),
+                ]
+            }
+            Family::Transition => [
+                Leg::from_polar(r, alpha1, inward(alpha1) + s * x[0]),
+                Leg::from_polar(r, -alpha1, inward(-alpha1) + s * x[1]),
+            ],
+        }
+    }
+
+    /// r_max for fixed free parameters (v if the drones lose everywhere).
+    pub fn r_max_at(self, rd: &Readings, alpha1: f64, x: &[f64]) -> f64 {
+        let test = self.survivor(rd);
+        let margin = |r: f64| drones_margin(&self.legs(rd, alpha1, r, x), rd.v, rd.first_target, test);
+        largest_winning_radius(&margin, rd.v, rd.r_hi).unwrap_or(rd.v)
+    }
+
+    /// The family's best r_max at alpha1 over its free parameters.
+    pub fn optimum(self, rd: &Readings, alpha1: f64) -> Optimum {
+        let x = match self {
+            Family::Radial | Family::Tangent | Family::Hybrid => vec![],
+            Family::TangentFreeLeg => {
+                // Coarse look for the basin, then Brent's minimiser inside it.
+                let neg = |o: f64| -self.r_max_at(rd, alpha1, &[o]);
+                let n = 24;
+                let grid: Vec<f64> = (0..=n).map(|k| -FRAC_PI_2 + PI * k as f64 / n as f64).collect();
+                let k = (0..=n).min_by(|&i, &j| neg(grid[i]).total_cmp(&neg(grid[j]))).unwrap();
+                let h = PI / n as f64;
+                let (o, _) = minimise_1d(&neg, grid[k] - h, grid[k] + h, 1e-9);
+                vec![if neg(o) <= neg(grid[k]) { o } else { grid[k] }]
+            }
+            Family::Transition => {
+                let neg = |p: &[f64]| -self.r_max_at(rd, alpha1, p);
+                self.transition_starts(rd, alpha1)
+                    .into_iter()
+                    .map(|x0| nelder_mead(&neg, &x0, 0.15, 400, 1e-12))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .map(|(x, _)| x)
+                    .unwrap()
+            }
+        };
+        let r_max = self.r_max_at(rd, alpha1, &x);
+        let legs = self.legs(rd, alpha1, r_max, &x);
+        Optimum {
+            alpha1,
+            r_max,
+            x,
+            drone1_heading: wrap(legs[0].heading),
+            drone2_start: wrap(legs[1].bearing(rd.v, 0.0)),
+            drone2_heading: wrap(legs[1].heading),
+        }
+    }
+
+    /// Starting points for the transition search: the stay-alive heading and
+    /// the tangent heading for drone 1, drone 2 radial or towards its side.
+    fn transition_starts(self, rd: &Readings, alpha1: f64) -> Vec<Vec<f64>> {
+        let a = alpha1.abs();
+        let beta = stay_alive_beta(a, rd.v, behind_radius(rd.v, rd.survivor));
+        let stay = beta - a - FRAC_PI_2; // offset of the stay-alive heading
+        let tangent = -(rd.v / 6.0).asin(); // tangent offset at a typical r
+        let mut starts = vec![];
+        for o1 in [stay, 0.5 * (stay + tangent), tangent] {
+            for o2 in [-0.3, 0.0, 0.3] {
+                starts.push(vec![o1, o2]);
+            }
+        }
+        starts
+    }
+}
+
+/// The transition family's best point over alpha1 in [lo, hi] (BrentOpt on
+/// alpha1 of the 2-D optimum).
+pub fn transition_peak(rd: &Readings, lo: f64, hi: f64) -> Optimum {
+    let neg = |a: f64| -Family::Transition.optimum(rd, a).r_max;
+    let (a, _) = minimise_1d(&neg, lo, hi, 1e-6);
+    Family::Transition.optimum(rd, a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rd() -> Readings {
+        Readings::default()
+    }
+
+    #[test]
+    fn radial_family_matches_its_closed_form() {
+        // Opposite placement below pi/2: the turret covers alpha1 + pi;
+        // mirror placement above: 2 pi - alpha1. r_max = v (1 + cover).
+        for &a in &[0.3, 1.0, FRAC_PI_2, 2.0, 2.8] {
+            let cover = if a < FRAC_PI_2 { PI + a } else { 2.0 * PI - a };
+            let o = Family::Radial.optimum(&rd(), a);
+            assert!((o.r_max - (1.0 + cover)).abs() < 1e-7, "alpha1 {a}: {}", o.r_max);
+        }
+        let best = Family::Radial.optimum(&rd(), FRAC_PI_2).r_max;
+        assert!((best - (1.0 + 1.5 * PI)).abs() < 1e-7);
+    }
+
+    #[test]
+    fn families_are_mirror_symmetric() {
+        for fam in [Family::Radial, Family::Tangent, Family::Hybrid, Family::TangentFreeLeg] {
+            for &a in &[0.7, 1.3, 2.2] {
+                let p = fam.optimum(&rd(), a).r_max;
+                let m = fam.optimum(&rd(), -a).r_max;
+                assert!((p - m).abs() < 1e-6, "{fam:?} at {a}: {p} vs {m}");
+            }
+        }
+    }
+
+    #[test]
+    fn hybrid_engagement_root_equals_closed_form() {
+        let r = behind_radius(1.0, SurvivorTest::Involute);
+        for &a in &[0.2, 0.8, 1.2, 1.4] {
+            let closed = hybrid_r_max_closed_form(a, 1.0, r);
+            let o = Family::Hybrid.optimum(&rd(), a);
+            assert!((o.r_max - closed).abs() < 1e-6, "alpha1 {a}: {} vs {closed}", o.r_max);
+        }
+    }
+
+    #[test]
+    fn hybrid_limit_depends_on_the_radius_in_the_stay_alive_equation() {
+        let l_inv = hybrid_limit(1.0, behind_radius(1.0, SurvivorTest::Involute));
+        let l_rad = hybrid_limit(1.0, behind_radius(1.0, SurvivorTest::Radial));
+        assert!(l_inv > l_rad);
+        // At the limit the two drones start equally far (in angle) from the aim.
+        let beta = stay_alive_beta(l_inv, 1.0, behind_radius(1.0, SurvivorTest::Involute));
+        assert!((beta + PI - (2.0 * PI - l_inv)).abs() < 1e-9);
+    }
+}
