@@ -1,0 +1,155 @@
+//! The 95% confidence ellipse of a 2D sample (Fig. 3's ellipses).
+//!
+//! For a bivariate normal with covariance `S`, the squared Mahalanobis
+//! distance `d^T S^-1 d` is chi-square with 2 degrees of freedom, whose
+//! quantile has the closed form `-2 ln(1 - p)` (5.991 at p = 0.95). The ellipse
+//! `{x : (x - m)^T S^-1 (x - m) <= q}` has semi-axes `sqrt(q * lambda_i)` along
+//! the eigenvectors of `S`. `S` is the unbiased sample covariance.
+
+use nalgebra::{Matrix2, SymmetricEigen, Vector2};
+
+/// Quantile of the chi-square distribution with 2 degrees of freedom.
+pub fn chi_square_2dof_quantile(p: f64) -> f64 {
+    -2.0 * (1.0 - p).ln()
+}
+
+/// A confidence ellipse: centre, semi-axes (major first) and the angle of the
+/// major axis from the x axis, in `(-pi/2, pi/2]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConfidenceEllipse {
+    pub center: [f64; 2],
+    pub semi_major: f64,
+    pub semi_minor: f64,
+    pub orientation: f64,
+    /// Sample covariance `[[sxx, sxy], [sxy, syy]]`.
+    pub covariance: [[f64; 2]; 2],
+    /// The chi-square scaling used.
+    pub scale: f64,
+}
+
+impl ConfidenceEllipse {
+    /// Ellipse at confidence `level` of the points `(xs[i], ys[i])`; needs at
+    /// least two points of equal-length slices.
+    pub fn from_sample(xs: &[f64], ys: &[f64], level: f64) -> Option<Self> {
+        if xs.len() != ys.len() || xs.len() < 2 {
+            return None;
+        }
+        let n = xs.len() as f64;
+        let mean = Vector2::new(xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+        let mut s = Matrix2::zeros();
+        for (&x, &y) in xs.iter().zip(ys) {
+            let d = Vector2::new(x, y) - mean;
+            s += d * d.transpose();
+        }
+        s /= n - 1.0;
+        Some(Self::from_covariance([mean.x, mean.y], s, level))
+    }
+
+    /// Ellipse for a known centre and covariance.
+    pub fn from_covariance(center: [f64; 2], cov: Matrix2<f64>, level: f64) -> Self {
+        let scale = chi_square_2dof_quantile(level);
+        let eig = SymmetricEigen::new(cov);
+        let (major, minor) = if eig.eigenvalues[0] >= eig.eigenvalues[1] { (0, 1) } else { (1, 0) };
+        let axis = eig.eigenvectors.column(major);
+        let mut orientation = axis[1].atan2(axis[0]);
+        // An axis has no sign: fold the angle into (-pi/2, pi/2].
+        if orientation > std::f64::consts::FRAC_PI_2 {
+            orientation -= std::f64::consts::PI;
+        } else if orientation <= -std::f64::consts::FRAC_PI_2 {
+            orientation += std::f64::consts::PI;
+        }
+        Self {
+            center,
+            semi_major: (scale * eig.eigenvalues[major].max(0.0)).sqrt(),
+            semi_minor: (scale * eig.eigenvalues[minor].max(0.0)).sqrt(),
+            orientation,
+            covariance: [[cov[(0, 0)], cov[(0, 1)]], [cov[(1, 0)], cov[(1, 1)]]],
+            scale,
+        }
+    }
+
+    /// Points on the ellipse outline (for plotting), `k` of them.
+    pub fn outline(&self, k: usize) -> Vec<[f64; 2]> {
+        let (c, s) = (self.orientation.cos(), self.orientation.sin());
+        (0..=k)
+            .map(|i| {
+                let u = std::f64::consts::TAU * i as f64 / k as f64;
+                let (x, y) = (self.semi_major * u.cos(), self.semi_minor * u.sin());
+                [self.center[0] + c * x - s * y, self.center[1] + s * x + c * y]
+            })
+            .collect()
+    }
+
+    /// Whether a point lies inside (Mahalanobis distance within the scale).
+    pub fn contains(&self, p: [f64; 2]) -> bool {
+        let (c, s) = (self.orientation.cos(), self.orientation.sin());
+        let (dx, dy) = (p[0] - self.center[0], p[1] - self.center[1]);
+        let (u, v) = (c * dx + s * dy, -s * dx + c * dy);
+        (u / self.semi_major).powi(2) + (v / self.semi_minor).powi(2) <= 1.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use std::f64::consts::{PI, TAU};
+
+    #[test]
+    fn n_drones_chi_square_quantile() {
+        assert!((chi_square_2dof_quantile(0.95) - 5.991_464_547).abs() < 1e-8);
+        // CDF of chi2(2) is 1 - exp(-x/2): round trip.
+        let q = chi_square_2dof_quantile(0.8);
+        assert!((1.0 - (-q / 2.0).exp() - 0.8).abs() < 1e-12);
+    }
+
+    #[test]
+    fn n_drones_ellipse_exact_covariance() {
+        // Four points whose sample covariance is exactly R diag(9, 1) R^T.
+        let theta: f64 = 0.4;
+        let (c, s) = (theta.cos(), theta.sin());
+        let k = 1.5_f64.sqrt();
+        let z = [[k, 0.0], [-k, 0.0], [0.0, k], [0.0, -k]];
+        let (xs, ys): (Vec<f64>, Vec<f64>) = z
+            .iter()
+            .map(|p| (2.0 + c * 3.0 * p[0] - s * p[1], -1.0 + s * 3.0 * p[0] + c * p[1]))
+            .unzip();
+        let e = ConfidenceEllipse::from_sample(&xs, &ys, 0.95).unwrap();
+        let q = chi_square_2dof_quantile(0.95);
+        assert!((e.center[0] - 2.0).abs() < 1e-12 && (e.center[1] + 1.0).abs() < 1e-12);
+        assert!((e.semi_major - 3.0 * q.sqrt()).abs() < 1e-9);
+        assert!((e.semi_minor - q.sqrt()).abs() < 1e-9);
+        assert!((e.orientation - theta).abs() < 1e-9);
+    }
+
+    #[test]
+    fn n_drones_ellipse_covers_95_percent_of_gaussian_sample() {
+        // Correlated Gaussian via Box-Muller and a Cholesky factor of
+        // S = [[4, 1.5], [1.5, 1]].
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        let (l11, l21) = (2.0, 0.75);
+        let l22 = (1.0_f64 - l21 * l21).sqrt();
+        let n = 20_000;
+        let (mut xs, mut ys) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for _ in 0..n {
+            let (u1, u2): (f64, f64) = (rng.random_range(f64::EPSILON..1.0), rng.random_range(0.0..1.0));
+            let r = (-2.0 * u1.ln()).sqrt();
+            let (g1, g2) = (r * (TAU * u2).cos(), r * (TAU * u2).sin());
+            xs.push(1.0 + l11 * g1);
+            ys.push(-2.0 + l21 * g1 + l22 * g2);
+        }
+        let e = ConfidenceEllipse::from_sample(&xs, &ys, 0.95).unwrap();
+        let truth = ConfidenceEllipse::from_covariance([1.0, -2.0], Matrix2::new(4.0, 1.5, 1.5, 1.0), 0.95);
+        assert!((e.covariance[0][0] - 4.0).abs() < 0.15);
+        assert!((e.covariance[0][1] - 1.5).abs() < 0.08);
+        assert!((e.covariance[1][1] - 1.0).abs() < 0.04);
+        assert!((e.semi_major / truth.semi_major - 1.0).abs() < 0.03);
+        assert!((e.semi_minor / truth.semi_minor - 1.0).abs() < 0.03);
+        assert!((e.orientation - truth.orientation).abs() < 0.03);
+        assert!(truth.orientation > 0.0 && truth.orientation < PI / 4.0);
+        let inside = xs.iter().zip(&ys).filter(|&(&x, &y)| e.contains([x, y])).count();
+        let frac = inside as f64 / n as f64;
+        assert!((frac - 0.95).abs() < 0.006, "coverage {frac}");
+    }
+}
