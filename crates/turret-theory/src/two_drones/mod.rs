@@ -19,3 +19,4 @@ pub mod escape;
 pub mod search;
 pub mod strategies;
 pub mod optimiser;
+pub mod replay;
