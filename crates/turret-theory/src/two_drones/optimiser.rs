@@ -70,33 +70,41 @@ pub fn general_optimum(rd: &Readings, alpha1: f64, reaction: Reaction) -> (f64, 
             (-f, x)
         }
         Reaction::SeeTurn => {
-            // Each turn the turret may choose gets its own best legs; drone 2's
-            // start must serve both, so the start found for the first turn is
-            // kept and only the headings are re-optimised for the second.
-            let turns: Vec<f64> = match rd.first_target {
-                FirstTarget::BestResponse => vec![1.0, -1.0],
-                _ => vec![crate::two_drones::engagement::turret_options(
-                    rd.first_target,
-                    &general_legs(alpha1, rd.r_hi, &starts[0]),
-                    rd.v,
-                )[0]],
+            // Drone 2's start serves every turn; the headings may differ per
+            // turn. Nelder-Mead over [a2, (h1, h2) for each turn] maximises
+            // the worst turn's r_max.
+            let turns = see_turn_options(rd, alpha1);
+            let n = turns.len();
+            let unpack = |y: &[f64], k: usize| [y[1 + 2 * k], y[0], y[2 + 2 * k]];
+            let f = |y: &[f64]| {
+                -(0..n)
+                    .map(|k| r_max_for(rd, alpha1, &unpack(y, k), Some(turns[k])))
+                    .fold(f64::INFINITY, f64::min)
             };
-            let (x, f) = best_of(&|x| -r_max_for(rd, alpha1, x, Some(turns[0])));
-            let mut worst = (-f, x.clone());
-            for &t in &turns[1..] {
-                let a2 = x[1];
-                let g = |h: &[f64]| -r_max_for(rd, alpha1, &[h[0], a2, h[1]], Some(t));
-                let (h, fh) = starts
-                    .iter()
-                    .map(|x0| nelder_mead(&g, &[x0[0], x0[2]], 0.1, 300, 1e-12))
-                    .min_by(|a, b| a.1.total_cmp(&b.1))
-                    .unwrap();
-                if -fh < worst.0 {
-                    worst = (-fh, vec![h[0], a2, h[1]]);
-                }
-            }
-            worst
+            let best = starts
+                .iter()
+                .map(|x0| {
+                    let mut y0 = vec![x0[1]];
+                    for _ in 0..n {
+                        y0.extend([x0[0], x0[2]]);
+                    }
+                    nelder_mead(&f, &y0, 0.1, 600, 1e-12)
+                })
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap();
+            (-best.1, unpack(&best.0, 0).to_vec())
         }
+    }
+}
+
+/// The first turns the turret may take; with `SeeTurn` the drones face each
+/// of them with their own headings.
+fn see_turn_options(rd: &Readings, alpha1: f64) -> Vec<f64> {
+    match rd.first_target {
+        FirstTarget::BestResponse => vec![1.0, -1.0],
+        // Drone 1 (or the nearer drone) is at alpha1: ties go to drone 1, and
+        // the drones can always keep drone 2 at least as far as drone 1.
+        _ => vec![if alpha1 < 0.0 { -1.0 } else { 1.0 }],
     }
 }
 
