@@ -81,15 +81,26 @@ pub fn general_optimum(rd: &Readings, alpha1: f64, reaction: Reaction) -> (f64, 
                     .map(|k| r_max_for(rd, alpha1, &unpack(y, k), Some(turns[k])))
                     .fold(f64::INFINITY, f64::min)
             };
-            let best = starts
-                .iter()
-                .map(|x0| {
+            // Seeds: each start's headings for every turn, and for the other
+            // turn also the mirror-swapped headings (drone 2 taking drone 1's
+            // role), which is exact when drone 2 starts at -alpha1.
+            let mut seeds_y = vec![];
+            for x0 in &starts {
+                for swap in [false, true] {
                     let mut y0 = vec![x0[1]];
-                    for _ in 0..n {
-                        y0.extend([x0[0], x0[2]]);
+                    for k in 0..n {
+                        if swap && k > 0 {
+                            y0.extend([-x0[2], -x0[0]]);
+                        } else {
+                            y0.extend([x0[0], x0[2]]);
+                        }
                     }
-                    nelder_mead(&f, &y0, 0.1, 600, 1e-12)
-                })
+                    seeds_y.push(y0);
+                }
+            }
+            let best = seeds_y
+                .iter()
+                .map(|y0| nelder_mead(&f, y0, 0.1, 600, 1e-12))
                 .min_by(|a, b| a.1.total_cmp(&b.1))
                 .unwrap();
             (-best.1, unpack(&best.0, 0).to_vec())
