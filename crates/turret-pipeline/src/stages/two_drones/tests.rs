@@ -1,0 +1,39 @@
+use super::*;
+
+fn quick_params() -> Params {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../pipelines/two-drones.toml")).unwrap();
+    let doc: toml::Table = toml::from_str(&text).unwrap();
+    let mut params = doc["params"].as_table().unwrap().clone();
+    for (k, v) in doc["profiles"]["quick"].as_table().unwrap() {
+        params.insert(k.clone(), v.clone());
+    }
+    toml::Value::Table(params).try_into().unwrap()
+}
+
+#[test]
+fn shipped_params_validate() {
+    quick_params().validate().unwrap();
+}
+
+#[test]
+fn bad_params_name_the_field() {
+    let mut p = quick_params();
+    p.r_hi = 1.5;
+    assert_eq!(p.validate().unwrap_err().field, "r_hi");
+    let mut p = quick_params();
+    p.refine = vec![[1.5, 1.4, 0.01]];
+    assert!(p.validate().unwrap_err().field.starts_with("refine[0]"));
+    let mut p = quick_params();
+    p.path_alphas.clear();
+    assert_eq!(p.validate().unwrap_err().field, "path_alphas");
+}
+
+#[test]
+fn alpha_samples_cover_the_range_and_the_refinement() {
+    let p = quick_params();
+    let s = alpha_samples(&p);
+    assert_eq!(s.first().unwrap().0, 0.0);
+    assert!((s.last().unwrap().0 - PI).abs() < 1e-12);
+    assert!(s.windows(2).all(|w| w[0].0 < w[1].0));
+    assert!(s.iter().any(|x| (x.0 - 1.445).abs() < 1e-9));
+}
