@@ -16,7 +16,8 @@ fn bench_solvers(c: &mut Criterion) {
     group.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(5));
     for n in [1000usize, 5000] {
         let inst = Instance::new(fibonacci_sphere(n), Metric::Geodesic);
-        let opts = HeuristicOptions::default();
+        // Ten double-bridge kicks per point (the stage's full profile uses 20).
+        let opts = HeuristicOptions { kicks: 10 * n, ..Default::default() };
         group.bench_function(format!("nn/fibonacci/{n}"), |b| b.iter(|| nearest_neighbour(black_box(&inst), 0)));
         group.bench_function(format!("heuristic/fibonacci/{n}"), |b| {
             b.iter(|| heuristic_shp(black_box(&inst), 0, &opts))

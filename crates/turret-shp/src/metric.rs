@@ -115,24 +115,42 @@ impl Instance {
         order.windows(2).map(|w| self.dist(w[0], w[1])).sum()
     }
 
-    /// The `k` nearest other points of every point (sorted, closest first).
-    /// Geodesic neighbours are ranked by dot product, which is monotone in the
-    /// angle; the pan-tilt ones by the metric itself.
+    /// The `k` nearest other points of every point, closest first (ties by index).
+    ///
+    /// Both metrics are at least the difference in elevation (tilt), so a
+    /// sweep outwards from each point in elevation order can stop once that
+    /// difference exceeds the k-th best distance found: O(n sqrt(k n)) for
+    /// spread-out points instead of O(n^2).
     pub fn neighbour_lists(&self, k: usize) -> Vec<Vec<usize>> {
         let n = self.len();
         let k = k.min(n.saturating_sub(1));
+        let tilt: Vec<f64> = self.points.iter().map(|p| p.z.clamp(-1.0, 1.0).asin()).collect();
+        let mut by_tilt: Vec<usize> = (0..n).collect();
+        by_tilt.sort_by(|&a, &b| tilt[a].total_cmp(&tilt[b]).then(a.cmp(&b)));
+        let mut rank = vec![0; n];
+        by_tilt.iter().enumerate().for_each(|(r, &i)| rank[i] = r);
         (0..n)
             .map(|i| {
-                let mut cand: Vec<(f64, usize)> = (0..n)
-                    .filter(|&j| j != i)
-                    .map(|j| (self.rank_key(i, j), j))
-                    .collect();
-                if k < cand.len() {
-                    cand.select_nth_unstable_by(k, |a, b| a.0.total_cmp(&b.0));
-                    cand.truncate(k);
+                let mut best: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
+                let kth = |best: &Vec<(f64, usize)>| if best.len() < k { f64::INFINITY } else { best[k - 1].0 };
+                for dir in [1isize, -1] {
+                    let mut r = rank[i] as isize + dir;
+                    while (0..n as isize).contains(&r) {
+                        let j = by_tilt[r as usize];
+                        // Slack: the tilt bound holds exactly, the distance has rounding.
+                        if (tilt[j] - tilt[i]).abs() > kth(&best) + 1e-12 {
+                            break;
+                        }
+                        let cand = (self.dist(i, j), j);
+                        let at = best.partition_point(|b| b.0 < cand.0 || (b.0 == cand.0 && b.1 < cand.1));
+                        if at < k {
+                            best.insert(at, cand);
+                            best.truncate(k);
+                        }
+                        r += dir;
+                    }
                 }
-                cand.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                cand.into_iter().map(|(_, j)| j).collect()
+                best.into_iter().map(|(_, j)| j).collect()
             })
             .collect()
     }
@@ -197,5 +215,20 @@ mod tests {
         }
         let nb = inst.neighbour_lists(5);
         assert!(nb.iter().enumerate().all(|(i, l)| l.len() == 5 && !l.contains(&i)));
+    }
+
+    #[test]
+    fn pruned_neighbour_lists_match_a_full_sort() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+        for metric in [Metric::Geodesic, Metric::PanTilt] {
+            let inst = Instance::new(uniform_sphere(300, &mut rng), metric);
+            let fast = inst.neighbour_lists(8);
+            for i in 0..300 {
+                let mut all: Vec<(f64, usize)> = (0..300).filter(|&j| j != i).map(|j| (inst.dist(i, j), j)).collect();
+                all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                let slow: Vec<usize> = all[..8].iter().map(|x| x.1).collect();
+                assert_eq!(fast[i], slow, "{metric:?} point {i}");
+            }
+        }
     }
 }
