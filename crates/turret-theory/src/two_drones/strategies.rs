@@ -286,4 +286,28 @@ mod tests {
         let beta = stay_alive_beta(l_inv, 1.0, behind_radius(1.0, SurvivorTest::Involute));
         assert!((beta + PI - (2.0 * PI - l_inv)).abs() < 1e-9);
     }
+
+    /// At the transition optimum drone 2 ends exactly behind the aim at the
+    /// one-drone escape radius: the structure the paper describes.
+    #[test]
+    fn transition_optimum_puts_drone2_behind_the_aim() {
+        use crate::two_drones::engagement::engage;
+        let rd = Readings { first_target: FirstTarget::Nearest, ..Readings::default() };
+        let o = Family::Transition.optimum(&rd, 1.45);
+        let legs = Family::Transition.legs(&rd, 1.45, o.r_max, &o.x);
+        let out = engage(&legs, 1.0, 1.0, SurvivorTest::Involute);
+        let (d, alpha) = out.survivor.expect("drone 1 dies first");
+        assert_eq!(out.first_kill.map(|k| k.0), Some(0));
+        assert!((alpha.abs() - PI).abs() < 1e-4, "alpha' = {alpha}");
+        assert!((d - behind_radius(1.0, SurvivorTest::Involute)).abs() < 1e-6);
+    }
+
+    /// Drone 2 flying to its own tangent point does worse at pi/2 than with
+    /// a free first leg.
+    #[test]
+    fn free_drone2_leg_beats_the_literal_tangent_strategy() {
+        let lit = Family::Tangent.optimum(&rd(), FRAC_PI_2).r_max;
+        let free = Family::TangentFreeLeg.optimum(&rd(), FRAC_PI_2).r_max;
+        assert!(free > lit + 0.05, "{free} vs {lit}");
+    }
 }
