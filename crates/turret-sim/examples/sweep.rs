@@ -1,5 +1,6 @@
 //! Prints the max-start-distance grid for the default config (a development
-//! aid; the pipeline stage is the real consumer). Args: [n_drones] [xi_step].
+//! aid; the pipeline stage is the real consumer).
+//! Args: [n_drones] [xi_step] [rows] [step_min] [cone_deg].
 
 use std::time::Instant;
 
@@ -10,6 +11,15 @@ fn main() {
     let mut cfg = SimConfig::default();
     if let Some(n) = args.get(1).and_then(|a| a.parse().ok()) {
         cfg.formation.n = n;
+    }
+    if let Some(rows) = args.get(3).and_then(|a| a.parse().ok()) {
+        cfg.formation.rows = rows;
+    }
+    if let Some(s) = args.get(4).and_then(|a| a.parse().ok()) {
+        cfg.search.step_min = s;
+    }
+    if let Some(c) = args.get(5).and_then(|a| a.parse::<f64>().ok()) {
+        cfg.repulsion.cone = c.to_radians();
     }
     let step: f64 = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(0.1);
     let xis: Vec<f64> = (0..=(1.0 / step).round() as usize).map(|k| k as f64 * step).collect();
