@@ -84,6 +84,15 @@ impl GeodesicTurret {
     }
 }
 
+/// How the drone moves along its circle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DronePolicy {
+    /// Keep the azimuth `lead` ahead of the turret's pan (reacts to the turret).
+    KeepLead,
+    /// Circle at full speed regardless of the turret (the naive baseline).
+    ConstantCircling,
+}
+
 /// Drone circling the pan axis and keeping a lead over the turret's pan.
 #[derive(Debug, Clone, Copy)]
 pub struct CirclingDrone {
@@ -93,6 +102,7 @@ pub struct CirclingDrone {
     pub azimuth: f64,
     /// Desired azimuth offset ahead of the turret's pan (rad).
     pub lead: f64,
+    pub policy: DronePolicy,
 }
 
 impl CirclingDrone {
@@ -102,7 +112,10 @@ impl CirclingDrone {
     /// Moves along the circle toward `turret_pan + lead`, at most `v / rho` rad/s.
     pub fn step(&mut self, turret_pan: f64, dt: f64) {
         let max_turn = self.speed / self.radius * dt;
-        let want = wrap_angle(turret_pan + self.lead - self.azimuth);
+        let want = match self.policy {
+            DronePolicy::KeepLead => wrap_angle(turret_pan + self.lead - self.azimuth),
+            DronePolicy::ConstantCircling => max_turn,
+        };
         self.azimuth = wrap_angle(self.azimuth + want.clamp(-max_turn, max_turn));
     }
 }
@@ -118,6 +131,7 @@ pub enum TurretKind {
 #[derive(Debug, Clone, Copy)]
 pub struct EvasionConfig {
     pub kind: TurretKind,
+    pub policy: DronePolicy,
     pub drone_radius: f64,
     pub drone_height: f64,
     pub drone_speed: f64,
@@ -198,6 +212,7 @@ pub fn run_evasion(cfg: &EvasionConfig) -> EvasionRun {
         speed: cfg.drone_speed,
         azimuth: cfg.lead,
         lead: cfg.lead,
+        policy: cfg.policy,
     };
     let polar = cfg.drone_radius.atan2(cfg.drone_height);
     let mut turret = match cfg.kind {
@@ -242,6 +257,7 @@ mod tests {
         let w = 115f64.to_radians();
         EvasionConfig {
             kind,
+            policy: DronePolicy::KeepLead,
             drone_radius: radius,
             drone_height: 10.0,
             drone_speed: 5.0,
@@ -308,5 +324,14 @@ mod tests {
                 assert_eq!(run.caught_at.is_none(), factor < 1.0, "factor {factor} height {height}");
             }
         }
+    }
+
+    /// The lead-keeping matters: the same drone circling blindly at full speed
+    /// is caught quickly (the turret swings over the pole).
+    #[test]
+    fn regions_3d_blind_circling_drone_is_caught() {
+        let c = EvasionConfig { policy: DronePolicy::ConstantCircling, ..cfg(TurretKind::PanTilt, 1.5) };
+        let run = run_evasion(&c);
+        assert!(run.caught_at.is_some_and(|t| t < 2.0), "{:?}", run.caught_at);
     }
 }
