@@ -10,7 +10,7 @@
 //! [`Reaction`] states whether the drones may choose their legs after seeing
 //! the turret's initial turn (their start points are fixed before it).
 
-use super::engagement::{FirstTarget, Leg, drones_margin, engage};
+use super::engagement::{FirstTarget, Leg, drones_margin, engage, turret_options};
 use super::escape::wrap;
 use super::search::{largest_winning_radius, nelder_mead};
 use super::strategies::{Family, Readings};
@@ -73,10 +73,10 @@ pub fn general_optimum(rd: &Readings, alpha1: f64, reaction: Reaction) -> (f64, 
             // Drone 2's start serves every turn; the headings may differ per
             // turn. Nelder-Mead over [a2, (h1, h2) for each turn] maximises
             // the worst turn's r_max.
-            let turns = see_turn_options(rd, alpha1);
-            let n = turns.len();
+            let n = if rd.first_target == FirstTarget::BestResponse { 2 } else { 1 };
             let unpack = |y: &[f64], k: usize| [y[1 + 2 * k], y[0], y[2 + 2 * k]];
             let f = |y: &[f64]| {
+                let turns = see_turn_options(rd, alpha1, y[0]);
                 -(0..n)
                     .map(|k| r_max_for(rd, alpha1, &unpack(y, k), Some(turns[k])))
                     .fold(f64::INFINITY, f64::min)
@@ -109,13 +109,12 @@ pub fn general_optimum(rd: &Readings, alpha1: f64, reaction: Reaction) -> (f64, 
 }
 
 /// The first turns the turret may take; with `SeeTurn` the drones face each
-/// of them with their own headings.
-fn see_turn_options(rd: &Readings, alpha1: f64) -> Vec<f64> {
+/// of them with their own headings. Only the start bearings matter to the
+/// rule, so any radius and headings will do for the probe legs.
+fn see_turn_options(rd: &Readings, alpha1: f64, drone2_start: f64) -> Vec<f64> {
     match rd.first_target {
         FirstTarget::BestResponse => vec![1.0, -1.0],
-        // Drone 1 (or the nearer drone) is at alpha1: ties go to drone 1, and
-        // the drones can always keep drone 2 at least as far as drone 1.
-        _ => vec![if alpha1 < 0.0 { -1.0 } else { 1.0 }],
+        rule => turret_options(rule, &general_legs(alpha1, rd.r_hi, &[0.0, drone2_start, 0.0]), rd.v),
     }
 }
 
@@ -164,5 +163,20 @@ mod tests {
                 assert!(g >= r - 1e-6, "{f:?} at {a}: family {r} above general {g}");
             }
         }
+    }
+
+    /// Drones that see the turret's first turn do at least as well as with
+    /// fixed legs, and against a best-responding turret they recover the
+    /// nearest-first value (they mirror their plan to the turn).
+    #[test]
+    fn seeing_the_turn_recovers_the_nearest_first_value() {
+        let br = Readings { first_target: FirstTarget::BestResponse, ..Readings::default() };
+        let near = Readings { first_target: FirstTarget::Nearest, ..Readings::default() };
+        let a = 1.0;
+        let (fixed, _) = general_optimum(&br, a, Reaction::Fixed);
+        let (see, _) = general_optimum(&br, a, Reaction::SeeTurn);
+        let hybrid = Family::Hybrid.optimum(&near, a).r_max;
+        assert!(see >= fixed - 1e-9, "{see} < {fixed}");
+        assert!((see - hybrid).abs() < 1e-5, "{see} vs hybrid {hybrid}");
     }
 }
