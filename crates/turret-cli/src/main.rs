@@ -10,7 +10,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use turret_pipeline::check;
-use turret_pipeline::config::{Profile, StageConfig};
+use turret_pipeline::config::StageConfig;
 use turret_pipeline::error::{InputError, PipelineError};
 use turret_pipeline::runner::{self, Options, Outcome, Paths};
 

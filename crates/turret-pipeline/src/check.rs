@@ -44,9 +44,11 @@ pub fn ledger_frame(claims: &[ClaimResult]) -> anyhow::Result<DataFrame> {
 pub fn read_ledger(out: &Path) -> anyhow::Result<Vec<ClaimResult>> {
     let df = crate::tables::read_parquet(&out.join("claims.parquet"))?;
     let text = |name: &str| -> anyhow::Result<Vec<Option<String>>> {
-        Ok(df.column(name)?.str()?.into_iter().map(|v| v.map(str::to_string)).collect())
+        let ca = df.column(name)?.str()?;
+        Ok((0..ca.len()).map(|i| ca.get(i).map(str::to_string)).collect())
     };
-    let tol: Vec<Option<f64>> = df.column("tolerance")?.f64()?.into_iter().collect();
+    let tol_ca = df.column("tolerance")?.f64()?;
+    let tol: Vec<Option<f64>> = (0..tol_ca.len()).map(|i| tol_ca.get(i)).collect();
     let cols: Vec<Vec<Option<String>>> =
         COLUMNS.iter().filter(|c| **c != "tolerance").map(|c| text(c)).collect::<anyhow::Result<_>>()?;
     let get = |col: usize, row: usize| cols[col][row].clone().unwrap_or_default();
