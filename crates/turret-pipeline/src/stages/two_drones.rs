@@ -17,7 +17,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use rayon::prelude::*;
 use turret_theory::two_drones::{
     engagement::{FirstTarget, Leg},
-    escape::SurvivorTest,
+    escape::{SurvivorTest, wrap},
     optimiser::{Reaction, general_optimum},
     replay::{Replay, replay},
     strategies::{Family, Readings, behind_radius, hybrid_limit, transition_peak},
@@ -318,9 +318,9 @@ fn replays_table(es: &[Engagement]) -> anyhow::Result<DataFrame> {
         "alpha1" => es.iter().map(|e| e.alpha1).collect::<Vec<_>>(),
         "strategy" => es.iter().map(|e| e.family.name()).collect::<Vec<_>>(),
         "r_max" => es.iter().map(|e| e.r_max).collect::<Vec<_>>(),
-        "drone1_heading" => es.iter().map(|e| e.legs[0].heading).collect::<Vec<_>>(),
+        "drone1_heading" => es.iter().map(|e| wrap(e.legs[0].heading)).collect::<Vec<_>>(),
         "drone2_start" => es.iter().map(|e| e.legs[1].start.y.atan2(e.legs[1].start.x)).collect::<Vec<_>>(),
-        "drone2_heading" => es.iter().map(|e| e.legs[1].heading).collect::<Vec<_>>(),
+        "drone2_heading" => es.iter().map(|e| wrap(e.legs[1].heading)).collect::<Vec<_>>(),
         "win_below" => es.iter().map(|e| e.below).collect::<Vec<_>>(),
         "win_above" => es.iter().map(|e| e.above).collect::<Vec<_>>(),
         "flips" => es.iter().map(|e| e.flips()).collect::<Vec<_>>()

@@ -139,7 +139,8 @@ pub fn engage(legs: &[Leg; 2], v: f64, turn: f64, test: SurvivorTest) -> Outcome
     {
         return Outcome { turn, first_kill: Some((dead, t1)), survivor: None, margin: v * (t1 - ts) };
     }
-    if kills[other] == Some(t1) {
+    // The same sweep kills both (they share a bearing, up to root tolerance).
+    if kills[other].is_some_and(|t| t - t1 < 1e-9) {
         return Outcome { turn, first_kill: Some((dead, t1)), survivor: None, margin: -v };
     }
     let p = legs[other].position(v, t1);

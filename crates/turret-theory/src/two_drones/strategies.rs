@@ -94,8 +94,13 @@ pub fn behind_radius(v: f64, survivor: SurvivorTest) -> f64 {
 /// is the radius that stands in the paper's equation for r_perp.
 pub fn stay_alive_beta(alpha1: f64, v: f64, radius: f64) -> f64 {
     let a = alpha1.abs();
+    if a == 0.0 {
+        // Drone 1 starts on the aim ray and dies at once.
+        return 0.0;
+    }
+    // f(a) < 0 < f(a + pi/2): the root is bracketed for every a > 0.
     let f = |b: f64| b - (1.0 / (radius / (v * b) + 1.0)).asin() - a;
-    find_root(&f, a.max(1e-12), a + FRAC_PI_2, 1e-14).expect("stay-alive equation is bracketed")
+    find_root(&f, a, a + FRAC_PI_2, 1e-14).expect("stay-alive equation is bracketed")
 }
 
 /// The hybrid's r_max in closed form: drone 1 dies at time beta, drone 2 has
