@@ -109,8 +109,8 @@ fn negative_and_nan_speed_are_rejected() {
 #[test]
 fn empty_grid_is_rejected() {
     let sb = Sandbox::new();
-    sb.edit(|t| set_param(t, "engagement_alphas", "[]"));
-    assert_input_error(&sb.reproduce(), &["one-drone.toml", "params.engagement_alphas", "empty"]);
+    sb.edit(|t| set_param(t, "recorded_starts", "[]"));
+    assert_input_error(&sb.reproduce(), &["one-drone.toml", "params.recorded_starts", "empty"]);
 }
 
 #[test]

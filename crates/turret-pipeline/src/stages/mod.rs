@@ -2,7 +2,21 @@
 
 use crate::stage::DynStage;
 
+pub mod attack_sim;
+pub mod n_drones_radial;
+pub mod one_drone;
+pub mod safety_regions_3d;
+pub mod sphere_shp;
+pub mod two_drones;
+
 /// All stages, in paper order (the report follows this order).
 pub fn registry() -> Vec<&'static dyn DynStage> {
-    vec![]
+    vec![
+        &one_drone::OneDrone,
+        &n_drones_radial::NDronesRadial,
+        &two_drones::TwoDrones,
+        &safety_regions_3d::SafetyRegions3d,
+        &sphere_shp::SphereShp,
+        &attack_sim::AttackSim,
+    ]
 }
