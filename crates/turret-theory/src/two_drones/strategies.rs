@@ -116,6 +116,16 @@ pub fn hybrid_limit(v: f64, radius: f64) -> f64 {
     find_root(&f, 1e-6, FRAC_PI_2, 1e-14).expect("hybrid limit is bracketed")
 }
 
+/// Drone 2's escape radius when it starts `2 pi - |alpha1|` ahead of a
+/// turret that keeps turning towards drone 1, and flees ahead of it on its
+/// tangent: the one-drone involute continued past `gamma_max` to that gap,
+/// `v sqrt(1 + g^2)` with `g - atan g = 2 pi - |alpha1|`. Drone 1 only has to
+/// keep the turret turning that way long enough. For alpha1 >= ~1.46 this is
+/// the tangent and transition families' r_max (at pi/2 it is r_perp).
+pub fn continued_involute_r_max(v: f64, alpha1: f64) -> f64 {
+    involute_radius(v, 2.0 * PI - alpha1.abs())
+}
+
 impl Family {
     pub const ALL: [Family; 5] =
         [Family::Radial, Family::Tangent, Family::TangentFreeLeg, Family::Hybrid, Family::Transition];
@@ -314,5 +324,26 @@ mod tests {
         let lit = Family::Tangent.optimum(&rd(), FRAC_PI_2).r_max;
         let free = Family::TangentFreeLeg.optimum(&rd(), FRAC_PI_2).r_max;
         assert!(free > lit + 0.05, "{free} vs {lit}");
+    }
+
+    /// Closed-form check of the tangent family: from pi/2 on, its r_max is
+    /// the continued-involute radius of drone 2 (r_perp at pi/2); the
+    /// transition family reaches it from alpha1 ~ 1.46 on.
+    #[test]
+    fn tangent_family_equals_the_continued_involute() {
+        let rd = Readings { first_target: FirstTarget::Nearest, ..Readings::default() };
+        for &(fam, a) in &[
+            (Family::Transition, 1.5),
+            (Family::TangentFreeLeg, FRAC_PI_2),
+            (Family::TangentFreeLeg, 2.0),
+            (Family::TangentFreeLeg, 2.7),
+        ] {
+            let r = fam.optimum(&rd, a).r_max;
+            let closed = continued_involute_r_max(1.0, a);
+            assert!((r - closed).abs() < 1e-6, "alpha1 {a}: {r} vs {closed}");
+        }
+        // Below the transition peak drone 1 cannot keep the turret busy long enough.
+        let t = Family::Transition.optimum(&rd, 1.45).r_max;
+        assert!(t < continued_involute_r_max(1.0, 1.45) - 1e-3);
     }
 }
