@@ -99,10 +99,10 @@ fn wrong_type_names_the_field() {
 
 #[test]
 fn negative_and_nan_speed_are_rejected() {
-    for bad in ["-1.0", "nan"] {
+    for (bad, rule) in [("-1.0", "must be positive"), ("nan", "must be a finite number")] {
         let sb = Sandbox::new();
         sb.edit(|t| set_param(t, "v", bad));
-        assert_input_error(&sb.reproduce(), &["one-drone.toml", "params.v", "positive"]);
+        assert_input_error(&sb.reproduce(), &["one-drone.toml", "params.v", rule]);
     }
 }
 
