@@ -12,7 +12,8 @@
 //! - [`search`]: argmin wrappers (root, 1-D and Nelder-Mead).
 //!
 //! Angles: bearings and headings are measured CCW from the turret's initial
-//! aim. Units: distances in v (the drone's speed per rad of turret travel).
+//! aim. Units: the turret turns at 1 rad/s, the drones fly at v (length per
+//! rad of turret travel); r_max scales with v, and tables report r_max / v.
 
 pub mod engagement;
 pub mod escape;
