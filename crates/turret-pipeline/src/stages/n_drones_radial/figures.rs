@@ -125,6 +125,8 @@ impl Figure for SpacingFigure {
             .configure_mesh()
             .x_desc("n (drones)")
             .y_desc("turret path length (rad)")
+            .x_labels(n_max as usize + 1)
+            .x_label_formatter(&|x| format!("{x:.0}"))
             .label_style(("sans-serif", 16).into_font())
             .draw()
             .map_err(plot_err)?;
@@ -166,7 +168,7 @@ impl Figure for SpacingFigure {
             .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
+            .position(SeriesLabelPosition::MiddleRight)
             .label_font(("sans-serif", 15).into_font())
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
