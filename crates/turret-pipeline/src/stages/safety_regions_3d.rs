@@ -86,6 +86,7 @@ impl Validate for Params {
 }
 
 /// The four Fig. 6 regions built from the params.
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct Regions {
     pub sphere: GeodesicSphere,
     pub cylinder: PanTiltCylinder,
