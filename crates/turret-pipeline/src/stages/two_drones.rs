@@ -270,7 +270,7 @@ fn optimal_engagements(p: &Params, rd: &Readings) -> Vec<Engagement> {
         .map(|&a| {
             // The family the paper draws: the best one at this alpha1 (ties to
             // the earlier in this preference list).
-            let prefs = [Family::Hybrid, Family::Transition, Family::TangentFreeLeg, Family::Tangent, Family::Radial];
+            let prefs = [Family::Hybrid, Family::TangentFreeLeg, Family::Transition, Family::Tangent, Family::Radial];
             let (family, o) = prefs
                 .iter()
                 .map(|f| (*f, f.optimum(rd, a)))

@@ -76,10 +76,10 @@ impl Figure for RMaxFigure {
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
         }
         chart
-            .draw_series(self.general.iter().map(|&(a, r)| Circle::new((a, r), 3, BLACK.filled())))
+            .draw_series(self.general.iter().map(|&(a, r)| Circle::new((a, r), 2, BLACK.stroke_width(1))))
             .map_err(plot_err)?
             .label("general optimiser")
-            .legend(|(x, y)| Circle::new((x + 10, y), 3, BLACK.filled()));
+            .legend(|(x, y)| Circle::new((x + 10, y), 2, BLACK.stroke_width(1)));
         chart
             .draw_series(DashedLineSeries::new([(self.limit, 1.0), (self.limit, 7.0)], 6, 5, RED.stroke_width(1)))
             .map_err(plot_err)?
