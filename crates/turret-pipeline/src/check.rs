@@ -86,8 +86,8 @@ pub fn format_table(claims: &[ClaimResult]) -> String {
             let tol = c.tolerance.map(|t| format!(" ±{t}")).unwrap_or_default();
             [
                 c.claim_id.clone(),
-                format!("{}{} {}", c.published, tol, c.unit).trim().to_string(),
-                truncate(&c.reproduced, 60),
+                truncate(format!("{}{} {}", c.published, tol, c.unit).trim(), 44),
+                truncate(&c.reproduced, 56),
                 status,
                 c.paper_ref.clone(),
             ]
