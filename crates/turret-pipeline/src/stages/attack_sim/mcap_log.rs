@@ -200,3 +200,47 @@ pub fn write(path: &Path, result: &EngagementResult, safety_radius: f64) -> anyh
     w.finish()?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeMap;
+    use turret_sim::{Engagement, Formation, Setup, SimConfig, Strategy};
+
+    #[test]
+    fn mcap_round_trips_with_schemas_and_sim_time() {
+        let mut cfg = SimConfig::default();
+        cfg.formation.n = 4;
+        cfg.formation.rows = 2;
+        let setup = Setup { formation: Formation::Cylinder, strategy: Strategy::Indirect, xi: 0.5, distance: 15.0 };
+        let result = Engagement::new(&cfg, setup).run(Some(20));
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("e.mcap");
+        write(&path, &result, cfg.safety_radius()).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let mut per_topic: BTreeMap<String, (String, usize)> = BTreeMap::new();
+        let mut last_time = BTreeMap::new();
+        for m in mcap::MessageStream::new(&bytes).unwrap() {
+            let m = m.unwrap();
+            let schema = m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default();
+            assert_eq!(m.channel.message_encoding, "json");
+            let v: Value = serde_json::from_slice(&m.data).unwrap();
+            assert!(v.is_object());
+            let prev = last_time.insert(m.channel.topic.clone(), m.log_time).unwrap_or(0);
+            assert!(m.log_time >= prev, "sim time runs forward on {}", m.channel.topic);
+            per_topic.entry(m.channel.topic.clone()).or_insert((schema, 0)).1 += 1;
+        }
+        assert_eq!(per_topic["/scene"].0, "foxglove.SceneUpdate");
+        assert_eq!(per_topic["/drones/poses"].0, "foxglove.PosesInFrame");
+        assert_eq!(per_topic["/turret"].1, result.frames.len());
+        assert_eq!(per_topic["/events"].1, result.events.len());
+        assert_eq!(*last_time.get("/turret").unwrap(), (result.time * 1e9).round() as u64);
+    }
+
+    #[test]
+    fn orientation_puts_body_z_on_the_thrust_axis() {
+        let axis = Vector3::new(0.3, -0.2, 0.9).normalize();
+        let q = orientation(&axis, 1.0);
+        assert!((q * Vector3::z() - axis).norm() < 1e-12);
+    }
+}
