@@ -122,7 +122,7 @@ pub struct SearchConfig {
 }
 
 /// All simulation parameters.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct SimConfig {
     pub drone: DroneConfig,
     pub turret: TurretConfig,
@@ -201,19 +201,5 @@ impl Default for EngagementConfig {
 impl Default for SearchConfig {
     fn default() -> Self {
         Self { d_start: 30.0, step_start: 16.0, step_min: 0.5, d_min: 5.0, d_max: 1000.0, max_trials: 40 }
-    }
-}
-
-impl Default for SimConfig {
-    fn default() -> Self {
-        Self {
-            drone: DroneConfig::default(),
-            turret: TurretConfig::default(),
-            repulsion: RepulsionConfig::default(),
-            indirect: IndirectConfig::default(),
-            formation: FormationConfig::default(),
-            engagement: EngagementConfig::default(),
-            search: SearchConfig::default(),
-        }
     }
 }

@@ -188,11 +188,10 @@ impl<'a> Engagement<'a> {
     fn move_drones(&mut self, before: &[Vector3<f64>], dt: f64) {
         let gun = self.turret_state.aim();
         let (cfg, setup) = (self.cfg, self.setup);
-        for i in 0..self.drones.len() {
+        for (i, &p) in before.iter().enumerate() {
             if !self.alive[i] {
                 continue;
             }
-            let p = before[i];
             let to_goal = goal_direction(setup.strategy, &p, &gun, &cfg.indirect, self.safety_radius);
             let repel = gun_repulsion(&gun, &p, cfg.repulsion.cone);
             let neighbours = separation_force(i, before, &self.alive, cfg.drone.separation_radius);
@@ -228,9 +227,9 @@ impl<'a> Engagement<'a> {
 
     /// Every live drone the barrel passed over this step is destroyed.
     fn shoot(&mut self, turret_before: &TurretState, before: &[Vector3<f64>]) {
-        for i in 0..self.drones.len() {
+        for (i, p0) in before.iter().enumerate() {
             let p = self.drones[i].position;
-            if self.alive[i] && self.turret.sweeps_over(turret_before, &self.turret_state, &before[i], &p) {
+            if self.alive[i] && self.turret.sweeps_over(turret_before, &self.turret_state, p0, &p) {
                 self.alive[i] = false;
                 self.kills += 1;
                 self.events.push(Event { time: self.time, drone: i, kind: EventKind::Kill, position: p });
@@ -250,7 +249,7 @@ impl<'a> Engagement<'a> {
             step += 1;
             let done = self.step();
             if let Some(k) = record_stride
-                && (done.is_some() || step % k.max(1) == 0)
+                && (done.is_some() || step.is_multiple_of(k.max(1)))
             {
                 frames.push(self.frame());
             }

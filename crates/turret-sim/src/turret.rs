@@ -169,9 +169,7 @@ mod tests {
 
     #[test]
     fn tilt_limits_hold() {
-        let mut cfg = TurretConfig::default();
-        cfg.tilt_limits = Some((-25f64.to_radians(), 85f64.to_radians()));
-        let t = Turret::new(&cfg);
+        let t = Turret::new(&TurretConfig { tilt_limits: Some((-25f64.to_radians(), 85f64.to_radians())), ..TurretConfig::default() });
         let mut s = t.initial_state();
         for _ in 0..300 {
             s = t.slew_towards(&s, &Vector3::new(0.01, 0.0, 10.0), 0.01);
