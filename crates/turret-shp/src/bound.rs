@@ -103,7 +103,7 @@ fn candidate_edges(inst: &Instance, k: usize) -> Vec<(usize, usize, f64)> {
         .flat_map(|(i, nb)| nb.into_iter().map(move |j| (i.min(j), i.max(j))))
         .map(|(i, j)| (i, j, inst.dist(i, j)))
         .collect();
-    edges.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+    edges.sort_by_key(|e| (e.0, e.1));
     edges.dedup_by(|a, b| a.0 == b.0 && a.1 == b.1);
     edges
 }

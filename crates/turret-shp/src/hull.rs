@@ -236,8 +236,7 @@ mod tests {
         // Euler: a triangulated sphere with V vertices has 2V - 4 faces.
         assert_eq!(h.triangles.len(), 2 * n_vertices - 4);
         for (f, nb) in h.neighbours.iter().enumerate() {
-            for e in 0..3 {
-                let g = nb[e];
+            for (e, &g) in nb.iter().enumerate() {
                 let (a, b) = (h.triangles[f][e], h.triangles[f][(e + 1) % 3]);
                 let t = h.triangles[g];
                 let has_reverse = (0..3).any(|k| t[k] == b && t[(k + 1) % 3] == a);

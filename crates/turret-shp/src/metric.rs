@@ -223,11 +223,11 @@ mod tests {
         for metric in [Metric::Geodesic, Metric::PanTilt] {
             let inst = Instance::new(uniform_sphere(300, &mut rng), metric);
             let fast = inst.neighbour_lists(8);
-            for i in 0..300 {
+            for (i, fast_i) in fast.iter().enumerate() {
                 let mut all: Vec<(f64, usize)> = (0..300).filter(|&j| j != i).map(|j| (inst.dist(i, j), j)).collect();
                 all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
                 let slow: Vec<usize> = all[..8].iter().map(|x| x.1).collect();
-                assert_eq!(fast[i], slow, "{metric:?} point {i}");
+                assert_eq!(fast_i, &slow, "{metric:?} point {i}");
             }
         }
     }

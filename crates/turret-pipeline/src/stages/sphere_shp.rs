@@ -75,6 +75,10 @@ pub struct Params {
     pub nn_excess_band: [f64; 2],
     pub figure_n: usize,
     pub record_max_n: usize,
+    /// Fibonacci sizes at which NN excess is re-measured from several starts.
+    pub start_sensitivity_n: Vec<usize>,
+    /// Number of evenly spread start points per size.
+    pub start_sensitivity_count: usize,
 }
 
 impl Validate for Params {
@@ -112,6 +116,12 @@ impl Validate for Params {
             return Err(Invalid::new("nn_excess_band", format!("must be [low, high] with low < high, got [{lo}, {hi}]")));
         }
         ensure_at_least("figure_n", self.figure_n, 4)?;
+        for &n in &self.start_sensitivity_n {
+            ensure_at_least("start_sensitivity_n", n, 2)?;
+        }
+        if !self.start_sensitivity_n.is_empty() {
+            ensure_at_least("start_sensitivity_count", self.start_sensitivity_count, 1)?;
+        }
         Ok(())
     }
 }
@@ -128,6 +138,7 @@ impl Stage for SphereShp {
         let rows = sweep::run_sweep(p, ctx)?;
         let fits = sweep::fits(p, &rows);
         write_tables(ctx, &rows, &fits)?;
+        write_start_sensitivity(p, ctx)?;
         report_claims(p, ctx, &rows, &fits);
         figures::draw(p, ctx, &rows, &fits)?;
         recording::record(p, ctx, &rows)?;
@@ -146,6 +157,15 @@ fn write_tables(ctx: &mut StageContext, rows: &[Row], fits: &[Fit]) -> anyhow::R
     ctx.write_table("fit", &mut fit)?;
     let mut lloyd = sweep::lloyd_table(rows)?;
     ctx.write_table("lloyd_energy", &mut lloyd)?;
+    Ok(())
+}
+
+/// NN excess from several start points (the paper does not say where its
+/// paths start), to show how much of the scatter the start explains.
+fn write_start_sensitivity(p: &Params, ctx: &mut StageContext) -> anyhow::Result<()> {
+    let rows = sweep::start_sensitivity(p);
+    let mut df = sweep::start_sensitivity_table(&rows)?;
+    ctx.write_table("nn_start_sensitivity", &mut df)?;
     Ok(())
 }
 

@@ -163,6 +163,55 @@ pub fn run_sweep(p: &Params, ctx: &mut StageContext) -> anyhow::Result<Vec<Row>>
     Ok(solved.into_iter().map(|(_, r)| r).collect())
 }
 
+/// NN and SHP from one start point of a Fibonacci set.
+pub struct StartRow {
+    pub n: usize,
+    pub start: usize,
+    pub nn: f64,
+    pub shp: f64,
+}
+
+/// For each size, NN and heuristic SHP from evenly spread start points of the
+/// Fibonacci set (index k n / count); the heuristic seed is fixed per job.
+pub fn start_sensitivity(p: &Params) -> Vec<StartRow> {
+    let jobs: Vec<(usize, usize)> = p
+        .start_sensitivity_n
+        .iter()
+        .flat_map(|&n| {
+            let count = p.start_sensitivity_count.min(n);
+            (0..count).map(move |k| (n, k * n / count))
+        })
+        .collect();
+    jobs.into_par_iter()
+        .map(|(n, start)| {
+            let inst = Instance::new(fibonacci_sphere(n), p.metric.metric());
+            let nn = nearest_neighbour(&inst, start).length;
+            let shp = if n <= p.exact_max_n {
+                exact_shp(&inst, start).length
+            } else {
+                let opts = HeuristicOptions {
+                    neighbours: p.heuristic_neighbours,
+                    kicks: p.heuristic_min_kicks.max(p.heuristic_kicks_per_point * n),
+                    kick_window: p.kick_window,
+                    seed: start as u64,
+                };
+                heuristic_shp(&inst, start, &opts).length
+            };
+            StartRow { n, start, nn, shp }
+        })
+        .collect()
+}
+
+pub fn start_sensitivity_table(rows: &[StartRow]) -> anyhow::Result<DataFrame> {
+    Ok(df!(
+        "n" => rows.iter().map(|r| r.n as u32).collect::<Vec<_>>(),
+        "start" => rows.iter().map(|r| r.start as u32).collect::<Vec<_>>(),
+        "nn_length" => rows.iter().map(|r| r.nn).collect::<Vec<_>>(),
+        "shp_length" => rows.iter().map(|r| r.shp).collect::<Vec<_>>(),
+        "nn_excess_pct" => rows.iter().map(|r| 100.0 * (r.nn / r.shp - 1.0)).collect::<Vec<_>>(),
+    )?)
+}
+
 /// Least-squares fits of one path family.
 #[derive(Debug, Clone)]
 pub struct Fit {
@@ -268,6 +317,10 @@ pub fn sweep_table(rows: &[Row]) -> anyhow::Result<DataFrame> {
         "exact" => rows.iter().map(|r| r.exact).collect::<Vec<_>>(),
         "lloyd_iterations" => rows.iter().map(|r| r.lloyd.as_ref().map(|l| l.max_move.len() as u32)).collect::<Vec<_>>(),
         "lloyd_converged" => rows.iter().map(|r| r.lloyd.as_ref().map(|l| l.converged)).collect::<Vec<_>>(),
+        "lloyd_energy_non_increasing" => rows
+            .iter()
+            .map(|r| r.lloyd.as_ref().map(|l| l.energy.windows(2).all(|w| w[1] <= w[0] + 1e-12 * w[0].abs())))
+            .collect::<Vec<_>>(),
     )?)
 }
 
