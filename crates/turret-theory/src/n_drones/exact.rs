@@ -173,7 +173,7 @@ mod tests {
             for _ in 0..20 {
                 let angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..TAU)).collect();
                 let l = optimal_length(&angles);
-                assert!(l < TAU && l >= 0.0);
+                assert!((0.0..TAU).contains(&l));
             }
         }
     }
