@@ -5,6 +5,7 @@ use super::analysis::NamedRun;
 use super::{Params, Regions};
 use crate::prelude::*;
 use nalgebra::{Rotation3, Vector3};
+use rerun::blueprint::{Grid, Spatial3DView, Tabs, TimeSeriesView};
 use turret_theory::regions_3d::mesh::{
     TriMesh, Wireframe, cone_mesh, cone_wireframe, cylinder_mesh, cylinder_wireframe, rotate_wireframe,
     sphere_mesh, sphere_wireframe, turret_model,
@@ -106,5 +107,22 @@ pub(super) fn log_all(p: &Params, r: &Regions, runs: &[NamedRun], ctx: &mut Stag
             rec.log(format!("evasion_miss_distance/{}", nr.name), &rerun::Scalars::single(s.miss_distance))?;
         }
     }
+    rec.reset_time();
+    // One view per Fig. 6 panel, then the evasion run with its miss distance.
+    let panels = [
+        ("fig6a_sphere", "Fig. 6A: geodesic rate, sphere"),
+        ("fig6b_cylinder", "Fig. 6B: pan/tilt rates, cylinder"),
+        ("fig6c_cones", "Fig. 6C: tilt-limit cones"),
+        ("fig6d_tilted_mount", "Fig. 6D: tilted mount"),
+    ];
+    let fig6 = Grid::new(panels.map(|(origin, name)| Spatial3DView::new(name).with_origin(origin).into()))
+        .with_grid_columns(2)
+        .with_name("Fig. 6");
+    let evasion = Grid::new([
+        Spatial3DView::new("Evasion: drones circling the pan axis").with_origin("evasion").into(),
+        TimeSeriesView::new("Miss distance (m)").with_origin("evasion_miss_distance").into(),
+    ])
+    .with_name("Evasion");
+    ctx.blueprint(Tabs::new([fig6.into(), evasion.into()]))?;
     Ok(())
 }
