@@ -12,6 +12,7 @@ mod params;
 mod recording;
 
 use rayon::prelude::*;
+use rerun::blueprint::{Grid, Spatial3DView, Tabs, TimeSeriesView};
 use turret_sim::{Case, Engagement, SearchResult, Setup, SimConfig, Strategy, max_start_distance};
 
 pub use params::Params;
@@ -112,11 +113,22 @@ fn record(p: &Params, cfg: &SimConfig, results: &[SearchResult], ctx: &mut Stage
         mcap_log::write(&ctx.artifact_path(&format!("{stem}.mcap")), e, safety_radius)?;
     }
     let rec = ctx.recording()?;
+    let mut views = Vec::new();
     for e in &recorded {
         let root = format!("engagement_{}_{}", e.setup.formation.name().replace('-', "_"), e.setup.strategy.name());
         recording::log_engagement(rec, &root, e, safety_radius)?;
+        let title = format!("{} {} (d = {:.1} m, xi = {})", e.setup.formation.name(), e.setup.strategy.name(), e.setup.distance, e.setup.xi);
+        views.push(Spatial3DView::new(title).with_origin(root).into());
     }
     recording::log_sweep(rec, results)?;
+    // One tab with the six engagements, one with the Fig. 10 a/b curves.
+    let engagements = Grid::new(views).with_grid_columns(2).with_name("Engagements at max distance");
+    let sweep = Grid::new([
+        TimeSeriesView::new("Fig. 10a: direct, max d vs xi (%)").with_origin("fig10a_direct").into(),
+        TimeSeriesView::new("Fig. 10b: indirect, max d vs xi (%)").with_origin("fig10b_indirect").into(),
+    ])
+    .with_name("Fig. 10 sweep");
+    ctx.blueprint(Tabs::new([engagements.into(), sweep.into()]))?;
     Ok(())
 }
 
