@@ -7,6 +7,8 @@
 mod analysis;
 mod figure;
 mod recording;
+#[cfg(test)]
+mod tests;
 
 use crate::prelude::*;
 use turret_theory::regions_3d::{GeodesicSphere, PanTiltCylinder, TiltLimitCones, TiltedMount};

@@ -1,0 +1,87 @@
+//! The stage end to end on the quick profile of the real TOML, and its
+//! parameter validation.
+
+use std::path::PathBuf;
+
+use indicatif::{MultiProgress, ProgressDrawTarget};
+
+use super::*;
+use crate::config::{Profile, StageConfig};
+use crate::stage::DynStage;
+
+fn toml_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../pipelines/safety-regions-3d.toml")
+}
+
+fn quick_params() -> Params {
+    let cfg = StageConfig::load(&toml_path()).expect("pipelines/safety-regions-3d.toml loads");
+    let merged = toml::Value::Table(cfg.params_for(Profile::Quick));
+    merged.try_into().expect("quick params deserialise")
+}
+
+#[test]
+fn safety_regions_3d_stage_runs_on_quick_profile() {
+    let cfg = StageConfig::load(&toml_path()).unwrap();
+    let prepared = SafetyRegions3d.prepare(cfg, Profile::Quick).expect("params validate");
+    let dir = tempfile::tempdir().unwrap();
+    let multi = MultiProgress::with_draw_target(ProgressDrawTarget::hidden());
+    let mut ctx = StageContext::new(
+        SafetyRegions3d::NAME,
+        SafetyRegions3d::TITLE,
+        Profile::Quick,
+        1,
+        dir.path().to_path_buf(),
+        multi,
+    );
+    prepared.run(&mut ctx).expect("stage runs");
+    let (reports, files) = ctx.finish().unwrap();
+    let Some(Reproduced::Value(r)) = reports.get("safety-radius-ciws") else { panic!("radius not reported: {reports:?}") };
+    // one lap of the drone at r lasts one full turn of the turret
+    assert!((2.0 * std::f64::consts::PI * r / 5.0 - 360.0 / 115.0).abs() < 1e-12);
+    for id in ["jacobian", "singularities", "cylinder", "evasion", "tilted-mount"] {
+        assert!(matches!(reports.get(id), Some(Reproduced::Holds { .. })), "{id}: {reports:?}");
+    }
+    for f in [
+        "regions.parquet",
+        "jacobian.csv",
+        "singular_minima.csv",
+        "evasion.parquet",
+        "evasion_sweep.csv",
+        "fig-safety-regions-3d.png",
+        "fig-safety-regions-3d.svg",
+        "safety-regions-3d.rrd",
+    ] {
+        assert!(files.iter().any(|x| x == f), "{f} missing from {files:?}");
+        assert!(dir.path().join(f).exists(), "{f} not written");
+    }
+}
+
+#[test]
+fn safety_regions_3d_toml_params_validate() {
+    quick_params().validate().expect("quick profile is valid");
+}
+
+#[test]
+fn safety_regions_3d_rejects_bad_params_naming_the_field() {
+    let base = quick_params();
+    let cases: Vec<(&str, Box<dyn Fn(&mut Params)>)> = vec![
+        ("drone_speed_m_s", Box::new(|p| p.drone_speed_m_s = -5.0)),
+        ("traverse_rate_deg_s", Box::new(|p| p.traverse_rate_deg_s = f64::NAN)),
+        ("pan_rate_deg_s", Box::new(|p| p.pan_rate_deg_s = 0.0)),
+        ("tilt_min_deg", Box::new(|p| p.tilt_min_deg = 90.0)),
+        ("tilt_max_deg", Box::new(|p| p.tilt_max_deg = 120.0)),
+        ("n_tilt", Box::new(|p| p.n_tilt = 3)),
+        ("n_extension", Box::new(|p| p.n_extension = 1)),
+        ("dt_s", Box::new(|p| p.dt_s = 2.0 * p.horizon_s)),
+        ("catch_distance_m", Box::new(|p| p.catch_distance_m = f64::INFINITY)),
+        ("sweep_radius_factors", Box::new(|p| p.sweep_radius_factors.clear())),
+        ("sweep_radius_factors", Box::new(|p| p.sweep_radius_factors.push(-1.0))),
+        ("record_every", Box::new(|p| p.record_every = 0)),
+    ];
+    for (field, mutate) in cases {
+        let mut p = base.clone();
+        mutate(&mut p);
+        let err = p.validate().expect_err(field);
+        assert_eq!(err.field, field, "{}", err.rule);
+    }
+}
