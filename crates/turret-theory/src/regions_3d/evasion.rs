@@ -71,12 +71,17 @@ impl GeodesicTurret {
         let goal = Unit::new_normalize(*target);
         let angle = self.aim.angle(&goal);
         let turn = angle.min(self.rate * dt);
-        // rotation about aim x goal; undefined when aligned or opposite
-        if let Some(r) = Rotation3::rotation_between(&self.aim.into_inner(), &goal.into_inner()) {
-            if angle > 0.0 {
-                self.aim = Unit::new_normalize(r.powf(turn / angle) * self.aim.into_inner());
-            }
+        if angle <= 0.0 {
+            return;
         }
+        // turn about aim x goal; when exactly opposite any perpendicular will do
+        let axis = Unit::try_new(self.aim.cross(&goal), 1e-12)
+            .unwrap_or_else(|| {
+                // the basis axis least aligned with the aim is never parallel to it
+                let i = self.aim.iamin();
+                Unit::new_normalize(self.aim.cross(&Vector3::ith(i, 1.0)))
+            });
+        self.aim = Unit::new_normalize(Rotation3::from_axis_angle(&axis, turn) * self.aim.into_inner());
     }
     /// Azimuth of the barrel (what the drone keeps its lead against).
     pub fn pan(&self) -> f64 {
@@ -333,5 +338,19 @@ mod tests {
         let c = EvasionConfig { policy: DronePolicy::ConstantCircling, ..cfg(TurretKind::PanTilt, 1.5) };
         let run = run_evasion(&c);
         assert!(run.caught_at.is_some_and(|t| t < 2.0), "{:?}", run.caught_at);
+    }
+
+    #[test]
+    fn regions_3d_geodesic_turret_turns_at_its_rate_even_from_opposite() {
+        for start in [Vector3::x(), -Vector3::z(), Vector3::new(1.0, 1.0, 0.0).normalize()] {
+            let mut t = GeodesicTurret { aim: Unit::new_normalize(start), rate: 2.0 };
+            let goal = -start;
+            t.step_toward(&goal, 0.1);
+            assert!((t.aim.angle(&start) - 0.2).abs() < 1e-12);
+            for _ in 0..20 {
+                t.step_toward(&goal, 0.1);
+            }
+            assert!(t.aim.angle(&goal) < 1e-9);
+        }
     }
 }
