@@ -25,7 +25,7 @@ impl Figure for SweepFigure {
     where
         DB::ErrorType: 'static,
     {
-        let y_max = self.curves.iter().flat_map(|(_, c)| c.iter().map(|p| p.1)).fold(1.0, f64::max) * 1.15;
+        let y_max = self.curves.iter().flat_map(|(_, c)| c.iter().map(|p| p.1)).fold(1.0, f64::max) * 1.3; // headroom for the legend
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, (FONT_FAMILY, 22).into_font())
             .margin(15)
