@@ -200,3 +200,63 @@ fn report_claims(p: &Params, ctx: &mut StageContext, rows: &[Row], fits: &[Fit])
     }
     ctx.report("nn-excess", Reproduced::holds(holds, detail));
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quick() -> Params {
+        Params {
+            point_sets: vec![PointSet::Fibonacci, PointSet::Lloyd],
+            metric: MetricName::Geodesic,
+            n_min: 2,
+            n_dense_max: 20,
+            n_max: 200,
+            n_log_count: 10,
+            lloyd_tolerance: 1e-4,
+            lloyd_max_iterations: 1000,
+            exact_max_n: 12,
+            heuristic_neighbours: 10,
+            heuristic_kicks_per_point: 5,
+            heuristic_min_kicks: 200,
+            kick_window: 50,
+            bound_neighbours: 10,
+            bound_max_iterations: 1000,
+            bound_patience: 10,
+            fit_min_n: 50,
+            nn_excess_min_n: 50,
+            nn_excess_band: [7.0, 10.0],
+            figure_n: 200,
+            record_max_n: 200,
+            start_sensitivity_n: vec![100],
+            start_sensitivity_count: 4,
+        }
+    }
+
+    #[test]
+    fn bad_params_name_their_field() {
+        assert!(quick().validate().is_ok());
+        let cases: Vec<(&str, Box<dyn Fn(&mut Params)>)> = vec![
+            ("point_sets", Box::new(|p| p.point_sets = vec![PointSet::Lloyd])),
+            ("n_min", Box::new(|p| p.n_min = 1)),
+            ("n_max", Box::new(|p| p.n_max = 10)),
+            ("lloyd_tolerance", Box::new(|p| p.lloyd_tolerance = f64::NAN)),
+            ("exact_max_n", Box::new(|p| p.exact_max_n = 20)),
+            ("fit_min_n", Box::new(|p| p.fit_min_n = 190)),
+            ("nn_excess_band", Box::new(|p| p.nn_excess_band = [10.0, 7.0])),
+        ];
+        for (field, spoil) in cases {
+            let mut p = quick();
+            spoil(&mut p);
+            assert_eq!(p.validate().unwrap_err().field, field);
+        }
+    }
+
+    #[test]
+    fn n_grid_is_dense_then_log_spaced() {
+        let g = sweep::n_grid(&quick());
+        assert_eq!(&g[..19], &(2..=20).collect::<Vec<_>>()[..]);
+        assert_eq!(*g.last().unwrap(), 200);
+        assert!(g.windows(2).all(|w| w[0] < w[1]));
+    }
+}
