@@ -70,12 +70,12 @@ pub(super) fn record(
                 &LineStrips2D::new([[[0.0f32, 0.0], [(ray * f.aim.cos()) as f32, (ray * f.aim.sin()) as f32]]])
                     .with_colors([Color::from_rgb(200, 30, 30)]),
             )?;
-            for i in 0..2 {
-                if let Some(q) = f.drones[i] {
-                    paths[i].push([q.x as f32, q.y as f32]);
+            for (i, (path, d)) in paths.iter_mut().zip(f.drones.iter()).enumerate() {
+                if let Some(q) = d {
+                    path.push([q.x as f32, q.y as f32]);
                     let col = if i == 0 { c } else { Color::from_rgb(60, 60, 60) };
                     rec.log(format!("{base}/drone{}", i + 1), &Points2D::new([[q.x as f32, q.y as f32]]).with_colors([col]).with_radii([0.08 * p.v as f32]))?;
-                    rec.log(format!("{base}/path{}", i + 1), &LineStrips2D::new([paths[i].clone()]).with_colors([col]))?;
+                    rec.log(format!("{base}/path{}", i + 1), &LineStrips2D::new([path.clone()]).with_colors([col]))?;
                 }
             }
         }
