@@ -134,7 +134,7 @@ fn run(
         }
         (p, aim, t) = (p_next, aim_next, t + dt);
         step += 1;
-        if step % every == 0 {
+        if step.is_multiple_of(every) {
             record(t, p, aim);
         }
     }
