@@ -33,3 +33,28 @@ fn snapshot(stage: &str) {
 fn one_drone() {
     snapshot("one-drone");
 }
+
+#[test]
+fn n_drones_radial() {
+    snapshot("n-drones-radial");
+}
+
+#[test]
+fn two_drones() {
+    snapshot("two-drones");
+}
+
+#[test]
+fn safety_regions_3d() {
+    snapshot("safety-regions-3d");
+}
+
+#[test]
+fn sphere_shp() {
+    snapshot("sphere-shp");
+}
+
+#[test]
+fn attack_sim() {
+    snapshot("attack-sim");
+}
