@@ -78,7 +78,10 @@ impl Validate for Params {
         ensure_positive("v", self.v)?;
         ensure_positive("r_hi", self.r_hi)?;
         if self.r_hi <= 2.0 {
-            return Err(Invalid::new("r_hi", format!("must exceed 2 (in units of v), got {}", self.r_hi)));
+            return Err(Invalid::new(
+                "r_hi",
+                format!("must exceed 2 (in units of v), got {}", self.r_hi),
+            ));
         }
         ensure_range("alpha_step", self.alpha_step, 1e-6, PI)?;
         for (i, w) in self.refine.iter().enumerate() {
@@ -128,7 +131,8 @@ pub struct TwoDrones;
 impl Stage for TwoDrones {
     type Params = Params;
     const NAME: &'static str = "two-drones";
-    const TITLE: &'static str = "Two drones: radial, tangent, hybrid and transition strategies, r_max(alpha1)";
+    const TITLE: &'static str =
+        "Two drones: radial, tangent, hybrid and transition strategies, r_max(alpha1)";
 
     fn run(&self, p: &Params, ctx: &mut StageContext) -> anyhow::Result<()> {
         let rd = p.readings();
@@ -158,8 +162,16 @@ impl Stage for TwoDrones {
                 bad.r_max
             );
         }
-        ctx.figure("fig-r-max", (1000, 650), &figure::RMaxFigure::new(p, &rows, limit, &peak))?;
-        ctx.figure("fig-optimal-paths", (1000, 1000), &figure::PathsFigure::new(p, &rd, &engagements))?;
+        ctx.figure(
+            "fig-r-max",
+            (1000, 650),
+            &figure::RMaxFigure::new(p, &rows, limit, &peak),
+        )?;
+        ctx.figure(
+            "fig-optimal-paths",
+            (1000, 1000),
+            &figure::PathsFigure::new(p, &rd, &engagements),
+        )?;
         recording::record(p, &rd, &rows, &engagements, ctx)?;
         Ok(())
     }
@@ -176,7 +188,9 @@ pub(crate) struct RMaxRow {
 
 fn alpha_samples(p: &Params) -> Vec<(f64, bool)> {
     let n = (PI / p.alpha_step).floor() as usize;
-    let mut out: Vec<(f64, bool)> = (0..=n).map(|i| (i as f64 * p.alpha_step, i % p.general_every == 0)).collect();
+    let mut out: Vec<(f64, bool)> = (0..=n)
+        .map(|i| (i as f64 * p.alpha_step, i % p.general_every == 0))
+        .collect();
     if (out[n].0 - PI).abs() > 1e-12 {
         out.push((PI, false));
     }
@@ -196,7 +210,10 @@ fn r_max_rows(p: &Params, rd: &Readings, ctx: &StageContext) -> Vec<RMaxRow> {
         .par_iter()
         .map(|&(a, with_general)| {
             let opts: Vec<_> = Family::ALL.iter().map(|f| f.optimum(rd, a)).collect();
-            let tr = &opts[Family::ALL.iter().position(|f| *f == Family::Transition).unwrap()];
+            let tr = &opts[Family::ALL
+                .iter()
+                .position(|f| *f == Family::Transition)
+                .unwrap()];
             let general = with_general.then(|| {
                 let (r, x) = general_optimum(rd, a, p.reaction());
                 (r / p.v, x)
@@ -215,20 +232,42 @@ fn r_max_rows(p: &Params, rd: &Readings, ctx: &StageContext) -> Vec<RMaxRow> {
 }
 
 fn r_max_table(rows: &[RMaxRow]) -> anyhow::Result<DataFrame> {
-    let mut cols = vec![Column::new("alpha1".into(), rows.iter().map(|r| r.alpha1).collect::<Vec<_>>())];
+    let mut cols = vec![Column::new(
+        "alpha1".into(),
+        rows.iter().map(|r| r.alpha1).collect::<Vec<_>>(),
+    )];
     for (k, f) in Family::ALL.iter().enumerate() {
-        cols.push(Column::new(f.name().into(), rows.iter().map(|r| r.family[k]).collect::<Vec<_>>()));
+        cols.push(Column::new(
+            f.name().into(),
+            rows.iter().map(|r| r.family[k]).collect::<Vec<_>>(),
+        ));
     }
-    let best: Vec<f64> = rows.iter().map(|r| r.family.iter().copied().fold(f64::MIN, f64::max)).collect();
+    let best: Vec<f64> = rows
+        .iter()
+        .map(|r| r.family.iter().copied().fold(f64::MIN, f64::max))
+        .collect();
     cols.push(Column::new("best_family".into(), best));
-    cols.push(Column::new("transition_drone1_heading".into(), rows.iter().map(|r| r.transition_heading).collect::<Vec<_>>()));
+    cols.push(Column::new(
+        "transition_drone1_heading".into(),
+        rows.iter()
+            .map(|r| r.transition_heading)
+            .collect::<Vec<_>>(),
+    ));
     let g = |k: Option<usize>| -> Vec<Option<f64>> {
-        rows.iter().map(|r| r.general.as_ref().map(|(v, x)| k.map_or(*v, |i| x[i]))).collect()
+        rows.iter()
+            .map(|r| r.general.as_ref().map(|(v, x)| k.map_or(*v, |i| x[i])))
+            .collect()
     };
     cols.push(Column::new("general".into(), g(None)));
-    cols.push(Column::new("general_drone1_heading_offset".into(), g(Some(0))));
+    cols.push(Column::new(
+        "general_drone1_heading_offset".into(),
+        g(Some(0)),
+    ));
     cols.push(Column::new("general_drone2_start".into(), g(Some(1))));
-    cols.push(Column::new("general_drone2_heading_offset".into(), g(Some(2))));
+    cols.push(Column::new(
+        "general_drone2_heading_offset".into(),
+        g(Some(2)),
+    ));
     Ok(DataFrame::new_infer_height(cols)?)
 }
 
@@ -237,8 +276,14 @@ fn stay_alive_table(p: &Params, rd: &Readings) -> anyhow::Result<DataFrame> {
     let v = p.v;
     let r_perp = Family::TangentFreeLeg.optimum(rd, FRAC_PI_2).r_max;
     let cands = [
-        ("R_behind = sqrt(1 + gamma_max^2) v", behind_radius(v, SurvivorTest::Involute)),
-        ("radial behind (1 + pi) v", behind_radius(v, SurvivorTest::Radial)),
+        (
+            "R_behind = sqrt(1 + gamma_max^2) v",
+            behind_radius(v, SurvivorTest::Involute),
+        ),
+        (
+            "radial behind (1 + pi) v",
+            behind_radius(v, SurvivorTest::Radial),
+        ),
         ("r_perp (tangent r_max(pi/2))", r_perp),
     ];
     let names: Vec<&str> = cands.iter().map(|c| c.0).collect();
@@ -270,14 +315,33 @@ fn optimal_engagements(p: &Params, rd: &Readings) -> Vec<Engagement> {
         .map(|&a| {
             // The family the paper draws: the best one at this alpha1 (ties to
             // the earlier in this preference list).
-            let prefs = [Family::Hybrid, Family::TangentFreeLeg, Family::Transition, Family::Tangent, Family::Radial];
+            let prefs = [
+                Family::Hybrid,
+                Family::TangentFreeLeg,
+                Family::Transition,
+                Family::Tangent,
+                Family::Radial,
+            ];
             let (family, o) = prefs
                 .iter()
                 .map(|f| (*f, f.optimum(rd, a)))
                 .reduce(|b, c| if c.1.r_max > b.1.r_max + 1e-9 { c } else { b })
                 .unwrap();
-            let test = if family == Family::Radial { SurvivorTest::Radial } else { rd.survivor };
-            let play = |r: f64, every: usize| replay(&family.legs(rd, a, r, &o.x), rd.v, rd.first_target, test, p.replay_dt, every);
+            let test = if family == Family::Radial {
+                SurvivorTest::Radial
+            } else {
+                rd.survivor
+            };
+            let play = |r: f64, every: usize| {
+                replay(
+                    &family.legs(rd, a, r, &o.x),
+                    rd.v,
+                    rd.first_target,
+                    test,
+                    p.replay_dt,
+                    every,
+                )
+            };
             let at = play(o.r_max * (1.0 - p.replay_rel), p.record_every);
             let above = play(o.r_max * (1.0 + p.replay_rel), usize::MAX).drones_win;
             Engagement {
@@ -294,7 +358,8 @@ fn optimal_engagements(p: &Params, rd: &Readings) -> Vec<Engagement> {
 }
 
 fn paths_table(es: &[Engagement]) -> anyhow::Result<DataFrame> {
-    let (mut a, mut fam, mut t, mut aim, mut drone, mut x, mut y) = (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    let (mut a, mut fam, mut t, mut aim, mut drone, mut x, mut y) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
     for e in es {
         for f in &e.at.frames {
             for (i, d) in f.drones.iter().enumerate() {
@@ -310,7 +375,9 @@ fn paths_table(es: &[Engagement]) -> anyhow::Result<DataFrame> {
             }
         }
     }
-    Ok(df!("alpha1" => a, "strategy" => fam, "t" => t, "aim" => aim, "drone" => drone, "x" => x, "y" => y)?)
+    Ok(
+        df!("alpha1" => a, "strategy" => fam, "t" => t, "aim" => aim, "drone" => drone, "x" => x, "y" => y)?,
+    )
 }
 
 fn replays_table(es: &[Engagement]) -> anyhow::Result<DataFrame> {

@@ -27,7 +27,10 @@ pub struct Leg {
 impl Leg {
     /// Leg starting at polar position (r, angle).
     pub fn from_polar(r: f64, angle: f64, heading: f64) -> Self {
-        Self { start: Vector2::new(r * angle.cos(), r * angle.sin()), heading }
+        Self {
+            start: Vector2::new(r * angle.cos(), r * angle.sin()),
+            heading,
+        }
     }
 
     pub fn position(&self, v: f64, t: f64) -> Vector2<f64> {
@@ -96,13 +99,23 @@ pub enum FirstTarget {
 
 /// The turn directions the turret considers under a first-target rule.
 pub fn turret_options(rule: FirstTarget, legs: &[Leg; 2], v: f64) -> Vec<f64> {
-    let toward = |leg: &Leg| if wrap(leg.bearing(v, 0.0)) >= 0.0 { 1.0 } else { -1.0 };
+    let toward = |leg: &Leg| {
+        if wrap(leg.bearing(v, 0.0)) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        }
+    };
     match rule {
         FirstTarget::Drone1 => vec![toward(&legs[0])],
         FirstTarget::Nearest => {
             let a1 = wrap(legs[0].bearing(v, 0.0)).abs();
             let a2 = wrap(legs[1].bearing(v, 0.0)).abs();
-            vec![if a2 < a1 - 1e-9 { toward(&legs[1]) } else { toward(&legs[0]) }]
+            vec![if a2 < a1 - 1e-9 {
+                toward(&legs[1])
+            } else {
+                toward(&legs[0])
+            }]
         }
         FirstTarget::BestResponse => vec![1.0, -1.0],
     }
@@ -130,24 +143,44 @@ pub fn engage(legs: &[Leg; 2], v: f64, turn: f64, test: SurvivorTest) -> Outcome
         (Some(a), Some(b)) => Some(if a <= b { (0, a) } else { (1, b) }),
     };
     let Some((dead, t1)) = first else {
-        return Outcome { turn, first_kill: None, survivor: None, margin: v };
+        return Outcome {
+            turn,
+            first_kill: None,
+            survivor: None,
+            margin: v,
+        };
     };
     let other = 1 - dead;
     // A drone that is inside the safety circle before the first kill has won.
     if let Some(ts) = legs[other].safe_time(v)
         && ts < t1
     {
-        return Outcome { turn, first_kill: Some((dead, t1)), survivor: None, margin: v * (t1 - ts) };
+        return Outcome {
+            turn,
+            first_kill: Some((dead, t1)),
+            survivor: None,
+            margin: v * (t1 - ts),
+        };
     }
     // The same sweep kills both (they share a bearing, up to root tolerance).
     if kills[other].is_some_and(|t| t - t1 < 1e-9) {
-        return Outcome { turn, first_kill: Some((dead, t1)), survivor: None, margin: -v };
+        return Outcome {
+            turn,
+            first_kill: Some((dead, t1)),
+            survivor: None,
+            margin: -v,
+        };
     }
     let p = legs[other].position(v, t1);
     let d = p.norm();
     let alpha = wrap(p.y.atan2(p.x) - turn * t1);
     let margin = survivable_radius(test, v, alpha, turn) - d;
-    Outcome { turn, first_kill: Some((dead, t1)), survivor: Some((d, alpha)), margin }
+    Outcome {
+        turn,
+        first_kill: Some((dead, t1)),
+        survivor: Some((d, alpha)),
+        margin,
+    }
 }
 
 /// The drones' margin against the turret's best reply allowed by `rule`.
@@ -169,13 +202,20 @@ mod tests {
         assert!((leg.kill_time(1.0, -1.0).unwrap() - (2.0 * PI - 1.0)).abs() < 1e-10);
         assert!((leg.safe_time(1.0).unwrap() - 9.0).abs() < 1e-12);
         // Close enough to dive in before the aim arrives.
-        assert!(Leg::from_polar(1.5, 1.0, 1.0 + PI).kill_time(1.0, 1.0).is_none());
+        assert!(
+            Leg::from_polar(1.5, 1.0, 1.0 + PI)
+                .kill_time(1.0, 1.0)
+                .is_none()
+        );
     }
 
     #[test]
     fn sweep_kills_the_drone_in_the_way() {
         // Drone 2 sits between the aim and drone 1: the sweep kills it first.
-        let legs = [Leg::from_polar(10.0, 1.0, 1.0 + PI), Leg::from_polar(10.0, 0.5, 0.5 + PI)];
+        let legs = [
+            Leg::from_polar(10.0, 1.0, 1.0 + PI),
+            Leg::from_polar(10.0, 0.5, 0.5 + PI),
+        ];
         let o = engage(&legs, 1.0, 1.0, SurvivorTest::Radial);
         assert_eq!(o.first_kill.map(|k| k.0), Some(1));
     }
@@ -186,7 +226,10 @@ mod tests {
         // directly behind, at distance r - pi/2, and needs r - pi/2 <= 1 + pi.
         let r_star = 1.0 + 1.5 * PI;
         for (r, win) in [(r_star - 1e-3, true), (r_star + 1e-3, false)] {
-            let legs = [Leg::from_polar(r, PI / 2.0, -PI / 2.0), Leg::from_polar(r, -PI / 2.0, PI / 2.0)];
+            let legs = [
+                Leg::from_polar(r, PI / 2.0, -PI / 2.0),
+                Leg::from_polar(r, -PI / 2.0, PI / 2.0),
+            ];
             let m = drones_margin(&legs, 1.0, FirstTarget::BestResponse, SurvivorTest::Radial);
             assert_eq!(m > 0.0, win, "r = {r}, margin {m}");
         }

@@ -50,8 +50,7 @@ pub fn involute_parameter(gap: f64) -> f64 {
         return 0.0;
     }
     // g - atan g is increasing and lies in [g - pi/2, g], so g is in [gap, gap + pi/2].
-    find_root(&|g| g - g.atan() - gap, gap, gap + FRAC_PI_2, 1e-14)
-        .expect("g - atan g is monotone")
+    find_root(&|g| g - g.atan() - gap, gap, gap + FRAC_PI_2, 1e-14).expect("g - atan g is monotone")
 }
 
 /// Distance from the turret of the involute point whose gap to the aim is `gap`.

@@ -17,7 +17,7 @@
 
 pub mod engagement;
 pub mod escape;
-pub mod search;
-pub mod strategies;
 pub mod optimiser;
 pub mod replay;
+pub mod search;
+pub mod strategies;

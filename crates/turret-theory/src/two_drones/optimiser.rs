@@ -40,7 +40,11 @@ pub fn general_legs(alpha1: f64, r: f64, x: &[f64]) -> [Leg; 2] {
 pub fn params_of(alpha1: f64, legs: &[Leg; 2], v: f64) -> Vec<f64> {
     let s = if alpha1 < 0.0 { -1.0 } else { 1.0 };
     let a2 = legs[1].bearing(v, 0.0);
-    vec![s * wrap(legs[0].heading - alpha1 - PI), s * wrap(a2), s * wrap(legs[1].heading - a2 - PI)]
+    vec![
+        s * wrap(legs[0].heading - alpha1 - PI),
+        s * wrap(a2),
+        s * wrap(legs[1].heading - a2 - PI),
+    ]
 }
 
 fn r_max_for(rd: &Readings, alpha1: f64, x: &[f64], turns: Option<f64>) -> f64 {
@@ -73,7 +77,11 @@ pub fn general_optimum(rd: &Readings, alpha1: f64, reaction: Reaction) -> (f64, 
             // Drone 2's start serves every turn; the headings may differ per
             // turn. Nelder-Mead over [a2, (h1, h2) for each turn] maximises
             // the worst turn's r_max.
-            let n = if rd.first_target == FirstTarget::BestResponse { 2 } else { 1 };
+            let n = if rd.first_target == FirstTarget::BestResponse {
+                2
+            } else {
+                1
+            };
             let unpack = |y: &[f64], k: usize| [y[1 + 2 * k], y[0], y[2 + 2 * k]];
             let f = |y: &[f64]| {
                 let turns = see_turn_options(rd, alpha1, y[0]);
@@ -114,7 +122,11 @@ pub fn general_optimum(rd: &Readings, alpha1: f64, reaction: Reaction) -> (f64, 
 fn see_turn_options(rd: &Readings, alpha1: f64, drone2_start: f64) -> Vec<f64> {
     match rd.first_target {
         FirstTarget::BestResponse => vec![1.0, -1.0],
-        rule => turret_options(rule, &general_legs(alpha1, rd.r_hi, &[0.0, drone2_start, 0.0]), rd.v),
+        rule => turret_options(
+            rule,
+            &general_legs(alpha1, rd.r_hi, &[0.0, drone2_start, 0.0]),
+            rd.v,
+        ),
     }
 }
 
@@ -155,7 +167,10 @@ mod tests {
 
     #[test]
     fn general_optimum_dominates_the_families() {
-        let rd = Readings { first_target: FirstTarget::Nearest, ..Readings::default() };
+        let rd = Readings {
+            first_target: FirstTarget::Nearest,
+            ..Readings::default()
+        };
         for &a in &[1.0, 2.0] {
             let (g, _) = general_optimum(&rd, a, Reaction::Fixed);
             for f in Family::ALL {
@@ -170,8 +185,14 @@ mod tests {
     /// nearest-first value (they mirror their plan to the turn).
     #[test]
     fn seeing_the_turn_recovers_the_nearest_first_value() {
-        let br = Readings { first_target: FirstTarget::BestResponse, ..Readings::default() };
-        let near = Readings { first_target: FirstTarget::Nearest, ..Readings::default() };
+        let br = Readings {
+            first_target: FirstTarget::BestResponse,
+            ..Readings::default()
+        };
+        let near = Readings {
+            first_target: FirstTarget::Nearest,
+            ..Readings::default()
+        };
         let a = 1.0;
         let (fixed, _) = general_optimum(&br, a, Reaction::Fixed);
         let (see, _) = general_optimum(&br, a, Reaction::SeeTurn);

@@ -40,7 +40,10 @@ struct Tracker {
 impl Tracker {
     fn new(p: Vector2<f64>, aim: f64, turn: f64) -> Self {
         let bearing = p.y.atan2(p.x);
-        Self { gap: (turn * (bearing - aim)).rem_euclid(2.0 * PI), bearing }
+        Self {
+            gap: (turn * (bearing - aim)).rem_euclid(2.0 * PI),
+            bearing,
+        }
     }
     /// Advance by one step in which the aim turned `dt` in direction `turn`.
     fn step(&mut self, p: Vector2<f64>, turn: f64, dt: f64) -> bool {
@@ -62,14 +65,29 @@ fn escape_heading(p: Vector2<f64>, v: f64, side: f64, test: SurvivorTest) -> f64
 
 /// Replay against a turret whose first turn is `turn`; `chase` picks the
 /// survivor-phase direction (+1 / -1 relative to the short way, see `replay`).
-fn replay_one(legs: &[Leg; 2], v: f64, turn: f64, test: SurvivorTest, dt: f64, long_way: bool, every: usize) -> Replay {
+fn replay_one(
+    legs: &[Leg; 2],
+    v: f64,
+    turn: f64,
+    test: SurvivorTest,
+    dt: f64,
+    long_way: bool,
+    every: usize,
+) -> Replay {
     let mut frames = vec![];
     let mut deaths = vec![];
     let mut alive = [true, true];
-    let mut trackers = [Tracker::new(legs[0].start, 0.0, turn), Tracker::new(legs[1].start, 0.0, turn)];
+    let mut trackers = [
+        Tracker::new(legs[0].start, 0.0, turn),
+        Tracker::new(legs[1].start, 0.0, turn),
+    ];
     let (mut t, mut aim, mut k) = (0.0, 0.0, 0usize);
     let record = |frames: &mut Vec<Frame>, t: f64, aim: f64, pos: [Option<Vector2<f64>>; 2]| {
-        frames.push(Frame { t, aim, drones: pos });
+        frames.push(Frame {
+            t,
+            aim,
+            drones: pos,
+        });
     };
     let t_max = 6.0 * PI;
     // A tangent leg only grazes the safety circle; sampled every v dt its
@@ -80,10 +98,22 @@ fn replay_one(legs: &[Leg; 2], v: f64, turn: f64, test: SurvivorTest, dt: f64, l
     while t < t_max {
         let pos = [legs[0].position(v, t), legs[1].position(v, t)];
         if k % every == 0 {
-            record(&mut frames, t, aim, [Some(pos[0]).filter(|_| alive[0]), Some(pos[1]).filter(|_| alive[1])]);
+            record(
+                &mut frames,
+                t,
+                aim,
+                [
+                    Some(pos[0]).filter(|_| alive[0]),
+                    Some(pos[1]).filter(|_| alive[1]),
+                ],
+            );
         }
         if (0..2).any(|i| alive[i] && pos[i].norm() <= safe) {
-            return Replay { drones_win: true, deaths, frames };
+            return Replay {
+                drones_win: true,
+                deaths,
+                frames,
+            };
         }
         t += dt;
         aim += turn * dt;
@@ -95,7 +125,11 @@ fn replay_one(legs: &[Leg; 2], v: f64, turn: f64, test: SurvivorTest, dt: f64, l
             }
         }
         if !alive[0] && !alive[1] {
-            return Replay { drones_win: false, deaths, frames };
+            return Replay {
+                drones_win: false,
+                deaths,
+                frames,
+            };
         }
         if let Some(i) = (0..2).find(|&i| alive[i] && !(alive[0] && alive[1])) {
             survivor = Some((i, legs[i].position(v, t)));
@@ -103,7 +137,11 @@ fn replay_one(legs: &[Leg; 2], v: f64, turn: f64, test: SurvivorTest, dt: f64, l
         }
     }
     let Some((i, mut p)) = survivor else {
-        return Replay { drones_win: false, deaths, frames };
+        return Replay {
+            drones_win: false,
+            deaths,
+            frames,
+        };
     };
     // Phase 2: the turret picks its chase direction, the survivor flees.
     let alpha = wrap(p.y.atan2(p.x) - aim);
@@ -123,7 +161,11 @@ fn replay_one(legs: &[Leg; 2], v: f64, turn: f64, test: SurvivorTest, dt: f64, l
             record(&mut frames, t, aim, pos);
         }
         if p.norm() <= safe {
-            return Replay { drones_win: true, deaths, frames };
+            return Replay {
+                drones_win: true,
+                deaths,
+                frames,
+            };
         }
         p += step;
         t += dt;
@@ -131,17 +173,36 @@ fn replay_one(legs: &[Leg; 2], v: f64, turn: f64, test: SurvivorTest, dt: f64, l
         k += 1;
         if tracker.step(p, chase, dt) {
             deaths.push((i, t));
-            return Replay { drones_win: false, deaths, frames };
+            return Replay {
+                drones_win: false,
+                deaths,
+                frames,
+            };
         }
     }
-    Replay { drones_win: false, deaths, frames }
+    Replay {
+        drones_win: false,
+        deaths,
+        frames,
+    }
 }
 
 /// Replay every turret choice allowed by `rule` (and, for the reacting
 /// survivor, both chase directions); the drones win only if they win all.
 /// Returns the first losing replay, or the last winning one.
-pub fn replay(legs: &[Leg; 2], v: f64, rule: FirstTarget, test: SurvivorTest, dt: f64, every: usize) -> Replay {
-    let chases: &[bool] = if test == SurvivorTest::InvoluteOneWay { &[false] } else { &[false, true] };
+pub fn replay(
+    legs: &[Leg; 2],
+    v: f64,
+    rule: FirstTarget,
+    test: SurvivorTest,
+    dt: f64,
+    every: usize,
+) -> Replay {
+    let chases: &[bool] = if test == SurvivorTest::InvoluteOneWay {
+        &[false]
+    } else {
+        &[false, true]
+    };
     let mut last = None;
     for turn in turret_options(rule, legs, v) {
         for &long_way in chases {
@@ -164,17 +225,30 @@ mod tests {
     /// r_max, with the optimal parameters held fixed.
     fn flips(fam: Family, rd: &Readings, alpha1: f64) {
         let o = fam.optimum(rd, alpha1);
-        let test = if fam == Family::Radial { SurvivorTest::Radial } else { rd.survivor };
+        let test = if fam == Family::Radial {
+            SurvivorTest::Radial
+        } else {
+            rd.survivor
+        };
         for (scale, win) in [(1.0 - 2e-3, true), (1.0 + 2e-3, false)] {
             let legs = fam.legs(rd, alpha1, o.r_max * scale, &o.x);
             let r = replay(&legs, rd.v, rd.first_target, test, 2e-4, usize::MAX);
-            assert_eq!(r.drones_win, win, "{fam:?} alpha1 {alpha1} r {} deaths {:?}", o.r_max * scale, r.deaths);
+            assert_eq!(
+                r.drones_win,
+                win,
+                "{fam:?} alpha1 {alpha1} r {} deaths {:?}",
+                o.r_max * scale,
+                r.deaths
+            );
         }
     }
 
     #[test]
     fn replay_flips_at_r_max_radial_and_hybrid() {
-        let rd = Readings { first_target: FirstTarget::Nearest, ..Readings::default() };
+        let rd = Readings {
+            first_target: FirstTarget::Nearest,
+            ..Readings::default()
+        };
         flips(Family::Radial, &rd, 1.0);
         flips(Family::Radial, &rd, 2.0);
         flips(Family::Hybrid, &rd, 1.0);
@@ -182,7 +256,10 @@ mod tests {
 
     #[test]
     fn replay_flips_at_r_max_tangent_and_transition() {
-        let rd = Readings { first_target: FirstTarget::Nearest, ..Readings::default() };
+        let rd = Readings {
+            first_target: FirstTarget::Nearest,
+            ..Readings::default()
+        };
         flips(Family::TangentFreeLeg, &rd, std::f64::consts::FRAC_PI_2);
         flips(Family::TangentFreeLeg, &rd, 2.0);
         flips(Family::Transition, &rd, 1.45);

@@ -78,7 +78,11 @@ pub fn nelder_mead(
         .run()
     {
         Ok(res) => {
-            let x = res.state().get_best_param().cloned().unwrap_or_else(|| x0.to_vec());
+            let x = res
+                .state()
+                .get_best_param()
+                .cloned()
+                .unwrap_or_else(|| x0.to_vec());
             let fx = f(&x);
             (x, fx)
         }
@@ -120,7 +124,13 @@ mod tests {
         assert!((r - 2f64.sqrt()).abs() < 1e-9);
         let (x, _) = minimise_1d(&|x| (x - 0.3).powi(2), -1.0, 1.0, 1e-9);
         assert!((x - 0.3).abs() < 1e-6);
-        let (p, _) = nelder_mead(&|p| (p[0] - 1.0).powi(2) + (p[1] + 2.0).powi(2), &[0.0, 0.0], 0.5, 500, 1e-12);
+        let (p, _) = nelder_mead(
+            &|p| (p[0] - 1.0).powi(2) + (p[1] + 2.0).powi(2),
+            &[0.0, 0.0],
+            0.5,
+            500,
+            1e-12,
+        );
         assert!((p[0] - 1.0).abs() < 1e-4 && (p[1] + 2.0).abs() < 1e-4);
     }
 
@@ -130,7 +140,15 @@ mod tests {
         assert!((r - 3.0).abs() < 1e-9);
         assert!(largest_winning_radius(&|r| r - 3.0, 1.0, 10.0).is_none());
         // A win band above a loss band: the upper crossing is the answer.
-        let m = |r: f64| if r < 2.0 { 1.0 } else if r < 4.0 { -1.0 } else { 6.0 - r };
+        let m = |r: f64| {
+            if r < 2.0 {
+                1.0
+            } else if r < 4.0 {
+                -1.0
+            } else {
+                6.0 - r
+            }
+        };
         assert!((largest_winning_radius(&m, 1.0, 10.0).unwrap() - 6.0).abs() < 1e-9);
     }
 }

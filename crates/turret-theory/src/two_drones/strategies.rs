@@ -46,7 +46,12 @@ pub struct Readings {
 
 impl Default for Readings {
     fn default() -> Self {
-        Self { v: 1.0, first_target: FirstTarget::Drone1, survivor: SurvivorTest::Involute, r_hi: 12.0 }
+        Self {
+            v: 1.0,
+            first_target: FirstTarget::Drone1,
+            survivor: SurvivorTest::Involute,
+            r_hi: 12.0,
+        }
     }
 }
 
@@ -71,7 +76,11 @@ fn sigma(alpha1: f64) -> f64 {
 /// 1 below pi/2, its mirror image -alpha1 from pi/2 on (paper Sec. II-C).
 pub fn paper_drone2_start(alpha1: f64) -> f64 {
     let s = sigma(alpha1);
-    if alpha1.abs() < FRAC_PI_2 { wrap(alpha1 + s * PI) } else { -alpha1 }
+    if alpha1.abs() < FRAC_PI_2 {
+        wrap(alpha1 + s * PI)
+    } else {
+        -alpha1
+    }
 }
 
 /// Heading from a start bearing to the tangent point on side `side` (+1 CCW).
@@ -127,8 +136,13 @@ pub fn continued_involute_r_max(v: f64, alpha1: f64) -> f64 {
 }
 
 impl Family {
-    pub const ALL: [Family; 5] =
-        [Family::Radial, Family::Tangent, Family::TangentFreeLeg, Family::Hybrid, Family::Transition];
+    pub const ALL: [Family; 5] = [
+        Family::Radial,
+        Family::Tangent,
+        Family::TangentFreeLeg,
+        Family::Hybrid,
+        Family::Transition,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -141,7 +155,11 @@ impl Family {
     }
 
     fn survivor(self, rd: &Readings) -> SurvivorTest {
-        if self == Family::Radial { SurvivorTest::Radial } else { rd.survivor }
+        if self == Family::Radial {
+            SurvivorTest::Radial
+        } else {
+            rd.survivor
+        }
     }
 
     /// The two first legs for start radius r and free parameters x.
@@ -151,7 +169,10 @@ impl Family {
         match self {
             Family::Radial => {
                 let a2 = paper_drone2_start(alpha1);
-                [Leg::from_polar(r, alpha1, inward(alpha1)), Leg::from_polar(r, a2, inward(a2))]
+                [
+                    Leg::from_polar(r, alpha1, inward(alpha1)),
+                    Leg::from_polar(r, a2, inward(a2)),
+                ]
             }
             Family::Tangent => {
                 let a2 = paper_drone2_start(alpha1);
@@ -185,7 +206,8 @@ impl Family {
     /// r_max for fixed free parameters (v if the drones lose everywhere).
     pub fn r_max_at(self, rd: &Readings, alpha1: f64, x: &[f64]) -> f64 {
         let test = self.survivor(rd);
-        let margin = |r: f64| drones_margin(&self.legs(rd, alpha1, r, x), rd.v, rd.first_target, test);
+        let margin =
+            |r: f64| drones_margin(&self.legs(rd, alpha1, r, x), rd.v, rd.first_target, test);
         largest_winning_radius(&margin, rd.v, rd.r_hi).unwrap_or(rd.v)
     }
 
@@ -197,8 +219,12 @@ impl Family {
                 // Coarse look for the basin, then Brent's minimiser inside it.
                 let neg = |o: f64| -self.r_max_at(rd, alpha1, &[o]);
                 let n = 24;
-                let grid: Vec<f64> = (0..=n).map(|k| -FRAC_PI_2 + PI * k as f64 / n as f64).collect();
-                let k = (0..=n).min_by(|&i, &j| neg(grid[i]).total_cmp(&neg(grid[j]))).unwrap();
+                let grid: Vec<f64> = (0..=n)
+                    .map(|k| -FRAC_PI_2 + PI * k as f64 / n as f64)
+                    .collect();
+                let k = (0..=n)
+                    .min_by(|&i, &j| neg(grid[i]).total_cmp(&neg(grid[j])))
+                    .unwrap();
                 let h = PI / n as f64;
                 let (o, _) = minimise_1d(&neg, grid[k] - h, grid[k] + h, 1e-9);
                 vec![if neg(o) <= neg(grid[k]) { o } else { grid[k] }]
@@ -265,7 +291,11 @@ mod tests {
         for &a in &[0.3, 1.0, FRAC_PI_2, 2.0, 2.8] {
             let cover = if a < FRAC_PI_2 { PI + a } else { 2.0 * PI - a };
             let o = Family::Radial.optimum(&rd(), a);
-            assert!((o.r_max - (1.0 + cover)).abs() < 1e-7, "alpha1 {a}: {}", o.r_max);
+            assert!(
+                (o.r_max - (1.0 + cover)).abs() < 1e-7,
+                "alpha1 {a}: {}",
+                o.r_max
+            );
         }
         let best = Family::Radial.optimum(&rd(), FRAC_PI_2).r_max;
         assert!((best - (1.0 + 1.5 * PI)).abs() < 1e-7);
@@ -273,7 +303,12 @@ mod tests {
 
     #[test]
     fn families_are_mirror_symmetric() {
-        for fam in [Family::Radial, Family::Tangent, Family::Hybrid, Family::TangentFreeLeg] {
+        for fam in [
+            Family::Radial,
+            Family::Tangent,
+            Family::Hybrid,
+            Family::TangentFreeLeg,
+        ] {
             for &a in &[0.7, 1.3, 2.2] {
                 let p = fam.optimum(&rd(), a).r_max;
                 let m = fam.optimum(&rd(), -a).r_max;
@@ -288,7 +323,11 @@ mod tests {
         for &a in &[0.2, 0.8, 1.2, 1.4] {
             let closed = hybrid_r_max_closed_form(a, 1.0, r);
             let o = Family::Hybrid.optimum(&rd(), a);
-            assert!((o.r_max - closed).abs() < 1e-6, "alpha1 {a}: {} vs {closed}", o.r_max);
+            assert!(
+                (o.r_max - closed).abs() < 1e-6,
+                "alpha1 {a}: {} vs {closed}",
+                o.r_max
+            );
         }
     }
 
@@ -307,7 +346,10 @@ mod tests {
     #[test]
     fn transition_optimum_puts_drone2_behind_the_aim() {
         use crate::two_drones::engagement::engage;
-        let rd = Readings { first_target: FirstTarget::Nearest, ..Readings::default() };
+        let rd = Readings {
+            first_target: FirstTarget::Nearest,
+            ..Readings::default()
+        };
         let o = Family::Transition.optimum(&rd, 1.45);
         let legs = Family::Transition.legs(&rd, 1.45, o.r_max, &o.x);
         let out = engage(&legs, 1.0, 1.0, SurvivorTest::Involute);
@@ -331,7 +373,10 @@ mod tests {
     /// transition family reaches it from alpha1 ~ 1.46 on.
     #[test]
     fn tangent_family_equals_the_continued_involute() {
-        let rd = Readings { first_target: FirstTarget::Nearest, ..Readings::default() };
+        let rd = Readings {
+            first_target: FirstTarget::Nearest,
+            ..Readings::default()
+        };
         for &(fam, a) in &[
             (Family::Transition, 1.5),
             (Family::TangentFreeLeg, FRAC_PI_2),

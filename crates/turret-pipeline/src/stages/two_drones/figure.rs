@@ -37,13 +37,19 @@ impl RMaxFigure {
             .enumerate()
             .map(|(k, f)| (*f, rows.iter().map(|r| (r.alpha1, r.family[k])).collect()))
             .collect();
-        let general = rows.iter().filter_map(|r| r.general.as_ref().map(|g| (r.alpha1, g.0))).collect();
+        let general = rows
+            .iter()
+            .filter_map(|r| r.general.as_ref().map(|g| (r.alpha1, g.0)))
+            .collect();
         RMaxFigure {
             curves,
             general,
             limit,
             peak: (peak.alpha1, peak.r_max / p.v),
-            caption: format!("Two drones: r_max / v against alpha1 (first target: {:?})", p.first_target),
+            caption: format!(
+                "Two drones: r_max / v against alpha1 (first target: {:?})",
+                p.first_target
+            ),
         }
     }
 }
@@ -73,22 +79,40 @@ impl Figure for RMaxFigure {
                 .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))
                 .map_err(plot_err)?
                 .label(f.name())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
         }
         chart
-            .draw_series(self.general.iter().map(|&(a, r)| Circle::new((a, r), 2, BLACK.stroke_width(1))))
+            .draw_series(
+                self.general
+                    .iter()
+                    .map(|&(a, r)| Circle::new((a, r), 2, BLACK.stroke_width(1))),
+            )
             .map_err(plot_err)?
             .label("general optimiser")
             .legend(|(x, y)| Circle::new((x + 10, y), 2, BLACK.stroke_width(1)));
         chart
-            .draw_series(DashedLineSeries::new([(self.limit, 1.0), (self.limit, 7.0)], 6, 5, RED.stroke_width(1)))
+            .draw_series(DashedLineSeries::new(
+                [(self.limit, 1.0), (self.limit, 7.0)],
+                6,
+                5,
+                RED.stroke_width(1),
+            ))
             .map_err(plot_err)?
             .label(format!("hybrid limit {:.4}", self.limit))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
         chart
-            .draw_series(std::iter::once(TriangleMarker::new(self.peak, 7, BLUE.filled())))
+            .draw_series(std::iter::once(TriangleMarker::new(
+                self.peak,
+                7,
+                BLUE.filled(),
+            )))
             .map_err(plot_err)?
-            .label(format!("transition max {:.4} at {:.4}", self.peak.1, self.peak.0))
+            .label(format!(
+                "transition max {:.4} at {:.4}",
+                self.peak.1, self.peak.0
+            ))
             .legend(|(x, y)| TriangleMarker::new((x + 10, y), 5, BLUE.filled()));
         chart
             .configure_series_labels()
@@ -143,7 +167,12 @@ impl PathsFigure {
                 let t1 = e.at.deaths.iter().find(|d| d.0 == 0).map(|d| d.1);
                 let s = e.legs[0].start;
                 Panel {
-                    title: format!("alpha1 = {}: {} (r_max = {:.4} v)", e.alpha1, e.family.name(), e.r_max / p.v),
+                    title: format!(
+                        "alpha1 = {}: {} (r_max = {:.4} v)",
+                        e.alpha1,
+                        e.family.name(),
+                        e.r_max / p.v
+                    ),
                     color: family_color(e.family),
                     v: p.v,
                     paths,
@@ -174,28 +203,67 @@ impl Figure for PathsFigure {
                 .y_label_area_size(30)
                 .build_cartesian_2d(-e..e, -e..e)
                 .map_err(plot_err)?;
-            chart.configure_mesh().label_style((FONT_FAMILY, 11)).light_line_style(WHITE).draw().map_err(plot_err)?;
-            let circle = |c: (f64, f64), r: f64| (0..=180).map(move |k| {
-                let a = 2.0 * PI * k as f64 / 180.0;
-                (c.0 + r * a.cos(), c.1 + r * a.sin())
-            });
-            chart.draw_series(LineSeries::new(circle((0.0, 0.0), panel.v), BLACK.stroke_width(2))).map_err(plot_err)?;
+            chart
+                .configure_mesh()
+                .label_style((FONT_FAMILY, 11))
+                .light_line_style(WHITE)
+                .draw()
+                .map_err(plot_err)?;
+            let circle = |c: (f64, f64), r: f64| {
+                (0..=180).map(move |k| {
+                    let a = 2.0 * PI * k as f64 / 180.0;
+                    (c.0 + r * a.cos(), c.1 + r * a.sin())
+                })
+            };
+            chart
+                .draw_series(LineSeries::new(
+                    circle((0.0, 0.0), panel.v),
+                    BLACK.stroke_width(2),
+                ))
+                .map_err(plot_err)?;
             if let Some((c, r)) = panel.stay_alive {
-                chart.draw_series(LineSeries::new(circle(c, r), RGBColor(180, 180, 180).stroke_width(1))).map_err(plot_err)?;
+                chart
+                    .draw_series(LineSeries::new(
+                        circle(c, r),
+                        RGBColor(180, 180, 180).stroke_width(1),
+                    ))
+                    .map_err(plot_err)?;
             }
             chart
-                .draw_series(DashedLineSeries::new([(0.0, 0.0), (e, 0.0)], 6, 5, BLACK.stroke_width(1)))
+                .draw_series(DashedLineSeries::new(
+                    [(0.0, 0.0), (e, 0.0)],
+                    6,
+                    5,
+                    BLACK.stroke_width(1),
+                ))
                 .map_err(plot_err)?;
             for (i, path) in panel.paths.iter().enumerate() {
-                let c = if i == 0 { panel.color } else { RGBColor(60, 60, 60) };
-                chart.draw_series(LineSeries::new(path.iter().copied(), c.stroke_width(2))).map_err(plot_err)?;
+                let c = if i == 0 {
+                    panel.color
+                } else {
+                    RGBColor(60, 60, 60)
+                };
+                chart
+                    .draw_series(LineSeries::new(path.iter().copied(), c.stroke_width(2)))
+                    .map_err(plot_err)?;
                 if let Some(&s) = path.first() {
                     chart
-                        .draw_series(std::iter::once(Text::new(format!("{}", i + 1), s, (FONT_FAMILY, 14).into_font().color(&c))))
+                        .draw_series(std::iter::once(Text::new(
+                            format!("{}", i + 1),
+                            s,
+                            (FONT_FAMILY, 14).into_font().color(&c),
+                        )))
                         .map_err(plot_err)?;
                 }
             }
-            chart.draw_series(panel.deaths.iter().map(|&d| Cross::new(d, 6, RED.stroke_width(2)))).map_err(plot_err)?;
+            chart
+                .draw_series(
+                    panel
+                        .deaths
+                        .iter()
+                        .map(|&d| Cross::new(d, 6, RED.stroke_width(2))),
+                )
+                .map_err(plot_err)?;
         }
         Ok(())
     }

@@ -8,8 +8,8 @@ use std::f64::consts::PI;
 use rerun::{Color, LineStrips2D, Points2D, Scalars, TextLog};
 use turret_theory::two_drones::strategies::{Family, Readings};
 
-use super::{Engagement, Params, RMaxRow};
 use super::figure::family_color;
+use super::{Engagement, Params, RMaxRow};
 use crate::prelude::*;
 
 fn color(c: plotters::style::RGBColor) -> Color {
@@ -36,7 +36,10 @@ pub(super) fn record(
     for r in rows {
         rec.set_time_sequence("alpha1_mrad", (r.alpha1 * 1000.0).round() as i64);
         for (k, f) in Family::ALL.iter().enumerate() {
-            rec.log(format!("fig5_r_max/{}", f.name()), &Scalars::single(r.family[k]))?;
+            rec.log(
+                format!("fig5_r_max/{}", f.name()),
+                &Scalars::single(r.family[k]),
+            )?;
         }
         if let Some((g, _)) = &r.general {
             rec.log("fig5_r_max/general", &Scalars::single(*g))?;
@@ -52,13 +55,20 @@ pub(super) fn record(
         )?;
         rec.log_static(
             format!("{base}/strategy"),
-            &TextLog::new(format!("{} at alpha1 = {}, r = r_max (1 - {}) = {:.4}", e.family.name(), e.alpha1, p.replay_rel, e.r_max * (1.0 - p.replay_rel))),
+            &TextLog::new(format!(
+                "{} at alpha1 = {}, r = r_max (1 - {}) = {:.4}",
+                e.family.name(),
+                e.alpha1,
+                p.replay_rel,
+                e.r_max * (1.0 - p.replay_rel)
+            )),
         )?;
         let s = e.legs[0].start;
         if let Some(&(_, t1)) = e.at.deaths.iter().find(|d| d.0 == 0) {
             rec.log_static(
                 format!("{base}/stay_alive_circle"),
-                &LineStrips2D::new([circle(s.x, s.y, p.v * t1)]).with_colors([Color::from_rgb(180, 180, 180)]),
+                &LineStrips2D::new([circle(s.x, s.y, p.v * t1)])
+                    .with_colors([Color::from_rgb(180, 180, 180)]),
             )?;
         }
         let ray = 1.1 * e.r_max;
@@ -67,21 +77,39 @@ pub(super) fn record(
             rec.set_duration_secs("time", f.t);
             rec.log(
                 format!("{base}/aim"),
-                &LineStrips2D::new([[[0.0f32, 0.0], [(ray * f.aim.cos()) as f32, (ray * f.aim.sin()) as f32]]])
-                    .with_colors([Color::from_rgb(200, 30, 30)]),
+                &LineStrips2D::new([[
+                    [0.0f32, 0.0],
+                    [(ray * f.aim.cos()) as f32, (ray * f.aim.sin()) as f32],
+                ]])
+                .with_colors([Color::from_rgb(200, 30, 30)]),
             )?;
             for (i, (path, d)) in paths.iter_mut().zip(f.drones.iter()).enumerate() {
                 if let Some(q) = d {
                     path.push([q.x as f32, q.y as f32]);
-                    let col = if i == 0 { c } else { Color::from_rgb(60, 60, 60) };
-                    rec.log(format!("{base}/drone{}", i + 1), &Points2D::new([[q.x as f32, q.y as f32]]).with_colors([col]).with_radii([0.08 * p.v as f32]))?;
-                    rec.log(format!("{base}/path{}", i + 1), &LineStrips2D::new([path.clone()]).with_colors([col]))?;
+                    let col = if i == 0 {
+                        c
+                    } else {
+                        Color::from_rgb(60, 60, 60)
+                    };
+                    rec.log(
+                        format!("{base}/drone{}", i + 1),
+                        &Points2D::new([[q.x as f32, q.y as f32]])
+                            .with_colors([col])
+                            .with_radii([0.08 * p.v as f32]),
+                    )?;
+                    rec.log(
+                        format!("{base}/path{}", i + 1),
+                        &LineStrips2D::new([path.clone()]).with_colors([col]),
+                    )?;
                 }
             }
         }
         for &(i, t) in &e.at.deaths {
             rec.set_duration_secs("time", t);
-            rec.log(format!("{base}/events"), &TextLog::new(format!("drone {} destroyed at t = {t:.3}", i + 1)))?;
+            rec.log(
+                format!("{base}/events"),
+                &TextLog::new(format!("drone {} destroyed at t = {t:.3}", i + 1)),
+            )?;
             rec.log(format!("{base}/drone{}", i + 1), &rerun::Clear::flat())?;
         }
         rec.reset_time();

@@ -1,7 +1,11 @@
 use super::*;
 
 fn quick_params() -> Params {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../pipelines/two-drones.toml")).unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../pipelines/two-drones.toml"
+    ))
+    .unwrap();
     let doc: toml::Table = toml::from_str(&text).unwrap();
     let mut params = doc["params"].as_table().unwrap().clone();
     for (k, v) in doc["profiles"]["quick"].as_table().unwrap() {
