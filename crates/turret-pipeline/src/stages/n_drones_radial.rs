@@ -136,6 +136,11 @@ fn write_tables(
     Ok(())
 }
 
+/// The smallest power of ten at or above `x` (for x > 0).
+fn decade_bound(x: f64) -> f64 {
+    if x > 0.0 { 10f64.powf(x.log10().ceil()) } else { 0.0 }
+}
+
 /// Largest |formula - run| over the rows of one spacing and (optionally) turret.
 fn max_error(rows: &[SpacingRow], spacing: &str, turret: Option<&str>) -> f64 {
     rows.iter()
@@ -169,15 +174,25 @@ fn report_claims(p: &Params, ctx: &mut StageContext, trials: &[Trial], spacings:
 
     let max_dev = lp.iter().map(|r| r.max_angle_deviation).fold(0.0, f64::max);
     let max_face = lp.iter().map(|r| r.face_width).fold(0.0, f64::max);
-    let best = lp.iter().all(|r| r.max_angle_deviation <= p.lp_angle_match && r.face_width <= p.lp_unique_width);
-    let failing: Vec<String> = lp
-        .iter()
-        .filter(|r| !(r.max_angle_deviation <= p.lp_angle_match && r.face_width <= p.lp_unique_width))
-        .map(|r| r.n.to_string())
-        .collect();
+    // Unique: the near-optimal set is narrow and shrinks with the slack
+    // (by 10x for a 10x smaller slack around a vertex; allow down to 5x).
+    let is_doubling = |r: &LpRow| {
+        r.max_angle_deviation <= p.lp_angle_match
+            && r.face_width <= p.lp_unique_width
+            && r.face_width_tenth_slack <= 0.2 * r.face_width
+    };
+    let best = lp.iter().all(is_doubling);
+    let failing: Vec<String> = lp.iter().filter(|r| !is_doubling(r)).map(|r| r.n.to_string()).collect();
+    // Solver-accuracy numbers are shown as a power-of-ten bound, so the
+    // ledger does not churn on last-digit noise.
     let mut detail = format!(
-        "n = 1..{}: LP angles within {max_dev:.1e} rad of the doubling spacing (match if <= {:e}); widest near-optimal face {max_face:.1e} rad at slack {:e} (unique if <= {:e})",
-        p.lp_n_max, p.lp_angle_match, p.lp_face_slack, p.lp_unique_width
+        "n = 1..{}: LP angles within {:e} rad of the doubling spacing (match if <= {:e}); widest near-optimal face below {:e} rad at slack {:e} (unique if <= {:e} and shrinking with the slack)",
+        p.lp_n_max,
+        decade_bound(max_dev),
+        p.lp_angle_match,
+        decade_bound(max_face),
+        p.lp_face_slack,
+        p.lp_unique_width
     );
     if !failing.is_empty() {
         detail += &format!("; not the doubling spacing for n = {}", failing.join(", "));

@@ -99,12 +99,16 @@ pub struct LpRow {
     pub doubling_angles: Vec<f64>,
     pub max_angle_deviation: f64,
     pub face_width: f64,
+    /// The same at a tenth of the slack: a single optimal vertex shrinks
+    /// its near-optimal set in proportion, a flat optimal face does not.
+    pub face_width_tenth_slack: f64,
 }
 
 pub fn lp_spacings(p: &Params) -> anyhow::Result<Vec<LpRow>> {
     (1..=p.lp_n_max)
         .map(|n| {
             let lp = best_spacing_lp(n, p.lp_face_slack).with_context(|| format!("best-spacing LP for n = {n}"))?;
+            let tenth = best_spacing_lp(n, p.lp_face_slack / 10.0).with_context(|| format!("best-spacing LP for n = {n}"))?;
             let doubling_angles = sorted_offsets(&doubling_spacing(n));
             let max_angle_deviation =
                 lp.angles.iter().zip(&doubling_angles).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
@@ -119,6 +123,7 @@ pub fn lp_spacings(p: &Params) -> anyhow::Result<Vec<LpRow>> {
                 doubling_angles,
                 max_angle_deviation,
                 face_width: lp.face_width,
+                face_width_tenth_slack: tenth.face_width,
             })
         })
         .collect()
@@ -267,5 +272,6 @@ pub fn lp_table(rows: &[LpRow]) -> anyhow::Result<DataFrame> {
         "doubling_angles" => rows.iter().map(|r| join(&r.doubling_angles)).collect::<Vec<_>>(),
         "max_angle_deviation" => rows.iter().map(|r| r.max_angle_deviation).collect::<Vec<_>>(),
         "face_width" => rows.iter().map(|r| r.face_width).collect::<Vec<_>>(),
+        "face_width_tenth_slack" => rows.iter().map(|r| r.face_width_tenth_slack).collect::<Vec<_>>(),
     )?)
 }
