@@ -7,6 +7,7 @@ use super::sweep::Row;
 use super::{Params, PointSet};
 use crate::prelude::*;
 use nalgebra::Vector3;
+use rerun::blueprint::{Grid, Spatial3DView, Tabs, TimeSeriesView};
 use turret_shp::voronoi::spherical_voronoi;
 
 fn f32s(v: &Vector3<f64>) -> [f32; 3] {
@@ -95,6 +96,33 @@ pub fn record(p: &Params, ctx: &mut StageContext, rows: &[Row]) -> anyhow::Resul
             &rerun::LineStrips3D::new([path_strip(&r.points, &r.shp.order)]).with_colors([blue]).with_radii([0.004f32]),
         )?;
     }
-    let _ = PointSet::Fibonacci;
-    Ok(())
+    blueprint(p, ctx)
+}
+
+/// One 3D view per point set for Fig. 7 (cells) and Fig. 8 (paths), and the
+/// lengths against n.
+fn blueprint(p: &Params, ctx: &mut StageContext) -> anyhow::Result<()> {
+    let label = |set: PointSet| match set {
+        PointSet::Fibonacci => "Fibonacci",
+        PointSet::Lloyd => "Lloyd",
+    };
+    let mut sets = vec![];
+    let mut paths = vec![];
+    for &set in &p.point_sets {
+        let name = set.as_str();
+        sets.push(
+            Spatial3DView::new(format!("Fig. 7: {} points and Voronoi cells", label(set)))
+                .with_origin(format!("fig7_point_sets/{name}"))
+                .into(),
+        );
+        paths.push(
+            Spatial3DView::new(format!("Fig. 8: NN (green) and SHP (blue), {}", label(set)))
+                .with_origin(format!("fig8_paths/{name}"))
+                .into(),
+        );
+    }
+    let fig7 = Grid::new(sets).with_name("Fig. 7 point sets");
+    let fig8 = Grid::new(paths).with_name("Fig. 8 paths");
+    let lengths = TimeSeriesView::new("Fig. 8: path length vs n").with_origin("fig8_lengths");
+    ctx.blueprint(Tabs::new([fig7.into(), fig8.into(), lengths.into()]))
 }
