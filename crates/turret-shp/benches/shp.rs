@@ -1,6 +1,12 @@
 //! Speed record of the SHP solvers on Fibonacci point sets (issue 6 target:
 //! n = 1000 within 1% of its lower bound in under 2 s on one core).
 //! `CARGO_TARGET_DIR=/work/target-math cargo bench -p turret-shp`
+//!
+//! Recorded 2026-12-13 on the shared 2-core build machine (under load from
+//! other builds, so upper estimates), bench profile, one thread:
+//! NN 1.9 ms (n = 1000) / 70 ms (n = 5000); heuristic with 10 kicks per point
+//! 69 ms (n = 1000, certified gap 0.087 %) / 1.27 s (n = 5000, gap 0.131 %);
+//! Held-Karp bound 136 ms (n = 1000).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
