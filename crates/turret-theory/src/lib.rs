@@ -7,6 +7,7 @@
 //! turret path length equals time, and a drone's speed is the ratio `v`.
 
 pub mod n_drones;
+pub mod numeric;
 pub mod one_drone;
 pub mod regions_3d;
 pub mod two_drones;

@@ -21,7 +21,6 @@ pub mod area;
 pub mod geometry;
 pub mod involute;
 pub mod regions;
-mod roots;
 pub mod sim;
 pub mod tangent;
 

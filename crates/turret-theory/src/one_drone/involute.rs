@@ -15,7 +15,7 @@
 //! `atan(gamma) = gamma - pi`, i.e. `tan(gamma) = gamma`: gamma_max.
 
 use super::geometry::unit;
-use super::roots::brent_root;
+use crate::numeric::brent_root;
 use super::tangent::tangent_escape;
 use nalgebra::Vector2;
 use std::f64::consts::{FRAC_PI_2, PI};

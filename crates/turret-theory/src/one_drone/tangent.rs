@@ -26,7 +26,7 @@
 //! condition; otherwise it reaches the circle and circles at 1 rad/s.
 
 use super::geometry::{bearing, relative_bearing, side, unit};
-use super::roots::brent_root;
+use crate::numeric::brent_root;
 use nalgebra::Vector2;
 
 /// Outcome of the tangent escape from one start point.

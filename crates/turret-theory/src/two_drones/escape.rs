@@ -1,7 +1,7 @@
 //! The single-drone survivability test used once one of the two drones is
-//! dead (paper Sec. II-A). This is a minimal local copy: the `one_drone`
-//! module was still empty when this stage was written, and the lead folds the
-//! duplicate later.
+//! dead (paper Sec. II-A), on top of the `one_drone` involute: this module
+//! adds only the survivor-test readings and the involute continued past
+//! `gamma_max`.
 //!
 //! A drone at bearing `alpha` from the turret's aim (in `(-pi, pi]`) that flies
 //! straight to the safety-circle tangent point on the side away from the
@@ -20,8 +20,8 @@
 //! `gamma_max` for a turret that keeps turning the same way after its first
 //! kill: the gap is then measured in that direction only, up to 2 pi.
 
-use super::search::find_root;
-use std::f64::consts::{FRAC_PI_2, PI};
+pub use crate::one_drone::{gamma_max, involute_parameter, wrap_angle as wrap};
+use std::f64::consts::PI;
 
 /// How the survivor of the first kill is judged.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -36,27 +36,11 @@ pub enum SurvivorTest {
     InvoluteOneWay,
 }
 
-/// The root of tan(g) = g in (pi, 3pi/2): the involute parameter directly
-/// behind the turret.
-pub fn gamma_max() -> f64 {
-    // g cos g - sin g has the same roots as tan g - g without the poles.
-    find_root(&|g| g * g.cos() - g.sin(), PI + 0.1, 1.5 * PI - 1e-3, 1e-14)
-        .expect("tan g = g has a root in (pi, 3pi/2)")
-}
-
-/// The involute parameter g >= 0 with g - atan(g) = gap (gap >= 0).
-pub fn involute_parameter(gap: f64) -> f64 {
-    if gap <= 0.0 {
-        return 0.0;
-    }
-    // g - atan g is increasing and lies in [g - pi/2, g], so g is in [gap, gap + pi/2].
-    find_root(&|g| g - g.atan() - gap, gap, gap + FRAC_PI_2, 1e-14).expect("g - atan g is monotone")
-}
-
-/// Distance from the turret of the involute point whose gap to the aim is `gap`.
+/// Distance from the turret of the involute point whose gap to the aim is
+/// `gap >= 0`: the one-drone tangent boundary, continued past `pi` (up to
+/// `2 pi`) for a turret that keeps turning one way.
 pub fn involute_radius(v: f64, gap: f64) -> f64 {
-    let g = involute_parameter(gap);
-    v * (1.0 + g * g).sqrt()
+    crate::one_drone::tangent_boundary(v, gap)
 }
 
 /// The safety-region radius at relative bearing `alpha` (wrapped to
@@ -68,12 +52,6 @@ pub fn survivable_radius(test: SurvivorTest, v: f64, alpha: f64, turn: f64) -> f
         SurvivorTest::Involute => involute_radius(v, alpha.abs()),
         SurvivorTest::InvoluteOneWay => involute_radius(v, (turn * alpha).rem_euclid(2.0 * PI)),
     }
-}
-
-/// Wrap an angle to `(-pi, pi]`.
-pub fn wrap(a: f64) -> f64 {
-    let w = a.rem_euclid(2.0 * PI);
-    if w > PI { w - 2.0 * PI } else { w }
 }
 
 #[cfg(test)]
