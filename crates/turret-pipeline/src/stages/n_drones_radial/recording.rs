@@ -17,8 +17,16 @@ use turret_theory::n_drones::{TurretPath, greedy_path, optimal_plan};
 const SPACINGS: [&str; 3] = ["greedy-exploit", "doubling", "lp"];
 const TURRETS: [&str; 2] = ["greedy", "optimal"];
 
+/// A bearing on a circle of radius r, in the viewer's 2D frame. Rerun's 2D
+/// views draw y downward, so y is negated to keep CCW counter-clockwise on
+/// screen.
 fn on_circle(angle: f64, r: f64) -> [f32; 2] {
-    [(r * angle.cos()) as f32, (r * angle.sin()) as f32]
+    [(r * angle.cos()) as f32, -(r * angle.sin()) as f32]
+}
+
+/// A data point (x right, y up) in the viewer's y-down 2D frame.
+fn xy(x: f64, y: f64) -> [f32; 2] {
+    [x as f32, -y as f32]
 }
 
 fn circle(r: f64) -> Vec<[f32; 2]> {
@@ -90,15 +98,15 @@ pub fn record(p: &Params, ctx: &mut StageContext, trials: &[Trial], summary: &[S
 
         rec.reset_time();
         let grey = rerun::Color::from_rgb(150, 150, 150);
-        let box_2pi = vec![[TAU as f32, 0.0], [TAU as f32, TAU as f32], [0.0, TAU as f32]];
+        let box_2pi = vec![xy(TAU, 0.0), xy(TAU, TAU), xy(0.0, TAU)];
         rec.log_static("fig3_monte_carlo/bound", &rerun::LineStrips2D::new([box_2pi]).with_colors([grey]))?;
-        rec.log_static("fig3_monte_carlo/diagonal", &rerun::LineStrips2D::new([vec![[0.0f32, 0.0], [6.6, 6.6]]]).with_colors([grey]))?;
+        rec.log_static("fig3_monte_carlo/diagonal", &rerun::LineStrips2D::new([vec![xy(0.0, 0.0), xy(6.6, 6.6)]]).with_colors([grey]))?;
         for s in summary {
             rec.set_time_sequence("n", s.n as i64);
             let pts: Vec<[f32; 2]> =
-                trials.iter().filter(|t| t.n == s.n).map(|t| [t.optimal as f32, t.greedy as f32]).collect();
+                trials.iter().filter(|t| t.n == s.n).map(|t| xy(t.optimal, t.greedy)).collect();
             rec.log("fig3_monte_carlo/trials", &rerun::Points2D::new(pts).with_radii([0.015f32]))?;
-            let outline: Vec<[f32; 2]> = s.ellipse.outline(120).iter().map(|q| [q[0] as f32, q[1] as f32]).collect();
+            let outline: Vec<[f32; 2]> = s.ellipse.outline(120).iter().map(|q| xy(q[0], q[1])).collect();
             rec.log("fig3_monte_carlo/ellipse", &rerun::LineStrips2D::new([outline]).with_colors([rerun::Color::from_rgb(210, 40, 40)]))?;
             rec.log("fig3_means/optimal", &rerun::Scalars::single(s.mean_optimal))?;
             rec.log("fig3_means/greedy", &rerun::Scalars::single(s.mean_greedy))?;
