@@ -5,10 +5,10 @@
 //! The model lives in `turret-sim`; this is glue to tables, figures, MCAP logs
 //! and the rerun recording. See `paper/attack-sim.md`.
 
-mod claims;
+pub(crate) mod claims;
 mod figures;
 mod mcap_log;
-mod params;
+pub(crate) mod params;
 mod recording;
 
 use rayon::prelude::*;
@@ -22,8 +22,8 @@ use crate::prelude::*;
 #[derive(Default)]
 pub struct AttackSim;
 
-/// Every formation x strategy x xi cell.
-fn cases(p: &Params) -> Vec<Case> {
+/// Every formation x strategy x xi cell (shared with `attack-sim-sensitivity`).
+pub(crate) fn cases(p: &Params) -> Vec<Case> {
     let mut out = Vec::new();
     for formation in p.formation_list() {
         for strategy in Strategy::ALL {

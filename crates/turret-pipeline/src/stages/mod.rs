@@ -3,6 +3,7 @@
 use crate::stage::DynStage;
 
 pub mod attack_sim;
+pub mod attack_sim_sensitivity;
 pub mod n_drones_radial;
 pub mod one_drone;
 pub mod safety_regions_3d;
@@ -18,5 +19,6 @@ pub fn registry() -> Vec<&'static dyn DynStage> {
         &safety_regions_3d::SafetyRegions3d,
         &sphere_shp::SphereShp,
         &attack_sim::AttackSim,
+        &attack_sim_sensitivity::AttackSimSensitivity,
     ]
 }
