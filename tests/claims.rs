@@ -58,3 +58,8 @@ fn sphere_shp() {
 fn attack_sim() {
     snapshot("attack-sim");
 }
+
+#[test]
+fn attack_sim_sensitivity() {
+    snapshot("attack-sim-sensitivity");
+}
