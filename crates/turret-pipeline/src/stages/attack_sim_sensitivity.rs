@@ -16,10 +16,11 @@ mod settings;
 mod tests;
 
 use rayon::prelude::*;
+use rerun::blueprint::TextDocumentView;
 use turret_sim::{SearchResult, SimConfig, max_start_distance};
 
 pub use params::Params;
-use settings::{Setting, settings};
+pub use settings::{Setting, settings};
 
 use crate::prelude::*;
 use crate::stages::attack_sim::{cases, claims};
@@ -41,23 +42,21 @@ pub fn degenerate(xi: f64) -> bool {
 
 /// Every setting's sweep as one flat parallel job list (better load balance
 /// than setting by setting); `collect` keeps the order, so the numbers do not
-/// depend on the thread count.
-fn run_settings(all: Vec<Setting>, seed: u64, ctx: &StageContext) -> Vec<SettingRun> {
+/// depend on the thread count. `tick` is called once per finished search.
+pub fn sweep_settings(all: Vec<Setting>, seed: u64, tick: &(dyn Fn() + Sync)) -> Vec<SettingRun> {
     let cfgs: Vec<SimConfig> = all.iter().map(|s| s.params.sim_config(seed)).collect();
     let jobs: Vec<(usize, turret_sim::Case)> =
         all.iter().enumerate().flat_map(|(i, s)| cases(&s.params).into_iter().map(move |c| (i, c))).collect();
-    let pb = ctx.progress(jobs.len() as u64, "settings x cells");
     let flat: Vec<(usize, SearchResult)> = jobs
         .par_iter()
         .map(|&(i, c)| {
             let mut r = max_start_distance(&cfgs[i], c);
-            pb.inc(1);
+            tick();
             // Only outcomes and distances are used; drop the event lists.
             r.trials.iter_mut().for_each(|t| t.events.clear());
             (i, r)
         })
         .collect();
-    pb.finish_and_clear();
     let mut per: Vec<Vec<SearchResult>> = vec![Vec::new(); all.len()];
     for (i, r) in flat {
         per[i].push(r);
@@ -120,13 +119,47 @@ pub fn robustness_verdict(runs: &[SettingRun], claim: &str) -> Reproduced {
     Reproduced::holds(held.len() == n, detail)
 }
 
+/// The recording: the claim x setting verdicts as a markdown table (the
+/// stage has no 3D content of its own; the engagements are in attack-sim.rrd).
+fn record(ctx: &mut StageContext, runs: &[SettingRun], verdicts: &[(&str, Reproduced)]) -> anyhow::Result<()> {
+    let mut md = String::from("# attack-sim claims under each setting\n\n| setting |");
+    for (id, _) in verdicts {
+        md.push_str(&format!(" {id} |"));
+    }
+    md.push_str(&format!("\n|---|{}\n", "---|".repeat(verdicts.len())));
+    for r in runs {
+        md.push_str(&format!("| {} |", r.setting.label()));
+        for v in &r.verdicts {
+            md.push_str(if v.1 { " holds |" } else { " fails |" });
+        }
+        md.push('\n');
+    }
+    md.push_str("\n## Robustness verdicts\n\n");
+    for (id, v) in verdicts {
+        if let Reproduced::Holds { detail, .. } = v {
+            md.push_str(&format!("* **{id}**: {detail}\n"));
+        }
+    }
+    let rec = ctx.recording()?;
+    rec.log_static("robustness", &rerun::TextDocument::from_markdown(md))?;
+    ctx.blueprint(rerun::blueprint::Horizontal::new([
+        TextDocumentView::new("Claim robustness").with_origin("robustness").into(),
+        TextDocumentView::new("About").with_origin("about").into(),
+    ]))?;
+    Ok(())
+}
+
 impl Stage for AttackSimSensitivity {
     type Params = Params;
     const NAME: &'static str = "attack-sim-sensitivity";
     const TITLE: &'static str = "Attack-sim robustness: one-at-a-time sweep of the unstated modelling choices, monotonicity in d";
 
     fn run(&self, p: &Params, ctx: &mut StageContext) -> anyhow::Result<()> {
-        let runs = run_settings(settings(p), ctx.seed(), ctx);
+        let all = settings(p);
+        let searches: usize = all.iter().map(|s| cases(&s.params).len()).sum();
+        let pb = ctx.progress(searches as u64, "settings x cells");
+        let runs = sweep_settings(all, ctx.seed(), &|| pb.inc(1));
+        pb.finish_and_clear();
         ctx.write_table("sensitivity", &mut sensitivity_table(&runs)?)?;
         ctx.write_table("claim_robustness", &mut robustness_table(&runs)?)?;
         let mono = monotonicity::check(p, &runs, ctx.seed(), ctx);
@@ -136,8 +169,10 @@ impl Stage for AttackSimSensitivity {
         ctx.write_table("monotonicity_claims", &mut monotonicity::definition_table(&by_definition)?)?;
         ctx.figure("fig-claim-robustness", (1400, 520), &figure::RobustnessMap::new(&runs))?;
         let ids: Vec<&'static str> = runs[0].verdicts.iter().map(|v| v.0).collect();
-        for id in ids {
-            ctx.report(&format!("{id}-robust"), robustness_verdict(&runs, id));
+        let verdicts: Vec<(&str, Reproduced)> = ids.iter().map(|id| (*id, robustness_verdict(&runs, id))).collect();
+        record(ctx, &runs, &verdicts)?;
+        for (id, v) in verdicts {
+            ctx.report(&format!("{id}-robust"), v);
         }
         Ok(())
     }

@@ -161,7 +161,7 @@ impl Validate for Params {
         ensure_positive("claim_hurt_max_ratio", self.claim_hurt_max_ratio)?;
         ensure_range("claim_beats_xi_below", self.claim_beats_xi_below, 0.0, 1.0)?;
         ensure_positive("claim_gain_min_ratio", self.claim_gain_min_ratio)?;
-        if !self.xis.iter().any(|&x| x == 0.0) {
+        if !self.xis.contains(&0.0) {
             return Err(Invalid::new("xis", "must contain 0 (the gain claim compares against xi = 0)"));
         }
         let needed = ["plane", "half-cylinder", "cylinder"];

@@ -132,3 +132,29 @@ fn robustness_classification() {
     assert!(!ok && d.contains("default fails") && d.contains("only under top_speed_m_s=9"), "{d}");
     assert!(degenerate(1.0) && !degenerate(0.9));
 }
+
+#[test]
+fn the_sweep_is_identical_for_one_and_two_threads() {
+    let mut p = params();
+    p.base.formations = vec!["plane".into()];
+    p.base.xis = vec![0.0, 0.8];
+    p.base.n_drones = 4;
+    p.base.rows = 2;
+    p.base.step_min_m = 8.0;
+    p.base.max_trials = 4;
+    let all: Vec<Setting> = settings(&p).into_iter().take(3).collect();
+    let run = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| sweep_settings(all.clone(), 1, &|| ()))
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.len(), 3);
+    for (a, b) in one.iter().zip(&two) {
+        assert_eq!(a.setting.label(), b.setting.label());
+        assert_eq!(a.results, b.results);
+        assert_eq!(a.verdicts, b.verdicts);
+        assert_eq!(a.results.len(), 4);
+    }
+    // The settings really differ (top speed 9 vs 12 m/s changes the engagements).
+    assert_ne!(one[0].results, one[1].results);
+}
