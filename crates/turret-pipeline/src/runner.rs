@@ -44,10 +44,10 @@ pub fn find_root() -> PathBuf {
     if let Some(r) = std::env::var_os("TURRET_ROOT") {
         return PathBuf::from(r);
     }
-    if let Ok(cwd) = std::env::current_dir() {
-        if let Some(found) = cwd.ancestors().find(|d| d.join("pipelines").is_dir()) {
-            return found.to_path_buf();
-        }
+    if let Ok(cwd) = std::env::current_dir()
+        && let Some(found) = cwd.ancestors().find(|d| d.join("pipelines").is_dir())
+    {
+        return found.to_path_buf();
     }
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }

@@ -55,6 +55,18 @@ pub fn ensure_nonempty<T>(field: &str, xs: &[T]) -> Result<(), Invalid> {
     if xs.is_empty() { Err(Invalid::new(field, "must not be empty")) } else { Ok(()) }
 }
 
+/// Test helper for stages: each case breaks one rule of the valid `base`,
+/// and validation must reject it naming exactly that field.
+#[cfg(test)]
+pub(crate) fn assert_rejects_each<P: Validate + Clone>(base: &P, cases: &[(&str, fn(&mut P))]) {
+    for (field, spoil) in cases {
+        let mut p = base.clone();
+        spoil(&mut p);
+        let err = p.validate().expect_err(field);
+        assert_eq!(err.field, *field, "{}", err.rule);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

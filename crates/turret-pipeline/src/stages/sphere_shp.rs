@@ -236,20 +236,16 @@ mod tests {
     #[test]
     fn bad_params_name_their_field() {
         assert!(quick().validate().is_ok());
-        let cases: Vec<(&str, Box<dyn Fn(&mut Params)>)> = vec![
-            ("point_sets", Box::new(|p| p.point_sets = vec![PointSet::Lloyd])),
-            ("n_min", Box::new(|p| p.n_min = 1)),
-            ("n_max", Box::new(|p| p.n_max = 10)),
-            ("lloyd_tolerance", Box::new(|p| p.lloyd_tolerance = f64::NAN)),
-            ("exact_max_n", Box::new(|p| p.exact_max_n = 20)),
-            ("fit_min_n", Box::new(|p| p.fit_min_n = 190)),
-            ("nn_excess_band", Box::new(|p| p.nn_excess_band = [10.0, 7.0])),
+        let cases: &[(&str, fn(&mut Params))] = &[
+            ("point_sets", |p| p.point_sets = vec![PointSet::Lloyd]),
+            ("n_min", |p| p.n_min = 1),
+            ("n_max", |p| p.n_max = 10),
+            ("lloyd_tolerance", |p| p.lloyd_tolerance = f64::NAN),
+            ("exact_max_n", |p| p.exact_max_n = 20),
+            ("fit_min_n", |p| p.fit_min_n = 190),
+            ("nn_excess_band", |p| p.nn_excess_band = [10.0, 7.0]),
         ];
-        for (field, spoil) in cases {
-            let mut p = quick();
-            spoil(&mut p);
-            assert_eq!(p.validate().unwrap_err().field, field);
-        }
+        crate::validate::assert_rejects_each(&quick(), cases);
     }
 
     #[test]

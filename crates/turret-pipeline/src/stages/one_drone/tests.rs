@@ -63,27 +63,22 @@ fn one_drone_toml_params_validate() {
 #[test]
 fn one_drone_rejects_bad_params_naming_the_field() {
     let base = quick_params();
-    let cases: Vec<(&str, Box<dyn Fn(&mut Params)>)> = vec![
-        ("v", Box::new(|p| p.v = -1.0)),
-        ("v", Box::new(|p| p.v = f64::NAN)),
-        ("v", Box::new(|p| p.v = f64::INFINITY)),
-        ("n_starts", Box::new(|p| p.n_starts = 0)),
-        ("n_boundary", Box::new(|p| p.n_boundary = 1)),
-        ("dt", Box::new(|p| p.dt = 0.0)),
-        ("start_radius_max", Box::new(|p| p.start_radius_max = 0.5)),
-        ("record_every", Box::new(|p| p.record_every = 0)),
+    let cases: &[(&str, fn(&mut Params))] = &[
+        ("v", |p| p.v = -1.0),
+        ("v", |p| p.v = f64::NAN),
+        ("v", |p| p.v = f64::INFINITY),
+        ("n_starts", |p| p.n_starts = 0),
+        ("n_boundary", |p| p.n_boundary = 1),
+        ("dt", |p| p.dt = 0.0),
+        ("start_radius_max", |p| p.start_radius_max = 0.5),
+        ("record_every", |p| p.record_every = 0),
         (
             "recorded_starts[0][1]",
-            Box::new(|p| p.recorded_starts[0][1] = 4.0),
+            |p| p.recorded_starts[0][1] = 4.0,
         ),
-        ("figure_start[0]", Box::new(|p| p.figure_start[0] = 0.9)),
+        ("figure_start[0]", |p| p.figure_start[0] = 0.9),
     ];
-    for (field, break_it) in cases {
-        let mut p = base.clone();
-        break_it(&mut p);
-        let err = p.validate().expect_err(field);
-        assert_eq!(err.field, field);
-    }
+    crate::validate::assert_rejects_each(&base, cases);
 }
 
 #[test]

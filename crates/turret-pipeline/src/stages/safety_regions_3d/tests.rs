@@ -64,24 +64,19 @@ fn safety_regions_3d_toml_params_validate() {
 #[test]
 fn safety_regions_3d_rejects_bad_params_naming_the_field() {
     let base = quick_params();
-    let cases: Vec<(&str, Box<dyn Fn(&mut Params)>)> = vec![
-        ("drone_speed_m_s", Box::new(|p| p.drone_speed_m_s = -5.0)),
-        ("traverse_rate_deg_s", Box::new(|p| p.traverse_rate_deg_s = f64::NAN)),
-        ("pan_rate_deg_s", Box::new(|p| p.pan_rate_deg_s = 0.0)),
-        ("tilt_min_deg", Box::new(|p| p.tilt_min_deg = 90.0)),
-        ("tilt_max_deg", Box::new(|p| p.tilt_max_deg = 120.0)),
-        ("n_tilt", Box::new(|p| p.n_tilt = 3)),
-        ("n_extension", Box::new(|p| p.n_extension = 1)),
-        ("dt_s", Box::new(|p| p.dt_s = 2.0 * p.horizon_s)),
-        ("catch_distance_m", Box::new(|p| p.catch_distance_m = f64::INFINITY)),
-        ("sweep_radius_factors", Box::new(|p| p.sweep_radius_factors.clear())),
-        ("sweep_radius_factors", Box::new(|p| p.sweep_radius_factors.push(-1.0))),
-        ("record_every", Box::new(|p| p.record_every = 0)),
+    let cases: &[(&str, fn(&mut Params))] = &[
+        ("drone_speed_m_s", |p| p.drone_speed_m_s = -5.0),
+        ("traverse_rate_deg_s", |p| p.traverse_rate_deg_s = f64::NAN),
+        ("pan_rate_deg_s", |p| p.pan_rate_deg_s = 0.0),
+        ("tilt_min_deg", |p| p.tilt_min_deg = 90.0),
+        ("tilt_max_deg", |p| p.tilt_max_deg = 120.0),
+        ("n_tilt", |p| p.n_tilt = 3),
+        ("n_extension", |p| p.n_extension = 1),
+        ("dt_s", |p| p.dt_s = 2.0 * p.horizon_s),
+        ("catch_distance_m", |p| p.catch_distance_m = f64::INFINITY),
+        ("sweep_radius_factors", |p| p.sweep_radius_factors.clear()),
+        ("sweep_radius_factors", |p| p.sweep_radius_factors.push(-1.0)),
+        ("record_every", |p| p.record_every = 0),
     ];
-    for (field, mutate) in cases {
-        let mut p = base.clone();
-        mutate(&mut p);
-        let err = p.validate().expect_err(field);
-        assert_eq!(err.field, field, "{}", err.rule);
-    }
+    crate::validate::assert_rejects_each(&base, cases);
 }
