@@ -7,7 +7,7 @@ use std::path::Path;
 use std::sync::Once;
 
 use anyhow::anyhow;
-use plotters::coord::Shift;
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 
 static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
@@ -50,6 +50,25 @@ pub fn render<F: Figure>(dir: &Path, name: &str, size: (u32, u32), fig: &F) -> a
         root.present().map_err(|e| anyhow!("{name}.svg: {e}"))?;
     }
     Ok(())
+}
+
+/// The house legend: boxed, translucent white, in the bundled font.
+pub fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    font_size: u32,
+) -> anyhow::Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font((FONT_FAMILY, font_size))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(plot_err)
 }
 
 /// Converts a plotters drawing error into anyhow, for `?` inside `Figure::draw`.

@@ -81,14 +81,7 @@ impl Figure for MonteCarloFigure {
                 series.label(format!("n = {}", s.n)).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font(("sans-serif", 16).into_font())
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(plot_err)?;
+        crate::figure::draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 16)?;
         Ok(())
     }
 }
@@ -166,14 +159,7 @@ impl Figure for SpacingFigure {
             .map_err(plot_err)?
             .label("LP best spacing vs optimal turret")
             .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::MiddleRight)
-            .label_font(("sans-serif", 15).into_font())
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(plot_err)?;
+        crate::figure::draw_legend(&mut chart, SeriesLabelPosition::MiddleRight, 15)?;
         Ok(())
     }
 }

@@ -103,14 +103,7 @@ impl Figure for SafetyRegions {
                 });
         }
         self.draw_escape(&mut chart)?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .border_style(BLACK)
-            .background_style(WHITE.mix(0.85))
-            .label_font((FONT_FAMILY, 14))
-            .draw()
-            .map_err(plot_err)?;
+        crate::figure::draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 14)?;
         Ok(())
     }
 }

@@ -180,14 +180,7 @@ impl Figure for LengthsFigure {
             .map_err(plot_err)?
             .label(format!("hexagonal lattice {hex:.3} sqrt(n)"))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font(("sans-serif", 16).into_font())
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(plot_err)?;
+        crate::figure::draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 16)?;
 
         // Lower panel: NN excess over the SHP, with the paper's band.
         let ex_max = self.rows.iter().map(Row::nn_excess_percent).fold(12.0, f64::max) * 1.05;
@@ -221,14 +214,7 @@ impl Figure for LengthsFigure {
                 .label(set.as_str().to_string())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
         }
-        lower
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 16).into_font())
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(plot_err)?;
+        crate::figure::draw_legend(&mut lower, SeriesLabelPosition::UpperRight, 16)?;
         Ok(())
     }
 }

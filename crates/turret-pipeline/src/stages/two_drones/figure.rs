@@ -114,14 +114,7 @@ impl Figure for RMaxFigure {
                 self.peak.1, self.peak.0
             ))
             .legend(|(x, y)| TriangleMarker::new((x + 10, y), 5, BLUE.filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerMiddle)
-            .border_style(BLACK)
-            .background_style(WHITE.mix(0.85))
-            .label_font((FONT_FAMILY, 14))
-            .draw()
-            .map_err(plot_err)?;
+        crate::figure::draw_legend(&mut chart, SeriesLabelPosition::LowerMiddle, 14)?;
         Ok(())
     }
 }
