@@ -11,13 +11,31 @@ use turret_pipeline::runner::{self, Options, Outcome, Paths};
 fn ledger_of(stage: &str) -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let out = tempfile::tempdir().unwrap();
-    let paths = Paths { root: root.to_path_buf(), out: out.path().to_path_buf() };
-    let opts = Options { profile: Profile::Quick, only: vec![stage.to_string()], force: true };
-    let outcomes = runner::reproduce(&paths, &opts).unwrap_or_else(|e| panic!("stage {stage}: {e}"));
-    let [(_, Outcome::Ran { claims, .. })] = outcomes.as_slice() else { panic!("{stage} did not run") };
+    let paths = Paths {
+        root: root.to_path_buf(),
+        out: out.path().to_path_buf(),
+    };
+    let opts = Options {
+        profile: Profile::Quick,
+        only: vec![stage.to_string()],
+        force: true,
+    };
+    let outcomes =
+        runner::reproduce(&paths, &opts).unwrap_or_else(|e| panic!("stage {stage}: {e}"));
+    let [(_, Outcome::Ran { claims, .. })] = outcomes.as_slice() else {
+        panic!("{stage} did not run")
+    };
     claims
         .iter()
-        .map(|c| format!("{} | published {} | reproduced {} | {}", c.claim_id, c.published, c.reproduced, c.status.as_str()))
+        .map(|c| {
+            format!(
+                "{} | published {} | reproduced {} | {}",
+                c.claim_id,
+                c.published,
+                c.reproduced,
+                c.status.as_str()
+            )
+        })
         .collect::<Vec<_>>()
         .join("\n")
 }

@@ -5,7 +5,9 @@
 use std::path::{Path, PathBuf};
 
 fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
     for e in entries.flatten() {
         let p = e.path();
         if p.is_dir() {
@@ -19,10 +21,18 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
 fn main() {
     let crates = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let mut files = Vec::new();
-    for name in ["turret-theory", "turret-shp", "turret-sim", "turret-pipeline"] {
+    for name in [
+        "turret-theory",
+        "turret-shp",
+        "turret-sim",
+        "turret-pipeline",
+    ] {
         let root = crates.join(name);
         println!("cargo:rerun-if-changed={}", root.join("src").display());
-        println!("cargo:rerun-if-changed={}", root.join("Cargo.toml").display());
+        println!(
+            "cargo:rerun-if-changed={}",
+            root.join("Cargo.toml").display()
+        );
         collect(&root.join("src"), &mut files);
         files.push(root.join("Cargo.toml"));
     }
@@ -30,7 +40,11 @@ fn main() {
     // FNV-1a: stable across platforms and Rust versions, no build dependency.
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for f in &files {
-        let rel = f.strip_prefix(&crates).unwrap_or(f).to_string_lossy().replace('\\', "/");
+        let rel = f
+            .strip_prefix(&crates)
+            .unwrap_or(f)
+            .to_string_lossy()
+            .replace('\\', "/");
         for b in rel.bytes().chain(std::fs::read(f).unwrap_or_default()) {
             h ^= u64::from(b);
             h = h.wrapping_mul(0x0100_0000_01b3);

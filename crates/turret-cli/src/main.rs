@@ -15,7 +15,11 @@ use turret_pipeline::error::{InputError, PipelineError};
 use turret_pipeline::runner::{self, Options, Outcome, Paths};
 
 #[derive(Parser)]
-#[command(name = "turret", version, about = "Reproduce the claims of the drones-vs-turret paper, stage by stage")]
+#[command(
+    name = "turret",
+    version,
+    about = "Reproduce the claims of the drones-vs-turret paper, stage by stage"
+)]
 struct Cli {
     /// Repo root holding pipelines/ and paper/ (default: found from the current dir).
     #[arg(long, global = true)]
@@ -72,12 +76,24 @@ fn main() -> ExitCode {
 
 fn run(command: Command, paths: &Paths) -> Result<ExitCode, PipelineError> {
     match command {
-        Command::Reproduce { profile, only, force } => {
-            let opts = Options { profile: profile.parse()?, only, force };
+        Command::Reproduce {
+            profile,
+            only,
+            force,
+        } => {
+            let opts = Options {
+                profile: profile.parse()?,
+                only,
+                force,
+            };
             reproduce(paths, &opts)
         }
         Command::Stage { name, profile } => {
-            let opts = Options { profile: profile.parse()?, only: vec![name], force: true };
+            let opts = Options {
+                profile: profile.parse()?,
+                only: vec![name],
+                force: true,
+            };
             reproduce(paths, &opts)
         }
         Command::List => list(paths),
@@ -93,7 +109,10 @@ fn run(command: Command, paths: &Paths) -> Result<ExitCode, PipelineError> {
 
 fn reproduce(paths: &Paths, opts: &Options) -> Result<ExitCode, PipelineError> {
     let outcomes = runner::reproduce(paths, opts)?;
-    let ran = outcomes.iter().filter(|(_, o)| matches!(o, Outcome::Ran { .. })).count();
+    let ran = outcomes
+        .iter()
+        .filter(|(_, o)| matches!(o, Outcome::Ran { .. }))
+        .count();
     println!(
         "{ran} stage(s) ran, {} skipped; ledger {} and report {}",
         outcomes.len() - ran,
@@ -107,7 +126,10 @@ fn list(paths: &Paths) -> Result<ExitCode, PipelineError> {
     for s in runner::resolve(&[])? {
         println!("{:<18} {}", s.name(), s.title());
         match StageConfig::load(&paths.stage_file(s.name())) {
-            Ok(cfg) => cfg.claims.iter().for_each(|c| println!("{:<18}   {}/{}: {}", "", s.name(), c.id, c.statement)),
+            Ok(cfg) => cfg
+                .claims
+                .iter()
+                .for_each(|c| println!("{:<18}   {}/{}: {}", "", s.name(), c.id, c.statement)),
             Err(e) => println!("{:<18}   (cannot read its TOML: {e})", ""),
         }
     }
@@ -125,15 +147,25 @@ fn check_cmd(paths: &Paths) -> Result<ExitCode, PipelineError> {
     let claims = check::read_ledger(&paths.out)?;
     println!("{}", check::format_table(&claims));
     let problems = check::problems(&claims);
-    let known = claims.iter().filter(|c| !c.status.is_success() && c.known_deviation.is_some()).count();
+    let known = claims
+        .iter()
+        .filter(|c| !c.status.is_success() && c.known_deviation.is_some())
+        .count();
     if problems.is_empty() {
-        println!("\n{} claims: all reproduce or hold, or deviate with a documented reason ({known} known deviation(s)).", claims.len());
+        println!(
+            "\n{} claims: all reproduce or hold, or deviate with a documented reason ({known} known deviation(s)).",
+            claims.len()
+        );
         Ok(ExitCode::SUCCESS)
     } else {
         for p in &problems {
             eprintln!("check: {p}");
         }
-        eprintln!("check failed: {} problem(s) in {} claims", problems.len(), claims.len());
+        eprintln!(
+            "check failed: {} problem(s) in {} claims",
+            problems.len(),
+            claims.len()
+        );
         Ok(ExitCode::from(1))
     }
 }
@@ -142,10 +174,18 @@ fn view(paths: &Paths, name: &str) -> Result<ExitCode, PipelineError> {
     runner::resolve(&[name.to_string()])?;
     let rrd = paths.stage_dir(name).join(format!("{name}.rrd"));
     if !rrd.exists() {
-        return Err(InputError::new(format!("no recording at {}: run `turret stage {name}` first", rrd.display())).into());
+        return Err(InputError::new(format!(
+            "no recording at {}: run `turret stage {name}` first",
+            rrd.display()
+        ))
+        .into());
     }
     match std::process::Command::new("rerun").arg(&rrd).status() {
-        Ok(s) => Ok(if s.success() { ExitCode::SUCCESS } else { ExitCode::from(1) }),
+        Ok(s) => Ok(if s.success() {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        }),
         Err(_) => {
             eprintln!(
                 "the rerun viewer is not on PATH; install it with `pip install rerun-sdk==0.36.3`, then run:\n  rerun {}",

@@ -87,7 +87,10 @@ fn malformed_toml_names_the_file() {
 fn unknown_field_is_rejected() {
     let sb = Sandbox::new();
     sb.edit(|t| t.replacen("[params]\n", "[params]\nturret_speed = 3.0\n", 1));
-    assert_input_error(&sb.reproduce(), &["one-drone.toml", "unknown field `turret_speed`"]);
+    assert_input_error(
+        &sb.reproduce(),
+        &["one-drone.toml", "unknown field `turret_speed`"],
+    );
 }
 
 #[test]
@@ -99,7 +102,10 @@ fn wrong_type_names_the_field() {
 
 #[test]
 fn negative_and_nan_speed_are_rejected() {
-    for (bad, rule) in [("-1.0", "must be positive"), ("nan", "must be a finite number")] {
+    for (bad, rule) in [
+        ("-1.0", "must be positive"),
+        ("nan", "must be a finite number"),
+    ] {
         let sb = Sandbox::new();
         sb.edit(|t| set_param(t, "v", bad));
         assert_input_error(&sb.reproduce(), &["one-drone.toml", "params.v", rule]);
@@ -110,13 +116,19 @@ fn negative_and_nan_speed_are_rejected() {
 fn empty_grid_is_rejected() {
     let sb = Sandbox::new();
     sb.edit(|t| set_param(t, "recorded_starts", "[]"));
-    assert_input_error(&sb.reproduce(), &["one-drone.toml", "params.recorded_starts", "empty"]);
+    assert_input_error(
+        &sb.reproduce(),
+        &["one-drone.toml", "params.recorded_starts", "empty"],
+    );
 }
 
 #[test]
 fn unknown_stage_lists_the_known_ones() {
     let sb = Sandbox::new();
-    assert_input_error(&sb.turret(&["reproduce", "--only", "no-such-stage"]), &["unknown stage `no-such-stage`", STAGE]);
+    assert_input_error(
+        &sb.turret(&["reproduce", "--only", "no-such-stage"]),
+        &["unknown stage `no-such-stage`", STAGE],
+    );
 }
 
 #[test]
@@ -124,7 +136,13 @@ fn unwritable_out_dir_is_an_input_error() {
     let sb = Sandbox::new();
     let file = sb.root().join("a-file");
     std::fs::write(&file, b"x").unwrap();
-    let out = sb.turret(&["--out", file.join("results").to_str().unwrap(), "reproduce", "--only", STAGE]);
+    let out = sb.turret(&[
+        "--out",
+        file.join("results").to_str().unwrap(),
+        "reproduce",
+        "--only",
+        STAGE,
+    ]);
     assert_input_error(&out, &["not writable"]);
 }
 
@@ -132,23 +150,46 @@ fn unwritable_out_dir_is_an_input_error() {
 fn bad_input_leaves_previous_results_untouched() {
     let sb = Sandbox::new();
     let ok = sb.reproduce();
-    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
     let manifest = sb.root().join("results").join(STAGE).join("manifest.json");
     let before = std::fs::read_to_string(&manifest).unwrap();
     let ledger_before = std::fs::read(sb.root().join("results/claims.parquet")).unwrap();
 
     sb.edit(|t| set_param(t, "v", "-1.0"));
-    assert_input_error(&sb.turret(&["reproduce", "--profile", "quick", "--force"]), &["params.v"]);
+    assert_input_error(
+        &sb.turret(&["reproduce", "--profile", "quick", "--force"]),
+        &["params.v"],
+    );
     assert_eq!(std::fs::read_to_string(&manifest).unwrap(), before);
-    assert_eq!(std::fs::read(sb.root().join("results/claims.parquet")).unwrap(), ledger_before);
+    assert_eq!(
+        std::fs::read(sb.root().join("results/claims.parquet")).unwrap(),
+        ledger_before
+    );
 
     // Restored input: the run is skipped as current and the intact results still check.
-    std::fs::copy(repo_root().join("pipelines").join(format!("{STAGE}.toml")), sb.stage_file()).unwrap();
+    std::fs::copy(
+        repo_root().join("pipelines").join(format!("{STAGE}.toml")),
+        sb.stage_file(),
+    )
+    .unwrap();
     let again = sb.reproduce();
-    assert!(String::from_utf8_lossy(&again.stderr).contains("up to date"), "{}", String::from_utf8_lossy(&again.stderr));
+    assert!(
+        String::from_utf8_lossy(&again.stderr).contains("up to date"),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
     assert_eq!(std::fs::read_to_string(&manifest).unwrap(), before);
     let check = sb.turret(&["check"]);
-    assert_eq!(check.status.code(), Some(0), "{}", String::from_utf8_lossy(&check.stdout));
+    assert_eq!(
+        check.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&check.stdout)
+    );
     assert!(String::from_utf8_lossy(&check.stdout).contains("one-drone/gamma-max"));
 }
 

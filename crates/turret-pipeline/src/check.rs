@@ -45,12 +45,17 @@ pub fn read_ledger(out: &Path) -> anyhow::Result<Vec<ClaimResult>> {
     let df = crate::tables::read_parquet(&out.join("claims.parquet"))?;
     let text = |name: &str| -> anyhow::Result<Vec<Option<String>>> {
         let ca = df.column(name)?.str()?;
-        Ok((0..ca.len()).map(|i| ca.get(i).map(str::to_string)).collect())
+        Ok((0..ca.len())
+            .map(|i| ca.get(i).map(str::to_string))
+            .collect())
     };
     let tol_ca = df.column("tolerance")?.f64()?;
     let tol: Vec<Option<f64>> = (0..tol_ca.len()).map(|i| tol_ca.get(i)).collect();
-    let cols: Vec<Vec<Option<String>>> =
-        COLUMNS.iter().filter(|c| **c != "tolerance").map(|c| text(c)).collect::<anyhow::Result<_>>()?;
+    let cols: Vec<Vec<Option<String>>> = COLUMNS
+        .iter()
+        .filter(|c| **c != "tolerance")
+        .map(|c| text(c))
+        .collect::<anyhow::Result<_>>()?;
     let get = |col: usize, row: usize| cols[col][row].clone().unwrap_or_default();
     (0..df.height())
         .map(|i| {
@@ -64,7 +69,8 @@ pub fn read_ledger(out: &Path) -> anyhow::Result<Vec<ClaimResult>> {
                 reproduced_value: None,
                 unit: get(5, i),
                 tolerance: tol[i],
-                status: Status::parse(&status).ok_or_else(|| anyhow!("row {i}: unknown status `{status}`"))?,
+                status: Status::parse(&status)
+                    .ok_or_else(|| anyhow!("row {i}: unknown status `{status}`"))?,
                 paper_ref: get(7, i),
                 known_deviation: cols[8][i].clone(),
             })
@@ -101,7 +107,13 @@ pub fn format_table(claims: &[ClaimResult]) -> String {
         }
     }
     let line = |r: &[String; 5]| {
-        r.iter().zip(widths).map(|(c, w)| format!("{c:<w$}")).collect::<Vec<_>>().join("  ").trim_end().to_string()
+        r.iter()
+            .zip(widths)
+            .map(|(c, w)| format!("{c:<w$}"))
+            .collect::<Vec<_>>()
+            .join("  ")
+            .trim_end()
+            .to_string()
     };
     let mut out = vec![line(&header), widths.map(|w| "-".repeat(w)).join("  ")];
     out.extend(rows.iter().map(line));
@@ -109,10 +121,17 @@ pub fn format_table(claims: &[ClaimResult]) -> String {
 }
 
 fn truncate(s: &str, n: usize) -> String {
-    if s.chars().count() <= n { s.to_string() } else { format!("{}…", s.chars().take(n - 1).collect::<String>()) }
+    if s.chars().count() <= n {
+        s.to_string()
+    } else {
+        format!("{}…", s.chars().take(n - 1).collect::<String>())
+    }
 }
 
 /// The problems that make `turret check` exit 1.
 pub fn problems(claims: &[ClaimResult]) -> Vec<String> {
-    claims.iter().filter_map(ClaimResult::check_problem).collect()
+    claims
+        .iter()
+        .filter_map(ClaimResult::check_problem)
+        .collect()
 }

@@ -45,7 +45,10 @@ pub enum Reproduced {
 
 impl Reproduced {
     pub fn holds(holds: bool, detail: impl Into<String>) -> Self {
-        Reproduced::Holds { holds, detail: detail.into() }
+        Reproduced::Holds {
+            holds,
+            detail: detail.into(),
+        }
     }
 }
 
@@ -68,9 +71,14 @@ impl Status {
         }
     }
     pub fn parse(s: &str) -> Option<Self> {
-        [Status::Reproduced, Status::Deviates, Status::Holds, Status::Fails]
-            .into_iter()
-            .find(|st| st.as_str() == s)
+        [
+            Status::Reproduced,
+            Status::Deviates,
+            Status::Holds,
+            Status::Fails,
+        ]
+        .into_iter()
+        .find(|st| st.as_str() == s)
     }
     pub fn is_success(self) -> bool {
         matches!(self, Status::Reproduced | Status::Holds)
@@ -99,7 +107,11 @@ impl ClaimResult {
     /// does an explanation that no longer applies (the text must be updated).
     pub fn check_problem(&self) -> Option<String> {
         match (self.status.is_success(), &self.known_deviation) {
-            (false, None) => Some(format!("{} {} with no known_deviation", self.claim_id, self.status.as_str())),
+            (false, None) => Some(format!(
+                "{} {} with no known_deviation",
+                self.claim_id,
+                self.status.as_str()
+            )),
             (true, Some(_)) => Some(format!(
                 "{} now {} but still carries a known_deviation: update the TOML and paper text",
                 self.claim_id,
@@ -122,10 +134,16 @@ pub fn decimals_for(tolerance: Option<f64>) -> usize {
 pub fn judge(stage: &str, spec: &ClaimSpec, got: &Reproduced) -> Result<ClaimResult, String> {
     let (published, reproduced, value, status) = match (&spec.published, got) {
         (Published::Number(p), Reproduced::Value(x)) => {
-            let tol = spec.tolerance.ok_or_else(|| format!("claim `{}` has no tolerance", spec.id))?;
+            let tol = spec
+                .tolerance
+                .ok_or_else(|| format!("claim `{}` has no tolerance", spec.id))?;
             let ok = (x - p).abs() <= tol; // NaN compares false: a NaN deviates
             let d = decimals_for(spec.tolerance);
-            let status = if ok { Status::Reproduced } else { Status::Deviates };
+            let status = if ok {
+                Status::Reproduced
+            } else {
+                Status::Deviates
+            };
             (format!("{p}"), format!("{x:.d$}"), Some(*x), status)
         }
         (Published::Text(p), Reproduced::Holds { holds, detail }) => {
@@ -133,10 +151,16 @@ pub fn judge(stage: &str, spec: &ClaimSpec, got: &Reproduced) -> Result<ClaimRes
             (p.clone(), detail.clone(), None, status)
         }
         (Published::Number(_), Reproduced::Holds { .. }) => {
-            return Err(format!("claim `{}` is quantitative but the stage reported holds/fails", spec.id));
+            return Err(format!(
+                "claim `{}` is quantitative but the stage reported holds/fails",
+                spec.id
+            ));
         }
         (Published::Text(_), Reproduced::Value(_)) => {
-            return Err(format!("claim `{}` is qualitative but the stage reported a number", spec.id));
+            return Err(format!(
+                "claim `{}` is qualitative but the stage reported a number",
+                spec.id
+            ));
         }
     };
     Ok(ClaimResult {
@@ -173,15 +197,31 @@ mod tests {
     #[test]
     fn within_tolerance_reproduces_outside_deviates() {
         let s = spec(Published::Number(4.49), Some(0.005));
-        assert_eq!(judge("st", &s, &Reproduced::Value(4.4934)).unwrap().status, Status::Reproduced);
-        assert_eq!(judge("st", &s, &Reproduced::Value(4.496)).unwrap().status, Status::Deviates);
-        assert_eq!(judge("st", &s, &Reproduced::Value(f64::NAN)).unwrap().status, Status::Deviates);
+        assert_eq!(
+            judge("st", &s, &Reproduced::Value(4.4934)).unwrap().status,
+            Status::Reproduced
+        );
+        assert_eq!(
+            judge("st", &s, &Reproduced::Value(4.496)).unwrap().status,
+            Status::Deviates
+        );
+        assert_eq!(
+            judge("st", &s, &Reproduced::Value(f64::NAN))
+                .unwrap()
+                .status,
+            Status::Deviates
+        );
     }
 
     #[test]
     fn qualitative_and_kind_mismatch() {
         let s = spec(Published::Text("it holds".into()), None);
-        assert_eq!(judge("st", &s, &Reproduced::holds(false, "no")).unwrap().status, Status::Fails);
+        assert_eq!(
+            judge("st", &s, &Reproduced::holds(false, "no"))
+                .unwrap()
+                .status,
+            Status::Fails
+        );
         assert!(judge("st", &s, &Reproduced::Value(1.0)).is_err());
     }
 

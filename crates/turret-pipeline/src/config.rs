@@ -35,7 +35,9 @@ impl std::str::FromStr for Profile {
         match s {
             "quick" => Ok(Profile::Quick),
             "full" => Ok(Profile::Full),
-            other => Err(InputError::new(format!("unknown profile `{other}` (expected `quick` or `full`)"))),
+            other => Err(InputError::new(format!(
+                "unknown profile `{other}` (expected `quick` or `full`)"
+            ))),
         }
     }
 }
@@ -107,23 +109,48 @@ impl StageConfig {
         let mut seen = BTreeSet::new();
         for (i, c) in self.claims.iter().enumerate() {
             let field = |f: &str| Some(format!("claims[{i}].{f}"));
-            if c.id.is_empty() || !c.id.chars().all(|ch| ch.is_ascii_lowercase() || ch.is_ascii_digit() || ch == '-') {
-                return Err(InputError::in_file(&self.path, field("id"), "must be non-empty kebab-case (a-z, 0-9, -)"));
+            if c.id.is_empty()
+                || !c
+                    .id
+                    .chars()
+                    .all(|ch| ch.is_ascii_lowercase() || ch.is_ascii_digit() || ch == '-')
+            {
+                return Err(InputError::in_file(
+                    &self.path,
+                    field("id"),
+                    "must be non-empty kebab-case (a-z, 0-9, -)",
+                ));
             }
             if !seen.insert(c.id.as_str()) {
-                return Err(InputError::in_file(&self.path, field("id"), format!("duplicate claim id `{}`", c.id)));
+                return Err(InputError::in_file(
+                    &self.path,
+                    field("id"),
+                    format!("duplicate claim id `{}`", c.id),
+                ));
             }
             match (&c.published, c.tolerance) {
                 (Published::Number(p), Some(t)) => {
                     if !p.is_finite() {
-                        return Err(InputError::in_file(&self.path, field("published"), "must be a finite number"));
+                        return Err(InputError::in_file(
+                            &self.path,
+                            field("published"),
+                            "must be a finite number",
+                        ));
                     }
                     if !(t.is_finite() && t >= 0.0) {
-                        return Err(InputError::in_file(&self.path, field("tolerance"), "must be a finite number >= 0"));
+                        return Err(InputError::in_file(
+                            &self.path,
+                            field("tolerance"),
+                            "must be a finite number >= 0",
+                        ));
                     }
                 }
                 (Published::Number(_), None) => {
-                    return Err(InputError::in_file(&self.path, field("tolerance"), "a numeric claim needs a tolerance"));
+                    return Err(InputError::in_file(
+                        &self.path,
+                        field("tolerance"),
+                        "a numeric claim needs a tolerance",
+                    ));
                 }
                 (Published::Text(_), Some(_)) => {
                     return Err(InputError::in_file(
@@ -135,7 +162,11 @@ impl StageConfig {
                 (Published::Text(_), None) => {}
             }
             if matches!(&c.known_deviation, Some(r) if r.trim().is_empty()) {
-                return Err(InputError::in_file(&self.path, field("known_deviation"), "must give a reason"));
+                return Err(InputError::in_file(
+                    &self.path,
+                    field("known_deviation"),
+                    "must give a reason",
+                ));
             }
         }
         Ok(())
@@ -163,7 +194,12 @@ fn toml_error(path: &Path, e: &toml::de::Error) -> InputError {
 fn line_of(path: &Path, offset: usize) -> String {
     std::fs::read_to_string(path)
         .ok()
-        .map(|t| format!(" (line {})", t[..offset.min(t.len())].matches('\n').count() + 1))
+        .map(|t| {
+            format!(
+                " (line {})",
+                t[..offset.min(t.len())].matches('\n').count() + 1
+            )
+        })
         .unwrap_or_default()
 }
 
@@ -193,12 +229,16 @@ paper_ref = "II-A"
         let q = cfg.params_for(Profile::Quick);
         assert_eq!(q["grid"]["n"].as_integer(), Some(3));
         assert_eq!(q["grid"]["lo"].as_float(), Some(0.0));
-        assert_eq!(cfg.params_for(Profile::Full)["grid"]["n"].as_integer(), Some(10));
+        assert_eq!(
+            cfg.params_for(Profile::Full)["grid"]["n"].as_integer(),
+            Some(10)
+        );
     }
 
     #[test]
     fn unknown_top_level_key_is_rejected_with_file_name() {
-        let err = StageConfig::parse(Path::new("x.toml"), &format!("{GOOD}\nbogus = 1\n")).unwrap_err();
+        let err =
+            StageConfig::parse(Path::new("x.toml"), &format!("{GOOD}\nbogus = 1\n")).unwrap_err();
         assert!(err.to_string().contains("x.toml"), "{err}");
         assert!(err.to_string().contains("bogus"), "{err}");
     }

@@ -99,7 +99,12 @@ impl StageContext {
     }
 
     /// Draws `<name>.png` and `<name>.svg` (name should start with `fig-`).
-    pub fn figure<F: Figure>(&mut self, name: &str, size: (u32, u32), fig: &F) -> anyhow::Result<()> {
+    pub fn figure<F: Figure>(
+        &mut self,
+        name: &str,
+        size: (u32, u32),
+        fig: &F,
+    ) -> anyhow::Result<()> {
         figure::render(&self.dir, name, size, fig)?;
         self.files.push(format!("{name}.png"));
         self.files.push(format!("{name}.svg"));
@@ -134,10 +139,16 @@ impl StageContext {
     /// Sets the viewer layout: `root` is usually a `Grid` or `Tabs` of one
     /// view per paper figure (see `rerun::blueprint`), so the recording opens
     /// to views a reader recognises instead of the viewer's guesses.
-    pub fn blueprint(&mut self, root: impl Into<rerun::blueprint::ContainerLike>) -> anyhow::Result<()> {
+    pub fn blueprint(
+        &mut self,
+        root: impl Into<rerun::blueprint::ContainerLike>,
+    ) -> anyhow::Result<()> {
         let bp = rerun::blueprint::Blueprint::new(root);
-        bp.send(self.recording()?, rerun::blueprint::BlueprintActivation::default())
-            .context("sending the blueprint")?;
+        bp.send(
+            self.recording()?,
+            rerun::blueprint::BlueprintActivation::default(),
+        )
+        .context("sending the blueprint")?;
         Ok(())
     }
 

@@ -17,10 +17,22 @@ pub struct InputError {
 
 impl InputError {
     pub fn new(rule: impl Into<String>) -> Self {
-        Self { file: None, field: None, rule: rule.into() }
+        Self {
+            file: None,
+            field: None,
+            rule: rule.into(),
+        }
     }
-    pub fn in_file(file: impl Into<PathBuf>, field: Option<String>, rule: impl Into<String>) -> Self {
-        Self { file: Some(file.into()), field, rule: rule.into() }
+    pub fn in_file(
+        file: impl Into<PathBuf>,
+        field: Option<String>,
+        rule: impl Into<String>,
+    ) -> Self {
+        Self {
+            file: Some(file.into()),
+            field,
+            rule: rule.into(),
+        }
     }
 }
 

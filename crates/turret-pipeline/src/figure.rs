@@ -18,7 +18,12 @@ pub const FONT_FAMILY: &str = "sans-serif";
 
 fn register_font() {
     REGISTER.call_once(|| {
-        for style in [FontStyle::Normal, FontStyle::Bold, FontStyle::Italic, FontStyle::Oblique] {
+        for style in [
+            FontStyle::Normal,
+            FontStyle::Bold,
+            FontStyle::Italic,
+            FontStyle::Oblique,
+        ] {
             // The bundled bytes are a valid TrueType font; failure here is a build defect.
             let _ = plotters::style::register_font(FONT_FAMILY, style, FONT);
         }
@@ -72,6 +77,8 @@ where
 }
 
 /// Converts a plotters drawing error into anyhow, for `?` inside `Figure::draw`.
-pub fn plot_err<E: std::error::Error + Send + Sync + 'static>(e: DrawingAreaErrorKind<E>) -> anyhow::Error {
+pub fn plot_err<E: std::error::Error + Send + Sync + 'static>(
+    e: DrawingAreaErrorKind<E>,
+) -> anyhow::Error {
     anyhow!("drawing failed: {e}")
 }

@@ -27,20 +27,26 @@ pub const FILE_NAME: &str = "manifest.json";
 impl Manifest {
     pub fn read(stage_dir: &Path) -> anyhow::Result<Self> {
         let p = stage_dir.join(FILE_NAME);
-        let text = std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?;
+        let text =
+            std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?;
         serde_json::from_str(&text).with_context(|| format!("parsing {}", p.display()))
     }
 
     pub fn write(&self, stage_dir: &Path) -> anyhow::Result<()> {
         let p = stage_dir.join(FILE_NAME);
-        std::fs::write(&p, serde_json::to_string_pretty(self)?).with_context(|| format!("writing {}", p.display()))
+        std::fs::write(&p, serde_json::to_string_pretty(self)?)
+            .with_context(|| format!("writing {}", p.display()))
     }
 }
 
 /// The version string a manifest must match for its stage to be skipped: the
 /// crate version plus a fingerprint of the source it was built from.
 pub fn tool_version() -> String {
-    format!("{}+src.{}", env!("CARGO_PKG_VERSION"), env!("TURRET_SOURCE_HASH"))
+    format!(
+        "{}+src.{}",
+        env!("CARGO_PKG_VERSION"),
+        env!("TURRET_SOURCE_HASH")
+    )
 }
 
 /// `git rev-parse HEAD` of the repo at `root`, with `-dirty` for uncommitted
@@ -57,7 +63,8 @@ pub fn git_commit(root: &Path) -> String {
     };
     match run(&["rev-parse", "HEAD"]) {
         Some(head) => {
-            let dirty = run(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+            let dirty = run(&["status", "--porcelain", "--untracked-files=no"])
+                .is_some_and(|s| !s.is_empty());
             if dirty { format!("{head}-dirty") } else { head }
         }
         None => "unknown".to_string(),

@@ -12,8 +12,11 @@ use crate::runner::Paths;
 use crate::stages;
 
 pub fn render(paths: &Paths, manifests: &[(Manifest, PathBuf)]) -> anyhow::Result<String> {
-    let claims: BTreeMap<&str, &ClaimResult> =
-        manifests.iter().flat_map(|(m, _)| m.claims.iter()).map(|c| (c.claim_id.as_str(), c)).collect();
+    let claims: BTreeMap<&str, &ClaimResult> = manifests
+        .iter()
+        .flat_map(|(m, _)| m.claims.iter())
+        .map(|c| (c.claim_id.as_str(), c))
+        .collect();
     let mut out = String::new();
     writeln!(out, "# turret-repro: reproduction report\n")?;
     writeln!(
@@ -44,12 +47,28 @@ pub fn render(paths: &Paths, manifests: &[(Manifest, PathBuf)]) -> anyhow::Resul
 }
 
 fn write_summary(out: &mut String, manifests: &[(Manifest, PathBuf)]) -> std::fmt::Result {
-    writeln!(out, "| stage | profile | claims | reproduced / holds | known deviations | wall time (s) |")?;
+    writeln!(
+        out,
+        "| stage | profile | claims | reproduced / holds | known deviations | wall time (s) |"
+    )?;
     writeln!(out, "|---|---|---|---|---|---|")?;
     for (m, _) in manifests {
         let ok = m.claims.iter().filter(|c| c.status.is_success()).count();
-        let known = m.claims.iter().filter(|c| !c.status.is_success() && c.known_deviation.is_some()).count();
-        writeln!(out, "| `{}` | {} | {} | {} | {} | {:.1} |", m.stage, m.profile, m.claims.len(), ok, known, m.wall_time_s)?;
+        let known = m
+            .claims
+            .iter()
+            .filter(|c| !c.status.is_success() && c.known_deviation.is_some())
+            .count();
+        writeln!(
+            out,
+            "| `{}` | {} | {} | {} | {} | {:.1} |",
+            m.stage,
+            m.profile,
+            m.claims.len(),
+            ok,
+            known,
+            m.wall_time_s
+        )?;
     }
     writeln!(out)
 }
@@ -77,7 +96,11 @@ pub fn fill_placeholders(text: &str, claims: &BTreeMap<&str, &ClaimResult>) -> S
 }
 
 fn describe(c: &ClaimResult) -> String {
-    let note = if c.known_deviation.is_some() && !c.status.is_success() { ", a documented deviation" } else { "" };
+    let note = if c.known_deviation.is_some() && !c.status.is_success() {
+        ", a documented deviation"
+    } else {
+        ""
+    };
     match c.tolerance {
         Some(t) => format!(
             "**{} {}** ({}: published {} ± {t}{note})",
@@ -94,24 +117,55 @@ fn describe(c: &ClaimResult) -> String {
 fn write_outputs(out: &mut String, m: &Manifest, dir: &Path, results: &Path) -> std::fmt::Result {
     let rel = |f: &str| {
         let p = dir.join(f);
-        p.strip_prefix(results).unwrap_or(&p).to_string_lossy().replace('\\', "/")
+        p.strip_prefix(results)
+            .unwrap_or(&p)
+            .to_string_lossy()
+            .replace('\\', "/")
     };
-    writeln!(out, "### Outputs of `{}` ({} profile, {:.1} s)\n", m.stage, m.profile, m.wall_time_s)?;
-    for f in m.files.iter().filter(|f| f.starts_with("fig-") && f.ends_with(".png")) {
+    writeln!(
+        out,
+        "### Outputs of `{}` ({} profile, {:.1} s)\n",
+        m.stage, m.profile, m.wall_time_s
+    )?;
+    for f in m
+        .files
+        .iter()
+        .filter(|f| f.starts_with("fig-") && f.ends_with(".png"))
+    {
         writeln!(out, "![{f}]({})\n", rel(f))?;
     }
-    let links = |ext: &str| m.files.iter().filter(|f| f.ends_with(ext)).map(|f| format!("[`{f}`]({})", rel(f))).collect::<Vec<_>>();
-    for (label, ext) in [("Recording", ".rrd"), ("MCAP logs", ".mcap"), ("Tables", ".parquet"), ("Figures (SVG)", ".svg")] {
+    let links = |ext: &str| {
+        m.files
+            .iter()
+            .filter(|f| f.ends_with(ext))
+            .map(|f| format!("[`{f}`]({})", rel(f)))
+            .collect::<Vec<_>>()
+    };
+    for (label, ext) in [
+        ("Recording", ".rrd"),
+        ("MCAP logs", ".mcap"),
+        ("Tables", ".parquet"),
+        ("Figures (SVG)", ".svg"),
+    ] {
         let l = links(ext);
         if !l.is_empty() {
             writeln!(out, "- {label}: {}", l.join(", "))?;
         }
     }
-    writeln!(out, "- Manifest: [`manifest.json`]({}) (commit `{}`, tool `{}`)\n", rel("manifest.json"), m.git_commit, m.tool_version)
+    writeln!(
+        out,
+        "- Manifest: [`manifest.json`]({}) (commit `{}`, tool `{}`)\n",
+        rel("manifest.json"),
+        m.git_commit,
+        m.tool_version
+    )
 }
 
 fn write_ledger(out: &mut String, claims: &[&ClaimResult]) -> std::fmt::Result {
-    writeln!(out, "| claim | statement | published | reproduced | status | paper |")?;
+    writeln!(
+        out,
+        "| claim | statement | published | reproduced | status | paper |"
+    )?;
     writeln!(out, "|---|---|---|---|---|---|")?;
     for c in claims {
         let tol = c.tolerance.map(|t| format!(" ± {t}")).unwrap_or_default();

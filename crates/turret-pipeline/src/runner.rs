@@ -62,8 +62,13 @@ pub struct Options {
 /// What happened to one stage in a run.
 #[derive(Debug, Clone)]
 pub enum Outcome {
-    Ran { wall_time_s: f64, claims: Vec<ClaimResult> },
-    Skipped { claims: Vec<ClaimResult> },
+    Ran {
+        wall_time_s: f64,
+        claims: Vec<ClaimResult>,
+    },
+    Skipped {
+        claims: Vec<ClaimResult>,
+    },
 }
 
 /// Looks up stage names; an unknown one is an input error listing the known.
@@ -77,14 +82,21 @@ pub fn resolve(names: &[String]) -> Result<Vec<&'static dyn DynStage>, InputErro
         .map(|n| {
             all.iter().copied().find(|s| s.name() == n).ok_or_else(|| {
                 let known: Vec<_> = all.iter().map(|s| s.name()).collect();
-                InputError::new(format!("unknown stage `{n}` (known stages: {})", known.join(", ")))
+                InputError::new(format!(
+                    "unknown stage `{n}` (known stages: {})",
+                    known.join(", ")
+                ))
             })
         })
         .collect()
 }
 
 /// Loads and validates every selected stage's TOML, before anything runs.
-pub fn prepare(paths: &Paths, stages: &[&'static dyn DynStage], profile: Profile) -> Result<Vec<PreparedStage>, InputError> {
+pub fn prepare(
+    paths: &Paths,
+    stages: &[&'static dyn DynStage],
+    profile: Profile,
+) -> Result<Vec<PreparedStage>, InputError> {
     stages
         .iter()
         .map(|s| {
@@ -96,7 +108,9 @@ pub fn prepare(paths: &Paths, stages: &[&'static dyn DynStage], profile: Profile
 
 /// Makes sure the out dir exists and takes files, before any stage runs.
 pub fn ensure_writable(out: &Path) -> Result<(), InputError> {
-    let fail = |e: std::io::Error| InputError::new(format!("out dir {} is not writable: {e}", out.display()));
+    let fail = |e: std::io::Error| {
+        InputError::new(format!("out dir {} is not writable: {e}", out.display()))
+    };
     std::fs::create_dir_all(out).map_err(fail)?;
     let probe = out.join(format!(".write-probe-{}", std::process::id()));
     std::fs::write(&probe, b"").map_err(fail)?;
@@ -124,15 +138,35 @@ pub fn reproduce(paths: &Paths, opts: &Options) -> Result<Vec<(String, Outcome)>
         overall.set_message(p.name);
         let outcome = match current_manifest(paths, p) {
             Some(m) if !opts.force => {
-                say(&multi, &format!("{:<18} up to date (params and tool unchanged), skipped; --force reruns it", p.name));
+                say(
+                    &multi,
+                    &format!(
+                        "{:<18} up to date (params and tool unchanged), skipped; --force reruns it",
+                        p.name
+                    ),
+                );
                 Outcome::Skipped { claims: m.claims }
             }
             _ => {
-                say(&multi, &format!("{:<18} running ({} profile)", p.name, p.profile.as_str()));
+                say(
+                    &multi,
+                    &format!("{:<18} running ({} profile)", p.name, p.profile.as_str()),
+                );
                 let o = run_prepared(paths, p, &commit, &multi)?;
-                if let Outcome::Ran { wall_time_s, claims } = &o {
+                if let Outcome::Ran {
+                    wall_time_s,
+                    claims,
+                } = &o
+                {
                     let ok = claims.iter().filter(|c| c.status.is_success()).count();
-                    say(&multi, &format!("{:<18} done in {wall_time_s:.1} s, {ok}/{} claims reproduce or hold", p.name, claims.len()));
+                    say(
+                        &multi,
+                        &format!(
+                            "{:<18} done in {wall_time_s:.1} s, {ok}/{} claims reproduce or hold",
+                            p.name,
+                            claims.len()
+                        ),
+                    );
                 }
                 o
             }
@@ -156,26 +190,55 @@ fn current_manifest(paths: &Paths, p: &PreparedStage) -> Option<Manifest> {
 }
 
 /// Runs one prepared stage into a temp dir and renames it into place.
-pub fn run_prepared(paths: &Paths, p: &PreparedStage, commit: &str, multi: &MultiProgress) -> Result<Outcome, PipelineError> {
-    let tmp = paths.out.join(format!(".tmp-{}-{}", p.name, std::process::id()));
+pub fn run_prepared(
+    paths: &Paths,
+    p: &PreparedStage,
+    commit: &str,
+    multi: &MultiProgress,
+) -> Result<Outcome, PipelineError> {
+    let tmp = paths
+        .out
+        .join(format!(".tmp-{}-{}", p.name, std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
-    std::fs::create_dir_all(&tmp).map_err(|e| InputError::new(format!("cannot create {}: {e}", tmp.display())))?;
+    std::fs::create_dir_all(&tmp)
+        .map_err(|e| InputError::new(format!("cannot create {}: {e}", tmp.display())))?;
     let result = run_into(p, &tmp, commit, multi);
     match result {
         Ok((manifest, wall_time_s)) => {
             install(&tmp, &paths.stage_dir(p.name)).map_err(PipelineError::Failed)?;
-            Ok(Outcome::Ran { wall_time_s, claims: manifest.claims })
+            Ok(Outcome::Ran {
+                wall_time_s,
+                claims: manifest.claims,
+            })
         }
         Err(e) => {
             let _ = std::fs::remove_dir_all(&tmp);
-            Err(PipelineError::Failed(e.context(format!("stage `{}` failed; previous results left untouched", p.name))))
+            Err(PipelineError::Failed(e.context(format!(
+                "stage `{}` failed; previous results left untouched",
+                p.name
+            ))))
         }
     }
 }
 
-fn run_into(p: &PreparedStage, dir: &Path, commit: &str, multi: &MultiProgress) -> anyhow::Result<(Manifest, f64)> {
-    let title = stages::registry().into_iter().find(|s| s.name() == p.name).map_or("", |s| s.title());
-    let mut ctx = StageContext::new(p.name, title, p.profile, p.config.seed, dir.to_path_buf(), multi.clone());
+fn run_into(
+    p: &PreparedStage,
+    dir: &Path,
+    commit: &str,
+    multi: &MultiProgress,
+) -> anyhow::Result<(Manifest, f64)> {
+    let title = stages::registry()
+        .into_iter()
+        .find(|s| s.name() == p.name)
+        .map_or("", |s| s.title());
+    let mut ctx = StageContext::new(
+        p.name,
+        title,
+        p.profile,
+        p.config.seed,
+        dir.to_path_buf(),
+        multi.clone(),
+    );
     let start = Instant::now();
     p.run(&mut ctx)?;
     let (reports, files) = ctx.finish()?;
@@ -183,7 +246,10 @@ fn run_into(p: &PreparedStage, dir: &Path, commit: &str, multi: &MultiProgress) 
 
     for id in reports.keys() {
         if !p.config.claims.iter().any(|c| &c.id == id) {
-            return Err(anyhow!("reported claim `{id}` is not declared in {}", p.config.path.display()));
+            return Err(anyhow!(
+                "reported claim `{id}` is not declared in {}",
+                p.config.path.display()
+            ));
         }
     }
     let claims = p
@@ -192,7 +258,11 @@ fn run_into(p: &PreparedStage, dir: &Path, commit: &str, multi: &MultiProgress) 
         .iter()
         .map(|spec| {
             let got = reports.get(&spec.id).ok_or_else(|| {
-                anyhow!("claim `{}` declared in {} was never reported by the stage", spec.id, p.config.path.display())
+                anyhow!(
+                    "claim `{}` declared in {} was never reported by the stage",
+                    spec.id,
+                    p.config.path.display()
+                )
             })?;
             judge(p.name, spec, got).map_err(|e| anyhow!(e))
         })
@@ -246,15 +316,21 @@ pub fn collect_ledger(paths: &Paths) -> Vec<(Manifest, PathBuf)> {
 /// Writes `claims.parquet`, `claims.csv` and `REPORT.md` (each via temp + rename).
 pub fn write_ledger_and_report(paths: &Paths) -> Result<(), PipelineError> {
     let manifests = collect_ledger(paths);
-    let claims: Vec<ClaimResult> = manifests.iter().flat_map(|(m, _)| m.claims.clone()).collect();
-    let tmp = paths.out.join(format!(".tmp-ledger-{}", std::process::id()));
+    let claims: Vec<ClaimResult> = manifests
+        .iter()
+        .flat_map(|(m, _)| m.claims.clone())
+        .collect();
+    let tmp = paths
+        .out
+        .join(format!(".tmp-ledger-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).map_err(|e| anyhow!("creating {}: {e}", tmp.display()))?;
     let mut df = crate::check::ledger_frame(&claims)?;
     crate::tables::write_table(&tmp, "claims", &mut df)?;
     let text = report::render(paths, &manifests)?;
     std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
     for f in ["claims.parquet", "claims.csv", "REPORT.md"] {
-        std::fs::rename(tmp.join(f), paths.out.join(f)).map_err(|e| anyhow!("installing {f}: {e}"))?;
+        std::fs::rename(tmp.join(f), paths.out.join(f))
+            .map_err(|e| anyhow!("installing {f}: {e}"))?;
     }
     let _ = std::fs::remove_dir_all(&tmp);
     Ok(())
@@ -316,7 +392,10 @@ paper_ref = "none"
 
     fn setup(profile: Profile) -> (tempfile::TempDir, Paths, PreparedStage) {
         let dir = tempfile::tempdir().unwrap();
-        let paths = Paths { root: dir.path().to_path_buf(), out: dir.path().join("results") };
+        let paths = Paths {
+            root: dir.path().to_path_buf(),
+            out: dir.path().join("results"),
+        };
         std::fs::create_dir_all(&paths.out).unwrap();
         let cfg = StageConfig::parse(Path::new("dummy.toml"), TOML).unwrap();
         let prepared = Dummy.prepare(cfg, profile).unwrap();
@@ -327,8 +406,13 @@ paper_ref = "none"
     fn complete_stage_is_installed_with_manifest_and_tables() {
         let (_d, paths, p) = setup(Profile::Full);
         let out = run_prepared(&paths, &p, "abc", &MultiProgress::new()).unwrap();
-        let Outcome::Ran { claims, .. } = out else { panic!("expected a run") };
-        assert_eq!(claims.iter().map(|c| c.status).collect::<Vec<_>>(), [Status::Reproduced, Status::Holds]);
+        let Outcome::Ran { claims, .. } = out else {
+            panic!("expected a run")
+        };
+        assert_eq!(
+            claims.iter().map(|c| c.status).collect::<Vec<_>>(),
+            [Status::Reproduced, Status::Holds]
+        );
         let dir = paths.stage_dir("dummy");
         for f in ["manifest.json", "t.parquet", "t.csv", "dummy.rrd"] {
             assert!(dir.join(f).exists(), "{f} missing");
@@ -340,14 +424,20 @@ paper_ref = "none"
     fn unreported_claim_is_an_error_and_leaves_previous_results() {
         let (_d, paths, full) = setup(Profile::Full);
         run_prepared(&paths, &full, "abc", &MultiProgress::new()).unwrap();
-        let before = std::fs::read_to_string(paths.stage_dir("dummy").join("manifest.json")).unwrap();
+        let before =
+            std::fs::read_to_string(paths.stage_dir("dummy").join("manifest.json")).unwrap();
         let cfg = StageConfig::parse(Path::new("dummy.toml"), TOML).unwrap();
         let quick = Dummy.prepare(cfg, Profile::Quick).unwrap();
         let err = run_prepared(&paths, &quick, "abc", &MultiProgress::new()).unwrap_err();
         assert!(format!("{err}").contains("never reported"), "{err}");
-        let after = std::fs::read_to_string(paths.stage_dir("dummy").join("manifest.json")).unwrap();
+        let after =
+            std::fs::read_to_string(paths.stage_dir("dummy").join("manifest.json")).unwrap();
         assert_eq!(before, after);
-        let leftovers: Vec<_> = std::fs::read_dir(&paths.out).unwrap().flatten().map(|e| e.file_name()).collect();
+        let leftovers: Vec<_> = std::fs::read_dir(&paths.out)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name())
+            .collect();
         assert_eq!(leftovers.len(), 1, "temp dirs left behind: {leftovers:?}");
     }
 
@@ -357,7 +447,10 @@ paper_ref = "none"
         let cfg = StageConfig::parse(Path::new("dummy.toml"), &bad).unwrap();
         let err = Dummy.prepare(cfg, Profile::Full).err().unwrap();
         assert_eq!(err.field.as_deref(), Some("params.v"));
-        assert!(err.to_string().contains("dummy.toml") && err.to_string().contains("positive"), "{err}");
+        assert!(
+            err.to_string().contains("dummy.toml") && err.to_string().contains("positive"),
+            "{err}"
+        );
 
         let unknown = TOML.replace("v = 1.0", "v = 1.0\nspeed = 3");
         let cfg = StageConfig::parse(Path::new("dummy.toml"), &unknown).unwrap();

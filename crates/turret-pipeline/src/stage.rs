@@ -58,20 +58,35 @@ impl<S: Stage> DynStage for S {
     }
     fn prepare(&self, config: StageConfig, profile: Profile) -> Result<PreparedStage, InputError> {
         let params: S::Params = typed_params(&config, profile)?;
-        let params_json = serde_json::to_value(&params)
-            .map_err(|e| InputError::in_file(&config.path, None, format!("params do not serialise: {e}")))?;
+        let params_json = serde_json::to_value(&params).map_err(|e| {
+            InputError::in_file(&config.path, None, format!("params do not serialise: {e}"))
+        })?;
         let params_hash = hash_inputs(S::NAME, profile, &config, &params_json);
         let runner: Runner = Box::new(move |ctx| S::default().run(&params, ctx));
-        Ok(PreparedStage { name: S::NAME, profile, config, params_json, params_hash, runner })
+        Ok(PreparedStage {
+            name: S::NAME,
+            profile,
+            config,
+            params_json,
+            params_hash,
+            runner,
+        })
     }
 }
 
 /// Deserialises the merged params into the stage's type and validates them.
-fn typed_params<P: DeserializeOwned + Validate>(config: &StageConfig, profile: Profile) -> Result<P, InputError> {
+fn typed_params<P: DeserializeOwned + Validate>(
+    config: &StageConfig,
+    profile: Profile,
+) -> Result<P, InputError> {
     let merged = toml::Value::Table(config.params_for(profile));
     let params: P = serde_path_to_error::deserialize(merged).map_err(|e| {
         let path = e.path().to_string();
-        let field = if path == "." { "params".to_string() } else { format!("params.{path}") };
+        let field = if path == "." {
+            "params".to_string()
+        } else {
+            format!("params.{path}")
+        };
         let rule = format!("{} (profile {})", e.inner(), profile.as_str());
         InputError::in_file(&config.path, Some(field), rule)
     })?;
@@ -86,10 +101,21 @@ fn typed_params<P: DeserializeOwned + Validate>(config: &StageConfig, profile: P
 }
 
 /// Everything that determines a stage's outputs, apart from the code itself.
-fn hash_inputs(name: &str, profile: Profile, config: &StageConfig, params: &serde_json::Value) -> String {
+fn hash_inputs(
+    name: &str,
+    profile: Profile,
+    config: &StageConfig,
+    params: &serde_json::Value,
+) -> String {
     let claims = serde_json::to_string(&config.claims).unwrap_or_default();
     let mut h = Sha256::new();
-    for part in [name, profile.as_str(), &config.seed.to_string(), &params.to_string(), &claims] {
+    for part in [
+        name,
+        profile.as_str(),
+        &config.seed.to_string(),
+        &params.to_string(),
+        &claims,
+    ] {
         h.update(part.as_bytes());
         h.update([0u8]);
     }

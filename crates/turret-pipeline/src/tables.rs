@@ -21,5 +21,7 @@ pub fn write_table(dir: &Path, name: &str, df: &mut DataFrame) -> anyhow::Result
 
 pub fn read_parquet(path: &Path) -> anyhow::Result<DataFrame> {
     let f = File::open(path).with_context(|| format!("opening {}", path.display()))?;
-    ParquetReader::new(f).finish().with_context(|| format!("reading {}", path.display()))
+    ParquetReader::new(f)
+        .finish()
+        .with_context(|| format!("reading {}", path.display()))
 }

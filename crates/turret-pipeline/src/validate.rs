@@ -13,7 +13,10 @@ pub struct Invalid {
 
 impl Invalid {
     pub fn new(field: impl Into<String>, rule: impl Into<String>) -> Self {
-        Self { field: field.into(), rule: rule.into() }
+        Self {
+            field: field.into(),
+            rule: rule.into(),
+        }
     }
 }
 
@@ -23,18 +26,33 @@ pub trait Validate {
 }
 
 pub fn ensure_finite(field: &str, x: f64) -> Result<(), Invalid> {
-    if x.is_finite() { Ok(()) } else { Err(Invalid::new(field, format!("must be a finite number, got {x}"))) }
+    if x.is_finite() {
+        Ok(())
+    } else {
+        Err(Invalid::new(
+            field,
+            format!("must be a finite number, got {x}"),
+        ))
+    }
 }
 
 /// Strictly positive and finite (so NaN and infinity fail too).
 pub fn ensure_positive(field: &str, x: f64) -> Result<(), Invalid> {
     ensure_finite(field, x)?;
-    if x > 0.0 { Ok(()) } else { Err(Invalid::new(field, format!("must be positive, got {x}"))) }
+    if x > 0.0 {
+        Ok(())
+    } else {
+        Err(Invalid::new(field, format!("must be positive, got {x}")))
+    }
 }
 
 pub fn ensure_nonnegative(field: &str, x: f64) -> Result<(), Invalid> {
     ensure_finite(field, x)?;
-    if x >= 0.0 { Ok(()) } else { Err(Invalid::new(field, format!("must be >= 0, got {x}"))) }
+    if x >= 0.0 {
+        Ok(())
+    } else {
+        Err(Invalid::new(field, format!("must be >= 0, got {x}")))
+    }
 }
 
 /// Inclusive range `[lo, hi]`, finite.
@@ -43,16 +61,30 @@ pub fn ensure_range(field: &str, x: f64, lo: f64, hi: f64) -> Result<(), Invalid
     if (lo..=hi).contains(&x) {
         Ok(())
     } else {
-        Err(Invalid::new(field, format!("must lie in [{lo}, {hi}], got {x}")))
+        Err(Invalid::new(
+            field,
+            format!("must lie in [{lo}, {hi}], got {x}"),
+        ))
     }
 }
 
 pub fn ensure_at_least(field: &str, n: usize, min: usize) -> Result<(), Invalid> {
-    if n >= min { Ok(()) } else { Err(Invalid::new(field, format!("must be at least {min}, got {n}"))) }
+    if n >= min {
+        Ok(())
+    } else {
+        Err(Invalid::new(
+            field,
+            format!("must be at least {min}, got {n}"),
+        ))
+    }
 }
 
 pub fn ensure_nonempty<T>(field: &str, xs: &[T]) -> Result<(), Invalid> {
-    if xs.is_empty() { Err(Invalid::new(field, "must not be empty")) } else { Ok(()) }
+    if xs.is_empty() {
+        Err(Invalid::new(field, "must not be empty"))
+    } else {
+        Ok(())
+    }
 }
 
 /// Test helper for stages: each case breaks one rule of the valid `base`,

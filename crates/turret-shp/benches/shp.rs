@@ -19,12 +19,20 @@ use turret_shp::{Instance, Metric};
 
 fn bench_solvers(c: &mut Criterion) {
     let mut group = c.benchmark_group("shp");
-    group.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(5));
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(5));
     for n in [1000usize, 5000] {
         let inst = Instance::new(fibonacci_sphere(n), Metric::Geodesic);
         // Ten double-bridge kicks per point (the stage's full profile uses 20).
-        let opts = HeuristicOptions { kicks: 10 * n, ..Default::default() };
-        group.bench_function(format!("nn/fibonacci/{n}"), |b| b.iter(|| nearest_neighbour(black_box(&inst), 0)));
+        let opts = HeuristicOptions {
+            kicks: 10 * n,
+            ..Default::default()
+        };
+        group.bench_function(format!("nn/fibonacci/{n}"), |b| {
+            b.iter(|| nearest_neighbour(black_box(&inst), 0))
+        });
         group.bench_function(format!("heuristic/fibonacci/{n}"), |b| {
             b.iter(|| heuristic_shp(black_box(&inst), 0, &opts))
         });
@@ -38,7 +46,9 @@ fn bench_solvers(c: &mut Criterion) {
         );
         if n <= 1000 {
             group.bench_function(format!("bound/fibonacci/{n}"), |b| {
-                b.iter(|| held_karp_bound(black_box(&inst), 0, shp.length, &BoundOptions::default()))
+                b.iter(|| {
+                    held_karp_bound(black_box(&inst), 0, shp.length, &BoundOptions::default())
+                })
             });
         }
     }

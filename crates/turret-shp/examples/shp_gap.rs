@@ -11,11 +11,16 @@ use turret_shp::points::fibonacci_sphere;
 use turret_shp::{Instance, Metric};
 
 fn main() {
-    let mut ns: Vec<usize> = std::env::args().skip(1).map(|a| a.parse().expect("integer")).collect();
+    let mut ns: Vec<usize> = std::env::args()
+        .skip(1)
+        .map(|a| a.parse().expect("integer"))
+        .collect();
     if ns.is_empty() {
         ns.push(1000);
     }
-    let kicks: Option<usize> = std::env::var("KICKS").ok().map(|k| k.parse().expect("KICKS integer"));
+    let kicks: Option<usize> = std::env::var("KICKS")
+        .ok()
+        .map(|k| k.parse().expect("KICKS integer"));
     for n in ns {
         let t = Instant::now();
         let inst = Instance::new(fibonacci_sphere(n), Metric::Geodesic);
@@ -23,7 +28,10 @@ fn main() {
         let t = Instant::now();
         let nn = nearest_neighbour(&inst, 0);
         let t_nn = t.elapsed().as_secs_f64();
-        let opts = HeuristicOptions { kicks: kicks.unwrap_or(HeuristicOptions::default().kicks), ..Default::default() };
+        let opts = HeuristicOptions {
+            kicks: kicks.unwrap_or(HeuristicOptions::default().kicks),
+            ..Default::default()
+        };
         let t = Instant::now();
         let h = heuristic_shp(&inst, 0, &opts);
         let t_h = t.elapsed().as_secs_f64();

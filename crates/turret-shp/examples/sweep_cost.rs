@@ -18,7 +18,9 @@ fn main() {
     let (tol, max_it) = (num(5, 1e-4), num(6, 1000.0) as usize);
     let mut ns: Vec<usize> = (2..=dense).collect();
     for k in 1..=n_log {
-        ns.push((dense as f64 * (n_max / dense as f64).powf(k as f64 / n_log as f64)).round() as usize);
+        ns.push(
+            (dense as f64 * (n_max / dense as f64).powf(k as f64 / n_log as f64)).round() as usize,
+        );
     }
     ns.dedup();
     let (mut t_lloyd, mut t_solve) = (0.0, 0.0);
@@ -30,7 +32,14 @@ fn main() {
             let t = Instant::now();
             let (pts, it) = if lloyd {
                 let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(n as u64);
-                let r = lloyd_relax(uniform_sphere(n, &mut rng), LloydOptions { tolerance: tol, max_iterations: max_it }).unwrap();
+                let r = lloyd_relax(
+                    uniform_sphere(n, &mut rng),
+                    LloydOptions {
+                        tolerance: tol,
+                        max_iterations: max_it,
+                    },
+                )
+                .unwrap();
                 let it = r.max_move.len();
                 (r.points, it)
             } else {
@@ -40,8 +49,19 @@ fn main() {
             let t = Instant::now();
             let inst = Instance::new(pts, Metric::Geodesic);
             let nn = nearest_neighbour(&inst, 0);
-            let h = heuristic_shp(&inst, 0, &HeuristicOptions { kicks: min_k.max(kpp * n), ..Default::default() });
-            let lb = if n > 12 { held_karp_bound(&inst, 0, h.length, &BoundOptions::default()).value } else { h.length };
+            let h = heuristic_shp(
+                &inst,
+                0,
+                &HeuristicOptions {
+                    kicks: min_k.max(kpp * n),
+                    ..Default::default()
+                },
+            );
+            let lb = if n > 12 {
+                held_karp_bound(&inst, 0, h.length, &BoundOptions::default()).value
+            } else {
+                h.length
+            };
             t_solve += t.elapsed().as_secs_f64();
             if n >= 50 {
                 println!(

@@ -27,7 +27,11 @@ pub struct BoundOptions {
 
 impl Default for BoundOptions {
     fn default() -> Self {
-        BoundOptions { neighbours: 10, max_iterations: 1000, patience: 10 }
+        BoundOptions {
+            neighbours: 10,
+            max_iterations: 1000,
+            patience: 10,
+        }
     }
 }
 
@@ -47,11 +51,20 @@ const BIG: f64 = 16.0;
 
 /// Lower bound on the SHP from `start`; `upper` is a known path length (from
 /// the heuristic) used for the step size.
-pub fn held_karp_bound(inst: &Instance, start: usize, upper: f64, opts: &BoundOptions) -> LowerBound {
+pub fn held_karp_bound(
+    inst: &Instance,
+    start: usize,
+    upper: f64,
+    opts: &BoundOptions,
+) -> LowerBound {
     let n = inst.len();
     if n <= 2 {
         let v = if n == 2 { inst.dist(0, 1) } else { 0.0 };
-        return LowerBound { value: v, mst: v, iterations: 0 };
+        return LowerBound {
+            value: v,
+            mst: v,
+            iterations: 0,
+        };
     }
     let edges = candidate_edges(inst, opts.neighbours);
     let mut pi = vec![0.0; n];
@@ -63,7 +76,8 @@ pub fn held_karp_bound(inst: &Instance, start: usize, upper: f64, opts: &BoundOp
     let mut prev_g = vec![0.0; n];
     for it in 0..opts.max_iterations {
         iterations = it + 1;
-        let (w, deg) = one_tree_sparse(inst, start, &pi, &edges).unwrap_or_else(|| one_tree_dense(inst, start, &pi));
+        let (w, deg) = one_tree_sparse(inst, start, &pi, &edges)
+            .unwrap_or_else(|| one_tree_dense(inst, start, &pi));
         if w > best.0 + 1e-12 {
             best = (w, pi.clone());
             since_best = 0;
@@ -79,7 +93,11 @@ pub fn held_karp_bound(inst: &Instance, start: usize, upper: f64, opts: &BoundOp
             }
         }
         // Volgenant-Jonker smoothing of the subgradient damps zig-zagging.
-        let g: Vec<f64> = deg.iter().zip(&prev_g).map(|(&d, &pg)| 0.7 * (d as f64 - 2.0) + 0.3 * pg).collect();
+        let g: Vec<f64> = deg
+            .iter()
+            .zip(&prev_g)
+            .map(|(&d, &pg)| 0.7 * (d as f64 - 2.0) + 0.3 * pg)
+            .collect();
         let norm2: f64 = g.iter().map(|x| x * x).sum();
         if norm2 < 1e-18 || lambda < 1e-6 || upper - best.0 < 1e-12 * upper.max(1.0) {
             break;
@@ -91,7 +109,11 @@ pub fn held_karp_bound(inst: &Instance, start: usize, upper: f64, opts: &BoundOp
         prev_g = g;
     }
     let (value, _) = one_tree_dense(inst, start, &best.1);
-    LowerBound { value, mst, iterations }
+    LowerBound {
+        value,
+        mst,
+        iterations,
+    }
 }
 
 /// Symmetric candidate edges (i < j) from the neighbour lists.
@@ -112,8 +134,11 @@ fn candidate_edges(inst: &Instance, k: usize) -> Vec<(usize, usize, f64)> {
 /// returns the bound on the path (`w(pi) - BIG`).
 fn close_one_tree(start: usize, pi: &[f64], tree_cost: f64, deg: &mut [u32]) -> f64 {
     // Phantom edges: to the start at 0 + pi_s, to v at BIG + pi_v.
-    let mut cheapest: Vec<(f64, usize)> =
-        pi.iter().enumerate().map(|(v, &p)| (if v == start { 0.0 } else { BIG } + p, v)).collect();
+    let mut cheapest: Vec<(f64, usize)> = pi
+        .iter()
+        .enumerate()
+        .map(|(v, &p)| (if v == start { 0.0 } else { BIG } + p, v))
+        .collect();
     cheapest.select_nth_unstable_by(1, |a, b| a.0.total_cmp(&b.0));
     let (e1, e2) = (cheapest[0], cheapest[1]);
     deg[e1.1] += 1;
@@ -131,7 +156,10 @@ fn one_tree_dense(inst: &Instance, start: usize, pi: &[f64]) -> (f64, Vec<u32>) 
     let mut cost = 0.0;
     key[0] = 0.0;
     for _ in 0..n {
-        let u = (0..n).filter(|&v| !in_tree[v]).min_by(|&a, &b| key[a].total_cmp(&key[b])).unwrap();
+        let u = (0..n)
+            .filter(|&v| !in_tree[v])
+            .min_by(|&a, &b| key[a].total_cmp(&key[b]))
+            .unwrap();
         in_tree[u] = true;
         if link[u] != usize::MAX {
             cost += key[u];
@@ -153,9 +181,17 @@ fn one_tree_dense(inst: &Instance, start: usize, pi: &[f64]) -> (f64, Vec<u32>) 
 }
 
 /// 1-tree by Kruskal on the candidate graph; None if that graph is disconnected.
-fn one_tree_sparse(_inst: &Instance, start: usize, pi: &[f64], edges: &[(usize, usize, f64)]) -> Option<(f64, Vec<u32>)> {
+fn one_tree_sparse(
+    _inst: &Instance,
+    start: usize,
+    pi: &[f64],
+    edges: &[(usize, usize, f64)],
+) -> Option<(f64, Vec<u32>)> {
     let n = pi.len();
-    let mut order: Vec<(f64, usize, usize)> = edges.iter().map(|&(i, j, d)| (d + pi[i] + pi[j], i, j)).collect();
+    let mut order: Vec<(f64, usize, usize)> = edges
+        .iter()
+        .map(|&(i, j, d)| (d + pi[i] + pi[j], i, j))
+        .collect();
     order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
     let mut uf = UnionFind::new(n);
     let mut deg = vec![0u32; n];
@@ -183,7 +219,9 @@ struct UnionFind {
 
 impl UnionFind {
     fn new(n: usize) -> Self {
-        UnionFind { parent: (0..n).collect() }
+        UnionFind {
+            parent: (0..n).collect(),
+        }
     }
     fn find(&mut self, mut x: usize) -> usize {
         while self.parent[x] != x {
@@ -220,7 +258,11 @@ mod tests {
                     let start = trial % n;
                     let opt = exact_shp(&inst, start).length;
                     let lb = held_karp_bound(&inst, start, opt, &BoundOptions::default());
-                    assert!(lb.value <= opt + 1e-9, "{metric:?} n={n}: bound {} > optimum {opt}", lb.value);
+                    assert!(
+                        lb.value <= opt + 1e-9,
+                        "{metric:?} n={n}: bound {} > optimum {opt}",
+                        lb.value
+                    );
                     assert!(lb.mst <= lb.value + 1e-9, "ascent must not lose ground");
                 }
             }
@@ -241,7 +283,14 @@ mod tests {
     #[test]
     fn bound_is_tight_on_a_moderate_instance() {
         let inst = Instance::new(fibonacci_sphere(200), Metric::Geodesic);
-        let h = heuristic_shp(&inst, 0, &HeuristicOptions { kicks: 500, ..Default::default() });
+        let h = heuristic_shp(
+            &inst,
+            0,
+            &HeuristicOptions {
+                kicks: 500,
+                ..Default::default()
+            },
+        );
         let lb = held_karp_bound(&inst, 0, h.length, &BoundOptions::default());
         let gap = (h.length - lb.value) / lb.value;
         assert!((0.0..0.05).contains(&gap), "gap {gap}");

@@ -12,13 +12,19 @@ pub const MAX_EXACT: usize = 15;
 /// Exact SHP from `start`; panics above [`MAX_EXACT`] points.
 pub fn exact_shp(inst: &Instance, start: usize) -> ShpPath {
     let n = inst.len();
-    assert!(n <= MAX_EXACT, "exact DP limited to {MAX_EXACT} points, got {n}");
+    assert!(
+        n <= MAX_EXACT,
+        "exact DP limited to {MAX_EXACT} points, got {n}"
+    );
     assert!(start < n);
     // Non-start vertices are relabelled 0..m and addressed by bit.
     let others: Vec<usize> = (0..n).filter(|&v| v != start).collect();
     let m = others.len();
     if m == 0 {
-        return ShpPath { order: vec![start], length: 0.0 };
+        return ShpPath {
+            order: vec![start],
+            length: 0.0,
+        };
     }
     let full = (1usize << m) - 1;
     let mut best = vec![f64::INFINITY; (full + 1) * m];
@@ -63,7 +69,10 @@ pub fn exact_shp(inst: &Instance, start: usize) -> ShpPath {
 /// use it, for n <= 9): the independent reference for [`exact_shp`].
 pub fn brute_force_shp(inst: &Instance, start: usize) -> ShpPath {
     let mut rest: Vec<usize> = (0..inst.len()).filter(|&v| v != start).collect();
-    let mut best = ShpPath { order: vec![], length: f64::INFINITY };
+    let mut best = ShpPath {
+        order: vec![],
+        length: f64::INFINITY,
+    };
     permute(&mut rest, 0, &mut |perm| {
         let mut order = vec![start];
         order.extend_from_slice(perm);
@@ -105,7 +114,12 @@ mod tests {
                     let dp = exact_shp(&inst, start);
                     let bf = brute_force_shp(&inst, start);
                     assert!(dp.is_hamiltonian_from(start, n));
-                    assert!((dp.length - bf.length).abs() < 1e-12, "{metric:?} n={n}: {} vs {}", dp.length, bf.length);
+                    assert!(
+                        (dp.length - bf.length).abs() < 1e-12,
+                        "{metric:?} n={n}: {} vs {}",
+                        dp.length,
+                        bf.length
+                    );
                     assert!((dp.length - inst.path_length(&dp.order)).abs() < 1e-12);
                 }
             }

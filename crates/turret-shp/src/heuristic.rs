@@ -41,7 +41,12 @@ pub struct HeuristicOptions {
 
 impl Default for HeuristicOptions {
     fn default() -> Self {
-        HeuristicOptions { neighbours: 10, kicks: 2000, kick_window: 50, seed: 0 }
+        HeuristicOptions {
+            neighbours: 10,
+            kicks: 2000,
+            kick_window: 50,
+            seed: 0,
+        }
     }
 }
 
@@ -109,7 +114,9 @@ impl<'a> Search<'a> {
             queue: VecDeque::new(),
             queued: vec![false; n + 1],
         };
-        s.length = (0..=n).map(|i| s.cost(s.order[i], s.order[(i + 1) % (n + 1)])).sum();
+        s.length = (0..=n)
+            .map(|i| s.cost(s.order[i], s.order[(i + 1) % (n + 1)]))
+            .sum();
         (0..n).for_each(|v| s.push(v));
         s
     }
@@ -117,7 +124,11 @@ impl<'a> Search<'a> {
     #[inline]
     fn cost(&self, i: usize, j: usize) -> f64 {
         if i == self.phantom || j == self.phantom {
-            if i + j - self.phantom == self.start { 0.0 } else { BIG }
+            if i + j - self.phantom == self.start {
+                0.0
+            } else {
+                BIG
+            }
         } else {
             self.inst.dist(i, j)
         }
@@ -220,7 +231,11 @@ impl<'a> Search<'a> {
             for a_is_first in [true, false] {
                 let (mut f, mut l) = (a, a);
                 for _ in 1..seg_len {
-                    if a_is_first { l = self.succ(l) } else { f = self.pred(f) }
+                    if a_is_first {
+                        l = self.succ(l)
+                    } else {
+                        f = self.pred(f)
+                    }
                 }
                 if (f == self.phantom || l == self.phantom) && seg_len > 1 {
                     continue;
@@ -284,7 +299,16 @@ impl<'a> Search<'a> {
     /// Moves segment f..l (between p and q) into edge (x, y), as two or three
     /// 2-opt exchanges: first reversed (x-l..f-y), then flipped if needed.
     #[allow(clippy::too_many_arguments)]
-    fn or_move(&mut self, f: usize, l: usize, p: usize, q: usize, x: usize, y: usize, f_meets_x: bool) {
+    fn or_move(
+        &mut self,
+        f: usize,
+        l: usize,
+        p: usize,
+        q: usize,
+        x: usize,
+        y: usize,
+        f_meets_x: bool,
+    ) {
         self.move2(p, f, x, y);
         if x != q {
             self.move2(p, x, q, l);
@@ -317,7 +341,8 @@ impl<'a> Search<'a> {
             self.pos[v] = slot;
         }
         // A C B D: new edges a_end-c_start, c_end-b_start, b_end-d_start.
-        let new = self.cost(ends[0], ends[3]) + self.cost(ends[4], ends[1]) + self.cost(ends[2], ends[5]);
+        let new =
+            self.cost(ends[0], ends[3]) + self.cost(ends[4], ends[1]) + self.cost(ends[2], ends[5]);
         self.length += new - old.iter().sum::<f64>();
         ends.into_iter().for_each(|v| self.push(v));
     }
@@ -326,13 +351,19 @@ impl<'a> Search<'a> {
     fn into_path(self) -> ShpPath {
         let size = self.size();
         let at_ph = self.pos[self.phantom];
-        let step = if self.succ(self.phantom) == self.start { 1 } else { size - 1 };
+        let step = if self.succ(self.phantom) == self.start {
+            1
+        } else {
+            size - 1
+        };
         assert_eq!(
             self.order[(at_ph + step) % size],
             self.start,
             "phantom must stay next to the start"
         );
-        let order: Vec<usize> = (1..size).map(|k| self.order[(at_ph + k * step) % size]).collect();
+        let order: Vec<usize> = (1..size)
+            .map(|k| self.order[(at_ph + k * step) % size])
+            .collect();
         let length = self.inst.path_length(&order);
         ShpPath { order, length }
     }
@@ -348,18 +379,30 @@ mod tests {
     #[test]
     fn heuristic_finds_the_exact_optimum_on_small_instances() {
         let mut rng = ChaCha8Rng::seed_from_u64(77);
-        let opts = HeuristicOptions { kicks: 200, ..Default::default() };
+        let opts = HeuristicOptions {
+            kicks: 200,
+            ..Default::default()
+        };
         let mut cases = 0;
         for metric in [Metric::Geodesic, Metric::PanTilt] {
             for n in 2..=12 {
                 for trial in 0..6 {
-                    let pts = if trial == 0 { fibonacci_sphere(n) } else { uniform_sphere(n, &mut rng) };
+                    let pts = if trial == 0 {
+                        fibonacci_sphere(n)
+                    } else {
+                        uniform_sphere(n, &mut rng)
+                    };
                     let inst = Instance::new(pts, metric);
                     let start = trial % n;
                     let h = heuristic_shp(&inst, start, &opts);
                     let x = exact_shp(&inst, start);
                     assert!(h.is_hamiltonian_from(start, n));
-                    assert!(h.length <= x.length + 1e-9, "{metric:?} n={n} trial={trial}: {} vs {}", h.length, x.length);
+                    assert!(
+                        h.length <= x.length + 1e-9,
+                        "{metric:?} n={n} trial={trial}: {} vs {}",
+                        h.length,
+                        x.length
+                    );
                     cases += 1;
                 }
             }
@@ -370,7 +413,11 @@ mod tests {
     #[test]
     fn heuristic_improves_on_nn_and_is_deterministic() {
         let inst = Instance::new(fibonacci_sphere(300), Metric::Geodesic);
-        let opts = HeuristicOptions { kicks: 300, seed: 4, ..Default::default() };
+        let opts = HeuristicOptions {
+            kicks: 300,
+            seed: 4,
+            ..Default::default()
+        };
         let a = heuristic_shp(&inst, 0, &opts);
         let b = heuristic_shp(&inst, 0, &opts);
         assert_eq!(a, b);
@@ -388,7 +435,9 @@ mod tests {
             s.double_bridge(&mut rng, 30);
             s.local_search();
         }
-        let exact: f64 = (0..s.size()).map(|i| s.cost(s.order[i], s.order[(i + 1) % s.size()])).sum();
+        let exact: f64 = (0..s.size())
+            .map(|i| s.cost(s.order[i], s.order[(i + 1) % s.size()]))
+            .sum();
         assert!((s.length - exact).abs() < 1e-9, "{} vs {exact}", s.length);
     }
 }

@@ -50,7 +50,14 @@ impl Face {
     fn new(pts: &[Vector3<f64>], v: [usize; 3]) -> Face {
         let n = (pts[v[1]] - pts[v[0]]).cross(&(pts[v[2]] - pts[v[0]]));
         let normal = n / n.norm();
-        Face { v, normal, offset: normal.dot(&pts[v[0]]), nb: [usize::MAX; 3], alive: true, outside: vec![] }
+        Face {
+            v,
+            normal,
+            offset: normal.dot(&pts[v[0]]),
+            nb: [usize::MAX; 3],
+            alive: true,
+            outside: vec![],
+        }
     }
     fn height(&self, p: &Vector3<f64>) -> f64 {
         self.normal.dot(p) - self.offset
@@ -62,7 +69,10 @@ impl Face {
 pub fn sphere_hull(pts: &[Vector3<f64>]) -> Result<Hull, HullError> {
     let hull = convex_hull(pts)?;
     let mut seen = vec![false; pts.len()];
-    hull.triangles.iter().flatten().for_each(|&v| seen[v] = true);
+    hull.triangles
+        .iter()
+        .flatten()
+        .for_each(|&v| seen[v] = true);
     let missing = seen.iter().filter(|s| !**s).count();
     if missing > 0 {
         return Err(HullError::MissingVertices(missing));
@@ -86,7 +96,12 @@ pub fn convex_hull(pts: &[Vector3<f64>]) -> Result<Hull, HullError> {
         }
         let apex = farthest_outside(pts, &faces[f]);
         let new_faces = add_point(pts, &mut faces, f, apex)?;
-        pending.extend(new_faces.iter().copied().filter(|&g| !faces[g].outside.is_empty()));
+        pending.extend(
+            new_faces
+                .iter()
+                .copied()
+                .filter(|&g| !faces[g].outside.is_empty()),
+        );
     }
     Ok(compact(faces))
 }
@@ -111,7 +126,9 @@ fn initial_tetrahedron(pts: &[Vector3<f64>]) -> Result<Vec<Face>, HullError> {
 }
 
 fn argmax(n: usize, key: impl Fn(usize) -> f64) -> usize {
-    (0..n).max_by(|&i, &j| key(i).total_cmp(&key(j))).unwrap_or(0)
+    (0..n)
+        .max_by(|&i, &j| key(i).total_cmp(&key(j)))
+        .unwrap_or(0)
 }
 
 /// Neighbour links by matching reversed edges (used for the tetrahedron only).
@@ -130,9 +147,17 @@ fn link_all(faces: &mut [Face]) {
 }
 
 /// Gives each point to the first of `targets` it lies strictly above.
-fn file_points(pts: &[Vector3<f64>], faces: &mut [Face], targets: &[usize], points: impl Iterator<Item = usize>) {
+fn file_points(
+    pts: &[Vector3<f64>],
+    faces: &mut [Face],
+    targets: &[usize],
+    points: impl Iterator<Item = usize>,
+) {
     for p in points {
-        if let Some(&f) = targets.iter().find(|&&f| faces[f].height(&pts[p]) > PLANE_EPS) {
+        if let Some(&f) = targets
+            .iter()
+            .find(|&&f| faces[f].height(&pts[p]) > PLANE_EPS)
+        {
             faces[f].outside.push(p);
         }
     }
@@ -147,7 +172,12 @@ fn farthest_outside(pts: &[Vector3<f64>], face: &Face) -> usize {
 }
 
 /// Replaces the cap visible from `apex` by a cone of new faces; returns them.
-fn add_point(pts: &[Vector3<f64>], faces: &mut Vec<Face>, start: usize, apex: usize) -> Result<Vec<usize>, HullError> {
+fn add_point(
+    pts: &[Vector3<f64>],
+    faces: &mut Vec<Face>,
+    start: usize,
+    apex: usize,
+) -> Result<Vec<usize>, HullError> {
     let p = pts[apex];
     let visible = visible_cap(faces, start, &p);
     // Horizon edges (a -> b) of visible faces whose neighbour is not visible.
@@ -166,7 +196,11 @@ fn add_point(pts: &[Vector3<f64>], faces: &mut Vec<Face>, start: usize, apex: us
         let id = faces.len();
         let mut face = Face::new(pts, [a, b, apex]);
         face.nb[0] = outer;
-        let slot = faces[outer].nb.iter().position(|&x| x == old).ok_or(HullError::BrokenHorizon)?;
+        let slot = faces[outer]
+            .nb
+            .iter()
+            .position(|&x| x == old)
+            .ok_or(HullError::BrokenHorizon)?;
         faces[outer].nb[slot] = id;
         faces.push(face);
         if by_start.insert(a, id).is_some() {
@@ -190,7 +224,12 @@ fn add_point(pts: &[Vector3<f64>], faces: &mut Vec<Face>, start: usize, apex: us
         faces[f].alive = false;
         orphans.append(&mut faces[f].outside);
     }
-    file_points(pts, faces, &new_ids, orphans.into_iter().filter(|&q| q != apex));
+    file_points(
+        pts,
+        faces,
+        &new_ids,
+        orphans.into_iter().filter(|&q| q != apex),
+    );
     Ok(new_ids)
 }
 
@@ -249,17 +288,28 @@ mod tests {
     fn hull_of_cube_corners_plus_centre() {
         let mut pts = vec![];
         for i in 0..8 {
-            pts.push(Vector3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64));
+            pts.push(Vector3::new(
+                (i & 1) as f64,
+                ((i >> 1) & 1) as f64,
+                ((i >> 2) & 1) as f64,
+            ));
         }
         pts.push(Vector3::new(0.5, 0.5, 0.5));
         let h = convex_hull(&pts).unwrap();
-        assert!(h.triangles.iter().flatten().all(|&v| v != 8), "centre is interior");
+        assert!(
+            h.triangles.iter().flatten().all(|&v| v != 8),
+            "centre is interior"
+        );
     }
 
     #[test]
     fn sphere_hulls_are_closed_delaunay_triangulations() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-        for pts in [fibonacci_sphere(300), uniform_sphere(300, &mut rng), fibonacci_sphere(7)] {
+        for pts in [
+            fibonacci_sphere(300),
+            uniform_sphere(300, &mut rng),
+            fibonacci_sphere(7),
+        ] {
             let h = sphere_hull(&pts).unwrap();
             check_closed_manifold(&h, pts.len());
             // Empty-circumcircle property: no point lies above any face plane.

@@ -53,7 +53,11 @@ pub fn lloyd_relax(start: Vec<Vector3<f64>>, opts: LloydOptions) -> Result<Lloyd
     let mut converged = false;
     for _ in 0..opts.max_iterations {
         let (e, next) = lloyd_step(&pts)?;
-        let step = pts.iter().zip(&next).map(|(a, b)| geodesic(a, b)).fold(0.0, f64::max);
+        let step = pts
+            .iter()
+            .zip(&next)
+            .map(|(a, b)| geodesic(a, b))
+            .fold(0.0, f64::max);
         energy.push(e);
         max_move.push(step);
         pts = next;
@@ -63,7 +67,12 @@ pub fn lloyd_relax(start: Vec<Vector3<f64>>, opts: LloydOptions) -> Result<Lloyd
         }
     }
     energy.push(lloyd_energy(&spherical_voronoi(&pts)?));
-    Ok(LloydResult { points: pts, energy, max_move, converged })
+    Ok(LloydResult {
+        points: pts,
+        energy,
+        max_move,
+        converged,
+    })
 }
 
 #[cfg(test)]
@@ -77,11 +86,19 @@ mod tests {
         for seed in 0..3 {
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
             let start = uniform_sphere(150, &mut rng);
-            let opts = LloydOptions { tolerance: 1e-4, max_iterations: 2000 };
+            let opts = LloydOptions {
+                tolerance: 1e-4,
+                max_iterations: 2000,
+            };
             let r = lloyd_relax(start, opts).unwrap();
             assert!(r.converged, "seed {seed}: {} iterations", r.max_move.len());
             for w in r.energy.windows(2) {
-                assert!(w[1] <= w[0] + 1e-12 * w[0].abs().max(1.0), "energy rose: {} -> {}", w[0], w[1]);
+                assert!(
+                    w[1] <= w[0] + 1e-12 * w[0].abs().max(1.0),
+                    "energy rose: {} -> {}",
+                    w[0],
+                    w[1]
+                );
             }
             assert!(r.energy.last().unwrap() < &r.energy[0]);
         }
@@ -92,12 +109,23 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
         let start = uniform_sphere(100, &mut rng);
         let spread = |p: &[Vector3<f64>]| {
-            let a: Vec<f64> = spherical_voronoi(p).unwrap().iter().map(Cell::area).collect();
+            let a: Vec<f64> = spherical_voronoi(p)
+                .unwrap()
+                .iter()
+                .map(Cell::area)
+                .collect();
             let m = a.iter().sum::<f64>() / a.len() as f64;
             (a.iter().map(|x| (x - m).powi(2)).sum::<f64>() / a.len() as f64).sqrt() / m
         };
         let before = spread(&start);
-        let r = lloyd_relax(start, LloydOptions { tolerance: 1e-5, max_iterations: 500 }).unwrap();
+        let r = lloyd_relax(
+            start,
+            LloydOptions {
+                tolerance: 1e-5,
+                max_iterations: 500,
+            },
+        )
+        .unwrap();
         let after = spread(&r.points);
         assert!(after < 0.2 * before, "cell-area CV {before} -> {after}");
     }

@@ -91,7 +91,11 @@ impl Instance {
             }
             m
         });
-        Instance { points, metric, dense }
+        Instance {
+            points,
+            metric,
+            dense,
+        }
     }
 
     pub fn len(&self) -> usize {
@@ -124,7 +128,11 @@ impl Instance {
     pub fn neighbour_lists(&self, k: usize) -> Vec<Vec<usize>> {
         let n = self.len();
         let k = k.min(n.saturating_sub(1));
-        let tilt: Vec<f64> = self.points.iter().map(|p| p.z.clamp(-1.0, 1.0).asin()).collect();
+        let tilt: Vec<f64> = self
+            .points
+            .iter()
+            .map(|p| p.z.clamp(-1.0, 1.0).asin())
+            .collect();
         let mut by_tilt: Vec<usize> = (0..n).collect();
         by_tilt.sort_by(|&a, &b| tilt[a].total_cmp(&tilt[b]).then(a.cmp(&b)));
         let mut rank = vec![0; n];
@@ -132,7 +140,13 @@ impl Instance {
         (0..n)
             .map(|i| {
                 let mut best: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
-                let kth = |best: &Vec<(f64, usize)>| if best.len() < k { f64::INFINITY } else { best[k - 1].0 };
+                let kth = |best: &Vec<(f64, usize)>| {
+                    if best.len() < k {
+                        f64::INFINITY
+                    } else {
+                        best[k - 1].0
+                    }
+                };
                 for dir in [1isize, -1] {
                     let mut r = rank[i] as isize + dir;
                     while (0..n as isize).contains(&r) {
@@ -142,7 +156,8 @@ impl Instance {
                             break;
                         }
                         let cand = (self.dist(i, j), j);
-                        let at = best.partition_point(|b| b.0 < cand.0 || (b.0 == cand.0 && b.1 < cand.1));
+                        let at = best
+                            .partition_point(|b| b.0 < cand.0 || (b.0 == cand.0 && b.1 < cand.1));
                         if at < k {
                             best.insert(at, cand);
                             best.truncate(k);
@@ -214,7 +229,11 @@ mod tests {
             }
         }
         let nb = inst.neighbour_lists(5);
-        assert!(nb.iter().enumerate().all(|(i, l)| l.len() == 5 && !l.contains(&i)));
+        assert!(
+            nb.iter()
+                .enumerate()
+                .all(|(i, l)| l.len() == 5 && !l.contains(&i))
+        );
     }
 
     #[test]
@@ -224,7 +243,10 @@ mod tests {
             let inst = Instance::new(uniform_sphere(300, &mut rng), metric);
             let fast = inst.neighbour_lists(8);
             for (i, fast_i) in fast.iter().enumerate() {
-                let mut all: Vec<(f64, usize)> = (0..300).filter(|&j| j != i).map(|j| (inst.dist(i, j), j)).collect();
+                let mut all: Vec<(f64, usize)> = (0..300)
+                    .filter(|&j| j != i)
+                    .map(|j| (inst.dist(i, j), j))
+                    .collect();
                 all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
                 let slow: Vec<usize> = all[..8].iter().map(|x| x.1).collect();
                 assert_eq!(fast_i, &slow, "{metric:?} point {i}");

@@ -45,7 +45,10 @@ mod tests {
         assert!((p.length - inst.path_length(&p.order)).abs() < 1e-12);
         for k in 1..60 {
             let step = inst.dist(p.order[k - 1], p.order[k]);
-            let best_left = p.order[k..].iter().map(|&j| inst.dist(p.order[k - 1], j)).fold(f64::INFINITY, f64::min);
+            let best_left = p.order[k..]
+                .iter()
+                .map(|&j| inst.dist(p.order[k - 1], j))
+                .fold(f64::INFINITY, f64::min);
             assert!(step <= best_left + 1e-15);
         }
     }

@@ -13,6 +13,9 @@ impl ShpPath {
         let mut seen = vec![false; n];
         self.order.len() == n
             && self.order.first() == Some(&start)
-            && self.order.iter().all(|&v| v < n && !std::mem::replace(&mut seen[v], true))
+            && self
+                .order
+                .iter()
+                .all(|&v| v < n && !std::mem::replace(&mut seen[v], true))
     }
 }

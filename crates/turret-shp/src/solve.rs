@@ -21,23 +21,49 @@ pub struct ShpSolution {
 impl ShpSolution {
     /// Certified relative optimality gap `(shp - bound) / bound`.
     pub fn gap(&self) -> f64 {
-        if self.lower_bound > 0.0 { (self.shp.length - self.lower_bound) / self.lower_bound } else { 0.0 }
+        if self.lower_bound > 0.0 {
+            (self.shp.length - self.lower_bound) / self.lower_bound
+        } else {
+            0.0
+        }
     }
 
     /// NN excess over the SHP, in percent.
     pub fn nn_excess_percent(&self) -> f64 {
-        if self.shp.length > 0.0 { 100.0 * (self.nn.length / self.shp.length - 1.0) } else { 0.0 }
+        if self.shp.length > 0.0 {
+            100.0 * (self.nn.length / self.shp.length - 1.0)
+        } else {
+            0.0
+        }
     }
 }
 
 /// Solves from `start`; exact (and the bound equal to it) for n <= `exact_up_to`.
-pub fn solve(inst: &Instance, start: usize, exact_up_to: usize, h: &HeuristicOptions, b: &BoundOptions) -> ShpSolution {
+pub fn solve(
+    inst: &Instance,
+    start: usize,
+    exact_up_to: usize,
+    h: &HeuristicOptions,
+    b: &BoundOptions,
+) -> ShpSolution {
     let nn = nearest_neighbour(inst, start);
     if inst.len() <= exact_up_to.min(MAX_EXACT) {
         let shp = exact_shp(inst, start);
-        return ShpSolution { lower_bound: shp.length, nn, shp, exact: true };
+        return ShpSolution {
+            lower_bound: shp.length,
+            nn,
+            shp,
+            exact: true,
+        };
     }
     let shp = heuristic_shp(inst, start, h);
-    let lower_bound = held_karp_bound(inst, start, shp.length, b).value.min(shp.length);
-    ShpSolution { nn, shp, lower_bound, exact: false }
+    let lower_bound = held_karp_bound(inst, start, shp.length, b)
+        .value
+        .min(shp.length);
+    ShpSolution {
+        nn,
+        shp,
+        lower_bound,
+        exact: false,
+    }
 }

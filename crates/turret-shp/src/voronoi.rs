@@ -60,13 +60,20 @@ pub fn spherical_voronoi(pts: &[Vector3<f64>]) -> Result<Vec<Cell>, HullError> {
     let centres: Vec<Vector3<f64>> = hull
         .triangles
         .iter()
-        .map(|t| (pts[t[1]] - pts[t[0]]).cross(&(pts[t[2]] - pts[t[0]])).normalize())
+        .map(|t| {
+            (pts[t[1]] - pts[t[0]])
+                .cross(&(pts[t[2]] - pts[t[0]]))
+                .normalize()
+        })
         .collect();
     let rings = vertex_rings(&hull, pts.len());
     Ok(rings
         .into_iter()
         .enumerate()
-        .map(|(i, ring)| Cell { generator: pts[i], vertices: ring.iter().map(|&f| centres[f]).collect() })
+        .map(|(i, ring)| Cell {
+            generator: pts[i],
+            vertices: ring.iter().map(|&f| centres[f]).collect(),
+        })
         .collect())
 }
 
@@ -106,7 +113,10 @@ mod tests {
         for pts in [fibonacci_sphere(200), uniform_sphere(200, &mut rng)] {
             let cells = spherical_voronoi(&pts).unwrap();
             let area: f64 = cells.iter().map(Cell::area).sum();
-            assert!((area - 4.0 * std::f64::consts::PI).abs() < 1e-9, "area {area}");
+            assert!(
+                (area - 4.0 * std::f64::consts::PI).abs() < 1e-9,
+                "area {area}"
+            );
             // int_S x dA = 0 over the whole sphere.
             let m: Vector3<f64> = cells.iter().map(Cell::moment).sum();
             assert!(m.norm() < 1e-9, "moment {m}");
@@ -125,14 +135,21 @@ mod tests {
         let mut mc = vec![Vector3::zeros(); pts.len()];
         let mut count = vec![0usize; pts.len()];
         for s in &samples {
-            let i = (0..pts.len()).max_by(|&a, &b| pts[a].dot(s).total_cmp(&pts[b].dot(s))).unwrap();
+            let i = (0..pts.len())
+                .max_by(|&a, &b| pts[a].dot(s).total_cmp(&pts[b].dot(s)))
+                .unwrap();
             mc[i] += s;
             count[i] += 1;
         }
         let w = 4.0 * std::f64::consts::PI / samples.len() as f64;
         for i in 0..pts.len() {
             let exact = cells[i].moment();
-            assert!((mc[i] * w - exact).norm() < 0.02, "cell {i}: {} vs {}", mc[i] * w, exact);
+            assert!(
+                (mc[i] * w - exact).norm() < 0.02,
+                "cell {i}: {} vs {}",
+                mc[i] * w,
+                exact
+            );
             let area_mc = count[i] as f64 * w;
             assert!((area_mc - cells[i].area()).abs() < 0.02);
         }

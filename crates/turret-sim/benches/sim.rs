@@ -1,7 +1,7 @@
 //! Drone-steps per second of the engagement loop (the sweep's unit of work).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use turret_sim::{Engagement, Formation, SimConfig, Setup, Strategy};
+use turret_sim::{Engagement, Formation, Setup, SimConfig, Strategy};
 
 /// Steps a fixed number of times from the start of a 24-drone engagement far
 /// enough out that nothing ends early.
@@ -10,7 +10,12 @@ fn engagement_steps(c: &mut Criterion) {
     let steps = 200u64;
     let mut group = c.benchmark_group("engagement");
     for strategy in Strategy::ALL {
-        let setup = Setup { formation: Formation::Cylinder, strategy, xi: 0.5, distance: 200.0 };
+        let setup = Setup {
+            formation: Formation::Cylinder,
+            strategy,
+            xi: 0.5,
+            distance: 200.0,
+        };
         group.throughput(Throughput::Elements(steps * cfg.formation.n as u64));
         group.bench_function(format!("cylinder-{}-drone-steps", strategy.name()), |b| {
             b.iter(|| {

@@ -22,13 +22,22 @@ fn main() {
         cfg.repulsion.cone = c.to_radians();
     }
     let step: f64 = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(0.1);
-    let xis: Vec<f64> = (0..=(1.0 / step).round() as usize).map(|k| k as f64 * step).collect();
+    let xis: Vec<f64> = (0..=(1.0 / step).round() as usize)
+        .map(|k| k as f64 * step)
+        .collect();
     let start = Instant::now();
     let results = sweep(&cfg, &grid(&xis));
     let elapsed = start.elapsed().as_secs_f64();
     let trials: usize = results.iter().map(|r| r.trials.len()).sum();
-    let drone_steps: u64 = results.iter().flat_map(|r| &r.trials).map(|t| t.drone_steps).sum();
-    println!("{} cases, {trials} engagements, {drone_steps} drone-steps in {elapsed:.2} s", results.len());
+    let drone_steps: u64 = results
+        .iter()
+        .flat_map(|r| &r.trials)
+        .map(|t| t.drone_steps)
+        .sum();
+    println!(
+        "{} cases, {trials} engagements, {drone_steps} drone-steps in {elapsed:.2} s",
+        results.len()
+    );
     for r in &results {
         let last = r.trials.last().map(|t| t.outcome.name()).unwrap_or("-");
         println!(

@@ -167,7 +167,9 @@ impl Default for TurretConfig {
             tilt_limits: None,
             initial_pan: 0.0,
             initial_tilt: 0.0,
-            kill_rule: KillRule::Angular { tolerance: 1f64.to_radians() },
+            kill_rule: KillRule::Angular {
+                tolerance: 1f64.to_radians(),
+            },
             target_rule: TargetRule::PanTiltTime,
             retarget_every_step: false,
         }
@@ -176,30 +178,58 @@ impl Default for TurretConfig {
 
 impl Default for RepulsionConfig {
     fn default() -> Self {
-        Self { cone: PI / 8.0, full_effort: true }
+        Self {
+            cone: PI / 8.0,
+            full_effort: true,
+        }
     }
 }
 
 impl Default for IndirectConfig {
     fn default() -> Self {
-        Self { k1: 4.0, k2: 5.0, entry_fraction: 1.0, dive_height: 5.0, horizontal_unit_offset: false }
+        Self {
+            k1: 4.0,
+            k2: 5.0,
+            entry_fraction: 1.0,
+            dive_height: 5.0,
+            horizontal_unit_offset: false,
+        }
     }
 }
 
 impl Default for FormationConfig {
     fn default() -> Self {
-        Self { n: 24, rows: 4, height_ratio: 1.0, plane_half_angle: PI / 4.0, jitter: 0.0, seed: 1 }
+        Self {
+            n: 24,
+            rows: 4,
+            height_ratio: 1.0,
+            plane_half_angle: PI / 4.0,
+            jitter: 0.0,
+            seed: 1,
+        }
     }
 }
 
 impl Default for EngagementConfig {
     fn default() -> Self {
-        Self { dt: 0.01, hit_radius: 1.0, horizon_min: 30.0, horizon_transits: 3.0 }
+        Self {
+            dt: 0.01,
+            hit_radius: 1.0,
+            horizon_min: 30.0,
+            horizon_transits: 3.0,
+        }
     }
 }
 
 impl Default for SearchConfig {
     fn default() -> Self {
-        Self { d_start: 30.0, step_start: 16.0, step_min: 0.5, d_min: 5.0, d_max: 1000.0, max_trials: 40 }
+        Self {
+            d_start: 30.0,
+            step_start: 16.0,
+            step_min: 0.5,
+            d_min: 5.0,
+            d_max: 1000.0,
+            max_trials: 40,
+        }
     }
 }

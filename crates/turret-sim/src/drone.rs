@@ -28,7 +28,13 @@ pub struct DroneState {
 impl DroneState {
     /// Hovering at rest at `position`, facing `yaw`.
     pub fn hover(position: Vector3<f64>, yaw: f64, weight: f64) -> Self {
-        Self { position, velocity: Vector3::zeros(), thrust_axis: Vector3::z(), thrust: weight, yaw }
+        Self {
+            position,
+            velocity: Vector3::zeros(),
+            thrust_axis: Vector3::z(),
+            thrust: weight,
+            yaw,
+        }
     }
 
     /// Angle of the thrust axis from vertical, rad.
@@ -87,7 +93,11 @@ impl DroneModel {
         // s nh <= tan(max_tilt) (s nz + W): binding only when the left side grows faster.
         let tan_tilt = self.config.max_tilt.tan();
         let slope = nh - tan_tilt * nz;
-        let by_tilt = if slope > 1e-12 { tan_tilt * w / slope } else { f64::INFINITY };
+        let by_tilt = if slope > 1e-12 {
+            tan_tilt * w / slope
+        } else {
+            f64::INFINITY
+        };
         by_thrust.min(by_tilt).max(0.0)
     }
 
@@ -98,7 +108,9 @@ impl DroneModel {
             Some(dir) => dir * (effort.clamp(0.0, 1.0) * self.max_net_force(&dir)),
             None => Vector3::zeros(),
         };
-        Command { thrust: net + Vector3::z() * self.weight }
+        Command {
+            thrust: net + Vector3::z() * self.weight,
+        }
     }
 
     /// Drag force at `velocity` (linear plus quadratic, opposing motion).
@@ -136,7 +148,12 @@ impl DroneModel {
 
 /// Drone-drone repulsion on drone `i`: away from each neighbour within
 /// `radius`, growing linearly from 0 at the radius to 1 at contact.
-pub fn separation_force(i: usize, positions: &[Vector3<f64>], alive: &[bool], radius: f64) -> Vector3<f64> {
+pub fn separation_force(
+    i: usize,
+    positions: &[Vector3<f64>],
+    alive: &[bool],
+    radius: f64,
+) -> Vector3<f64> {
     let mut force = Vector3::zeros();
     for (j, other) in positions.iter().enumerate() {
         if j == i || !alive[j] {
@@ -155,7 +172,11 @@ pub fn separation_force(i: usize, positions: &[Vector3<f64>], alive: &[bool], ra
 pub fn wrap_angle(a: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;
     let r = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
-    if r <= -std::f64::consts::PI { r + two_pi } else { r }
+    if r <= -std::f64::consts::PI {
+        r + two_pi
+    } else {
+        r
+    }
 }
 
 /// Rotates unit vector `from` toward unit vector `to` by at most `max_angle`.
@@ -175,7 +196,9 @@ fn clamp_tilt(axis: &Vector3<f64>, max_tilt: f64) -> Vector3<f64> {
     if axis.z >= max_tilt.cos() {
         return *axis;
     }
-    let horizontal = Vector3::new(axis.x, axis.y, 0.0).try_normalize(1e-12).unwrap_or_else(Vector3::x);
+    let horizontal = Vector3::new(axis.x, axis.y, 0.0)
+        .try_normalize(1e-12)
+        .unwrap_or_else(Vector3::x);
     horizontal * max_tilt.sin() + Vector3::z() * max_tilt.cos()
 }
 
@@ -190,7 +213,9 @@ mod tests {
     /// Feasibility of a thrust vector, checked directly (not via the closed form).
     fn feasible(m: &DroneModel, thrust: &Vector3<f64>) -> bool {
         let tilt = (thrust.z / thrust.norm()).clamp(-1.0, 1.0).acos();
-        thrust.norm() <= m.max_thrust * (1.0 + 1e-9) && thrust.z >= 0.0 && tilt <= m.config.max_tilt + 1e-9
+        thrust.norm() <= m.max_thrust * (1.0 + 1e-9)
+            && thrust.z >= 0.0
+            && tilt <= m.config.max_tilt + 1e-9
     }
 
     #[test]
@@ -208,7 +233,10 @@ mod tests {
                 s += step;
             }
             let closed = m.max_net_force(&dir);
-            assert!((closed - s).abs() <= 2.0 * step, "dir {dir:?}: closed {closed} vs scan {s}");
+            assert!(
+                (closed - s).abs() <= 2.0 * step,
+                "dir {dir:?}: closed {closed} vs scan {s}"
+            );
         }
     }
 
@@ -223,19 +251,41 @@ mod tests {
             let before = s;
             let cmd = m.command(&goal_dir, 1.0);
             m.step(&mut s, &cmd, dt);
-            let turned = before.thrust_axis.dot(&s.thrust_axis).clamp(-1.0, 1.0).acos();
-            assert!(turned <= m.config.max_tilt_rate * dt + 1e-9, "tilt rate {}", turned / dt);
+            let turned = before
+                .thrust_axis
+                .dot(&s.thrust_axis)
+                .clamp(-1.0, 1.0)
+                .acos();
+            assert!(
+                turned <= m.config.max_tilt_rate * dt + 1e-9,
+                "tilt rate {}",
+                turned / dt
+            );
             assert!(s.tilt() <= m.config.max_tilt + 1e-9, "tilt {}", s.tilt());
             assert!(s.thrust <= m.max_thrust + 1e-9 && s.thrust >= 0.0);
             assert!(wrap_angle(s.yaw - before.yaw).abs() <= m.config.max_yaw_rate * dt + 1e-9);
             max_speed = max_speed.max(s.velocity.norm());
         }
         let v = m.config.top_speed;
-        assert!((s.velocity.norm() - v).abs() < 0.01 * v, "final speed {}", s.velocity.norm());
+        assert!(
+            (s.velocity.norm() - v).abs() < 0.01 * v,
+            "final speed {}",
+            s.velocity.norm()
+        );
         assert!(max_speed < 1.01 * v, "overshoot {max_speed}");
-        assert!(s.velocity.normalize().dot(&goal_dir) > 0.999, "flies along the net force");
-        assert!((s.position.z - 50.0).abs() < 1.0, "level flight holds height: {}", s.position.z);
-        assert!(wrap_angle(s.yaw - std::f64::consts::FRAC_PI_4).abs() < 0.01, "nose follows velocity");
+        assert!(
+            s.velocity.normalize().dot(&goal_dir) > 0.999,
+            "flies along the net force"
+        );
+        assert!(
+            (s.position.z - 50.0).abs() < 1.0,
+            "level flight holds height: {}",
+            s.position.z
+        );
+        assert!(
+            wrap_angle(s.yaw - std::f64::consts::FRAC_PI_4).abs() < 0.01,
+            "nose follows velocity"
+        );
     }
 
     #[test]
@@ -250,10 +300,17 @@ mod tests {
 
     #[test]
     fn separation_pushes_apart_and_ignores_dead_or_far() {
-        let p = [Vector3::zeros(), Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 5.0, 0.0)];
+        let p = [
+            Vector3::zeros(),
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(0.0, 5.0, 0.0),
+        ];
         let f = separation_force(0, &p, &[true, true, true], 2.0);
         assert!((f - Vector3::new(-0.5, 0.0, 0.0)).norm() < 1e-12);
-        assert_eq!(separation_force(0, &p, &[true, false, true], 2.0), Vector3::zeros());
+        assert_eq!(
+            separation_force(0, &p, &[true, false, true], 2.0),
+            Vector3::zeros()
+        );
     }
 
     #[test]
@@ -261,7 +318,10 @@ mod tests {
         for a in [-10.0, -3.2, -1.0, 0.0, 3.2, 7.0, std::f64::consts::PI] {
             let w = wrap_angle(a);
             assert!(w > -std::f64::consts::PI - 1e-12 && w <= std::f64::consts::PI + 1e-12);
-            assert!(((a - w) / std::f64::consts::TAU).fract().abs() < 1e-9 || ((a - w) / std::f64::consts::TAU).fract().abs() > 1.0 - 1e-9);
+            assert!(
+                ((a - w) / std::f64::consts::TAU).fract().abs() < 1e-9
+                    || ((a - w) / std::f64::consts::TAU).fract().abs() > 1.0 - 1e-9
+            );
         }
     }
 }

@@ -152,7 +152,17 @@ impl<'a> Engagement<'a> {
 
     /// The strategy leg of each drone now.
     pub fn phases(&self) -> Vec<Phase> {
-        self.drones.iter().map(|d| phase(self.setup.strategy, &d.position, &self.cfg.indirect, self.safety_radius)).collect()
+        self.drones
+            .iter()
+            .map(|d| {
+                phase(
+                    self.setup.strategy,
+                    &d.position,
+                    &self.cfg.indirect,
+                    self.safety_radius,
+                )
+            })
+            .collect()
     }
 
     pub fn frame(&self) -> Frame {
@@ -192,11 +202,17 @@ impl<'a> Engagement<'a> {
             if !self.alive[i] {
                 continue;
             }
-            let to_goal = goal_direction(setup.strategy, &p, &gun, &cfg.indirect, self.safety_radius);
+            let to_goal =
+                goal_direction(setup.strategy, &p, &gun, &cfg.indirect, self.safety_radius);
             let repel = gun_repulsion(&gun, &p, cfg.repulsion.cone);
             let neighbours = separation_force(i, before, &self.alive, cfg.drone.separation_radius);
-            let desired = desired_net_force(&to_goal, &repel, setup.xi) + neighbours * cfg.drone.separation_weight;
-            let effort = if cfg.repulsion.full_effort { 1.0 } else { desired.norm().min(1.0) };
+            let desired = desired_net_force(&to_goal, &repel, setup.xi)
+                + neighbours * cfg.drone.separation_weight;
+            let effort = if cfg.repulsion.full_effort {
+                1.0
+            } else {
+                desired.norm().min(1.0)
+            };
             let cmd = self.model.command(&desired, effort);
             self.model.step(&mut self.drones[i], &cmd, dt);
             self.drone_steps += 1;
@@ -205,21 +221,37 @@ impl<'a> Engagement<'a> {
 
     fn first_hit(&mut self) -> Option<Outcome> {
         let r = self.cfg.engagement.hit_radius;
-        let drone = (0..self.drones.len()).find(|&i| self.alive[i] && self.drones[i].position.norm() <= r)?;
-        self.events.push(Event { time: self.time, drone, kind: EventKind::Hit, position: self.drones[drone].position });
+        let drone = (0..self.drones.len())
+            .find(|&i| self.alive[i] && self.drones[i].position.norm() <= r)?;
+        self.events.push(Event {
+            time: self.time,
+            drone,
+            kind: EventKind::Hit,
+            position: self.drones[drone].position,
+        });
         Some(Outcome::TurretHit { drone })
     }
 
     /// Keeps (or re-picks) a target and slews toward where it is now.
     fn aim_turret(&mut self, dt: f64) {
         let positions: Vec<Vector3<f64>> = self.drones.iter().map(|d| d.position).collect();
-        let keep = self.target.is_some_and(|t| self.alive[t]) && !self.cfg.turret.retarget_every_step;
+        let keep =
+            self.target.is_some_and(|t| self.alive[t]) && !self.cfg.turret.retarget_every_step;
         if !keep {
-            self.target = self.turret.select_target(&self.turret_state, &positions, &self.alive);
+            self.target = self
+                .turret
+                .select_target(&self.turret_state, &positions, &self.alive);
         }
         if let Some(t) = self.target {
-            let next = self.turret.slew_towards(&self.turret_state, &positions[t], dt);
-            self.aim_path += self.turret_state.aim().dot(&next.aim()).clamp(-1.0, 1.0).acos();
+            let next = self
+                .turret
+                .slew_towards(&self.turret_state, &positions[t], dt);
+            self.aim_path += self
+                .turret_state
+                .aim()
+                .dot(&next.aim())
+                .clamp(-1.0, 1.0)
+                .acos();
             self.pan_travel += (next.pan - self.turret_state.pan).abs();
             self.turret_state = next;
         }
@@ -229,10 +261,19 @@ impl<'a> Engagement<'a> {
     fn shoot(&mut self, turret_before: &TurretState, before: &[Vector3<f64>]) {
         for (i, p0) in before.iter().enumerate() {
             let p = self.drones[i].position;
-            if self.alive[i] && self.turret.sweeps_over(turret_before, &self.turret_state, p0, &p) {
+            if self.alive[i]
+                && self
+                    .turret
+                    .sweeps_over(turret_before, &self.turret_state, p0, &p)
+            {
                 self.alive[i] = false;
                 self.kills += 1;
-                self.events.push(Event { time: self.time, drone: i, kind: EventKind::Kill, position: p });
+                self.events.push(Event {
+                    time: self.time,
+                    drone: i,
+                    kind: EventKind::Kill,
+                    position: p,
+                });
             }
         }
     }
@@ -283,7 +324,12 @@ mod tests {
 
     fn lone(cfg: &SimConfig, strategy: Strategy, p: Vector3<f64>, xi: f64) -> EngagementResult {
         let weight = DroneModel::new(&cfg.drone).weight;
-        let setup = Setup { formation: Formation::Plane, strategy, xi, distance: p.norm() };
+        let setup = Setup {
+            formation: Formation::Plane,
+            strategy,
+            xi,
+            distance: p.norm(),
+        };
         Engagement::with_drones(cfg, setup, vec![DroneState::hover(p, 0.0, weight)]).run(None)
     }
 
@@ -305,7 +351,11 @@ mod tests {
         let r = lone(&cfg, Strategy::Direct, p, 0.0);
         assert_eq!(r.outcome, Outcome::AllKilled);
         let slew = (1.2 / cfg.turret.pan_rate).max(0.3 / cfg.turret.tilt_rate);
-        assert!((r.time - slew).abs() < 0.03, "killed at {} vs slew {slew}", r.time);
+        assert!(
+            (r.time - slew).abs() < 0.03,
+            "killed at {} vs slew {slew}",
+            r.time
+        );
     }
 
     #[test]
@@ -329,14 +379,23 @@ mod tests {
         cfg.indirect.entry_fraction = 10.0;
         cfg.engagement.horizon_min = 30.0;
         cfg.engagement.horizon_transits = 0.0;
-        lone(&cfg, Strategy::Indirect, Vector3::new(0.0, radius, 3.0), 0.0)
+        lone(
+            &cfg,
+            Strategy::Indirect,
+            Vector3::new(0.0, radius, 3.0),
+            0.0,
+        )
     }
 
     #[test]
     fn a_drone_circling_inside_the_safety_cylinder_survives() {
         let r = circling(3.0);
         assert_eq!(r.outcome, Outcome::Timeout, "{:?}", r.events);
-        assert!(r.pan_travel > 30.0, "the turret kept chasing: {}", r.pan_travel);
+        assert!(
+            r.pan_travel > 30.0,
+            "the turret kept chasing: {}",
+            r.pan_travel
+        );
     }
 
     #[test]
@@ -347,12 +406,30 @@ mod tests {
 
     #[test]
     fn engagements_are_repeatable_and_recorded() {
-        let cfg = SimConfig { formation: crate::config::FormationConfig { n: 6, rows: 2, ..Default::default() }, ..SimConfig::default() };
-        let setup = Setup { formation: Formation::HalfCylinder, strategy: Strategy::Indirect, xi: 0.3, distance: 25.0 };
+        let cfg = SimConfig {
+            formation: crate::config::FormationConfig {
+                n: 6,
+                rows: 2,
+                ..Default::default()
+            },
+            ..SimConfig::default()
+        };
+        let setup = Setup {
+            formation: Formation::HalfCylinder,
+            strategy: Strategy::Indirect,
+            xi: 0.3,
+            distance: 25.0,
+        };
         let a = Engagement::new(&cfg, setup).run(Some(10));
         let b = Engagement::new(&cfg, setup).run(Some(10));
         assert_eq!(a, b);
         assert_eq!(a.frames.last().map(|f| f.time), Some(a.time));
-        assert_eq!(a.kills, a.events.iter().filter(|e| e.kind == EventKind::Kill).count());
+        assert_eq!(
+            a.kills,
+            a.events
+                .iter()
+                .filter(|e| e.kind == EventKind::Kill)
+                .count()
+        );
     }
 }

@@ -25,7 +25,11 @@ pub enum Formation {
 }
 
 impl Formation {
-    pub const ALL: [Formation; 3] = [Formation::Plane, Formation::HalfCylinder, Formation::Cylinder];
+    pub const ALL: [Formation; 3] = [
+        Formation::Plane,
+        Formation::HalfCylinder,
+        Formation::Cylinder,
+    ];
 
     pub fn name(&self) -> &'static str {
         match self {
@@ -55,7 +59,13 @@ pub fn start_positions(formation: Formation, d: f64, cfg: &FormationConfig) -> V
 }
 
 /// The point at lateral fraction `u` in [0, 1) and height `z`.
-fn lattice_point(formation: Formation, d: f64, u: f64, z: f64, cfg: &FormationConfig) -> Vector3<f64> {
+fn lattice_point(
+    formation: Formation,
+    d: f64,
+    u: f64,
+    z: f64,
+    cfg: &FormationConfig,
+) -> Vector3<f64> {
     match formation {
         Formation::Plane => {
             let half_width = d * cfg.plane_half_angle.tan();
@@ -91,7 +101,11 @@ mod tests {
 
     #[test]
     fn formations_have_n_drones_within_their_extents() {
-        let cfg = FormationConfig { n: 23, rows: 4, ..FormationConfig::default() };
+        let cfg = FormationConfig {
+            n: 23,
+            rows: 4,
+            ..FormationConfig::default()
+        };
         let d = 40.0;
         for f in Formation::ALL {
             let p = start_positions(f, d, &cfg);
@@ -100,8 +114,12 @@ mod tests {
                 let (pan, _) = pan_tilt_of(q);
                 assert!(q.z > 0.0 && q.z < d);
                 match f {
-                    Formation::Plane => assert!((q.x - d).abs() < 1e-9 && pan.abs() <= std::f64::consts::FRAC_PI_4),
-                    Formation::HalfCylinder => assert!((q.x.hypot(q.y) - d).abs() < 1e-9 && pan.abs() <= FRAC_PI_2),
+                    Formation::Plane => {
+                        assert!((q.x - d).abs() < 1e-9 && pan.abs() <= std::f64::consts::FRAC_PI_4)
+                    }
+                    Formation::HalfCylinder => {
+                        assert!((q.x.hypot(q.y) - d).abs() < 1e-9 && pan.abs() <= FRAC_PI_2)
+                    }
                     Formation::Cylinder => assert!((q.x.hypot(q.y) - d).abs() < 1e-9),
                 }
             }
@@ -116,9 +134,22 @@ mod tests {
 
     #[test]
     fn jitter_is_seeded() {
-        let cfg = FormationConfig { jitter: 0.5, ..FormationConfig::default() };
+        let cfg = FormationConfig {
+            jitter: 0.5,
+            ..FormationConfig::default()
+        };
         let a = start_positions(Formation::Plane, 30.0, &cfg);
         assert_eq!(a, start_positions(Formation::Plane, 30.0, &cfg));
-        assert_ne!(a, start_positions(Formation::Plane, 30.0, &FormationConfig { seed: 2, ..cfg.clone() }));
+        assert_ne!(
+            a,
+            start_positions(
+                Formation::Plane,
+                30.0,
+                &FormationConfig {
+                    seed: 2,
+                    ..cfg.clone()
+                }
+            )
+        );
     }
 }

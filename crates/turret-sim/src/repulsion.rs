@@ -12,7 +12,9 @@ use nalgebra::Vector3;
 /// Gun-line repulsion `F_r` on a drone at `p` (turret at the origin) when the
 /// gun points along unit `gun`.
 pub fn gun_repulsion(gun: &Vector3<f64>, p: &Vector3<f64>, cone: f64) -> Vector3<f64> {
-    let Some(bearing) = p.try_normalize(1e-12) else { return Vector3::zeros() };
+    let Some(bearing) = p.try_normalize(1e-12) else {
+        return Vector3::zeros();
+    };
     let psi = gun.dot(&bearing).clamp(-1.0, 1.0).acos();
     if psi >= cone {
         return Vector3::zeros();
@@ -25,7 +27,11 @@ pub fn gun_repulsion(gun: &Vector3<f64>, p: &Vector3<f64>, cone: f64) -> Vector3
 }
 
 /// The desired net force `F_n = (1 - xi) F_g + xi F_r` with a unit goal force.
-pub fn desired_net_force(goal_dir: &Vector3<f64>, repulsion: &Vector3<f64>, xi: f64) -> Vector3<f64> {
+pub fn desired_net_force(
+    goal_dir: &Vector3<f64>,
+    repulsion: &Vector3<f64>,
+    xi: f64,
+) -> Vector3<f64> {
     goal_dir * (1.0 - xi) + repulsion * xi
 }
 
@@ -47,8 +53,14 @@ mod tests {
             assert!((f - expected).norm() < 1e-9, "psi {psi}");
             assert!(f.dot(&b).abs() < 1e-12 && f.dot(&gun) < 0.0);
         }
-        assert_eq!(gun_repulsion(&gun, &Vector3::new(1.0, 1.0, 0.0), cone), Vector3::zeros());
-        assert_eq!(gun_repulsion(&gun, &Vector3::new(7.0, 0.0, 0.0), cone), Vector3::zeros());
+        assert_eq!(
+            gun_repulsion(&gun, &Vector3::new(1.0, 1.0, 0.0), cone),
+            Vector3::zeros()
+        );
+        assert_eq!(
+            gun_repulsion(&gun, &Vector3::new(7.0, 0.0, 0.0), cone),
+            Vector3::zeros()
+        );
     }
 
     #[test]

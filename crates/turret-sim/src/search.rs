@@ -36,7 +36,15 @@ pub fn max_start_distance(cfg: &SimConfig, case: Case) -> SearchResult {
     let mut last: Option<bool> = None;
     let mut trials = Vec::new();
     while trials.len() < s.max_trials {
-        let result = simulate(cfg, Setup { formation: case.formation, strategy: case.strategy, xi: case.xi, distance: d });
+        let result = simulate(
+            cfg,
+            Setup {
+                formation: case.formation,
+                strategy: case.strategy,
+                xi: case.xi,
+                distance: d,
+            },
+        );
         let success = result.outcome.attack_succeeded();
         trials.push(result);
         if success {
@@ -52,14 +60,21 @@ pub fn max_start_distance(cfg: &SimConfig, case: Case) -> SearchResult {
         last = Some(success);
         d = if success { d + step } else { d - step }.clamp(s.d_min, s.d_max);
     }
-    SearchResult { case, max_distance: best, trials }
+    SearchResult {
+        case,
+        max_distance: best,
+        trials,
+    }
 }
 
 /// All cases of a sweep, in parallel; the result order (and every number)
 /// is the same for any thread count because each case is independent and
 /// `collect` keeps the input order.
 pub fn sweep(cfg: &SimConfig, cases: &[Case]) -> Vec<SearchResult> {
-    cases.par_iter().map(|&case| max_start_distance(cfg, case)).collect()
+    cases
+        .par_iter()
+        .map(|&case| max_start_distance(cfg, case))
+        .collect()
 }
 
 /// The full grid: every formation x strategy x xi.
@@ -68,7 +83,11 @@ pub fn grid(xis: &[f64]) -> Vec<Case> {
     for formation in Formation::ALL {
         for strategy in Strategy::ALL {
             for &xi in xis {
-                cases.push(Case { formation, strategy, xi });
+                cases.push(Case {
+                    formation,
+                    strategy,
+                    xi,
+                });
             }
         }
     }
@@ -82,8 +101,18 @@ mod tests {
 
     fn small() -> SimConfig {
         SimConfig {
-            formation: FormationConfig { n: 6, rows: 2, ..FormationConfig::default() },
-            search: SearchConfig { d_start: 20.0, step_start: 8.0, step_min: 2.0, max_trials: 8, ..SearchConfig::default() },
+            formation: FormationConfig {
+                n: 6,
+                rows: 2,
+                ..FormationConfig::default()
+            },
+            search: SearchConfig {
+                d_start: 20.0,
+                step_start: 8.0,
+                step_min: 2.0,
+                max_trials: 8,
+                ..SearchConfig::default()
+            },
             ..SimConfig::default()
         }
     }
@@ -93,7 +122,10 @@ mod tests {
         let cfg = small();
         let cases = grid(&[0.0, 0.5]);
         let run = |threads| {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
             pool.install(|| sweep(&cfg, &cases))
         };
         let one = run(1);
@@ -104,12 +136,28 @@ mod tests {
     #[test]
     fn search_reports_the_largest_success_and_steps_as_described() {
         let cfg = small();
-        let r = max_start_distance(&cfg, Case { formation: Formation::Cylinder, strategy: Strategy::Direct, xi: 0.0 });
-        let best = r.trials.iter().filter(|t| t.outcome.attack_succeeded()).map(|t| t.setup.distance).fold(0.0, f64::max);
+        let r = max_start_distance(
+            &cfg,
+            Case {
+                formation: Formation::Cylinder,
+                strategy: Strategy::Direct,
+                xi: 0.0,
+            },
+        );
+        let best = r
+            .trials
+            .iter()
+            .filter(|t| t.outcome.attack_succeeded())
+            .map(|t| t.setup.distance)
+            .fold(0.0, f64::max);
         assert_eq!(r.max_distance, best);
         for w in r.trials.windows(2) {
             let moved_out = w[1].setup.distance > w[0].setup.distance;
-            assert_eq!(moved_out, w[0].outcome.attack_succeeded(), "out after success, in after failure");
+            assert_eq!(
+                moved_out,
+                w[0].outcome.attack_succeeded(),
+                "out after success, in after failure"
+            );
         }
     }
 }

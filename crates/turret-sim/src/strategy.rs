@@ -42,17 +42,29 @@ pub enum Phase {
 }
 
 /// The phase of a drone at `p` (turret at the origin).
-pub fn phase(strategy: Strategy, p: &Vector3<f64>, cfg: &IndirectConfig, safety_radius: f64) -> Phase {
+pub fn phase(
+    strategy: Strategy,
+    p: &Vector3<f64>,
+    cfg: &IndirectConfig,
+    safety_radius: f64,
+) -> Phase {
     match strategy {
         Strategy::Direct => Phase::Dive,
-        Strategy::Indirect if p.x.hypot(p.y) > cfg.entry_fraction * safety_radius => Phase::Approach,
+        Strategy::Indirect if p.x.hypot(p.y) > cfg.entry_fraction * safety_radius => {
+            Phase::Approach
+        }
         Strategy::Indirect if p.z > cfg.dive_height => Phase::Spiral,
         Strategy::Indirect => Phase::Dive,
     }
 }
 
 /// The goal point of a drone at `p` on `phase`, the gun pointing along unit `gun`.
-pub fn goal(phase: Phase, p: &Vector3<f64>, gun: &Vector3<f64>, cfg: &IndirectConfig) -> Vector3<f64> {
+pub fn goal(
+    phase: Phase,
+    p: &Vector3<f64>,
+    gun: &Vector3<f64>,
+    cfg: &IndirectConfig,
+) -> Vector3<f64> {
     match phase {
         Phase::Dive => Vector3::zeros(),
         Phase::Approach => Vector3::new(0.0, 0.0, p.z),
@@ -67,7 +79,15 @@ pub fn goal(phase: Phase, p: &Vector3<f64>, gun: &Vector3<f64>, cfg: &IndirectCo
 }
 
 /// Unit vector from `p` toward its goal (zero at the goal).
-pub fn goal_direction(strategy: Strategy, p: &Vector3<f64>, gun: &Vector3<f64>, cfg: &IndirectConfig, safety_radius: f64) -> Vector3<f64> {
+pub fn goal_direction(
+    strategy: Strategy,
+    p: &Vector3<f64>,
+    gun: &Vector3<f64>,
+    cfg: &IndirectConfig,
+    safety_radius: f64,
+) -> Vector3<f64> {
     let target = goal(phase(strategy, p, cfg, safety_radius), p, gun, cfg);
-    (target - p).try_normalize(1e-12).unwrap_or_else(Vector3::zeros)
+    (target - p)
+        .try_normalize(1e-12)
+        .unwrap_or_else(Vector3::zeros)
 }

@@ -60,15 +60,23 @@ pub struct Turret {
 
 impl Turret {
     pub fn new(config: &TurretConfig) -> Self {
-        Self { config: config.clone() }
+        Self {
+            config: config.clone(),
+        }
     }
 
     pub fn initial_state(&self) -> TurretState {
-        TurretState { pan: self.config.initial_pan, tilt: self.clamp_tilt(self.config.initial_tilt) }
+        TurretState {
+            pan: self.config.initial_pan,
+            tilt: self.clamp_tilt(self.config.initial_tilt),
+        }
     }
 
     fn clamp_tilt(&self, tilt: f64) -> f64 {
-        let (lo, hi) = self.config.tilt_limits.unwrap_or((-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2));
+        let (lo, hi) = self
+            .config
+            .tilt_limits
+            .unwrap_or((-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2));
         tilt.clamp(lo, hi)
     }
 
@@ -85,7 +93,12 @@ impl Turret {
     }
 
     /// The live drone the rule prefers; ties go to the lowest index.
-    pub fn select_target(&self, s: &TurretState, positions: &[Vector3<f64>], alive: &[bool]) -> Option<usize> {
+    pub fn select_target(
+        &self,
+        s: &TurretState,
+        positions: &[Vector3<f64>],
+        alive: &[bool],
+    ) -> Option<usize> {
         let aim = s.aim();
         let cost = |p: &Vector3<f64>| match self.config.target_rule {
             TargetRule::PanTiltTime => self.pan_tilt_time(s, p),
@@ -107,7 +120,10 @@ impl Turret {
         let (dp, dtilt) = self.offsets_to(s, p);
         let max_pan = self.config.pan_rate * dt;
         let max_tilt = self.config.tilt_rate * dt;
-        TurretState { pan: s.pan + dp.clamp(-max_pan, max_pan), tilt: self.clamp_tilt(s.tilt + dtilt.clamp(-max_tilt, max_tilt)) }
+        TurretState {
+            pan: s.pan + dp.clamp(-max_pan, max_pan),
+            tilt: self.clamp_tilt(s.tilt + dtilt.clamp(-max_tilt, max_tilt)),
+        }
     }
 
     /// Whether a drone at `p` is on the aim line `aim` (unit) under the kill rule.
@@ -118,14 +134,22 @@ impl Turret {
         }
         match self.config.kill_rule {
             KillRule::Angular { tolerance } => along >= p.norm() * tolerance.cos(),
-            KillRule::MissDistance { radius } => (p - aim * along).norm_squared() <= radius * radius,
+            KillRule::MissDistance { radius } => {
+                (p - aim * along).norm_squared() <= radius * radius
+            }
         }
     }
 
     /// Whether the gun, moving from `s0` to `s1` while the drone moves from
     /// `p0` to `p1`, passes over it. The gun fires continuously, so the step is
     /// sub-sampled finely enough that a slew cannot jump over the tolerance.
-    pub fn sweeps_over(&self, s0: &TurretState, s1: &TurretState, p0: &Vector3<f64>, p1: &Vector3<f64>) -> bool {
+    pub fn sweeps_over(
+        &self,
+        s0: &TurretState,
+        s1: &TurretState,
+        p0: &Vector3<f64>,
+        p1: &Vector3<f64>,
+    ) -> bool {
         let turned = (s1.pan - s0.pan).abs().max((s1.tilt - s0.tilt).abs());
         let width = match self.config.kill_rule {
             KillRule::Angular { tolerance } => tolerance,
@@ -134,7 +158,10 @@ impl Turret {
         let samples = ((turned / width).ceil() as usize).clamp(1, 64);
         (0..=samples).rev().any(|k| {
             let f = k as f64 / samples as f64;
-            let aim = aim_vector(s0.pan + (s1.pan - s0.pan) * f, s0.tilt + (s1.tilt - s0.tilt) * f);
+            let aim = aim_vector(
+                s0.pan + (s1.pan - s0.pan) * f,
+                s0.tilt + (s1.tilt - s0.tilt) * f,
+            );
             self.on_aim_line(&aim, &(p0 + (p1 - p0) * f))
         })
     }
@@ -163,13 +190,20 @@ mod tests {
             s = next;
             steps += 1;
         }
-        assert!((steps as f64 * dt - expected).abs() <= dt, "{} steps vs {expected} s", steps);
+        assert!(
+            (steps as f64 * dt - expected).abs() <= dt,
+            "{} steps vs {expected} s",
+            steps
+        );
         assert!(t.on_aim_line(&s.aim(), &target));
     }
 
     #[test]
     fn tilt_limits_hold() {
-        let t = Turret::new(&TurretConfig { tilt_limits: Some((-25f64.to_radians(), 85f64.to_radians())), ..TurretConfig::default() });
+        let t = Turret::new(&TurretConfig {
+            tilt_limits: Some((-25f64.to_radians(), 85f64.to_radians())),
+            ..TurretConfig::default()
+        });
         let mut s = t.initial_state();
         for _ in 0..300 {
             s = t.slew_towards(&s, &Vector3::new(0.01, 0.0, 10.0), 0.01);
@@ -185,12 +219,27 @@ mod tests {
         let a = aim_vector(150f64.to_radians(), 30f64.to_radians()) * 10.0;
         let b = aim_vector(140f64.to_radians(), 0.0) * 10.0;
         let mut cfg = TurretConfig::default();
-        let s = TurretState { pan: 0.0, tilt: 0.0 };
-        assert_eq!(Turret::new(&cfg).select_target(&s, &[a, b], &[true, true]), Some(1));
+        let s = TurretState {
+            pan: 0.0,
+            tilt: 0.0,
+        };
+        assert_eq!(
+            Turret::new(&cfg).select_target(&s, &[a, b], &[true, true]),
+            Some(1)
+        );
         cfg.target_rule = TargetRule::Geodesic;
-        assert_eq!(Turret::new(&cfg).select_target(&s, &[a, b], &[true, true]), Some(0));
-        assert_eq!(Turret::new(&cfg).select_target(&s, &[a, b], &[true, false]), Some(0));
-        assert_eq!(Turret::new(&cfg).select_target(&s, &[a, b], &[false, false]), None);
+        assert_eq!(
+            Turret::new(&cfg).select_target(&s, &[a, b], &[true, true]),
+            Some(0)
+        );
+        assert_eq!(
+            Turret::new(&cfg).select_target(&s, &[a, b], &[true, false]),
+            Some(0)
+        );
+        assert_eq!(
+            Turret::new(&cfg).select_target(&s, &[a, b], &[false, false]),
+            None
+        );
     }
 
     #[test]
@@ -198,8 +247,14 @@ mod tests {
         let t = turret();
         // 0.03 rad from either end (tolerance 1 deg = 0.0175 rad).
         let p = aim_vector(0.03, 0.0) * 20.0;
-        let s0 = TurretState { pan: 0.0, tilt: 0.0 };
-        let s1 = TurretState { pan: 0.06, tilt: 0.0 };
+        let s0 = TurretState {
+            pan: 0.0,
+            tilt: 0.0,
+        };
+        let s1 = TurretState {
+            pan: 0.06,
+            tilt: 0.0,
+        };
         // Neither end of the step is on the drone; the middle is.
         assert!(!t.on_aim_line(&s0.aim(), &p) && !t.on_aim_line(&s1.aim(), &p));
         assert!(t.sweeps_over(&s0, &s1, &p, &p));
@@ -210,7 +265,10 @@ mod tests {
     fn nothing_behind_the_gun_is_hit() {
         let t = turret();
         assert!(!t.on_aim_line(&Vector3::x(), &Vector3::new(-5.0, 0.0, 0.0)));
-        let miss = Turret::new(&TurretConfig { kill_rule: KillRule::MissDistance { radius: 0.5 }, ..TurretConfig::default() });
+        let miss = Turret::new(&TurretConfig {
+            kill_rule: KillRule::MissDistance { radius: 0.5 },
+            ..TurretConfig::default()
+        });
         assert!(miss.on_aim_line(&Vector3::x(), &Vector3::new(50.0, 0.4, 0.0)));
         assert!(!miss.on_aim_line(&Vector3::x(), &Vector3::new(-50.0, 0.4, 0.0)));
     }

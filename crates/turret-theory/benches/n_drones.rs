@@ -6,7 +6,9 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::TAU;
 use std::hint::black_box;
-use turret_theory::n_drones::{TieRule, best_spacing_lp, greedy_path, optimal_length, optimal_plan_sorted, sorted_offsets};
+use turret_theory::n_drones::{
+    TieRule, best_spacing_lp, greedy_path, optimal_length, optimal_plan_sorted, sorted_offsets,
+};
 
 fn bearings(n: usize) -> Vec<f64> {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -28,7 +30,9 @@ fn bench_n_drones(c: &mut Criterion) {
         b.iter(|| greedy_path(black_box(&angles), TieRule::KeepDirection, 1e-12).length())
     });
     group.finish();
-    c.bench_function("best_spacing_lp n=12", |b| b.iter(|| best_spacing_lp(black_box(12), 1e-7).unwrap().value));
+    c.bench_function("best_spacing_lp n=12", |b| {
+        b.iter(|| best_spacing_lp(black_box(12), 1e-7).unwrap().value)
+    });
 }
 
 criterion_group!(benches, bench_n_drones);

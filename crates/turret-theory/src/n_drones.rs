@@ -32,7 +32,7 @@ pub use ellipse::{ConfidenceEllipse, chi_square_2dof_quantile};
 pub use exact::{OptimalPlan, optimal_length, optimal_plan, optimal_plan_sorted, sorted_offsets};
 pub use greedy::{TieRule, greedy_path};
 pub use lp::{LpSpacing, best_spacing_lp};
-pub use path::{Kill, TurretPath, Turn, sweep_kills};
+pub use path::{Kill, Turn, TurretPath, sweep_kills};
 pub use spacings::{
     alpha_opt, doubling_length_formula, doubling_spacing, greedy_exploit_greedy_length_formula,
     greedy_exploit_optimal_length_derived, greedy_exploit_optimal_length_formula,

@@ -28,7 +28,11 @@ pub(crate) fn cases(p: &Params) -> Vec<Case> {
     for formation in p.formation_list() {
         for strategy in Strategy::ALL {
             for &xi in &p.xis {
-                out.push(Case { formation, strategy, xi });
+                out.push(Case {
+                    formation,
+                    strategy,
+                    xi,
+                });
             }
         }
     }
@@ -38,11 +42,14 @@ pub(crate) fn cases(p: &Params) -> Vec<Case> {
 /// The sweep, in parallel; results are in `cases` order for any thread count.
 fn run_sweep(cfg: &SimConfig, cases: &[Case], ctx: &StageContext, what: &str) -> Vec<SearchResult> {
     let pb = ctx.progress(cases.len() as u64, what);
-    let results = cases.par_iter().map(|&c| {
-        let r = max_start_distance(cfg, c);
-        pb.inc(1);
-        r
-    }).collect();
+    let results = cases
+        .par_iter()
+        .map(|&c| {
+            let r = max_start_distance(cfg, c);
+            pb.inc(1);
+            r
+        })
+        .collect();
     pb.finish_and_clear();
     results
 }
@@ -58,7 +65,10 @@ fn max_distance_table(results: &[SearchResult]) -> anyhow::Result<DataFrame> {
 }
 
 fn engagements_table(results: &[SearchResult]) -> anyhow::Result<DataFrame> {
-    let rows: Vec<(usize, &turret_sim::EngagementResult)> = results.iter().flat_map(|r| r.trials.iter().enumerate()).collect();
+    let rows: Vec<(usize, &turret_sim::EngagementResult)> = results
+        .iter()
+        .flat_map(|r| r.trials.iter().enumerate())
+        .collect();
     Ok(df!(
         "formation" => rows.iter().map(|(_, t)| t.setup.formation.name()).collect::<Vec<_>>(),
         "strategy" => rows.iter().map(|(_, t)| t.setup.strategy.name()).collect::<Vec<_>>(),
@@ -85,47 +95,108 @@ fn model_table(cfg: &SimConfig) -> anyhow::Result<DataFrame> {
     )?)
 }
 
-fn draw_figures(p: &Params, results: &[SearchResult], ctx: &mut StageContext) -> anyhow::Result<()> {
+fn draw_figures(
+    p: &Params,
+    results: &[SearchResult],
+    ctx: &mut StageContext,
+) -> anyhow::Result<()> {
     for (strategy, name, title) in [
-        (Strategy::Direct, "fig-direct-attack", "Direct attack: max start distance vs repulsion"),
-        (Strategy::Indirect, "fig-indirect-attack", "Indirect attack: max start distance vs repulsion"),
+        (
+            Strategy::Direct,
+            "fig-direct-attack",
+            "Direct attack: max start distance vs repulsion",
+        ),
+        (
+            Strategy::Indirect,
+            "fig-indirect-attack",
+            "Indirect attack: max start distance vs repulsion",
+        ),
     ] {
-        let curves = p.formation_list().into_iter()
+        let curves = p
+            .formation_list()
+            .into_iter()
             .map(|f| (f.name().to_string(), claims::curve(results, f, strategy)))
             .collect();
-        ctx.figure(name, (900, 600), &figures::SweepFigure { title: title.to_string(), curves })?;
+        ctx.figure(
+            name,
+            (900, 600),
+            &figures::SweepFigure {
+                title: title.to_string(),
+                curves,
+            },
+        )?;
     }
     Ok(())
 }
 
 /// Re-runs, with frames, the engagement at the max distance of each
 /// formation and strategy at `record_xi`, and writes MCAP and rerun logs.
-fn record(p: &Params, cfg: &SimConfig, results: &[SearchResult], ctx: &mut StageContext) -> anyhow::Result<()> {
+fn record(
+    p: &Params,
+    cfg: &SimConfig,
+    results: &[SearchResult],
+    ctx: &mut StageContext,
+) -> anyhow::Result<()> {
     let safety_radius = cfg.safety_radius();
-    let chosen: Vec<&SearchResult> = results.iter().filter(|r| (r.case.xi - p.record_xi).abs() < 1e-9).collect();
-    let recorded: Vec<_> = chosen.par_iter().map(|r| {
-        let d = if r.max_distance > 0.0 { r.max_distance } else { cfg.search.d_min };
-        let setup = Setup { formation: r.case.formation, strategy: r.case.strategy, xi: r.case.xi, distance: d };
-        Engagement::new(cfg, setup).run(Some(p.record_stride))
-    }).collect();
+    let chosen: Vec<&SearchResult> = results
+        .iter()
+        .filter(|r| (r.case.xi - p.record_xi).abs() < 1e-9)
+        .collect();
+    let recorded: Vec<_> = chosen
+        .par_iter()
+        .map(|r| {
+            let d = if r.max_distance > 0.0 {
+                r.max_distance
+            } else {
+                cfg.search.d_min
+            };
+            let setup = Setup {
+                formation: r.case.formation,
+                strategy: r.case.strategy,
+                xi: r.case.xi,
+                distance: d,
+            };
+            Engagement::new(cfg, setup).run(Some(p.record_stride))
+        })
+        .collect();
     for e in &recorded {
         let stem = format!("{}-{}", e.setup.formation.name(), e.setup.strategy.name());
-        mcap_log::write(&ctx.artifact_path(&format!("{stem}.mcap")), e, safety_radius)?;
+        mcap_log::write(
+            &ctx.artifact_path(&format!("{stem}.mcap")),
+            e,
+            safety_radius,
+        )?;
     }
     let rec = ctx.recording()?;
     let mut views = Vec::new();
     for e in &recorded {
-        let root = format!("engagement_{}_{}", e.setup.formation.name().replace('-', "_"), e.setup.strategy.name());
+        let root = format!(
+            "engagement_{}_{}",
+            e.setup.formation.name().replace('-', "_"),
+            e.setup.strategy.name()
+        );
         recording::log_engagement(rec, &root, e, safety_radius)?;
-        let title = format!("{} {} (d = {:.1} m, xi = {})", e.setup.formation.name(), e.setup.strategy.name(), e.setup.distance, e.setup.xi);
+        let title = format!(
+            "{} {} (d = {:.1} m, xi = {})",
+            e.setup.formation.name(),
+            e.setup.strategy.name(),
+            e.setup.distance,
+            e.setup.xi
+        );
         views.push(Spatial3DView::new(title).with_origin(root).into());
     }
     recording::log_sweep(rec, results)?;
     // One tab with the six engagements, one with the Fig. 10 a/b curves.
-    let engagements = Grid::new(views).with_grid_columns(2).with_name("Engagements at max distance");
+    let engagements = Grid::new(views)
+        .with_grid_columns(2)
+        .with_name("Engagements at max distance");
     let sweep = Grid::new([
-        TimeSeriesView::new("Fig. 10a: direct, max d vs xi (%)").with_origin("fig10a_direct").into(),
-        TimeSeriesView::new("Fig. 10b: indirect, max d vs xi (%)").with_origin("fig10b_indirect").into(),
+        TimeSeriesView::new("Fig. 10a: direct, max d vs xi (%)")
+            .with_origin("fig10a_direct")
+            .into(),
+        TimeSeriesView::new("Fig. 10b: indirect, max d vs xi (%)")
+            .with_origin("fig10b_indirect")
+            .into(),
     ])
     .with_name("Fig. 10 sweep");
     ctx.blueprint(Tabs::new([engagements.into(), sweep.into()]))?;
@@ -135,7 +206,8 @@ fn record(p: &Params, cfg: &SimConfig, results: &[SearchResult], ctx: &mut Stage
 impl Stage for AttackSim {
     type Params = Params;
     const NAME: &'static str = "attack-sim";
-    const TITLE: &'static str = "3D dynamic attack simulation: direct vs indirect attack, formations, repulsion sweep";
+    const TITLE: &'static str =
+        "3D dynamic attack simulation: direct vs indirect attack, formations, repulsion sweep";
 
     fn run(&self, p: &Params, ctx: &mut StageContext) -> anyhow::Result<()> {
         let cfg = p.sim_config(ctx.seed());
@@ -150,7 +222,10 @@ impl Stage for AttackSim {
             let mut alt = cfg.clone();
             alt.repulsion.cone = cone.to_radians();
             let alt_results = run_sweep(&alt, &cases, ctx, "alt cone");
-            ctx.write_table("max_distance_alt_cone", &mut max_distance_table(&alt_results)?)?;
+            ctx.write_table(
+                "max_distance_alt_cone",
+                &mut max_distance_table(&alt_results)?,
+            )?;
         }
         draw_figures(p, &results, ctx)?;
         record(p, &cfg, &results, ctx)?;

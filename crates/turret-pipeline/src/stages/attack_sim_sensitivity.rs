@@ -45,8 +45,11 @@ pub fn degenerate(xi: f64) -> bool {
 /// depend on the thread count. `tick` is called once per finished search.
 pub fn sweep_settings(all: Vec<Setting>, seed: u64, tick: &(dyn Fn() + Sync)) -> Vec<SettingRun> {
     let cfgs: Vec<SimConfig> = all.iter().map(|s| s.params.sim_config(seed)).collect();
-    let jobs: Vec<(usize, turret_sim::Case)> =
-        all.iter().enumerate().flat_map(|(i, s)| cases(&s.params).into_iter().map(move |c| (i, c))).collect();
+    let jobs: Vec<(usize, turret_sim::Case)> = all
+        .iter()
+        .enumerate()
+        .flat_map(|(i, s)| cases(&s.params).into_iter().map(move |c| (i, c)))
+        .collect();
     let flat: Vec<(usize, SearchResult)> = jobs
         .par_iter()
         .map(|&(i, c)| {
@@ -71,13 +74,20 @@ pub fn sweep_settings(all: Vec<Setting>, seed: u64, tick: &(dyn Fn() + Sync)) ->
                     Reproduced::Value(x) => (id, false, format!("unexpected value {x}")),
                 })
                 .collect();
-            SettingRun { setting, results, verdicts }
+            SettingRun {
+                setting,
+                results,
+                verdicts,
+            }
         })
         .collect()
 }
 
 fn sensitivity_table(runs: &[SettingRun]) -> anyhow::Result<DataFrame> {
-    let rows: Vec<(&SettingRun, &SearchResult)> = runs.iter().flat_map(|r| r.results.iter().map(move |x| (r, x))).collect();
+    let rows: Vec<(&SettingRun, &SearchResult)> = runs
+        .iter()
+        .flat_map(|r| r.results.iter().map(move |x| (r, x)))
+        .collect();
     Ok(df!(
         "setting" => rows.iter().map(|(r, _)| r.setting.label()).collect::<Vec<_>>(),
         "choice" => rows.iter().map(|(r, _)| r.setting.choice_name()).collect::<Vec<_>>(),
@@ -92,7 +102,10 @@ fn sensitivity_table(runs: &[SettingRun]) -> anyhow::Result<DataFrame> {
 }
 
 fn robustness_table(runs: &[SettingRun]) -> anyhow::Result<DataFrame> {
-    let rows: Vec<(&SettingRun, &(&'static str, bool, String))> = runs.iter().flat_map(|r| r.verdicts.iter().map(move |v| (r, v))).collect();
+    let rows: Vec<(&SettingRun, &(&'static str, bool, String))> = runs
+        .iter()
+        .flat_map(|r| r.verdicts.iter().map(move |v| (r, v)))
+        .collect();
     Ok(df!(
         "claim" => rows.iter().map(|(_, v)| v.0).collect::<Vec<_>>(),
         "choice" => rows.iter().map(|(r, _)| r.setting.choice_name()).collect::<Vec<_>>(),
@@ -104,24 +117,47 @@ fn robustness_table(runs: &[SettingRun]) -> anyhow::Result<DataFrame> {
 
 /// Robust (holds everywhere), not reproduced (nowhere) or conditional.
 pub fn robustness_verdict(runs: &[SettingRun], claim: &str) -> Reproduced {
-    let verdict = |r: &SettingRun| r.verdicts.iter().find(|v| v.0 == claim).is_some_and(|v| v.1);
+    let verdict = |r: &SettingRun| {
+        r.verdicts
+            .iter()
+            .find(|v| v.0 == claim)
+            .is_some_and(|v| v.1)
+    };
     let n = runs.len();
-    let held: Vec<String> = runs.iter().filter(|r| verdict(r)).map(|r| r.setting.label()).collect();
-    let failed: Vec<String> = runs.iter().filter(|r| !verdict(r)).map(|r| r.setting.label()).collect();
+    let held: Vec<String> = runs
+        .iter()
+        .filter(|r| verdict(r))
+        .map(|r| r.setting.label())
+        .collect();
+    let failed: Vec<String> = runs
+        .iter()
+        .filter(|r| !verdict(r))
+        .map(|r| r.setting.label())
+        .collect();
     let at_default = runs.first().is_some_and(verdict);
     let default = if at_default { "holds" } else { "fails" };
     let detail = match held.len() {
         k if k == n => format!("robust: holds in all {n} settings"),
         0 => format!("not reproduced: fails in all {n} settings"),
-        k if k * 2 <= n => format!("conditional: holds in {k} of {n} settings (default {default}), only under {}", held.join(", ")),
-        k => format!("conditional: holds in {k} of {n} settings (default {default}), fails under {}", failed.join(", ")),
+        k if k * 2 <= n => format!(
+            "conditional: holds in {k} of {n} settings (default {default}), only under {}",
+            held.join(", ")
+        ),
+        k => format!(
+            "conditional: holds in {k} of {n} settings (default {default}), fails under {}",
+            failed.join(", ")
+        ),
     };
     Reproduced::holds(held.len() == n, detail)
 }
 
 /// The recording: the claim x setting verdicts as a markdown table (the
 /// stage has no 3D content of its own; the engagements are in attack-sim.rrd).
-fn record(ctx: &mut StageContext, runs: &[SettingRun], verdicts: &[(&str, Reproduced)]) -> anyhow::Result<()> {
+fn record(
+    ctx: &mut StageContext,
+    runs: &[SettingRun],
+    verdicts: &[(&str, Reproduced)],
+) -> anyhow::Result<()> {
     let mut md = String::from("# attack-sim claims under each setting\n\n| setting |");
     for (id, _) in verdicts {
         md.push_str(&format!(" {id} |"));
@@ -143,7 +179,9 @@ fn record(ctx: &mut StageContext, runs: &[SettingRun], verdicts: &[(&str, Reprod
     let rec = ctx.recording()?;
     rec.log_static("robustness", &rerun::TextDocument::from_markdown(md))?;
     ctx.blueprint(rerun::blueprint::Horizontal::new([
-        TextDocumentView::new("Claim robustness").with_origin("robustness").into(),
+        TextDocumentView::new("Claim robustness")
+            .with_origin("robustness")
+            .into(),
         TextDocumentView::new("About").with_origin("about").into(),
     ]))?;
     Ok(())
@@ -166,10 +204,20 @@ impl Stage for AttackSimSensitivity {
         ctx.write_table("monotonicity", &mut monotonicity::summary_table(&mono)?)?;
         ctx.write_table("monotonicity_grid", &mut monotonicity::grid_table(&mono)?)?;
         let by_definition = monotonicity::definition_verdicts(p, &mono);
-        ctx.write_table("monotonicity_claims", &mut monotonicity::definition_table(&by_definition)?)?;
-        ctx.figure("fig-claim-robustness", (1400, 520), &figure::RobustnessMap::new(&runs))?;
+        ctx.write_table(
+            "monotonicity_claims",
+            &mut monotonicity::definition_table(&by_definition)?,
+        )?;
+        ctx.figure(
+            "fig-claim-robustness",
+            (1400, 520),
+            &figure::RobustnessMap::new(&runs),
+        )?;
         let ids: Vec<&'static str> = runs[0].verdicts.iter().map(|v| v.0).collect();
-        let verdicts: Vec<(&str, Reproduced)> = ids.iter().map(|id| (*id, robustness_verdict(&runs, id))).collect();
+        let verdicts: Vec<(&str, Reproduced)> = ids
+            .iter()
+            .map(|id| (*id, robustness_verdict(&runs, id)))
+            .collect();
         record(ctx, &runs, &verdicts)?;
         for (id, v) in verdicts {
             ctx.report(&format!("{id}-robust"), v);

@@ -66,23 +66,35 @@ impl Validate for Params {
         ensure_at_least("mc_trials", self.mc_trials, 2)?;
         ensure_positive("confidence_level", self.confidence_level)?;
         if self.confidence_level >= 1.0 {
-            return Err(Invalid::new("confidence_level", format!("must lie in (0, 1), got {}", self.confidence_level)));
+            return Err(Invalid::new(
+                "confidence_level",
+                format!("must lie in (0, 1), got {}", self.confidence_level),
+            ));
         }
         ensure_at_least("spacing_n_max", self.spacing_n_max, 1)?;
         if self.spacing_n_max > 40 {
-            return Err(Invalid::new("spacing_n_max", "must be at most 40 (eq. 8's smallest gap 2^(1-n) pi must stay far above rounding)"));
+            return Err(Invalid::new(
+                "spacing_n_max",
+                "must be at most 40 (eq. 8's smallest gap 2^(1-n) pi must stay far above rounding)",
+            ));
         }
         ensure_positive("epsilon", self.epsilon)?;
         let eps_max = PI * 0.5_f64.powi(self.spacing_n_max as i32);
         if self.epsilon >= eps_max {
             return Err(Invalid::new(
                 "epsilon",
-                format!("must be below 2^-spacing_n_max pi = {eps_max:e} so eq. (8) keeps its drones in order, got {}", self.epsilon),
+                format!(
+                    "must be below 2^-spacing_n_max pi = {eps_max:e} so eq. (8) keeps its drones in order, got {}",
+                    self.epsilon
+                ),
             ));
         }
         ensure_nonnegative("tie_tolerance", self.tie_tolerance)?;
         if self.tie_tolerance >= self.epsilon {
-            return Err(Invalid::new("tie_tolerance", "must be below epsilon (epsilon is what breaks eq. (8)'s first tie)"));
+            return Err(Invalid::new(
+                "tie_tolerance",
+                "must be below epsilon (epsilon is what breaks eq. (8)'s first tie)",
+            ));
         }
         ensure_at_least("lp_n_max", self.lp_n_max, 1)?;
         if self.lp_n_max > 40 {
@@ -93,7 +105,10 @@ impl Validate for Params {
         ensure_positive("lp_angle_match", self.lp_angle_match)?;
         for &n in &self.record_n {
             if n == 0 || n > self.spacing_n_max.min(self.lp_n_max) {
-                return Err(Invalid::new("record_n", format!("entries must lie in 1..=min(spacing_n_max, lp_n_max), got {n}")));
+                return Err(Invalid::new(
+                    "record_n",
+                    format!("entries must lie in 1..=min(spacing_n_max, lp_n_max), got {n}"),
+                ));
             }
         }
         ensure_positive("record_frames_per_rad", self.record_frames_per_rad)?;
@@ -107,7 +122,8 @@ pub struct NDronesRadial;
 impl Stage for NDronesRadial {
     type Params = Params;
     const NAME: &'static str = "n-drones-radial";
-    const TITLE: &'static str = "n radial drones on a circle: greedy vs optimal turret, spacings, best spacing by LP";
+    const TITLE: &'static str =
+        "n radial drones on a circle: greedy vs optimal turret, spacings, best spacing by LP";
 
     fn run(&self, p: &Params, ctx: &mut StageContext) -> anyhow::Result<()> {
         let trials = analysis::monte_carlo(p, ctx);
@@ -138,7 +154,11 @@ fn write_tables(
 
 /// The smallest power of ten at or above `x` (for x > 0).
 fn decade_bound(x: f64) -> f64 {
-    if x > 0.0 { 10f64.powf(x.log10().ceil()) } else { 0.0 }
+    if x > 0.0 {
+        10f64.powf(x.log10().ceil())
+    } else {
+        0.0
+    }
 }
 
 /// Largest |formula - run| over the rows of one spacing and (optionally) turret.
@@ -149,14 +169,31 @@ fn max_error(rows: &[SpacingRow], spacing: &str, turret: Option<&str>) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn report_claims(p: &Params, ctx: &mut StageContext, trials: &[Trial], spacings: &[SpacingRow], lp: &[LpRow]) {
-    ctx.report("greedy-exploit-greedy-length", Reproduced::Value(max_error(spacings, "greedy-exploit", Some("greedy"))));
-    ctx.report("greedy-exploit-optimal-length", Reproduced::Value(max_error(spacings, "greedy-exploit", Some("optimal"))));
-    ctx.report("doubling-length", Reproduced::Value(max_error(spacings, "doubling", None)));
+fn report_claims(
+    p: &Params,
+    ctx: &mut StageContext,
+    trials: &[Trial],
+    spacings: &[SpacingRow],
+    lp: &[LpRow],
+) {
+    ctx.report(
+        "greedy-exploit-greedy-length",
+        Reproduced::Value(max_error(spacings, "greedy-exploit", Some("greedy"))),
+    );
+    ctx.report(
+        "greedy-exploit-optimal-length",
+        Reproduced::Value(max_error(spacings, "greedy-exploit", Some("optimal"))),
+    );
+    ctx.report(
+        "doubling-length",
+        Reproduced::Value(max_error(spacings, "doubling", None)),
+    );
 
     let max_opt = trials.iter().map(|t| t.optimal).fold(0.0, f64::max);
     let max_greedy = trials.iter().map(|t| t.greedy).fold(0.0, f64::max);
-    let worst = spacings.iter().max_by(|a, b| a.simulated_length.total_cmp(&b.simulated_length));
+    let worst = spacings
+        .iter()
+        .max_by(|a, b| a.simulated_length.total_cmp(&b.simulated_length));
     let worst_len = worst.map_or(0.0, |w| w.simulated_length);
     let holds = max_opt <= TAU && max_greedy <= TAU && worst_len <= TAU;
     let mut detail = format!(
@@ -165,11 +202,17 @@ fn report_claims(p: &Params, ctx: &mut StageContext, trials: &[Trial], spacings:
         p.mc_n_max
     );
     if let Some(w) = worst {
-        detail += &format!("; spacings: max {:.9} rad ({} turret, {} spacing, n = {}); 2 pi = {TAU:.9}", w.simulated_length, w.turret, w.spacing, w.n);
+        detail += &format!(
+            "; spacings: max {:.9} rad ({} turret, {} spacing, n = {}); 2 pi = {TAU:.9}",
+            w.simulated_length, w.turret, w.spacing, w.n
+        );
     }
     ctx.report("bounded-by-two-pi", Reproduced::holds(holds, detail));
 
-    let lp_err = lp.iter().map(|r| (r.lp_optimum - r.doubling_length).abs()).fold(0.0, f64::max);
+    let lp_err = lp
+        .iter()
+        .map(|r| (r.lp_optimum - r.doubling_length).abs())
+        .fold(0.0, f64::max);
     ctx.report("lp-optimum", Reproduced::Value(lp_err));
 
     let max_dev = lp.iter().map(|r| r.max_angle_deviation).fold(0.0, f64::max);
@@ -182,7 +225,11 @@ fn report_claims(p: &Params, ctx: &mut StageContext, trials: &[Trial], spacings:
             && r.face_width_tenth_slack <= 0.2 * r.face_width
     };
     let best = lp.iter().all(is_doubling);
-    let failing: Vec<String> = lp.iter().filter(|r| !is_doubling(r)).map(|r| r.n.to_string()).collect();
+    let failing: Vec<String> = lp
+        .iter()
+        .filter(|r| !is_doubling(r))
+        .map(|r| r.n.to_string())
+        .collect();
     // Solver-accuracy numbers are shown as a power-of-ten bound, so the
     // ledger does not churn on last-digit noise.
     let mut detail = format!(

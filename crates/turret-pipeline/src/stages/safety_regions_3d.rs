@@ -101,7 +101,11 @@ impl Regions {
         let v = p.drone_speed_m_s;
         Self {
             sphere: GeodesicSphere::from_rates(v, p.traverse_rate_deg_s.to_radians()),
-            cylinder: PanTiltCylinder::from_rates(v, p.pan_rate_deg_s.to_radians(), p.tilt_rate_deg_s.to_radians()),
+            cylinder: PanTiltCylinder::from_rates(
+                v,
+                p.pan_rate_deg_s.to_radians(),
+                p.tilt_rate_deg_s.to_radians(),
+            ),
             cones: TiltLimitCones::from_degrees(p.tilt_min_deg, p.tilt_max_deg),
             mount: TiltedMount::tilted(&nalgebra::Vector3::y_axis(), p.mount_tilt_deg.to_radians()),
         }
@@ -123,7 +127,11 @@ impl Stage for SafetyRegions3d {
         analysis::tilted_mount_check(p, &regions, ctx)?;
         let runs = analysis::evasion(p, &regions, ctx)?;
         recording::log_all(p, &regions, &runs, ctx)?;
-        ctx.figure("fig-safety-regions-3d", (1200, 1000), &figure::CrossSections::new(p, &regions, &runs))?;
+        ctx.figure(
+            "fig-safety-regions-3d",
+            (1200, 1000),
+            &figure::CrossSections::new(p, &regions, &runs),
+        )?;
         Ok(())
     }
 }

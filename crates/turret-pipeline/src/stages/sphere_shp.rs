@@ -85,7 +85,10 @@ impl Validate for Params {
     fn validate(&self) -> Result<(), Invalid> {
         ensure_nonempty("point_sets", &self.point_sets)?;
         if !self.point_sets.contains(&PointSet::Fibonacci) {
-            return Err(Invalid::new("point_sets", "must include \"fibonacci\" (the claims are about Fig. 8's Fibonacci sets)"));
+            return Err(Invalid::new(
+                "point_sets",
+                "must include \"fibonacci\" (the claims are about Fig. 8's Fibonacci sets)",
+            ));
         }
         ensure_at_least("n_min", self.n_min, 2)?;
         ensure_at_least("n_dense_max", self.n_dense_max, self.n_min)?;
@@ -93,7 +96,10 @@ impl Validate for Params {
         ensure_positive("lloyd_tolerance", self.lloyd_tolerance)?;
         ensure_at_least("lloyd_max_iterations", self.lloyd_max_iterations, 1)?;
         if self.exact_max_n > turret_shp::exact::MAX_EXACT {
-            return Err(Invalid::new("exact_max_n", format!("must be at most {}", turret_shp::exact::MAX_EXACT)));
+            return Err(Invalid::new(
+                "exact_max_n",
+                format!("must be at most {}", turret_shp::exact::MAX_EXACT),
+            ));
         }
         ensure_at_least("heuristic_neighbours", self.heuristic_neighbours, 3)?;
         ensure_at_least("kick_window", self.kick_window, 3)?;
@@ -101,19 +107,34 @@ impl Validate for Params {
         ensure_at_least("bound_max_iterations", self.bound_max_iterations, 1)?;
         ensure_at_least("bound_patience", self.bound_patience, 1)?;
         ensure_at_least("fit_min_n", self.fit_min_n, self.n_min.max(3))?;
-        let fit_points = sweep::n_grid(self).iter().filter(|&&n| n >= self.fit_min_n).count();
+        let fit_points = sweep::n_grid(self)
+            .iter()
+            .filter(|&&n| n >= self.fit_min_n)
+            .count();
         if fit_points < 3 {
-            return Err(Invalid::new("fit_min_n", format!("leaves {fit_points} n values to fit; need at least 3")));
+            return Err(Invalid::new(
+                "fit_min_n",
+                format!("leaves {fit_points} n values to fit; need at least 3"),
+            ));
         }
-        let excess_points = sweep::n_grid(self).iter().filter(|&&n| n >= self.nn_excess_min_n).count();
+        let excess_points = sweep::n_grid(self)
+            .iter()
+            .filter(|&&n| n >= self.nn_excess_min_n)
+            .count();
         if excess_points < 4 {
-            return Err(Invalid::new("nn_excess_min_n", format!("leaves {excess_points} n values; need at least 4")));
+            return Err(Invalid::new(
+                "nn_excess_min_n",
+                format!("leaves {excess_points} n values; need at least 4"),
+            ));
         }
         let [lo, hi] = self.nn_excess_band;
         ensure_finite("nn_excess_band", lo)?;
         ensure_finite("nn_excess_band", hi)?;
         if lo >= hi {
-            return Err(Invalid::new("nn_excess_band", format!("must be [low, high] with low < high, got [{lo}, {hi}]")));
+            return Err(Invalid::new(
+                "nn_excess_band",
+                format!("must be [low, high] with low < high, got [{lo}, {hi}]"),
+            ));
         }
         ensure_at_least("figure_n", self.figure_n, 4)?;
         for &n in &self.start_sensitivity_n {
@@ -132,7 +153,8 @@ pub struct SphereShp;
 impl Stage for SphereShp {
     type Params = Params;
     const NAME: &'static str = "sphere-shp";
-    const TITLE: &'static str = "Drones on the sphere: nearest neighbour vs shortest Hamiltonian path, the sqrt(n) law";
+    const TITLE: &'static str =
+        "Drones on the sphere: nearest neighbour vs shortest Hamiltonian path, the sqrt(n) law";
 
     fn run(&self, p: &Params, ctx: &mut StageContext) -> anyhow::Result<()> {
         let rows = sweep::run_sweep(p, ctx)?;

@@ -49,7 +49,11 @@ impl ConfidenceEllipse {
     pub fn from_covariance(center: [f64; 2], cov: Matrix2<f64>, level: f64) -> Self {
         let scale = chi_square_2dof_quantile(level);
         let eig = SymmetricEigen::new(cov);
-        let (major, minor) = if eig.eigenvalues[0] >= eig.eigenvalues[1] { (0, 1) } else { (1, 0) };
+        let (major, minor) = if eig.eigenvalues[0] >= eig.eigenvalues[1] {
+            (0, 1)
+        } else {
+            (1, 0)
+        };
         let axis = eig.eigenvectors.column(major);
         let mut orientation = axis[1].atan2(axis[0]);
         // An axis has no sign: fold the angle into (-pi/2, pi/2].
@@ -75,7 +79,10 @@ impl ConfidenceEllipse {
             .map(|i| {
                 let u = std::f64::consts::TAU * i as f64 / k as f64;
                 let (x, y) = (self.semi_major * u.cos(), self.semi_minor * u.sin());
-                [self.center[0] + c * x - s * y, self.center[1] + s * x + c * y]
+                [
+                    self.center[0] + c * x - s * y,
+                    self.center[1] + s * x + c * y,
+                ]
             })
             .collect()
     }
@@ -113,7 +120,12 @@ mod tests {
         let z = [[k, 0.0], [-k, 0.0], [0.0, k], [0.0, -k]];
         let (xs, ys): (Vec<f64>, Vec<f64>) = z
             .iter()
-            .map(|p| (2.0 + c * 3.0 * p[0] - s * p[1], -1.0 + s * 3.0 * p[0] + c * p[1]))
+            .map(|p| {
+                (
+                    2.0 + c * 3.0 * p[0] - s * p[1],
+                    -1.0 + s * 3.0 * p[0] + c * p[1],
+                )
+            })
             .unzip();
         let e = ConfidenceEllipse::from_sample(&xs, &ys, 0.95).unwrap();
         let q = chi_square_2dof_quantile(0.95);
@@ -133,14 +145,18 @@ mod tests {
         let n = 20_000;
         let (mut xs, mut ys) = (Vec::with_capacity(n), Vec::with_capacity(n));
         for _ in 0..n {
-            let (u1, u2): (f64, f64) = (rng.random_range(f64::EPSILON..1.0), rng.random_range(0.0..1.0));
+            let (u1, u2): (f64, f64) = (
+                rng.random_range(f64::EPSILON..1.0),
+                rng.random_range(0.0..1.0),
+            );
             let r = (-2.0 * u1.ln()).sqrt();
             let (g1, g2) = (r * (TAU * u2).cos(), r * (TAU * u2).sin());
             xs.push(1.0 + l11 * g1);
             ys.push(-2.0 + l21 * g1 + l22 * g2);
         }
         let e = ConfidenceEllipse::from_sample(&xs, &ys, 0.95).unwrap();
-        let truth = ConfidenceEllipse::from_covariance([1.0, -2.0], Matrix2::new(4.0, 1.5, 1.5, 1.0), 0.95);
+        let truth =
+            ConfidenceEllipse::from_covariance([1.0, -2.0], Matrix2::new(4.0, 1.5, 1.5, 1.0), 0.95);
         assert!((e.covariance[0][0] - 4.0).abs() < 0.15);
         assert!((e.covariance[0][1] - 1.5).abs() < 0.08);
         assert!((e.covariance[1][1] - 1.0).abs() < 0.04);
@@ -148,7 +164,11 @@ mod tests {
         assert!((e.semi_minor / truth.semi_minor - 1.0).abs() < 0.03);
         assert!((e.orientation - truth.orientation).abs() < 0.03);
         assert!(truth.orientation > 0.0 && truth.orientation < PI / 4.0);
-        let inside = xs.iter().zip(&ys).filter(|&(&x, &y)| e.contains([x, y])).count();
+        let inside = xs
+            .iter()
+            .zip(&ys)
+            .filter(|&(&x, &y)| e.contains([x, y]))
+            .count();
         let frac = inside as f64 / n as f64;
         assert!((frac - 0.95).abs() < 0.006, "coverage {frac}");
     }

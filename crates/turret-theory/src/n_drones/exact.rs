@@ -18,7 +18,7 @@
 //! a single pass over the sorted offsets. The full proof is in
 //! `paper/n-drones-radial.md`.
 
-use super::path::{Kill, TurretPath, Turn, offset, sweep_kills};
+use super::path::{Kill, Turn, TurretPath, offset, sweep_kills};
 use std::f64::consts::TAU;
 
 /// The optimal plan: turn `first` to the nearer end, then to the other end.
@@ -79,7 +79,12 @@ pub fn optimal_length(angles: &[f64]) -> f64 {
 /// The optimal plan for already sorted offsets in `[0, 2 pi)`: O(n).
 pub fn optimal_plan_sorted(phi: &[f64]) -> OptimalPlan {
     let n = phi.len();
-    let mut best = OptimalPlan { length: f64::INFINITY, first: Turn::Ccw, ccw_extent: 0.0, cw_extent: 0.0 };
+    let mut best = OptimalPlan {
+        length: f64::INFINITY,
+        first: Turn::Ccw,
+        ccw_extent: 0.0,
+        cw_extent: 0.0,
+    };
     if n == 0 {
         best.length = 0.0;
         return best;
@@ -91,7 +96,12 @@ pub fn optimal_plan_sorted(phi: &[f64]) -> OptimalPlan {
         let length = a + b + a.min(b);
         if length < best.length {
             let first = if b <= a { Turn::Ccw } else { Turn::Cw };
-            best = OptimalPlan { length, first, ccw_extent: b, cw_extent: a };
+            best = OptimalPlan {
+                length,
+                first,
+                ccw_extent: b,
+                cw_extent: a,
+            };
         }
     }
     best
@@ -140,7 +150,11 @@ mod tests {
                 let angles: Vec<f64> = (0..n).map(|_| rng.random_range(-10.0..10.0)).collect();
                 let plan = optimal_plan(&angles);
                 let bf = brute_force(&angles);
-                assert!((plan.length - bf).abs() < 1e-9, "n={n} {angles:?}: {} vs {bf}", plan.length);
+                assert!(
+                    (plan.length - bf).abs() < 1e-9,
+                    "n={n} {angles:?}: {} vs {bf}",
+                    plan.length
+                );
                 // The plan really kills everyone, the last kill at its end.
                 let path = plan.path(&angles);
                 assert_eq!(path.kills.len(), n);
@@ -161,8 +175,13 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         for _ in 0..100 {
             // Drones bunched on a few bearings stress ties between gaps.
-            let grid: Vec<f64> = (0..7).map(|_| f64::from(rng.random_range(0..6_u32)) * 1.1).collect();
-            assert!((optimal_length(&grid) - brute_force(&grid)).abs() < 1e-9, "{grid:?}");
+            let grid: Vec<f64> = (0..7)
+                .map(|_| f64::from(rng.random_range(0..6_u32)) * 1.1)
+                .collect();
+            assert!(
+                (optimal_length(&grid) - brute_force(&grid)).abs() < 1e-9,
+                "{grid:?}"
+            );
         }
     }
 

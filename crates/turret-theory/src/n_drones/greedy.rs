@@ -8,7 +8,7 @@
 //! tolerance matters because the paper's spacings are built from exact ties
 //! that floating-point arithmetic only reproduces to rounding.
 
-use super::path::{Kill, TurretPath, Turn, offset};
+use super::path::{Kill, Turn, TurretPath, offset};
 use std::f64::consts::TAU;
 
 /// What the greedy turret does when both neighbours are equally near.
@@ -34,7 +34,11 @@ impl TieRule {
 
 /// Runs the greedy turret on bearings `angles` (radians from the start aim).
 pub fn greedy_path(angles: &[f64], rule: TieRule, tie_tolerance: f64) -> TurretPath {
-    let mut drones: Vec<(f64, usize)> = angles.iter().enumerate().map(|(i, &a)| (offset(a), i)).collect();
+    let mut drones: Vec<(f64, usize)> = angles
+        .iter()
+        .enumerate()
+        .map(|(i, &a)| (offset(a), i))
+        .collect();
     drones.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
     // Survivors are drones[next_ccw..end]; CCW they sit at phi, CW at phi - 2pi.
     let (mut next_ccw, mut end) = (0, drones.len());
@@ -43,7 +47,10 @@ pub fn greedy_path(angles: &[f64], rule: TieRule, tie_tolerance: f64) -> TurretP
     let (mut aim, mut time) = (0.0_f64, 0.0_f64);
     let mut heading: Option<Turn> = None;
     while next_ccw < end && drones[next_ccw].0 == 0.0 {
-        kills.push(Kill { drone: drones[next_ccw].1, time: 0.0 });
+        kills.push(Kill {
+            drone: drones[next_ccw].1,
+            time: 0.0,
+        });
         next_ccw += 1;
     }
     while next_ccw < end {
@@ -64,7 +71,10 @@ pub fn greedy_path(angles: &[f64], rule: TieRule, tie_tolerance: f64) -> TurretP
                 time += to_ccw;
                 aim = drones[next_ccw].0;
                 while next_ccw < end && drones[next_ccw].0 <= aim {
-                    kills.push(Kill { drone: drones[next_ccw].1, time });
+                    kills.push(Kill {
+                        drone: drones[next_ccw].1,
+                        time,
+                    });
                     next_ccw += 1;
                 }
             }
@@ -72,7 +82,10 @@ pub fn greedy_path(angles: &[f64], rule: TieRule, tie_tolerance: f64) -> TurretP
                 time += to_cw;
                 aim = drones[end - 1].0 - TAU;
                 while next_ccw < end && drones[end - 1].0 - TAU >= aim {
-                    kills.push(Kill { drone: drones[end - 1].1, time });
+                    kills.push(Kill {
+                        drone: drones[end - 1].1,
+                        time,
+                    });
                     end -= 1;
                 }
             }
@@ -120,7 +133,11 @@ mod tests {
             } else {
                 Turn::Cw
             };
-            let target = if turn == Turn::Ccw { aim + best_ccw } else { aim - best_cw };
+            let target = if turn == Turn::Ccw {
+                aim + best_ccw
+            } else {
+                aim - best_cw
+            };
             for (d, t) in sweep_kills(&[aim, target], angles).iter().enumerate() {
                 if t.is_some() {
                     alive[d] = false;
@@ -139,7 +156,11 @@ mod tests {
         for n in 1..=30 {
             for _ in 0..30 {
                 let angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..TAU)).collect();
-                for rule in [TieRule::KeepDirection, TieRule::PreferCcw, TieRule::PreferCw] {
+                for rule in [
+                    TieRule::KeepDirection,
+                    TieRule::PreferCcw,
+                    TieRule::PreferCw,
+                ] {
                     let path = greedy_path(&angles, rule, 1e-12);
                     let naive = naive_greedy(&angles, rule, 1e-12);
                     assert!((path.length() - naive).abs() < 1e-9, "n={n}");
@@ -168,7 +189,10 @@ mod tests {
         // direction goes on to 3 (then 3 -> -1 the short way CCW is 2pi-4).
         let tri = [1.0, 3.0, -1.0];
         let keep = greedy_path(&tri, TieRule::KeepDirection, 1e-9);
-        assert_eq!(keep.kills.iter().map(|k| k.drone).collect::<Vec<_>>(), vec![0, 1, 2]);
+        assert_eq!(
+            keep.kills.iter().map(|k| k.drone).collect::<Vec<_>>(),
+            vec![0, 1, 2]
+        );
         let back = greedy_path(&tri, TieRule::PreferCw, 1e-9);
         // PreferCw already breaks the first tie (1 vs 1) toward -1.
         assert_eq!(back.kills[0].drone, 2);
@@ -185,8 +209,14 @@ mod tests {
         for n in 1..=40 {
             for _ in 0..50 {
                 let scale: f64 = rng.random_range(0.0..1.0);
-                let angles: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0) * scale.powi(3) * 7.0).collect();
-                for rule in [TieRule::KeepDirection, TieRule::PreferCcw, TieRule::PreferCw] {
+                let angles: Vec<f64> = (0..n)
+                    .map(|_| rng.random_range(-1.0..1.0) * scale.powi(3) * 7.0)
+                    .collect();
+                for rule in [
+                    TieRule::KeepDirection,
+                    TieRule::PreferCcw,
+                    TieRule::PreferCw,
+                ] {
                     assert!(greedy_path(&angles, rule, 1e-12).length() <= TAU);
                 }
             }

@@ -42,12 +42,24 @@ pub fn turret_plans(n: usize) -> Vec<LinearPlan> {
     if n == 0 {
         return plans;
     }
-    plans.push(LinearPlan { constant: TAU, terms: vec![(0, -1.0)] });
-    plans.push(LinearPlan { constant: 0.0, terms: vec![(n - 1, 1.0)] });
+    plans.push(LinearPlan {
+        constant: TAU,
+        terms: vec![(0, -1.0)],
+    });
+    plans.push(LinearPlan {
+        constant: 0.0,
+        terms: vec![(n - 1, 1.0)],
+    });
     for k in 1..n {
         // b = phi[k-1], a = 2pi - phi[k] (0-based indices).
-        plans.push(LinearPlan { constant: TAU, terms: vec![(k - 1, 2.0), (k, -1.0)] });
-        plans.push(LinearPlan { constant: 2.0 * TAU, terms: vec![(k - 1, 1.0), (k, -2.0)] });
+        plans.push(LinearPlan {
+            constant: TAU,
+            terms: vec![(k - 1, 2.0), (k, -1.0)],
+        });
+        plans.push(LinearPlan {
+            constant: 2.0 * TAU,
+            terms: vec![(k - 1, 1.0), (k, -2.0)],
+        });
     }
     plans
 }
@@ -98,7 +110,12 @@ impl Lp {
 
     /// Rows `A x <= b` over x = (phi_0..phi_{n-1}, t).
     fn feasible_set(n: usize) -> Lp {
-        let mut lp = Lp { rows: vec![], cols: vec![], vals: vec![], rhs: vec![] };
+        let mut lp = Lp {
+            rows: vec![],
+            cols: vec![],
+            vals: vec![],
+            rhs: vec![],
+        };
         for plan in turret_plans(n) {
             let mut terms: Vec<(usize, f64)> = plan.terms.iter().map(|&(i, c)| (i, -c)).collect();
             terms.push((n, 1.0));
@@ -167,7 +184,14 @@ pub fn best_spacing_lp(n: usize, face_slack: f64) -> Result<LpSpacing, LpError> 
         let (hi, _, _) = lp.minimise(n, &qi)?;
         face_width = face_width.max(hi[i] - lo[i]);
     }
-    Ok(LpSpacing { n, value, dual_value: -dual, angles, exact_value, face_width })
+    Ok(LpSpacing {
+        n,
+        value,
+        dual_value: -dual,
+        angles,
+        exact_value,
+        face_width,
+    })
 }
 
 #[cfg(test)]
@@ -184,8 +208,15 @@ mod tests {
             let plans = turret_plans(n);
             assert_eq!(plans.len(), 2 * n);
             for _ in 0..50 {
-                let phi = sorted_offsets(&(0..n).map(|_| rng.random_range(0.0..TAU)).collect::<Vec<_>>());
-                let min = plans.iter().map(|p| p.eval(&phi)).fold(f64::INFINITY, f64::min);
+                let phi = sorted_offsets(
+                    &(0..n)
+                        .map(|_| rng.random_range(0.0..TAU))
+                        .collect::<Vec<_>>(),
+                );
+                let min = plans
+                    .iter()
+                    .map(|p| p.eval(&phi))
+                    .fold(f64::INFINITY, f64::min);
                 assert!((min - optimal_plan_sorted(&phi).length).abs() < 1e-12);
             }
         }
@@ -206,7 +237,10 @@ mod tests {
                 let angles: Vec<f64> = if rng.random_range(0.0..1.0) < 0.5 {
                     (0..n).map(|_| rng.random_range(0.0..TAU)).collect()
                 } else {
-                    lp.angles.iter().map(|a| a + rng.random_range(-0.05..0.05)).collect()
+                    lp.angles
+                        .iter()
+                        .map(|a| a + rng.random_range(-0.05..0.05))
+                        .collect()
                 };
                 assert!(optimal_plan_sorted(&sorted_offsets(&angles)).length <= lp.value + 1e-7);
             }

@@ -88,7 +88,11 @@ pub fn sweep_kills(waypoints: &[f64], angles: &[f64]) -> Vec<Option<f64>> {
                 continue;
             }
             // Distance along the direction of travel to the first lift of `a`.
-            let ahead = if to >= from { offset(a - from) } else { offset(from - a) };
+            let ahead = if to >= from {
+                offset(a - from)
+            } else {
+                offset(from - a)
+            };
             if ahead <= leg + SWEEP_TOLERANCE {
                 killed[d] = Some(elapsed + ahead.min(leg));
             } else if TAU - ahead <= SWEEP_TOLERANCE {
@@ -114,7 +118,10 @@ mod tests {
         assert!((k[0].unwrap() - 0.5).abs() < 1e-12);
         assert!((k[1].unwrap() - 2.5).abs() < 1e-12);
         assert!(k[2].is_none());
-        let path = TurretPath { waypoints: vec![0.0, 1.0, -1.0], kills: vec![] };
+        let path = TurretPath {
+            waypoints: vec![0.0, 1.0, -1.0],
+            kills: vec![],
+        };
         assert!((path.length() - 3.0).abs() < 1e-12);
         assert!((path.aim_at(2.0) - 0.0).abs() < 1e-12);
         assert!((offset(-1e-18) - 0.0).abs() < 1e-12 && offset(-PI) > 0.0);

@@ -103,7 +103,10 @@ mod tests {
             let s = greedy_exploit_spacing(n, EPS);
             for rule in [TieRule::KeepDirection, TieRule::PreferCcw] {
                 let run = greedy_path(&s, rule, 1e-12);
-                assert!((run.length() - greedy_exploit_greedy_length_formula(n, EPS)).abs() < 1e-9, "n={n}");
+                assert!(
+                    (run.length() - greedy_exploit_greedy_length_formula(n, EPS)).abs() < 1e-9,
+                    "n={n}"
+                );
                 // The paper's narrative: it never turns CW.
                 assert_eq!(run.waypoints.len(), 2);
             }
@@ -125,7 +128,10 @@ mod tests {
         for n in 1..=15 {
             let s = greedy_exploit_spacing(n, EPS);
             let run = optimal_length(&s);
-            assert!((run - greedy_exploit_optimal_length_derived(n, EPS)).abs() < 1e-9, "n={n}");
+            assert!(
+                (run - greedy_exploit_optimal_length_derived(n, EPS)).abs() < 1e-9,
+                "n={n}"
+            );
             let printed = greedy_exploit_optimal_length_formula(n, EPS);
             match n {
                 1 => assert!((run - printed).abs() > 3.0),
@@ -142,13 +148,21 @@ mod tests {
             assert_eq!(s.len(), n);
             let want = doubling_length_formula(n);
             assert!((optimal_length(&s) - want).abs() < 1e-9, "optimal n={n}");
-            for rule in [TieRule::KeepDirection, TieRule::PreferCcw, TieRule::PreferCw] {
+            for rule in [
+                TieRule::KeepDirection,
+                TieRule::PreferCcw,
+                TieRule::PreferCw,
+            ] {
                 let g = greedy_path(&s, rule, 1e-12);
                 assert!((g.length() - want).abs() < 1e-9, "greedy {rule:?} n={n}");
             }
             // The optimal plan's path really sweeps every drone.
             let plan = optimal_plan(&s);
-            assert!(sweep_kills(&plan.path(&s).waypoints, &s).iter().all(Option::is_some));
+            assert!(
+                sweep_kills(&plan.path(&s).waypoints, &s)
+                    .iter()
+                    .all(Option::is_some)
+            );
         }
     }
 

@@ -15,8 +15,8 @@
 //! `atan(gamma) = gamma - pi`, i.e. `tan(gamma) = gamma`: gamma_max.
 
 use super::geometry::unit;
-use crate::numeric::brent_root;
 use super::tangent::tangent_escape;
+use crate::numeric::brent_root;
 use nalgebra::Vector2;
 use std::f64::consts::{FRAC_PI_2, PI};
 

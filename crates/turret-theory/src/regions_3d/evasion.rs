@@ -50,9 +50,14 @@ impl PanTiltTurret {
         let q = JointState::reaching(target);
         let options = [(q.pan, q.tilt), (q.pan + PI, -q.tilt)];
         let time = |(p, t): (f64, f64)| {
-            (wrap_angle(p - self.pan).abs() / self.pan_rate).max(wrap_angle(t - self.tilt).abs() / self.tilt_rate)
+            (wrap_angle(p - self.pan).abs() / self.pan_rate)
+                .max(wrap_angle(t - self.tilt).abs() / self.tilt_rate)
         };
-        let best = if time(options[0]) <= time(options[1]) { options[0] } else { options[1] };
+        let best = if time(options[0]) <= time(options[1]) {
+            options[0]
+        } else {
+            options[1]
+        };
         let clamp = |e: f64, rate: f64| e.clamp(-rate * dt, rate * dt);
         self.pan = wrap_angle(self.pan + clamp(wrap_angle(best.0 - self.pan), self.pan_rate));
         self.tilt = wrap_angle(self.tilt + clamp(wrap_angle(best.1 - self.tilt), self.tilt_rate));
@@ -75,13 +80,13 @@ impl GeodesicTurret {
             return;
         }
         // turn about aim x goal; when exactly opposite any perpendicular will do
-        let axis = Unit::try_new(self.aim.cross(&goal), 1e-12)
-            .unwrap_or_else(|| {
-                // the basis axis least aligned with the aim is never parallel to it
-                let i = self.aim.iamin();
-                Unit::new_normalize(self.aim.cross(&Vector3::ith(i, 1.0)))
-            });
-        self.aim = Unit::new_normalize(Rotation3::from_axis_angle(&axis, turn) * self.aim.into_inner());
+        let axis = Unit::try_new(self.aim.cross(&goal), 1e-12).unwrap_or_else(|| {
+            // the basis axis least aligned with the aim is never parallel to it
+            let i = self.aim.iamin();
+            Unit::new_normalize(self.aim.cross(&Vector3::ith(i, 1.0)))
+        });
+        self.aim =
+            Unit::new_normalize(Rotation3::from_axis_angle(&axis, turn) * self.aim.into_inner());
     }
     /// Azimuth of the barrel (what the drone keeps its lead against).
     pub fn pan(&self) -> f64 {
@@ -112,7 +117,11 @@ pub struct CirclingDrone {
 
 impl CirclingDrone {
     pub fn position(&self) -> Vector3<f64> {
-        Vector3::new(self.radius * self.azimuth.cos(), self.radius * self.azimuth.sin(), self.height)
+        Vector3::new(
+            self.radius * self.azimuth.cos(),
+            self.radius * self.azimuth.sin(),
+            self.height,
+        )
     }
     /// Moves along the circle toward `turret_pan + lead`, at most `v / rho` rad/s.
     pub fn step(&mut self, turret_pan: f64, dt: f64) {
@@ -205,7 +214,11 @@ impl Turret {
 /// Distance from `p` to the barrel's ray, given the aim error `err`.
 pub fn miss_distance(p: &Vector3<f64>, err: f64) -> f64 {
     let r = p.norm();
-    if err < std::f64::consts::FRAC_PI_2 { r * err.sin() } else { r }
+    if err < std::f64::consts::FRAC_PI_2 {
+        r * err.sin()
+    } else {
+        r
+    }
 }
 
 /// Runs the chase until caught or the horizon. The turret starts at pan 0,
@@ -221,16 +234,25 @@ pub fn run_evasion(cfg: &EvasionConfig) -> EvasionRun {
     };
     let polar = cfg.drone_radius.atan2(cfg.drone_height);
     let mut turret = match cfg.kind {
-        TurretKind::PanTilt => {
-            Turret::PanTilt(PanTiltTurret { pan: 0.0, tilt: polar, pan_rate: cfg.pan_rate, tilt_rate: cfg.tilt_rate })
-        }
+        TurretKind::PanTilt => Turret::PanTilt(PanTiltTurret {
+            pan: 0.0,
+            tilt: polar,
+            pan_rate: cfg.pan_rate,
+            tilt_rate: cfg.tilt_rate,
+        }),
         TurretKind::Geodesic => Turret::Geodesic(GeodesicTurret {
             aim: Unit::new_normalize(forward(&JointState::new(0.0, polar, 1.0))),
             rate: cfg.pan_rate,
         }),
     };
     let steps = (cfg.horizon / cfg.dt).ceil() as usize;
-    let mut run = EvasionRun { trace: Vec::new(), caught_at: None, min_aim_error: f64::INFINITY, min_miss_distance: f64::INFINITY, polar_angle_bound: polar };
+    let mut run = EvasionRun {
+        trace: Vec::new(),
+        caught_at: None,
+        min_aim_error: f64::INFINITY,
+        min_miss_distance: f64::INFINITY,
+        polar_angle_bound: polar,
+    };
     for n in 0..=steps {
         let t = n as f64 * cfg.dt;
         let err = turret.aim().angle(&drone.position());
@@ -239,7 +261,13 @@ pub fn run_evasion(cfg: &EvasionConfig) -> EvasionRun {
         run.min_miss_distance = run.min_miss_distance.min(miss);
         let caught = miss < cfg.catch_distance;
         if n % cfg.record_every.max(1) == 0 || caught {
-            run.trace.push(EvasionSample { t, aim_error: err, miss_distance: miss, drone: drone.position(), aim: turret.aim() });
+            run.trace.push(EvasionSample {
+                t,
+                aim_error: err,
+                miss_distance: miss,
+                drone: drone.position(),
+                aim: turret.aim(),
+            });
         }
         if caught {
             run.caught_at = Some(t);
@@ -287,15 +315,27 @@ mod tests {
     fn regions_3d_drone_inside_cylinder_evades_pan_tilt_turret() {
         let c = cfg(TurretKind::PanTilt, 1.5);
         let cyl = PanTiltCylinder::from_rates(c.drone_speed, c.pan_rate, c.tilt_rate);
-        assert!(PanTiltCylinder::axial_distance(&Vector3::new(c.drone_radius, 0.0, c.drone_height)) < cyl.pan_radius);
+        assert!(
+            PanTiltCylinder::axial_distance(&Vector3::new(c.drone_radius, 0.0, c.drone_height))
+                < cyl.pan_radius
+        );
         let run = run_evasion(&c);
         assert!(run.caught_at.is_none());
         // bounded away from zero, by the polar-angle bound up to one step's slip
         let slip = (c.drone_speed / c.drone_radius + c.pan_rate) * c.dt;
-        assert!(run.min_aim_error > run.polar_angle_bound - slip, "{} vs {}", run.min_aim_error, run.polar_angle_bound);
+        assert!(
+            run.min_aim_error > run.polar_angle_bound - slip,
+            "{} vs {}",
+            run.min_aim_error,
+            run.polar_angle_bound
+        );
         // in distance: at least rho from the line of fire (r sin(polar) = rho)
         let r = c.drone_radius.hypot(c.drone_height);
-        assert!(run.min_miss_distance > c.drone_radius - r * slip, "{}", run.min_miss_distance);
+        assert!(
+            run.min_miss_distance > c.drone_radius - r * slip,
+            "{}",
+            run.min_miss_distance
+        );
         // and the drone really circled: its azimuth went round many times
         assert!(run.trace.last().unwrap().t >= c.horizon - c.dt);
     }
@@ -307,13 +347,20 @@ mod tests {
         let t = run.caught_at.expect("caught");
         // the pan closes the lead at (omega - v/rho): predicts the catch time
         let predicted = c.lead / (c.pan_rate - c.drone_speed / c.drone_radius);
-        assert!((t - predicted).abs() < 0.1 * predicted, "{t} vs {predicted}");
+        assert!(
+            (t - predicted).abs() < 0.1 * predicted,
+            "{t} vs {predicted}"
+        );
     }
 
     #[test]
     fn regions_3d_geodesic_turret_catches_inside_cylinder_drone() {
         let run = run_evasion(&cfg(TurretKind::Geodesic, 1.5));
-        assert!(run.caught_at.is_some_and(|t| t < 2.0), "{:?}", run.caught_at);
+        assert!(
+            run.caught_at.is_some_and(|t| t < 2.0),
+            "{:?}",
+            run.caught_at
+        );
     }
 
     /// Outcome follows cylinder membership, not sphere membership, across
@@ -324,9 +371,18 @@ mod tests {
         let r_safe = base.drone_speed / base.pan_rate;
         for factor in [0.4, 0.8, 1.25, 2.0] {
             for height in [0.0, 25.0] {
-                let c = EvasionConfig { drone_radius: factor * r_safe, drone_height: height, horizon: 30.0, ..base };
+                let c = EvasionConfig {
+                    drone_radius: factor * r_safe,
+                    drone_height: height,
+                    horizon: 30.0,
+                    ..base
+                };
                 let run = run_evasion(&c);
-                assert_eq!(run.caught_at.is_none(), factor < 1.0, "factor {factor} height {height}");
+                assert_eq!(
+                    run.caught_at.is_none(),
+                    factor < 1.0,
+                    "factor {factor} height {height}"
+                );
             }
         }
     }
@@ -335,15 +391,29 @@ mod tests {
     /// is caught quickly (the turret swings over the pole).
     #[test]
     fn regions_3d_blind_circling_drone_is_caught() {
-        let c = EvasionConfig { policy: DronePolicy::ConstantCircling, ..cfg(TurretKind::PanTilt, 1.5) };
+        let c = EvasionConfig {
+            policy: DronePolicy::ConstantCircling,
+            ..cfg(TurretKind::PanTilt, 1.5)
+        };
         let run = run_evasion(&c);
-        assert!(run.caught_at.is_some_and(|t| t < 2.0), "{:?}", run.caught_at);
+        assert!(
+            run.caught_at.is_some_and(|t| t < 2.0),
+            "{:?}",
+            run.caught_at
+        );
     }
 
     #[test]
     fn regions_3d_geodesic_turret_turns_at_its_rate_even_from_opposite() {
-        for start in [Vector3::x(), -Vector3::z(), Vector3::new(1.0, 1.0, 0.0).normalize()] {
-            let mut t = GeodesicTurret { aim: Unit::new_normalize(start), rate: 2.0 };
+        for start in [
+            Vector3::x(),
+            -Vector3::z(),
+            Vector3::new(1.0, 1.0, 0.0).normalize(),
+        ] {
+            let mut t = GeodesicTurret {
+                aim: Unit::new_normalize(start),
+                rate: 2.0,
+            };
             let goal = -start;
             t.step_toward(&goal, 0.1);
             assert!((t.aim.angle(&start) - 0.2).abs() < 1e-12);

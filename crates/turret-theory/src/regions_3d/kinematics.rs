@@ -31,7 +31,11 @@ pub struct JointState {
 
 impl JointState {
     pub fn new(pan: f64, tilt: f64, extension: f64) -> Self {
-        Self { pan, tilt, extension }
+        Self {
+            pan,
+            tilt,
+            extension,
+        }
     }
 
     /// Joint coordinates reaching position `p` with tilt in `[0, pi]`
@@ -57,9 +61,15 @@ pub fn jacobian(q: &JointState) -> Matrix3<f64> {
     let (sp, cp) = q.tilt.sin_cos();
     let d = q.extension;
     Matrix3::new(
-        -d * st * sp, d * ct * cp, ct * sp, //
-        d * ct * sp, d * st * cp, st * sp, //
-        0.0, -d * sp, cp,
+        -d * st * sp,
+        d * ct * cp,
+        ct * sp, //
+        d * ct * sp,
+        d * st * cp,
+        st * sp, //
+        0.0,
+        -d * sp,
+        cp,
     )
 }
 
@@ -141,7 +151,11 @@ impl SingularGrid {
             for k in 0..self.n_tilt {
                 for j in 0..self.n_extension {
                     let q = JointState::new(self.pan(i), self.tilt(k), self.extension(j));
-                    out.push(SingularSample { q, det: jacobian_det(&q), sigma_min: smallest_singular_value(&q) });
+                    out.push(SingularSample {
+                        q,
+                        det: jacobian_det(&q),
+                        sigma_min: smallest_singular_value(&q),
+                    });
                 }
             }
         }
@@ -179,7 +193,12 @@ impl CostFunction for SingularityAlong {
     }
 }
 
-fn brent_minimum(base: JointState, axis: usize, lo: f64, hi: f64) -> Result<(f64, f64), ArgminError> {
+fn brent_minimum(
+    base: JointState,
+    axis: usize,
+    lo: f64,
+    hi: f64,
+) -> Result<(f64, f64), ArgminError> {
     let solver = BrentOpt::new(lo, hi).set_tolerance(f64::EPSILON.sqrt(), 1e-12);
     let res = Executor::new(SingularityAlong { base, axis }, solver)
         .configure(|s| s.max_iters(200))
@@ -197,7 +216,12 @@ pub fn refine_singular_tilts(grid: &SingularGrid) -> Result<Vec<(JointState, f64
     for i in 0..grid.n_pan {
         for j in 1..grid.n_extension {
             let base = JointState::new(grid.pan(i), 0.0, grid.extension(j));
-            let sigma = |k: usize| smallest_singular_value(&JointState { tilt: grid.tilt(k), ..base });
+            let sigma = |k: usize| {
+                smallest_singular_value(&JointState {
+                    tilt: grid.tilt(k),
+                    ..base
+                })
+            };
             for k in 0..n {
                 let (prev, next) = ((k + n - 1) % n, (k + 1) % n);
                 let s = sigma(k);
@@ -216,7 +240,11 @@ pub fn refine_singular_tilts(grid: &SingularGrid) -> Result<Vec<(JointState, f64
 
 /// Minimises `|det J|` over the extension in `[0, max_extension]` at a fixed
 /// pan and tilt; the minimiser is the `d = 0` singularity.
-pub fn refine_singular_extension(pan: f64, tilt: f64, max_extension: f64) -> Result<(f64, f64), ArgminError> {
+pub fn refine_singular_extension(
+    pan: f64,
+    tilt: f64,
+    max_extension: f64,
+) -> Result<(f64, f64), ArgminError> {
     brent_minimum(JointState::new(pan, tilt, 0.0), 2, 0.0, max_extension)
 }
 
@@ -244,7 +272,12 @@ mod tests {
     fn regions_3d_forward_matches_spherical_coordinates() {
         let q = JointState::new(0.7, 1.1, 3.0);
         let p = forward(&q);
-        let expect = 3.0 * Vector3::new(0.7f64.cos() * 1.1f64.sin(), 0.7f64.sin() * 1.1f64.sin(), 1.1f64.cos());
+        let expect = 3.0
+            * Vector3::new(
+                0.7f64.cos() * 1.1f64.sin(),
+                0.7f64.sin() * 1.1f64.sin(),
+                1.1f64.cos(),
+            );
         assert!((p - expect).norm() < 1e-12);
         let back = JointState::reaching(&p);
         assert!((forward(&back) - p).norm() < 1e-12);
@@ -266,9 +299,15 @@ mod tests {
         for _ in 0..200 {
             let q = random_q(&mut rng);
             let d = jacobian(&q).determinant();
-            assert!((d - jacobian_det(&q)).abs() < 1e-9 * (1.0 + q.extension.powi(2)), "{q:?}");
+            assert!(
+                (d - jacobian_det(&q)).abs() < 1e-9 * (1.0 + q.extension.powi(2)),
+                "{q:?}"
+            );
             // the magnitude is the textbook d^2 |sin phi|
-            assert!((d.abs() - q.extension.powi(2) * q.tilt.sin().abs()).abs() < 1e-9 * (1.0 + q.extension.powi(2)));
+            assert!(
+                (d.abs() - q.extension.powi(2) * q.tilt.sin().abs()).abs()
+                    < 1e-9 * (1.0 + q.extension.powi(2))
+            );
         }
     }
 
@@ -279,16 +318,30 @@ mod tests {
             let q = random_q(&mut rng);
             let j = jacobian(&q);
             let gram = j.transpose() * j;
-            assert!((gram - Matrix3::from_diagonal(&gram.diagonal())).abs().max() < 1e-9 * (1.0 + q.extension.powi(2)));
-            assert!((smallest_singular_value(&q) - smallest_singular_value_closed_form(&q)).abs() < 1e-9);
+            assert!(
+                (gram - Matrix3::from_diagonal(&gram.diagonal()))
+                    .abs()
+                    .max()
+                    < 1e-9 * (1.0 + q.extension.powi(2))
+            );
+            assert!(
+                (smallest_singular_value(&q) - smallest_singular_value_closed_form(&q)).abs()
+                    < 1e-9
+            );
         }
     }
 
     #[test]
     fn regions_3d_singular_set_found_numerically() {
-        let grid = SingularGrid { n_pan: 6, n_tilt: 36, n_extension: 5, max_extension: 4.0 };
+        let grid = SingularGrid {
+            n_pan: 6,
+            n_tilt: 36,
+            n_extension: 5,
+            max_extension: 4.0,
+        };
         let samples = grid.scan();
-        let on_set = |q: &JointState| distance_to_singular_tilt(q.tilt) < 1e-9 || q.extension.abs() < 1e-12;
+        let on_set =
+            |q: &JointState| distance_to_singular_tilt(q.tilt) < 1e-9 || q.extension.abs() < 1e-12;
         for s in &samples {
             assert_eq!(s.sigma_min < 1e-9, on_set(&s.q), "{s:?}");
         }

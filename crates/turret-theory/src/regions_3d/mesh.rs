@@ -19,7 +19,10 @@ pub type Wireframe = Vec<Vec<Vector3<f64>>>;
 
 impl TriMesh {
     pub fn rotated(&self, r: &Rotation3<f64>) -> Self {
-        Self { vertices: self.vertices.iter().map(|v| r * v).collect(), triangles: self.triangles.clone() }
+        Self {
+            vertices: self.vertices.iter().map(|v| r * v).collect(),
+            triangles: self.triangles.clone(),
+        }
     }
     /// Outward-facing (for the region) unit normal of triangle `t`.
     pub fn normal(&self, t: usize) -> Vector3<f64> {
@@ -32,7 +35,10 @@ impl TriMesh {
     }
     /// Vertices as `f32` triples (what viewers want).
     pub fn vertices_f32(&self) -> Vec<[f32; 3]> {
-        self.vertices.iter().map(|v| [v.x as f32, v.y as f32, v.z as f32]).collect()
+        self.vertices
+            .iter()
+            .map(|v| [v.x as f32, v.y as f32, v.z as f32])
+            .collect()
     }
 }
 
@@ -45,7 +51,8 @@ fn revolve(profile: impl Fn(f64) -> (f64, f64), n_rings: usize, n_around: usize)
         let (r, z) = profile(i as f64 / n_rings as f64);
         for k in 0..n_around {
             let a = TAU * k as f64 / n_around as f64;
-            mesh.vertices.push(Vector3::new(r * a.cos(), r * a.sin(), z));
+            mesh.vertices
+                .push(Vector3::new(r * a.cos(), r * a.sin(), z));
         }
     }
     let idx = |i: usize, k: usize| (i * n_around + k % n_around) as u32;
@@ -62,66 +69,144 @@ fn revolve(profile: impl Fn(f64) -> (f64, f64), n_rings: usize, n_around: usize)
 /// Sphere of `radius` about the origin (Fig. 6A). Poles are degenerate rings.
 pub fn sphere_mesh(radius: f64, n_rings: usize, n_around: usize) -> TriMesh {
     // profile from the south pole up, so that the winding faces outward
-    revolve(|s| { let polar = PI * (1.0 - s); (radius * polar.sin(), radius * polar.cos()) }, n_rings, n_around)
+    revolve(
+        |s| {
+            let polar = PI * (1.0 - s);
+            (radius * polar.sin(), radius * polar.cos())
+        },
+        n_rings,
+        n_around,
+    )
 }
 
 /// Cylinder about z of `radius`, truncated to `|z| <= half_length` (Fig. 6B).
 pub fn cylinder_mesh(radius: f64, half_length: f64, n_rings: usize, n_around: usize) -> TriMesh {
-    revolve(|s| (radius, -half_length + 2.0 * half_length * s), n_rings, n_around)
+    revolve(
+        |s| (radius, -half_length + 2.0 * half_length * s),
+        n_rings,
+        n_around,
+    )
 }
 
 /// Cone with apex at the origin about `+z` (`upward`) or `-z`, with the given
 /// half-angle from that axis, truncated at axial height `height` (Fig. 6C).
-pub fn cone_mesh(half_angle: f64, height: f64, upward: bool, n_rings: usize, n_around: usize) -> TriMesh {
+pub fn cone_mesh(
+    half_angle: f64,
+    height: f64,
+    upward: bool,
+    n_rings: usize,
+    n_around: usize,
+) -> TriMesh {
     let t = half_angle.tan();
     if upward {
         revolve(|s| (t * height * s, height * s), n_rings, n_around)
     } else {
-        revolve(|s| (t * height * (1.0 - s), -height * (1.0 - s)), n_rings, n_around)
+        revolve(
+            |s| (t * height * (1.0 - s), -height * (1.0 - s)),
+            n_rings,
+            n_around,
+        )
     }
 }
 
 /// Rings of a surface of revolution (for wireframes): `n_rings` circles
 /// plus `n_meridians` profile lines.
-fn revolve_wire(profile: impl Fn(f64) -> (f64, f64), n_rings: usize, n_meridians: usize, n_pts: usize) -> Wireframe {
-    let at = |s: f64, a: f64| { let (r, z) = profile(s); Vector3::new(r * a.cos(), r * a.sin(), z) };
+fn revolve_wire(
+    profile: impl Fn(f64) -> (f64, f64),
+    n_rings: usize,
+    n_meridians: usize,
+    n_pts: usize,
+) -> Wireframe {
+    let at = |s: f64, a: f64| {
+        let (r, z) = profile(s);
+        Vector3::new(r * a.cos(), r * a.sin(), z)
+    };
     let mut lines: Wireframe = (0..=n_rings)
-        .map(|i| (0..=n_pts).map(|k| at(i as f64 / n_rings as f64, TAU * k as f64 / n_pts as f64)).collect())
+        .map(|i| {
+            (0..=n_pts)
+                .map(|k| at(i as f64 / n_rings as f64, TAU * k as f64 / n_pts as f64))
+                .collect()
+        })
         .collect();
     lines.extend((0..n_meridians).map(|m| {
         let a = TAU * m as f64 / n_meridians as f64;
-        (0..=n_pts).map(|k| at(k as f64 / n_pts as f64, a)).collect()
+        (0..=n_pts)
+            .map(|k| at(k as f64 / n_pts as f64, a))
+            .collect()
     }));
     lines
 }
 
 pub fn sphere_wireframe(radius: f64, n_rings: usize, n_meridians: usize) -> Wireframe {
-    revolve_wire(|s| { let polar = PI * (1.0 - s); (radius * polar.sin(), radius * polar.cos()) }, n_rings, n_meridians, 48)
+    revolve_wire(
+        |s| {
+            let polar = PI * (1.0 - s);
+            (radius * polar.sin(), radius * polar.cos())
+        },
+        n_rings,
+        n_meridians,
+        48,
+    )
 }
 
-pub fn cylinder_wireframe(radius: f64, half_length: f64, n_rings: usize, n_meridians: usize) -> Wireframe {
-    revolve_wire(|s| (radius, -half_length + 2.0 * half_length * s), n_rings, n_meridians, 48)
+pub fn cylinder_wireframe(
+    radius: f64,
+    half_length: f64,
+    n_rings: usize,
+    n_meridians: usize,
+) -> Wireframe {
+    revolve_wire(
+        |s| (radius, -half_length + 2.0 * half_length * s),
+        n_rings,
+        n_meridians,
+        48,
+    )
 }
 
-pub fn cone_wireframe(half_angle: f64, height: f64, upward: bool, n_rings: usize, n_meridians: usize) -> Wireframe {
+pub fn cone_wireframe(
+    half_angle: f64,
+    height: f64,
+    upward: bool,
+    n_rings: usize,
+    n_meridians: usize,
+) -> Wireframe {
     let t = half_angle.tan();
     let sign = if upward { 1.0 } else { -1.0 };
-    revolve_wire(|s| (t * height * s, sign * height * s), n_rings, n_meridians, 48)
+    revolve_wire(
+        |s| (t * height * s, sign * height * s),
+        n_rings,
+        n_meridians,
+        48,
+    )
 }
 
 /// Rotates every polyline of a wireframe.
 pub fn rotate_wireframe(w: &Wireframe, r: &Rotation3<f64>) -> Wireframe {
-    w.iter().map(|l| l.iter().map(|v| r * v).collect()).collect()
+    w.iter()
+        .map(|l| l.iter().map(|v| r * v).collect())
+        .collect()
 }
 
 /// A schematic pan-tilt turret: a base post along the pan axis and a barrel of
 /// `barrel_length` at joint angles (pan, polar tilt). Returned as polylines in
 /// the mount frame.
 pub fn turret_model(pan: f64, tilt: f64, barrel_length: f64) -> Wireframe {
-    let post = vec![Vector3::new(0.0, 0.0, -0.5 * barrel_length), Vector3::zeros()];
-    let barrel = crate::regions_3d::kinematics::forward(&crate::regions_3d::kinematics::JointState::new(pan, tilt, barrel_length));
+    let post = vec![
+        Vector3::new(0.0, 0.0, -0.5 * barrel_length),
+        Vector3::zeros(),
+    ];
+    let barrel = crate::regions_3d::kinematics::forward(
+        &crate::regions_3d::kinematics::JointState::new(pan, tilt, barrel_length),
+    );
     let base: Vec<Vector3<f64>> = (0..=24)
-        .map(|k| { let a = TAU * k as f64 / 24.0; Vector3::new(0.3 * barrel_length * a.cos(), 0.3 * barrel_length * a.sin(), -0.5 * barrel_length) })
+        .map(|k| {
+            let a = TAU * k as f64 / 24.0;
+            Vector3::new(
+                0.3 * barrel_length * a.cos(),
+                0.3 * barrel_length * a.sin(),
+                -0.5 * barrel_length,
+            )
+        })
         .collect();
     vec![post, vec![Vector3::zeros(), barrel], base]
 }
@@ -132,7 +217,12 @@ mod tests {
     use crate::regions_3d::regions::{PanTiltCylinder, TiltLimitCones, TiltedMount};
 
     fn check_indices(m: &TriMesh) {
-        assert!(m.triangles.iter().flatten().all(|&i| (i as usize) < m.vertices.len()));
+        assert!(
+            m.triangles
+                .iter()
+                .flatten()
+                .all(|&i| (i as usize) < m.vertices.len())
+        );
     }
 
     #[test]
@@ -152,7 +242,12 @@ mod tests {
     fn regions_3d_cylinder_and_cone_meshes_on_boundaries() {
         let cyl = cylinder_mesh(2.49, 10.0, 4, 32);
         check_indices(&cyl);
-        assert!(cyl.vertices.iter().all(|v| (PanTiltCylinder::axial_distance(v) - 2.49).abs() < 1e-12 && v.z.abs() <= 10.0 + 1e-12));
+        assert!(
+            cyl.vertices.iter().all(
+                |v| (PanTiltCylinder::axial_distance(v) - 2.49).abs() < 1e-12
+                    && v.z.abs() <= 10.0 + 1e-12
+            )
+        );
         for t in 0..cyl.triangles.len() {
             let c = cyl.centroid(t);
             assert!(cyl.normal(t).dot(&Vector3::new(c.x, c.y, 0.0)) > 0.0);
@@ -184,6 +279,10 @@ mod tests {
             assert!((off_axis.norm() - 2.0).abs() < 1e-12);
         }
         let w = rotate_wireframe(&cylinder_wireframe(2.0, 8.0, 2, 4), &mount.rotation);
-        assert!(w.iter().flatten().all(|v| ((v - axis * v.dot(&axis)).norm() - 2.0).abs() < 1e-12));
+        assert!(
+            w.iter()
+                .flatten()
+                .all(|v| ((v - axis * v.dot(&axis)).norm() - 2.0).abs() < 1e-12)
+        );
     }
 }

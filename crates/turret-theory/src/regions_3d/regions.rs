@@ -47,7 +47,10 @@ pub struct PanTiltCylinder {
 
 impl PanTiltCylinder {
     pub fn from_rates(v: f64, omega_pan: f64, omega_tilt: f64) -> Self {
-        Self { pan_radius: v / omega_pan, tilt_radius: v / omega_tilt }
+        Self {
+            pan_radius: v / omega_pan,
+            tilt_radius: v / omega_tilt,
+        }
     }
     /// Distance from the pan axis.
     pub fn axial_distance(p: &Vector3<f64>) -> f64 {
@@ -71,7 +74,10 @@ pub struct TiltLimitCones {
 
 impl TiltLimitCones {
     pub fn from_degrees(min_deg: f64, max_deg: f64) -> Self {
-        Self { min_elevation: min_deg.to_radians(), max_elevation: max_deg.to_radians() }
+        Self {
+            min_elevation: min_deg.to_radians(),
+            max_elevation: max_deg.to_radians(),
+        }
     }
     /// Elevation of `p` above the horizontal plane through the turret.
     pub fn elevation(p: &Vector3<f64>) -> f64 {
@@ -106,7 +112,9 @@ pub struct TiltedMount {
 impl TiltedMount {
     /// Base tilted by `angle` (rad) about the world axis `axis`.
     pub fn tilted(axis: &Unit<Vector3<f64>>, angle: f64) -> Self {
-        Self { rotation: Rotation3::from_axis_angle(axis, angle) }
+        Self {
+            rotation: Rotation3::from_axis_angle(axis, angle),
+        }
     }
     /// World direction of the pan (= singular) axis.
     pub fn pan_axis(&self) -> Unit<Vector3<f64>> {
@@ -143,7 +151,11 @@ mod tests {
     }
 
     fn random_point(rng: &mut ChaCha8Rng, scale: f64) -> Vector3<f64> {
-        Vector3::new(rng.random_range(-scale..scale), rng.random_range(-scale..scale), rng.random_range(-scale..scale))
+        Vector3::new(
+            rng.random_range(-scale..scale),
+            rng.random_range(-scale..scale),
+            rng.random_range(-scale..scale),
+        )
     }
 
     /// Roughly uniform unit vectors (Fibonacci lattice) for brute-force maxima.
@@ -191,7 +203,11 @@ mod tests {
             let margin = 0.01 * omega();
             if (geo - omega()).abs() > margin && (pan.max(tilt) - omega()).abs() > margin {
                 assert_eq!(sphere.contains(&p), geo > omega(), "sphere at {p:?}");
-                assert_eq!(cyl.contains(&p), pan > omega() || tilt > omega(), "cylinder at {p:?}");
+                assert_eq!(
+                    cyl.contains(&p),
+                    pan > omega() || tilt > omega(),
+                    "cylinder at {p:?}"
+                );
                 checked += 1;
                 n_cyl_only += (cyl.contains(&p) && !sphere.contains(&p)) as usize;
             }
@@ -206,7 +222,11 @@ mod tests {
         for _ in 0..500 {
             let p = random_point(&mut rng, 20.0);
             let (pan, tilt) = joint_rate_demand(&p, V).unwrap();
-            assert_eq!(cyl.contains(&p), pan > omega() || tilt > 0.5 * omega(), "{p:?}");
+            assert_eq!(
+                cyl.contains(&p),
+                pan > omega() || tilt > 0.5 * omega(),
+                "{p:?}"
+            );
         }
     }
 
@@ -235,7 +255,8 @@ mod tests {
         let n_el = 221; // 0.5 deg steps over the 110 deg range
         let barrels: Vec<Vector3<f64>> = (0..n_el)
             .flat_map(|i| {
-                let el = cones.min_elevation + (cones.max_elevation - cones.min_elevation) * i as f64 / (n_el - 1) as f64;
+                let el = cones.min_elevation
+                    + (cones.max_elevation - cones.min_elevation) * i as f64 / (n_el - 1) as f64;
                 (0..720).map(move |k| {
                     let pan = k as f64 * PI / 360.0;
                     forward(&JointState::new(pan, std::f64::consts::FRAC_PI_2 - el, 1.0))
@@ -245,7 +266,10 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(13);
         for _ in 0..150 {
             let u = random_point(&mut rng, 1.0).normalize();
-            let miss = barrels.iter().map(|b| b.angle(&u)).fold(f64::INFINITY, f64::min);
+            let miss = barrels
+                .iter()
+                .map(|b| b.angle(&u))
+                .fold(f64::INFINITY, f64::min);
             let grid_res = 0.6f64.to_radians();
             if miss > grid_res {
                 assert!(cones.contains(&(u * 7.0)), "{u:?} miss {miss}");
@@ -281,7 +305,10 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(14);
         for _ in 0..200 {
             let p = random_point(&mut rng, 10.0);
-            assert_eq!(mount.cylinder_contains(&cyl, &mount.to_world(&p)), cyl.contains(&p));
+            assert_eq!(
+                mount.cylinder_contains(&cyl, &mount.to_world(&p)),
+                cyl.contains(&p)
+            );
         }
     }
 }

@@ -7,7 +7,11 @@ use super::params::Params;
 use crate::prelude::*;
 
 /// The (xi, max distance) curve of one formation and strategy.
-pub fn curve(results: &[SearchResult], formation: Formation, strategy: Strategy) -> Vec<(f64, f64)> {
+pub fn curve(
+    results: &[SearchResult],
+    formation: Formation,
+    strategy: Strategy,
+) -> Vec<(f64, f64)> {
     results
         .iter()
         .filter(|r| r.case.formation == formation && r.case.strategy == strategy)
@@ -20,7 +24,10 @@ fn within(xi: f64, range: &[f64]) -> bool {
 }
 
 fn values_in(c: &[(f64, f64)], range: &[f64]) -> Vec<f64> {
-    c.iter().filter(|(xi, _)| within(*xi, range)).map(|&(_, d)| d).collect()
+    c.iter()
+        .filter(|(xi, _)| within(*xi, range))
+        .map(|&(_, d)| d)
+        .collect()
 }
 
 fn mean(xs: &[f64]) -> f64 {
@@ -31,26 +38,51 @@ fn median(xs: &[f64]) -> f64 {
     let mut v = xs.to_vec();
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    if n == 0 { f64::NAN } else if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 fn flat(p: &Params, r: &[SearchResult]) -> Reproduced {
-    let v = values_in(&curve(r, Formation::Cylinder, Strategy::Direct), &p.claim_flat_xi);
-    let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let v = values_in(
+        &curve(r, Formation::Cylinder, Strategy::Direct),
+        &p.claim_flat_xi,
+    );
+    let (lo, hi) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
     let spread = (hi - lo) / median(&v);
     Reproduced::holds(
         spread <= p.claim_flat_max_spread,
-        format!("direct cylinder over xi {:?}: {lo:.1}..{hi:.1} m, spread {:.1}% of the median (limit {:.0}%)", p.claim_flat_xi, 100.0 * spread, 100.0 * p.claim_flat_max_spread),
+        format!(
+            "direct cylinder over xi {:?}: {lo:.1}..{hi:.1} m, spread {:.1}% of the median (limit {:.0}%)",
+            p.claim_flat_xi,
+            100.0 * spread,
+            100.0 * p.claim_flat_max_spread
+        ),
     )
 }
 
 fn hurt(p: &Params, r: &[SearchResult], formation: Formation) -> Reproduced {
     let c = curve(r, formation, Strategy::Direct);
-    let (low, high) = (mean(&values_in(&c, &p.claim_low_xi)), mean(&values_in(&c, &p.claim_high_xi)));
+    let (low, high) = (
+        mean(&values_in(&c, &p.claim_low_xi)),
+        mean(&values_in(&c, &p.claim_high_xi)),
+    );
     let ratio = high / low;
     Reproduced::holds(
         ratio <= p.claim_hurt_max_ratio,
-        format!("direct {}: mean {high:.1} m at high xi vs {low:.1} m at low xi, ratio {ratio:.3} (limit {})", formation.name(), p.claim_hurt_max_ratio),
+        format!(
+            "direct {}: mean {high:.1} m at high xi vs {low:.1} m at low xi, ratio {ratio:.3} (limit {})",
+            formation.name(),
+            p.claim_hurt_max_ratio
+        ),
     )
 }
 
@@ -63,7 +95,10 @@ fn beats(p: &Params, r: &[SearchResult]) -> Reproduced {
             if xi < p.claim_beats_xi_below {
                 cells += 1;
                 if d_ind <= d_dir {
-                    losses.push(format!("{} xi={xi:.1}: {d_ind:.1} vs {d_dir:.1} m", f.name()));
+                    losses.push(format!(
+                        "{} xi={xi:.1}: {d_ind:.1} vs {d_dir:.1} m",
+                        f.name()
+                    ));
                 }
             }
         }
@@ -71,19 +106,29 @@ fn beats(p: &Params, r: &[SearchResult]) -> Reproduced {
     let detail = if losses.is_empty() {
         format!("indirect ahead in all {cells} cells")
     } else {
-        format!("indirect not ahead in {} of {cells} cells: {}", losses.len(), losses.join("; "))
+        format!(
+            "indirect not ahead in {} of {cells} cells: {}",
+            losses.len(),
+            losses.join("; ")
+        )
     };
     Reproduced::holds(losses.is_empty(), detail)
 }
 
 fn gains(p: &Params, r: &[SearchResult]) -> Reproduced {
     let c = curve(r, Formation::Cylinder, Strategy::Indirect);
-    let at_zero = c.iter().find(|(xi, _)| *xi == 0.0).map_or(f64::NAN, |&(_, d)| d);
+    let at_zero = c
+        .iter()
+        .find(|(xi, _)| *xi == 0.0)
+        .map_or(f64::NAN, |&(_, d)| d);
     let with = mean(&values_in(&c, &p.claim_gain_xi));
     let ratio = with / at_zero;
     Reproduced::holds(
         ratio >= p.claim_gain_min_ratio,
-        format!("indirect cylinder: mean {with:.1} m over xi {:?} vs {at_zero:.1} m at xi = 0, ratio {ratio:.3} (needs >= {})", p.claim_gain_xi, p.claim_gain_min_ratio),
+        format!(
+            "indirect cylinder: mean {with:.1} m over xi {:?} vs {at_zero:.1} m at xi = 0, ratio {ratio:.3} (needs >= {})",
+            p.claim_gain_xi, p.claim_gain_min_ratio
+        ),
     )
 }
 
@@ -92,7 +137,10 @@ pub fn evaluate(p: &Params, results: &[SearchResult]) -> Vec<(&'static str, Repr
     vec![
         ("direct-cylinder-flat", flat(p, results)),
         ("direct-plane-hurt", hurt(p, results, Formation::Plane)),
-        ("direct-half-cylinder-hurt", hurt(p, results, Formation::HalfCylinder)),
+        (
+            "direct-half-cylinder-hurt",
+            hurt(p, results, Formation::HalfCylinder),
+        ),
         ("indirect-beats-direct", beats(p, results)),
         ("indirect-cylinder-gains", gains(p, results)),
     ]
@@ -104,7 +152,8 @@ mod tests {
     use turret_sim::Case;
 
     fn params() -> Params {
-        let root = std::env::var("TURRET_ROOT").unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../..").to_string());
+        let root = std::env::var("TURRET_ROOT")
+            .unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../..").to_string());
         let text = std::fs::read_to_string(format!("{root}/pipelines/attack-sim.toml")).unwrap();
         let doc: toml::Table = text.parse().unwrap();
         doc["params"].clone().try_into().unwrap()
@@ -117,7 +166,15 @@ mod tests {
         for f in Formation::ALL {
             for s in Strategy::ALL {
                 for &xi in &xis {
-                    out.push(SearchResult { case: Case { formation: f, strategy: s, xi }, max_distance: d(f, s, xi), trials: vec![] });
+                    out.push(SearchResult {
+                        case: Case {
+                            formation: f,
+                            strategy: s,
+                            xi,
+                        },
+                        max_distance: d(f, s, xi),
+                        trials: vec![],
+                    });
                 }
             }
         }
@@ -125,7 +182,10 @@ mod tests {
     }
 
     fn verdicts(r: &[SearchResult]) -> Vec<bool> {
-        evaluate(&params(), r).into_iter().map(|(_, v)| matches!(v, Reproduced::Holds { holds: true, .. })).collect()
+        evaluate(&params(), r)
+            .into_iter()
+            .map(|(_, v)| matches!(v, Reproduced::Holds { holds: true, .. }))
+            .collect()
     }
 
     #[test]

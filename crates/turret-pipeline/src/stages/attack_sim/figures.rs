@@ -25,7 +25,12 @@ impl Figure for SweepFigure {
     where
         DB::ErrorType: 'static,
     {
-        let y_max = self.curves.iter().flat_map(|(_, c)| c.iter().map(|p| p.1)).fold(1.0, f64::max) * 1.3; // headroom for the legend
+        let y_max = self
+            .curves
+            .iter()
+            .flat_map(|(_, c)| c.iter().map(|p| p.1))
+            .fold(1.0, f64::max)
+            * 1.3; // headroom for the legend
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, (FONT_FAMILY, 22).into_font())
             .margin(15)
@@ -44,11 +49,18 @@ impl Figure for SweepFigure {
             let (color, solid) = style(name);
             let width = if solid { 3 } else { 2 };
             chart
-                .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(width)))
+                .draw_series(LineSeries::new(
+                    pts.iter().copied(),
+                    color.stroke_width(width),
+                ))
                 .map_err(plot_err)?
                 .label(name.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width)));
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(plot_err)?;
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
+                });
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled())))
+                .map_err(plot_err)?;
         }
         crate::figure::draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 15)?;
         Ok(())

@@ -41,7 +41,8 @@ fn identity_pose(at: &Vector3<f64>) -> Value {
 /// Body orientation: yaw about z, then tilt the z axis onto the thrust axis.
 pub fn orientation(axis: &Vector3<f64>, yaw: f64) -> UnitQuaternion<f64> {
     let q_yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
-    let q_tilt = UnitQuaternion::rotation_between(&Vector3::z(), axis).unwrap_or_else(UnitQuaternion::identity);
+    let q_tilt = UnitQuaternion::rotation_between(&Vector3::z(), axis)
+        .unwrap_or_else(UnitQuaternion::identity);
     q_tilt * q_yaw
 }
 
@@ -79,12 +80,21 @@ struct Channels {
     scene: u16,
 }
 
-fn add_channels<W: std::io::Write + std::io::Seek>(w: &mut mcap::Writer<W>) -> anyhow::Result<Channels> {
+fn add_channels<W: std::io::Write + std::io::Seek>(
+    w: &mut mcap::Writer<W>,
+) -> anyhow::Result<Channels> {
     let meta = BTreeMap::new();
     let color_schema = json!({"type": "object", "properties": {"r": {"type": "number"}, "g": {"type": "number"}, "b": {"type": "number"}, "a": {"type": "number"}}});
-    let turret = w.add_schema("turret_repro.TurretState", "jsonschema", &schema_object("turret_repro.TurretState", json!({
+    let turret = w.add_schema(
+        "turret_repro.TurretState",
+        "jsonschema",
+        &schema_object(
+            "turret_repro.TurretState",
+            json!({
         "timestamp": time_schema(), "pan_rad": {"type": "number"}, "tilt_rad": {"type": "number"},
-        "aim": vec3_schema(), "target": {"type": ["integer", "null"]}})))?;
+        "aim": vec3_schema(), "target": {"type": ["integer", "null"]}}),
+        ),
+    )?;
     let drones = w.add_schema("turret_repro.DroneStates", "jsonschema", &schema_object("turret_repro.DroneStates", json!({
         "timestamp": time_schema(), "drones": {"type": "array", "items": {"type": "object", "properties": {
             "id": {"type": "integer"}, "alive": {"type": "boolean"}, "phase": {"type": "string"},
@@ -125,7 +135,13 @@ fn entity(t: f64, id: &str) -> serde_json::Map<String, Value> {
     }
 }
 
-fn scene_update(frames: &[Frame], k: usize, kills: &[Vector3<f64>], safety_radius: f64, top: f64) -> Value {
+fn scene_update(
+    frames: &[Frame],
+    k: usize,
+    kills: &[Vector3<f64>],
+    safety_radius: f64,
+    top: f64,
+) -> Value {
     let f = &frames[k];
     let mut drones = entity(f.time, "drones");
     let mut spheres = Vec::new();
@@ -138,7 +154,10 @@ fn scene_update(frames: &[Frame], k: usize, kills: &[Vector3<f64>], safety_radiu
         };
         spheres.push(json!({"pose": identity_pose(&d.position), "size": {"x": 0.8, "y": 0.8, "z": 0.8}, "color": c}));
         let from = k.saturating_sub(TRAIL);
-        let pts: Vec<Value> = frames[from..=k].iter().map(|g| xyz(&g.drones[i].position)).collect();
+        let pts: Vec<Value> = frames[from..=k]
+            .iter()
+            .map(|g| xyz(&g.drones[i].position))
+            .collect();
         lines.push(json!({"type": 0, "pose": identity_pose(&Vector3::zeros()), "thickness": 2.0, "scale_invariant": true,
             "points": pts, "color": color(0.4, 0.4, 0.4, 0.8), "colors": [], "indices": []}));
     }
@@ -146,16 +165,29 @@ fn scene_update(frames: &[Frame], k: usize, kills: &[Vector3<f64>], safety_radiu
     drones.insert("lines".into(), Value::Array(lines));
     let mut barrel = entity(f.time, "barrel");
     let aim = f.turret.aim();
-    barrel.insert("lines".into(), json!([{"type": 0, "pose": identity_pose(&Vector3::zeros()), "thickness": 5.0,
+    barrel.insert(
+        "lines".into(),
+        json!([{"type": 0, "pose": identity_pose(&Vector3::zeros()), "thickness": 5.0,
         "scale_invariant": true, "points": [xyz(&Vector3::zeros()), xyz(&(aim * BARREL))],
-        "color": color(0.8, 0.0, 0.0, 1.0), "colors": [], "indices": []}]));
+        "color": color(0.8, 0.0, 0.0, 1.0), "colors": [], "indices": []}]),
+    );
     let mut cylinder = entity(f.time, "safety_cylinder");
     cylinder.insert("cylinders".into(), json!([{"pose": identity_pose(&Vector3::new(0.0, 0.0, top / 2.0)),
         "size": {"x": 2.0 * safety_radius, "y": 2.0 * safety_radius, "z": top}, "bottom_scale": 1.0, "top_scale": 1.0,
         "color": color(0.2, 0.8, 0.2, 0.15)}]));
     let mut dead = entity(f.time, "kills");
-    dead.insert("spheres".into(), Value::Array(kills.iter().map(|p| json!({"pose": identity_pose(p),
-        "size": {"x": 0.6, "y": 0.6, "z": 0.6}, "color": color(0.9, 0.0, 0.0, 0.9)})).collect()));
+    dead.insert(
+        "spheres".into(),
+        Value::Array(
+            kills
+                .iter()
+                .map(|p| {
+                    json!({"pose": identity_pose(p),
+        "size": {"x": 0.6, "y": 0.6, "z": 0.6}, "color": color(0.9, 0.0, 0.0, 0.9)})
+                })
+                .collect(),
+        ),
+    );
     json!({"deletions": [], "entities": [drones, barrel, cylinder, dead]})
 }
 
@@ -165,12 +197,23 @@ pub fn write(path: &Path, result: &EngagementResult, safety_radius: f64) -> anyh
     let opts = mcap::WriteOptions::new().compression(None).profile("");
     let mut w = mcap::Writer::with_options(BufWriter::new(file), opts)?;
     let ch = add_channels(&mut w)?;
-    let top = result.frames.first().map_or(10.0, |f| f.drones.iter().map(|d| d.position.z).fold(10.0, f64::max));
+    let top = result.frames.first().map_or(10.0, |f| {
+        f.drones.iter().map(|d| d.position.z).fold(10.0, f64::max)
+    });
     let mut seq = 0u32;
-    let mut put = |w: &mut mcap::Writer<BufWriter<File>>, channel: u16, t: f64, msg: &Value| -> anyhow::Result<()> {
+    let mut put = |w: &mut mcap::Writer<BufWriter<File>>,
+                   channel: u16,
+                   t: f64,
+                   msg: &Value|
+     -> anyhow::Result<()> {
         seq += 1;
         let ns = (t * 1e9).round() as u64;
-        let header = MessageHeader { channel_id: channel, sequence: seq, log_time: ns, publish_time: ns };
+        let header = MessageHeader {
+            channel_id: channel,
+            sequence: seq,
+            log_time: ns,
+            publish_time: ns,
+        };
         w.write_to_known_channel(&header, &serde_json::to_vec(msg)?)?;
         Ok(())
     };
@@ -178,24 +221,53 @@ pub fn write(path: &Path, result: &EngagementResult, safety_radius: f64) -> anyh
     let mut kills: Vec<Vector3<f64>> = Vec::new();
     for (k, f) in result.frames.iter().enumerate() {
         while let Some(e) = events.next_if(|e| e.time <= f.time + 1e-9) {
-            let kind = if e.kind == EventKind::Kill { "kill" } else { "hit" };
+            let kind = if e.kind == EventKind::Kill {
+                "kill"
+            } else {
+                "hit"
+            };
             if e.kind == EventKind::Kill {
                 kills.push(e.position);
             }
-            put(&mut w, ch.events, e.time, &json!({"timestamp": stamp(e.time), "kind": kind, "drone": e.drone, "position": xyz(&e.position)}))?;
+            put(
+                &mut w,
+                ch.events,
+                e.time,
+                &json!({"timestamp": stamp(e.time), "kind": kind, "drone": e.drone, "position": xyz(&e.position)}),
+            )?;
         }
         let aim = f.turret.aim();
-        put(&mut w, ch.turret, f.time, &json!({"timestamp": stamp(f.time), "pan_rad": f.turret.pan, "tilt_rad": f.turret.tilt, "aim": xyz(&aim), "target": f.target}))?;
+        put(
+            &mut w,
+            ch.turret,
+            f.time,
+            &json!({"timestamp": stamp(f.time), "pan_rad": f.turret.pan, "tilt_rad": f.turret.tilt, "aim": xyz(&aim), "target": f.target}),
+        )?;
         let drones: Vec<Value> = f.drones.iter().enumerate().map(|(i, d)| json!({
             "id": i, "alive": f.alive[i], "phase": phase_name(f.phases[i]), "position": xyz(&d.position),
             "velocity": xyz(&d.velocity), "speed": d.velocity.norm(), "yaw_rad": d.yaw, "tilt_rad": d.tilt(), "thrust_n": d.thrust})).collect();
-        put(&mut w, ch.drones, f.time, &json!({"timestamp": stamp(f.time), "drones": drones}))?;
+        put(
+            &mut w,
+            ch.drones,
+            f.time,
+            &json!({"timestamp": stamp(f.time), "drones": drones}),
+        )?;
         let poses: Vec<Value> = f.drones.iter().enumerate().filter(|(i, _)| f.alive[*i]).map(|(_, d)| {
             let q = orientation(&d.thrust_axis, d.yaw);
             json!({"position": xyz(&d.position), "orientation": {"x": q.i, "y": q.j, "z": q.k, "w": q.w}})
         }).collect();
-        put(&mut w, ch.poses, f.time, &json!({"timestamp": stamp(f.time), "frame_id": "world", "poses": poses}))?;
-        put(&mut w, ch.scene, f.time, &scene_update(&result.frames, k, &kills, safety_radius, top))?;
+        put(
+            &mut w,
+            ch.poses,
+            f.time,
+            &json!({"timestamp": stamp(f.time), "frame_id": "world", "poses": poses}),
+        )?;
+        put(
+            &mut w,
+            ch.scene,
+            f.time,
+            &scene_update(&result.frames, k, &kills, safety_radius, top),
+        )?;
     }
     w.finish()?;
     Ok(())
@@ -212,7 +284,12 @@ mod tests {
         let mut cfg = SimConfig::default();
         cfg.formation.n = 4;
         cfg.formation.rows = 2;
-        let setup = Setup { formation: Formation::Cylinder, strategy: Strategy::Indirect, xi: 0.5, distance: 15.0 };
+        let setup = Setup {
+            formation: Formation::Cylinder,
+            strategy: Strategy::Indirect,
+            xi: 0.5,
+            distance: 15.0,
+        };
         let result = Engagement::new(&cfg, setup).run(Some(20));
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("e.mcap");
@@ -222,19 +299,36 @@ mod tests {
         let mut last_time = BTreeMap::new();
         for m in mcap::MessageStream::new(&bytes).unwrap() {
             let m = m.unwrap();
-            let schema = m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default();
+            let schema = m
+                .channel
+                .schema
+                .as_ref()
+                .map(|s| s.name.clone())
+                .unwrap_or_default();
             assert_eq!(m.channel.message_encoding, "json");
             let v: Value = serde_json::from_slice(&m.data).unwrap();
             assert!(v.is_object());
-            let prev = last_time.insert(m.channel.topic.clone(), m.log_time).unwrap_or(0);
-            assert!(m.log_time >= prev, "sim time runs forward on {}", m.channel.topic);
-            per_topic.entry(m.channel.topic.clone()).or_insert((schema, 0)).1 += 1;
+            let prev = last_time
+                .insert(m.channel.topic.clone(), m.log_time)
+                .unwrap_or(0);
+            assert!(
+                m.log_time >= prev,
+                "sim time runs forward on {}",
+                m.channel.topic
+            );
+            per_topic
+                .entry(m.channel.topic.clone())
+                .or_insert((schema, 0))
+                .1 += 1;
         }
         assert_eq!(per_topic["/scene"].0, "foxglove.SceneUpdate");
         assert_eq!(per_topic["/drones/poses"].0, "foxglove.PosesInFrame");
         assert_eq!(per_topic["/turret"].1, result.frames.len());
         assert_eq!(per_topic["/events"].1, result.events.len());
-        assert_eq!(*last_time.get("/turret").unwrap(), (result.time * 1e9).round() as u64);
+        assert_eq!(
+            *last_time.get("/turret").unwrap(),
+            (result.time * 1e9).round() as u64
+        );
     }
 
     #[test]

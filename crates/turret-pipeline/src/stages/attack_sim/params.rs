@@ -1,6 +1,9 @@
 //! The stage's TOML params and their mapping onto [`turret_sim::SimConfig`].
 
-use turret_sim::config::{DroneConfig, EngagementConfig, FormationConfig, IndirectConfig, RepulsionConfig, SearchConfig, TurretConfig};
+use turret_sim::config::{
+    DroneConfig, EngagementConfig, FormationConfig, IndirectConfig, RepulsionConfig, SearchConfig,
+    TurretConfig,
+};
 use turret_sim::turret::{KillRule, TargetRule};
 use turret_sim::{Formation, SimConfig};
 
@@ -80,8 +83,15 @@ fn ensure_interval(field: &str, xs: &[f64]) -> Result<(), Invalid> {
 impl Validate for Params {
     fn validate(&self) -> Result<(), Invalid> {
         ensure_nonempty("formations", &self.formations)?;
-        if let Some(bad) = self.formations.iter().find(|f| parse_formation(f).is_none()) {
-            return Err(Invalid::new("formations", format!("unknown formation {bad:?} (plane, half-cylinder, cylinder)")));
+        if let Some(bad) = self
+            .formations
+            .iter()
+            .find(|f| parse_formation(f).is_none())
+        {
+            return Err(Invalid::new(
+                "formations",
+                format!("unknown formation {bad:?} (plane, half-cylinder, cylinder)"),
+            ));
         }
         ensure_nonempty("xis", &self.xis)?;
         for &xi in &self.xis {
@@ -103,7 +113,10 @@ impl Validate for Params {
         ensure_range("max_tilt_deg", self.max_tilt_deg, 1.0, 89.0)?;
         // The level attitude must be able to hold the weight at full tilt.
         if self.thrust_to_weight * self.max_tilt_deg.to_radians().cos() < 1.0 {
-            return Err(Invalid::new("max_tilt_deg", "thrust_to_weight * cos(max_tilt) must be >= 1 (hold height at full tilt)"));
+            return Err(Invalid::new(
+                "max_tilt_deg",
+                "thrust_to_weight * cos(max_tilt) must be >= 1 (hold height at full tilt)",
+            ));
         }
         ensure_positive("max_tilt_rate_deg_s", self.max_tilt_rate_deg_s)?;
         ensure_positive("max_yaw_rate_deg_s", self.max_yaw_rate_deg_s)?;
@@ -119,16 +132,30 @@ impl Validate for Params {
             ensure_range("tilt_limits_deg", self.tilt_limits_deg[1], -90.0, 90.0)?;
         }
         if !matches!(self.kill_rule.as_str(), "angular" | "miss-distance") {
-            return Err(Invalid::new("kill_rule", "must be \"angular\" or \"miss-distance\""));
+            return Err(Invalid::new(
+                "kill_rule",
+                "must be \"angular\" or \"miss-distance\"",
+            ));
         }
         ensure_range("kill_tolerance_deg", self.kill_tolerance_deg, 1e-6, 45.0)?;
         ensure_positive("miss_radius_m", self.miss_radius_m)?;
-        if !matches!(self.target_rule.as_str(), "pan-tilt-time" | "geodesic" | "range") {
-            return Err(Invalid::new("target_rule", "must be \"pan-tilt-time\", \"geodesic\" or \"range\""));
+        if !matches!(
+            self.target_rule.as_str(),
+            "pan-tilt-time" | "geodesic" | "range"
+        ) {
+            return Err(Invalid::new(
+                "target_rule",
+                "must be \"pan-tilt-time\", \"geodesic\" or \"range\"",
+            ));
         }
         ensure_range("repulsion_cone_deg", self.repulsion_cone_deg, 0.1, 180.0)?;
         if self.alt_repulsion_cone_deg != 0.0 {
-            ensure_range("alt_repulsion_cone_deg", self.alt_repulsion_cone_deg, 0.1, 180.0)?;
+            ensure_range(
+                "alt_repulsion_cone_deg",
+                self.alt_repulsion_cone_deg,
+                0.1,
+                180.0,
+            )?;
         }
         ensure_nonnegative("k1_m", self.k1_m)?;
         ensure_nonnegative("k2_m", self.k2_m)?;
@@ -151,9 +178,18 @@ impl Validate for Params {
             return Err(Invalid::new("record_xi", "must be one of xis"));
         }
         ensure_at_least("record_stride", self.record_stride, 1)?;
-        for (field, xs) in [("claim_flat_xi", &self.claim_flat_xi), ("claim_low_xi", &self.claim_low_xi), ("claim_high_xi", &self.claim_high_xi), ("claim_gain_xi", &self.claim_gain_xi)] {
+        for (field, xs) in [
+            ("claim_flat_xi", &self.claim_flat_xi),
+            ("claim_low_xi", &self.claim_low_xi),
+            ("claim_high_xi", &self.claim_high_xi),
+            ("claim_gain_xi", &self.claim_gain_xi),
+        ] {
             ensure_interval(field, xs)?;
-            if !self.xis.iter().any(|&x| x >= xs[0] - 1e-9 && x <= xs[1] + 1e-9) {
+            if !self
+                .xis
+                .iter()
+                .any(|&x| x >= xs[0] - 1e-9 && x <= xs[1] + 1e-9)
+            {
                 return Err(Invalid::new(field, "must contain at least one of xis"));
             }
         }
@@ -162,11 +198,20 @@ impl Validate for Params {
         ensure_range("claim_beats_xi_below", self.claim_beats_xi_below, 0.0, 1.0)?;
         ensure_positive("claim_gain_min_ratio", self.claim_gain_min_ratio)?;
         if !self.xis.contains(&0.0) {
-            return Err(Invalid::new("xis", "must contain 0 (the gain claim compares against xi = 0)"));
+            return Err(Invalid::new(
+                "xis",
+                "must contain 0 (the gain claim compares against xi = 0)",
+            ));
         }
         let needed = ["plane", "half-cylinder", "cylinder"];
-        if let Some(missing) = needed.iter().find(|n| !self.formations.iter().any(|f| f == *n)) {
-            return Err(Invalid::new("formations", format!("the claims need {missing:?}")));
+        if let Some(missing) = needed
+            .iter()
+            .find(|n| !self.formations.iter().any(|f| f == *n))
+        {
+            return Err(Invalid::new(
+                "formations",
+                format!("the claims need {missing:?}"),
+            ));
         }
         Ok(())
     }
@@ -174,14 +219,21 @@ impl Validate for Params {
 
 impl Params {
     pub fn formation_list(&self) -> Vec<Formation> {
-        self.formations.iter().filter_map(|f| parse_formation(f)).collect()
+        self.formations
+            .iter()
+            .filter_map(|f| parse_formation(f))
+            .collect()
     }
 
     /// The simulator config (degrees to radians; enums from their names).
     pub fn sim_config(&self, seed: u64) -> SimConfig {
         let kill_rule = match self.kill_rule.as_str() {
-            "miss-distance" => KillRule::MissDistance { radius: self.miss_radius_m },
-            _ => KillRule::Angular { tolerance: self.kill_tolerance_deg.to_radians() },
+            "miss-distance" => KillRule::MissDistance {
+                radius: self.miss_radius_m,
+            },
+            _ => KillRule::Angular {
+                tolerance: self.kill_tolerance_deg.to_radians(),
+            },
         };
         let target_rule = match self.target_rule.as_str() {
             "geodesic" => TargetRule::Geodesic,
@@ -203,15 +255,22 @@ impl Params {
             turret: TurretConfig {
                 pan_rate: self.pan_rate_deg_s.to_radians(),
                 tilt_rate: self.tilt_rate_deg_s.to_radians(),
-                tilt_limits: (self.tilt_limits_deg.len() == 2)
-                    .then(|| (self.tilt_limits_deg[0].to_radians(), self.tilt_limits_deg[1].to_radians())),
+                tilt_limits: (self.tilt_limits_deg.len() == 2).then(|| {
+                    (
+                        self.tilt_limits_deg[0].to_radians(),
+                        self.tilt_limits_deg[1].to_radians(),
+                    )
+                }),
                 initial_pan: 0.0,
                 initial_tilt: 0.0,
                 kill_rule,
                 target_rule,
                 retarget_every_step: self.retarget_every_step,
             },
-            repulsion: RepulsionConfig { cone: self.repulsion_cone_deg.to_radians(), full_effort: self.full_effort },
+            repulsion: RepulsionConfig {
+                cone: self.repulsion_cone_deg.to_radians(),
+                full_effort: self.full_effort,
+            },
             indirect: IndirectConfig {
                 k1: self.k1_m,
                 k2: self.k2_m,

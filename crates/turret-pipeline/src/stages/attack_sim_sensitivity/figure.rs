@@ -22,9 +22,17 @@ impl RobustnessMap {
         let settings = runs.iter().map(|r| r.setting.label()).collect();
         let holds = claims
             .iter()
-            .map(|c| runs.iter().map(|r| r.verdicts.iter().any(|v| v.0 == c && v.1)).collect())
+            .map(|c| {
+                runs.iter()
+                    .map(|r| r.verdicts.iter().any(|v| v.0 == c && v.1))
+                    .collect()
+            })
             .collect();
-        Self { claims, settings, holds }
+        Self {
+            claims,
+            settings,
+            holds,
+        }
     }
 }
 
@@ -42,25 +50,48 @@ impl Figure for RobustnessMap {
         let rows = self.claims.len().max(1) as i32;
         let cw = (w as i32 - left - right) / cols;
         let ch = (h as i32 - top - bottom) / rows;
-        let title = ("attack-sim claims under each one-at-a-time setting (green holds, red fails)", 20);
-        root.draw(&Text::new(title.0, (left, 15), (FONT_FAMILY, title.1).into_font())).map_err(plot_err)?;
+        let title = (
+            "attack-sim claims under each one-at-a-time setting (green holds, red fails)",
+            20,
+        );
+        root.draw(&Text::new(
+            title.0,
+            (left, 15),
+            (FONT_FAMILY, title.1).into_font(),
+        ))
+        .map_err(plot_err)?;
         for (i, claim) in self.claims.iter().enumerate() {
             let y = top + i as i32 * ch;
-            let style = TextStyle::from((FONT_FAMILY, 14).into_font()).pos(Pos::new(HPos::Right, VPos::Center));
-            root.draw(&Text::new(claim.clone(), (left - 8, y + ch / 2), style)).map_err(plot_err)?;
+            let style = TextStyle::from((FONT_FAMILY, 14).into_font())
+                .pos(Pos::new(HPos::Right, VPos::Center));
+            root.draw(&Text::new(claim.clone(), (left - 8, y + ch / 2), style))
+                .map_err(plot_err)?;
             for (j, &ok) in self.holds[i].iter().enumerate() {
                 let x = left + j as i32 * cw;
                 let color = if ok { HOLDS } else { FAILS };
-                root.draw(&Rectangle::new([(x, y), (x + cw - 2, y + ch - 2)], color.filled())).map_err(plot_err)?;
+                root.draw(&Rectangle::new(
+                    [(x, y), (x + cw - 2, y + ch - 2)],
+                    color.filled(),
+                ))
+                .map_err(plot_err)?;
             }
         }
         // Outline the default column.
-        root.draw(&Rectangle::new([(left - 1, top - 1), (left + cw - 1, top + rows * ch - 1)], BLACK.stroke_width(3))).map_err(plot_err)?;
+        root.draw(&Rectangle::new(
+            [(left - 1, top - 1), (left + cw - 1, top + rows * ch - 1)],
+            BLACK.stroke_width(3),
+        ))
+        .map_err(plot_err)?;
         for (j, s) in self.settings.iter().enumerate() {
             let x = left + j as i32 * cw + cw / 2;
-            let style = TextStyle::from((FONT_FAMILY, 12).into_font().transform(FontTransform::Rotate270))
-                .pos(Pos::new(HPos::Right, VPos::Center));
-            root.draw(&Text::new(s.clone(), (x, top + rows * ch + 6), style)).map_err(plot_err)?;
+            let style = TextStyle::from(
+                (FONT_FAMILY, 12)
+                    .into_font()
+                    .transform(FontTransform::Rotate270),
+            )
+            .pos(Pos::new(HPos::Right, VPos::Center));
+            root.draw(&Text::new(s.clone(), (x, top + rows * ch + 6), style))
+                .map_err(plot_err)?;
         }
         Ok(())
     }

@@ -19,9 +19,9 @@ use turret_sim::{Case, Setup, simulate};
 use turret_sim::SearchResult;
 
 use super::SettingRun;
-use crate::stages::attack_sim::claims;
 use super::params::Params;
 use crate::prelude::*;
+use crate::stages::attack_sim::claims;
 
 /// One cell's grid.
 pub struct GridCell {
@@ -34,7 +34,10 @@ pub struct GridCell {
 
 impl GridCell {
     pub fn flips(&self) -> usize {
-        self.outcomes.windows(2).filter(|w| w[0].1 != w[1].1).count()
+        self.outcomes
+            .windows(2)
+            .filter(|w| w[0].1 != w[1].1)
+            .count()
     }
 
     /// Successes then failures (either run may be empty).
@@ -48,7 +51,11 @@ impl GridCell {
 
     /// The end of the run of successes that starts at the grid's first point.
     pub fn initial_run_end(&self) -> f64 {
-        self.outcomes.iter().take_while(|o| o.1).last().map_or(0.0, |o| o.0)
+        self.outcomes
+            .iter()
+            .take_while(|o| o.1)
+            .last()
+            .map_or(0.0, |o| o.0)
     }
 
     pub fn last_success(&self) -> Option<f64> {
@@ -78,19 +85,39 @@ pub fn distances(p: &Params, search_max: f64) -> Vec<f64> {
 
 pub fn check(p: &Params, runs: &[SettingRun], seed: u64, ctx: &StageContext) -> Vec<GridCell> {
     let mut cells = Vec::new();
-    for run in runs.iter().filter(|r| p.monotonicity.settings.contains(&r.setting.label())) {
-        for r in run.results.iter().filter(|r| p.monotonicity.xis.iter().any(|&x| (x - r.case.xi).abs() < 1e-9)) {
+    for run in runs
+        .iter()
+        .filter(|r| p.monotonicity.settings.contains(&r.setting.label()))
+    {
+        for r in run.results.iter().filter(|r| {
+            p.monotonicity
+                .xis
+                .iter()
+                .any(|&x| (x - r.case.xi).abs() < 1e-9)
+        }) {
             cells.push((run, r.case, r.max_distance));
         }
     }
-    let jobs: Vec<(usize, f64)> = cells.iter().enumerate().flat_map(|(i, c)| distances(p, c.2).into_iter().map(move |d| (i, d))).collect();
-    let cfgs: Vec<_> = cells.iter().map(|c| c.0.setting.params.sim_config(seed)).collect();
+    let jobs: Vec<(usize, f64)> = cells
+        .iter()
+        .enumerate()
+        .flat_map(|(i, c)| distances(p, c.2).into_iter().map(move |d| (i, d)))
+        .collect();
+    let cfgs: Vec<_> = cells
+        .iter()
+        .map(|c| c.0.setting.params.sim_config(seed))
+        .collect();
     let pb = ctx.progress(jobs.len() as u64, "monotonicity grid");
     let outcomes: Vec<(usize, f64, bool)> = jobs
         .par_iter()
         .map(|&(i, d)| {
             let c = cells[i].1;
-            let setup = Setup { formation: c.formation, strategy: c.strategy, xi: c.xi, distance: d };
+            let setup = Setup {
+                formation: c.formation,
+                strategy: c.strategy,
+                xi: c.xi,
+                distance: d,
+            };
             let ok = simulate(&cfgs[i], setup).outcome.attack_succeeded();
             pb.inc(1);
             (i, d, ok)
@@ -104,7 +131,11 @@ pub fn check(p: &Params, runs: &[SettingRun], seed: u64, ctx: &StageContext) -> 
             setting: run.setting.label(),
             case: *case,
             search_max: *search_max,
-            outcomes: outcomes.iter().filter(|o| o.0 == i).map(|o| (o.1, o.2)).collect(),
+            outcomes: outcomes
+                .iter()
+                .filter(|o| o.0 == i)
+                .map(|o| (o.1, o.2))
+                .collect(),
         })
         .collect()
 }
@@ -129,7 +160,10 @@ pub fn summary_table(cells: &[GridCell]) -> anyhow::Result<DataFrame> {
 }
 
 pub fn grid_table(cells: &[GridCell]) -> anyhow::Result<DataFrame> {
-    let rows: Vec<(&GridCell, &(f64, bool))> = cells.iter().flat_map(|c| c.outcomes.iter().map(move |o| (c, o))).collect();
+    let rows: Vec<(&GridCell, &(f64, bool))> = cells
+        .iter()
+        .flat_map(|c| c.outcomes.iter().map(move |o| (c, o)))
+        .collect();
     Ok(df!(
         "setting" => rows.iter().map(|(c, _)| c.setting.clone()).collect::<Vec<_>>(),
         "formation" => rows.iter().map(|(c, _)| c.case.formation.name()).collect::<Vec<_>>(),
@@ -153,13 +187,22 @@ fn max_by(c: &GridCell, definition: &str) -> f64 {
 
 /// (setting, definition, claim, holds, detail) for every grid setting, with
 /// the attack-sim claims judged on the grid xis only.
-pub fn definition_verdicts(p: &Params, cells: &[GridCell]) -> Vec<(String, &'static str, &'static str, bool, String)> {
+pub fn definition_verdicts(
+    p: &Params,
+    cells: &[GridCell],
+) -> Vec<(String, &'static str, &'static str, bool, String)> {
     let mut out = Vec::new();
     for setting in &p.monotonicity.settings {
         let mine: Vec<&GridCell> = cells.iter().filter(|c| &c.setting == setting).collect();
         for definition in DEFINITIONS {
-            let results: Vec<SearchResult> =
-                mine.iter().map(|c| SearchResult { case: c.case, max_distance: max_by(c, definition), trials: Vec::new() }).collect();
+            let results: Vec<SearchResult> = mine
+                .iter()
+                .map(|c| SearchResult {
+                    case: c.case,
+                    max_distance: max_by(c, definition),
+                    trials: Vec::new(),
+                })
+                .collect();
             for (id, v) in claims::evaluate(&p.base, &results) {
                 if let Reproduced::Holds { holds, detail } = v {
                     out.push((setting.clone(), definition, id, holds, detail));
@@ -170,7 +213,9 @@ pub fn definition_verdicts(p: &Params, cells: &[GridCell]) -> Vec<(String, &'sta
     out
 }
 
-pub fn definition_table(rows: &[(String, &'static str, &'static str, bool, String)]) -> anyhow::Result<DataFrame> {
+pub fn definition_table(
+    rows: &[(String, &'static str, &'static str, bool, String)],
+) -> anyhow::Result<DataFrame> {
     Ok(df!(
         "setting" => rows.iter().map(|r| r.0.clone()).collect::<Vec<_>>(),
         "definition" => rows.iter().map(|r| r.1).collect::<Vec<_>>(),

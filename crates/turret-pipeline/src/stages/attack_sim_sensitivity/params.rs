@@ -44,12 +44,19 @@ pub struct Params {
 }
 
 /// At least three distinct values, one of them the base value.
-fn ensure_around<T: PartialEq + std::fmt::Debug>(field: &str, values: &[T], base: &T) -> Result<(), Invalid> {
+fn ensure_around<T: PartialEq + std::fmt::Debug>(
+    field: &str,
+    values: &[T],
+    base: &T,
+) -> Result<(), Invalid> {
     if values.len() < 3 {
         return Err(Invalid::new(field, "needs at least 3 values"));
     }
     if !values.contains(base) {
-        return Err(Invalid::new(field, format!("must contain the base value {base:?}")));
+        return Err(Invalid::new(
+            field,
+            format!("must contain the base value {base:?}"),
+        ));
     }
     for (i, v) in values.iter().enumerate() {
         if values[..i].contains(v) {
@@ -61,35 +68,64 @@ fn ensure_around<T: PartialEq + std::fmt::Debug>(field: &str, values: &[T], base
 
 impl Validate for Params {
     fn validate(&self) -> Result<(), Invalid> {
-        self.base.validate().map_err(|e| Invalid::new(format!("base.{}", e.field), e.rule))?;
+        self.base
+            .validate()
+            .map_err(|e| Invalid::new(format!("base.{}", e.field), e.rule))?;
         let (b, c) = (&self.base, &self.choices);
         ensure_around("choices.top_speed_m_s", &c.top_speed_m_s, &b.top_speed_m_s)?;
-        ensure_around("choices.thrust_to_weight", &c.thrust_to_weight, &b.thrust_to_weight)?;
+        ensure_around(
+            "choices.thrust_to_weight",
+            &c.thrust_to_weight,
+            &b.thrust_to_weight,
+        )?;
         ensure_around("choices.max_tilt_deg", &c.max_tilt_deg, &b.max_tilt_deg)?;
-        ensure_around("choices.kill_tolerance_deg", &c.kill_tolerance_deg, &b.kill_tolerance_deg)?;
+        ensure_around(
+            "choices.kill_tolerance_deg",
+            &c.kill_tolerance_deg,
+            &b.kill_tolerance_deg,
+        )?;
         ensure_around("choices.target_rule", &c.target_rule, &b.target_rule)?;
         ensure_around("choices.height_ratio", &c.height_ratio, &b.height_ratio)?;
         ensure_around("choices.dive_height_m", &c.dive_height_m, &b.dive_height_m)?;
-        ensure_around("choices.repulsion_cone_deg", &c.repulsion_cone_deg, &b.repulsion_cone_deg)?;
+        ensure_around(
+            "choices.repulsion_cone_deg",
+            &c.repulsion_cone_deg,
+            &b.repulsion_cone_deg,
+        )?;
         // Every setting must itself be a valid attack-sim run (e.g. the drone
         // must hold its height at full tilt).
         for s in settings(self) {
             if let Err(e) = s.params.validate() {
-                return Err(Invalid::new(format!("choices.{}", s.choice_name()), format!("value {}: {} ({})", s.value, e.rule, e.field)));
+                return Err(Invalid::new(
+                    format!("choices.{}", s.choice_name()),
+                    format!("value {}: {} ({})", s.value, e.rule, e.field),
+                ));
             }
         }
         let m = &self.monotonicity;
         ensure_nonempty("monotonicity.settings", &m.settings)?;
         let labels: Vec<String> = settings(self).iter().map(Setting::label).collect();
         if let Some(bad) = m.settings.iter().find(|s| !labels.contains(s)) {
-            return Err(Invalid::new("monotonicity.settings", format!("unknown setting {bad:?} (use \"default\" or <choice>=<value> from choices)")));
+            return Err(Invalid::new(
+                "monotonicity.settings",
+                format!(
+                    "unknown setting {bad:?} (use \"default\" or <choice>=<value> from choices)"
+                ),
+            ));
         }
         ensure_nonempty("monotonicity.xis", &m.xis)?;
         for &xi in &m.xis {
             ensure_range("monotonicity.xis", xi, 0.0, 1.0)?;
         }
-        if let Some(&bad) = m.xis.iter().find(|&&x| !self.base.xis.iter().any(|&y| (x - y).abs() < 1e-9)) {
-            return Err(Invalid::new("monotonicity.xis", format!("{bad} is not one of base.xis (the grid reuses the sweep's max distance)")));
+        if let Some(&bad) = m
+            .xis
+            .iter()
+            .find(|&&x| !self.base.xis.iter().any(|&y| (x - y).abs() < 1e-9))
+        {
+            return Err(Invalid::new(
+                "monotonicity.xis",
+                format!("{bad} is not one of base.xis (the grid reuses the sweep's max distance)"),
+            ));
         }
         ensure_positive("monotonicity.step_m", m.step_m)?;
         ensure_range("monotonicity.extent", m.extent, 1.0, 10.0)?;

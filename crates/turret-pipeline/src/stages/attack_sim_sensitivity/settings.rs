@@ -138,12 +138,20 @@ fn values_of(p: &Params, choice: Choice) -> Vec<Value> {
 /// The base first, then every non-base value of every choice (the base value
 /// of a choice is the base run, so it is not repeated).
 pub fn settings(p: &Params) -> Vec<Setting> {
-    let mut out = vec![Setting { choice: None, value: Value::Name("default".into()), params: p.base.clone() }];
+    let mut out = vec![Setting {
+        choice: None,
+        value: Value::Name("default".into()),
+        params: p.base.clone(),
+    }];
     for choice in Choice::ALL {
         let base = base_value(&p.base, choice);
         for value in values_of(p, choice).into_iter().filter(|v| *v != base) {
             let params = with(&p.base, choice, &value);
-            out.push(Setting { choice: Some(choice), value, params });
+            out.push(Setting {
+                choice: Some(choice),
+                value,
+                params,
+            });
         }
     }
     out

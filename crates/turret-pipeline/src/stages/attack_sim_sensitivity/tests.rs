@@ -5,7 +5,8 @@ use super::settings::{Choice, settings};
 use super::*;
 
 fn root() -> String {
-    std::env::var("TURRET_ROOT").unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../..").to_string())
+    std::env::var("TURRET_ROOT")
+        .unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../..").to_string())
 }
 
 fn params_table(stage: &str) -> toml::Table {
@@ -15,12 +16,17 @@ fn params_table(stage: &str) -> toml::Table {
 }
 
 fn params() -> Params {
-    toml::Value::Table(params_table("attack-sim-sensitivity")).try_into().unwrap()
+    toml::Value::Table(params_table("attack-sim-sensitivity"))
+        .try_into()
+        .unwrap()
 }
 
 #[test]
 fn the_base_is_the_attack_sim_default() {
-    let mut ours = params_table("attack-sim-sensitivity")["base"].as_table().unwrap().clone();
+    let mut ours = params_table("attack-sim-sensitivity")["base"]
+        .as_table()
+        .unwrap()
+        .clone();
     let mut theirs = params_table("attack-sim");
     // The alternative-cone table of attack-sim is replaced by the cone choice.
     ours.remove("alt_repulsion_cone_deg");
@@ -39,15 +45,30 @@ fn every_setting_changes_exactly_one_choice() {
     assert_eq!(json(&all[0].params), base);
     for s in &all[1..] {
         let v = json(&s.params);
-        let changed: Vec<&String> = v.as_object().unwrap().iter().filter(|(k, x)| base[k.as_str()] != **x).map(|(k, _)| k).collect();
+        let changed: Vec<&String> = v
+            .as_object()
+            .unwrap()
+            .iter()
+            .filter(|(k, x)| base[k.as_str()] != **x)
+            .map(|(k, _)| k)
+            .collect();
         assert_eq!(changed, vec![s.choice.unwrap().field()], "{}", s.label());
     }
     // Each choice contributes (its values - 1) settings.
     let c = &p.choices;
-    let n = 1 + [c.top_speed_m_s.len(), c.thrust_to_weight.len(), c.max_tilt_deg.len(), c.kill_tolerance_deg.len(), c.target_rule.len(), c.height_ratio.len(), c.dive_height_m.len(), c.repulsion_cone_deg.len()]
-        .iter()
-        .map(|k| k - 1)
-        .sum::<usize>();
+    let n = 1 + [
+        c.top_speed_m_s.len(),
+        c.thrust_to_weight.len(),
+        c.max_tilt_deg.len(),
+        c.kill_tolerance_deg.len(),
+        c.target_rule.len(),
+        c.height_ratio.len(),
+        c.dive_height_m.len(),
+        c.repulsion_cone_deg.len(),
+    ]
+    .iter()
+    .map(|k| k - 1)
+    .sum::<usize>();
     assert_eq!(all.len(), n);
     assert_eq!(Choice::ALL.len(), 8);
 }
@@ -56,7 +77,10 @@ fn every_setting_changes_exactly_one_choice() {
 fn bad_choices_are_rejected_by_name() {
     let mut p = params();
     p.choices.kill_tolerance_deg = vec![1.0, 2.0];
-    assert_eq!(p.validate().unwrap_err().field, "choices.kill_tolerance_deg");
+    assert_eq!(
+        p.validate().unwrap_err().field,
+        "choices.kill_tolerance_deg"
+    );
     let mut p = params();
     p.choices.height_ratio = vec![0.5, 1.5, 2.0];
     assert_eq!(p.validate().unwrap_err().field, "choices.height_ratio");
@@ -75,9 +99,17 @@ fn bad_choices_are_rejected_by_name() {
 fn cell(outcomes: &[bool]) -> GridCell {
     GridCell {
         setting: "default".into(),
-        case: Case { formation: Formation::Plane, strategy: Strategy::Direct, xi: 0.0 },
+        case: Case {
+            formation: Formation::Plane,
+            strategy: Strategy::Direct,
+            xi: 0.0,
+        },
         search_max: 0.0,
-        outcomes: outcomes.iter().enumerate().map(|(k, &s)| (5.0 + k as f64, s)).collect(),
+        outcomes: outcomes
+            .iter()
+            .enumerate()
+            .map(|(k, &s)| (5.0 + k as f64, s))
+            .collect(),
     }
 }
 
@@ -104,7 +136,10 @@ fn the_grid_covers_the_search_answer() {
     assert_eq!(g[0], p.base.d_min_m);
     assert!(*g.last().unwrap() >= 60.0 * p.monotonicity.extent - p.monotonicity.step_m);
     let short = distances(&p, 0.0);
-    assert!(*short.last().unwrap() >= p.base.d_min_m + p.monotonicity.min_span_m - p.monotonicity.step_m);
+    assert!(
+        *short.last().unwrap()
+            >= p.base.d_min_m + p.monotonicity.min_span_m - p.monotonicity.step_m
+    );
 }
 
 fn run_with(label_holds: &[bool]) -> Vec<SettingRun> {
@@ -112,7 +147,11 @@ fn run_with(label_holds: &[bool]) -> Vec<SettingRun> {
     settings(&p)
         .into_iter()
         .zip(label_holds)
-        .map(|(setting, &h)| SettingRun { setting, results: vec![], verdicts: vec![("c", h, String::new())] })
+        .map(|(setting, &h)| SettingRun {
+            setting,
+            results: vec![],
+            verdicts: vec![("c", h, String::new())],
+        })
         .collect()
 }
 
@@ -127,9 +166,15 @@ fn robustness_classification() {
     let (ok, d) = verdict(&[false, false, false]);
     assert!(!ok && d.starts_with("not reproduced"), "{d}");
     let (ok, d) = verdict(&[true, false, true]);
-    assert!(!ok && d.starts_with("conditional") && d.contains("fails under top_speed_m_s=9"), "{d}");
+    assert!(
+        !ok && d.starts_with("conditional") && d.contains("fails under top_speed_m_s=9"),
+        "{d}"
+    );
     let (ok, d) = verdict(&[false, true, false, false]);
-    assert!(!ok && d.contains("default fails") && d.contains("only under top_speed_m_s=9"), "{d}");
+    assert!(
+        !ok && d.contains("default fails") && d.contains("only under top_speed_m_s=9"),
+        "{d}"
+    );
     assert!(degenerate(1.0) && !degenerate(0.9));
 }
 
@@ -144,7 +189,10 @@ fn the_sweep_is_identical_for_one_and_two_threads() {
     p.base.max_trials = 4;
     let all: Vec<Setting> = settings(&p).into_iter().take(3).collect();
     let run = |threads| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| sweep_settings(all.clone(), 1, &|| ()))
     };
     let (one, two) = (run(1), run(2));

@@ -3,13 +3,14 @@
 
 use super::Params;
 use crate::prelude::*;
+use rand::RngExt;
 use std::f64::consts::TAU;
 use turret_theory::n_drones::{
-    ConfidenceEllipse, alpha_opt, best_spacing_lp, doubling_length_formula, doubling_spacing, greedy_exploit_greedy_length_formula,
-    greedy_exploit_optimal_length_derived, greedy_exploit_optimal_length_formula, greedy_exploit_spacing, greedy_path,
-    optimal_length, sorted_offsets,
+    ConfidenceEllipse, alpha_opt, best_spacing_lp, doubling_length_formula, doubling_spacing,
+    greedy_exploit_greedy_length_formula, greedy_exploit_optimal_length_derived,
+    greedy_exploit_optimal_length_formula, greedy_exploit_spacing, greedy_path, optimal_length,
+    sorted_offsets,
 };
-use rand::RngExt;
 
 /// One random placement and both turrets' lengths.
 #[derive(Debug, Clone)]
@@ -32,7 +33,12 @@ pub fn monte_carlo(p: &Params, ctx: &StageContext) -> Vec<Trial> {
             let angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..TAU)).collect();
             let optimal = optimal_length(&angles);
             let greedy = greedy_path(&angles, rule, p.tie_tolerance).length();
-            trials.push(Trial { n, trial, optimal, greedy });
+            trials.push(Trial {
+                n,
+                trial,
+                optimal,
+                greedy,
+            });
             pb.inc(1);
         }
     }
@@ -65,10 +71,18 @@ fn mean_std(x: &[f64]) -> (f64, f64) {
 pub fn summarise(p: &Params, trials: &[Trial]) -> Vec<Summary> {
     (1..=p.mc_n_max)
         .map(|n| {
-            let (xs, ys): (Vec<f64>, Vec<f64>) = trials.iter().filter(|t| t.n == n).map(|t| (t.optimal, t.greedy)).unzip();
+            let (xs, ys): (Vec<f64>, Vec<f64>) = trials
+                .iter()
+                .filter(|t| t.n == n)
+                .map(|t| (t.optimal, t.greedy))
+                .unzip();
             let (mean_optimal, std_optimal) = mean_std(&xs);
             let (mean_greedy, std_greedy) = mean_std(&ys);
-            let worse = xs.iter().zip(&ys).filter(|(o, g)| **g > **o + 1e-12).count();
+            let worse = xs
+                .iter()
+                .zip(&ys)
+                .filter(|(o, g)| **g > **o + 1e-12)
+                .count();
             Summary {
                 n,
                 trials: xs.len(),
@@ -107,11 +121,17 @@ pub struct LpRow {
 pub fn lp_spacings(p: &Params) -> anyhow::Result<Vec<LpRow>> {
     (1..=p.lp_n_max)
         .map(|n| {
-            let lp = best_spacing_lp(n, p.lp_face_slack).with_context(|| format!("best-spacing LP for n = {n}"))?;
-            let tenth = best_spacing_lp(n, p.lp_face_slack / 10.0).with_context(|| format!("best-spacing LP for n = {n}"))?;
+            let lp = best_spacing_lp(n, p.lp_face_slack)
+                .with_context(|| format!("best-spacing LP for n = {n}"))?;
+            let tenth = best_spacing_lp(n, p.lp_face_slack / 10.0)
+                .with_context(|| format!("best-spacing LP for n = {n}"))?;
             let doubling_angles = sorted_offsets(&doubling_spacing(n));
-            let max_angle_deviation =
-                lp.angles.iter().zip(&doubling_angles).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            let max_angle_deviation = lp
+                .angles
+                .iter()
+                .zip(&doubling_angles)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
             Ok(LpRow {
                 n,
                 lp_optimum: lp.value,
@@ -193,7 +213,10 @@ pub fn spacing_runs(p: &Params, lp: &[LpRow]) -> Vec<SpacingRow> {
             }
         }
         if let Some(r) = lp.iter().find(|r| r.n == n) {
-            for (turret, len) in [("greedy", greedy(&r.angles)), ("optimal", optimal_length(&r.angles))] {
+            for (turret, len) in [
+                ("greedy", greedy(&r.angles)),
+                ("optimal", optimal_length(&r.angles)),
+            ] {
                 rows.push(SpacingRow {
                     n,
                     spacing: "lp",
@@ -210,7 +233,11 @@ pub fn spacing_runs(p: &Params, lp: &[LpRow]) -> Vec<SpacingRow> {
 }
 
 fn join(angles: &[f64]) -> String {
-    angles.iter().map(|a| format!("{a:.12}")).collect::<Vec<_>>().join(" ")
+    angles
+        .iter()
+        .map(|a| format!("{a:.12}"))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 pub fn trials_table(t: &[Trial]) -> anyhow::Result<DataFrame> {

@@ -16,16 +16,26 @@ pub fn draw(
     spacings: &[SpacingRow],
     lp: &[LpRow],
 ) -> anyhow::Result<()> {
-    let mc = MonteCarloFigure { trials: trials.to_vec(), summary: summary.to_vec() };
+    let mc = MonteCarloFigure {
+        trials: trials.to_vec(),
+        summary: summary.to_vec(),
+    };
     ctx.figure("fig-monte-carlo", (1000, 900), &mc)?;
-    let sp = SpacingFigure { rows: spacings.to_vec(), lp: lp.to_vec() };
+    let sp = SpacingFigure {
+        rows: spacings.to_vec(),
+        lp: lp.to_vec(),
+    };
     ctx.figure("fig-spacing-paths", (1100, 800), &sp)?;
     Ok(())
 }
 
 /// A colour per n along a hue ramp (blue for small n to red for large).
 pub fn n_colour(n: usize, n_max: usize) -> HSLColor {
-    let t = if n_max > 1 { (n - 1) as f64 / (n_max - 1) as f64 } else { 0.0 };
+    let t = if n_max > 1 {
+        (n - 1) as f64 / (n_max - 1) as f64
+    } else {
+        0.0
+    };
     HSLColor(0.66 * (1.0 - t), 0.85, 0.45)
 }
 
@@ -59,7 +69,10 @@ impl Figure for MonteCarloFigure {
             .map_err(plot_err)?;
         let grey = RGBColor(120, 120, 120);
         chart
-            .draw_series(LineSeries::new(vec![(0.0, 0.0), (6.6, 6.6)], grey.stroke_width(1)))
+            .draw_series(LineSeries::new(
+                vec![(0.0, 0.0), (6.6, 6.6)],
+                grey.stroke_width(1),
+            ))
             .map_err(plot_err)?
             .label("greedy = optimal")
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
@@ -70,15 +83,30 @@ impl Figure for MonteCarloFigure {
             .label("2 pi")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
         chart
-            .draw_series(self.trials.iter().map(|t| Circle::new((t.optimal, t.greedy), 2, n_colour(t.n, n_max).mix(0.35).filled())))
+            .draw_series(self.trials.iter().map(|t| {
+                Circle::new(
+                    (t.optimal, t.greedy),
+                    2,
+                    n_colour(t.n, n_max).mix(0.35).filled(),
+                )
+            }))
             .map_err(plot_err)?;
         let labelled = [1, 2, 5, 10, 15, 20];
         for s in &self.summary {
             let c = n_colour(s.n, n_max);
-            let outline: Vec<(f64, f64)> = s.ellipse.outline(120).iter().map(|q| (q[0], q[1])).collect();
-            let series = chart.draw_series(LineSeries::new(outline, c.stroke_width(2))).map_err(plot_err)?;
+            let outline: Vec<(f64, f64)> = s
+                .ellipse
+                .outline(120)
+                .iter()
+                .map(|q| (q[0], q[1]))
+                .collect();
+            let series = chart
+                .draw_series(LineSeries::new(outline, c.stroke_width(2)))
+                .map_err(plot_err)?;
             if labelled.contains(&s.n) || s.n == n_max {
-                series.label(format!("n = {}", s.n)).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                series.label(format!("n = {}", s.n)).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
             }
         }
         crate::figure::draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 16)?;
@@ -96,7 +124,16 @@ impl SpacingFigure {
         self.rows
             .iter()
             .filter(|r| r.spacing == spacing && r.turret == turret)
-            .map(|r| (r.n as f64, if formula { r.formula_length } else { r.simulated_length }))
+            .map(|r| {
+                (
+                    r.n as f64,
+                    if formula {
+                        r.formula_length
+                    } else {
+                        r.simulated_length
+                    },
+                )
+            })
             .collect()
     }
 }
@@ -108,7 +145,10 @@ impl Figure for SpacingFigure {
     {
         let n_max = self.rows.iter().map(|r| r.n).max().unwrap_or(1) as f64;
         let mut chart = ChartBuilder::on(root)
-            .caption("Turret path length on the paper's spacings", ("sans-serif", 24).into_font())
+            .caption(
+                "Turret path length on the paper's spacings",
+                ("sans-serif", 24).into_font(),
+            )
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(60)
@@ -125,16 +165,43 @@ impl Figure for SpacingFigure {
             .map_err(plot_err)?;
         for (level, name) in [(TAU, "2 pi"), (PI, "pi")] {
             chart
-                .draw_series(DashedLineSeries::new(vec![(0.5, level), (n_max + 0.5, level)], 6, 4, RGBColor(150, 150, 150).stroke_width(1)))
+                .draw_series(DashedLineSeries::new(
+                    vec![(0.5, level), (n_max + 0.5, level)],
+                    6,
+                    4,
+                    RGBColor(150, 150, 150).stroke_width(1),
+                ))
                 .map_err(plot_err)?
                 .label(name)
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(150, 150, 150)));
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(150, 150, 150))
+                });
         }
         let cases: [(&str, &str, &str, RGBColor); 4] = [
-            ("greedy-exploit", "greedy", "greedy turret, spacing (8)", RGBColor(220, 120, 20)),
-            ("greedy-exploit", "optimal", "optimal turret, spacing (8)", RGBColor(30, 90, 200)),
-            ("doubling", "optimal", "optimal turret, doubling (10)", RGBColor(20, 150, 60)),
-            ("doubling", "greedy", "greedy turret, doubling (10)", RGBColor(150, 40, 160)),
+            (
+                "greedy-exploit",
+                "greedy",
+                "greedy turret, spacing (8)",
+                RGBColor(220, 120, 20),
+            ),
+            (
+                "greedy-exploit",
+                "optimal",
+                "optimal turret, spacing (8)",
+                RGBColor(30, 90, 200),
+            ),
+            (
+                "doubling",
+                "optimal",
+                "optimal turret, doubling (10)",
+                RGBColor(20, 150, 60),
+            ),
+            (
+                "doubling",
+                "greedy",
+                "greedy turret, doubling (10)",
+                RGBColor(150, 40, 160),
+            ),
         ];
         for (spacing, turret, label, c) in cases {
             let run = self.series(spacing, turret, false);
@@ -151,7 +218,9 @@ impl Figure for SpacingFigure {
                 .draw_series(LineSeries::new(formula, c.stroke_width(2)))
                 .map_err(plot_err)?
                 .label(format!("{label}: printed formula"))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
         }
         let lp: Vec<(f64, f64)> = self.lp.iter().map(|r| (r.n as f64, r.lp_optimum)).collect();
         chart

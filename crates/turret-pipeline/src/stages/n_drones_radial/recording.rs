@@ -30,7 +30,9 @@ fn xy(x: f64, y: f64) -> [f32; 2] {
 }
 
 fn circle(r: f64) -> Vec<[f32; 2]> {
-    (0..=180).map(|k| on_circle(TAU * k as f64 / 180.0, r)).collect()
+    (0..=180)
+        .map(|k| on_circle(TAU * k as f64 / 180.0, r))
+        .collect()
 }
 
 /// Radius of the traced path at time t: shrinks from 0.95 so legs that
@@ -46,14 +48,21 @@ fn record_case(
     path: &TurretPath,
     frames_per_rad: f64,
 ) -> anyhow::Result<()> {
-    rec.log_static(format!("{base}/circle"), &rerun::LineStrips2D::new([circle(1.0)]).with_colors([rerun::Color::from_rgb(180, 180, 180)]))?;
+    rec.log_static(
+        format!("{base}/circle"),
+        &rerun::LineStrips2D::new([circle(1.0)])
+            .with_colors([rerun::Color::from_rgb(180, 180, 180)]),
+    )?;
     rec.reset_time();
     rec.set_duration_secs("time", 0.0);
     let red = rerun::Color::from_rgb(210, 40, 40);
     for (i, &a) in angles.iter().enumerate() {
         rec.log(
             format!("{base}/drones/{i}"),
-            &rerun::Points2D::new([on_circle(a, 1.0)]).with_radii([0.04f32]).with_colors([red]).with_labels([format!("{i}")]),
+            &rerun::Points2D::new([on_circle(a, 1.0)])
+                .with_radii([0.04f32])
+                .with_colors([red])
+                .with_labels([format!("{i}")]),
         )?;
     }
     for k in &path.kills {
@@ -69,21 +78,38 @@ fn record_case(
         let aim = path.aim_at(t);
         trace.push(on_circle(aim, trace_radius(t)));
         rec.set_duration_secs("time", t);
-        rec.log(format!("{base}/aim"), &rerun::Arrows2D::from_vectors([on_circle(aim, 1.1)]).with_colors([blue]))?;
-        rec.log(format!("{base}/trace"), &rerun::LineStrips2D::new([trace.clone()]).with_colors([blue]))?;
-        rec.log(format!("{base}/turned"), &rerun::TextDocument::new(format!("turned {t:.4} rad of {length:.4}")))?;
+        rec.log(
+            format!("{base}/aim"),
+            &rerun::Arrows2D::from_vectors([on_circle(aim, 1.1)]).with_colors([blue]),
+        )?;
+        rec.log(
+            format!("{base}/trace"),
+            &rerun::LineStrips2D::new([trace.clone()]).with_colors([blue]),
+        )?;
+        rec.log(
+            format!("{base}/turned"),
+            &rerun::TextDocument::new(format!("turned {t:.4} rad of {length:.4}")),
+        )?;
     }
     Ok(())
 }
 
-pub fn record(p: &Params, ctx: &mut StageContext, trials: &[Trial], summary: &[Summary], lp: &[LpRow]) -> anyhow::Result<()> {
+pub fn record(
+    p: &Params,
+    ctx: &mut StageContext,
+    trials: &[Trial],
+    summary: &[Summary],
+    lp: &[LpRow],
+) -> anyhow::Result<()> {
     let rule = p.greedy_tie_rule.rule();
     let mut case_views = vec![];
     {
         let rec = ctx.recording()?;
         for &n in &p.record_n {
             for spacing in SPACINGS {
-                let Some(angles) = spacing_angles(p, spacing, n, lp) else { continue };
+                let Some(angles) = spacing_angles(p, spacing, n, lp) else {
+                    continue;
+                };
                 for turret in TURRETS {
                     let path = match turret {
                         "greedy" => greedy_path(&angles, rule, p.tie_tolerance),
@@ -91,7 +117,10 @@ pub fn record(p: &Params, ctx: &mut StageContext, trials: &[Trial], summary: &[S
                     };
                     let base = format!("fig4_paths/n{n}_{spacing}_{turret}");
                     record_case(rec, &base, &angles, &path, p.record_frames_per_rad)?;
-                    case_views.push(Spatial2DView::new(format!("n = {n}, {spacing}, {turret}")).with_origin(base));
+                    case_views.push(
+                        Spatial2DView::new(format!("n = {n}, {spacing}, {turret}"))
+                            .with_origin(base),
+                    );
                 }
             }
         }
@@ -99,39 +128,92 @@ pub fn record(p: &Params, ctx: &mut StageContext, trials: &[Trial], summary: &[S
         rec.reset_time();
         let grey = rerun::Color::from_rgb(150, 150, 150);
         let box_2pi = vec![xy(TAU, 0.0), xy(TAU, TAU), xy(0.0, TAU)];
-        rec.log_static("fig3_monte_carlo/bound", &rerun::LineStrips2D::new([box_2pi]).with_colors([grey]))?;
-        rec.log_static("fig3_monte_carlo/diagonal", &rerun::LineStrips2D::new([vec![xy(0.0, 0.0), xy(6.6, 6.6)]]).with_colors([grey]))?;
+        rec.log_static(
+            "fig3_monte_carlo/bound",
+            &rerun::LineStrips2D::new([box_2pi]).with_colors([grey]),
+        )?;
+        rec.log_static(
+            "fig3_monte_carlo/diagonal",
+            &rerun::LineStrips2D::new([vec![xy(0.0, 0.0), xy(6.6, 6.6)]]).with_colors([grey]),
+        )?;
         for s in summary {
             rec.set_time_sequence("n", s.n as i64);
-            let pts: Vec<[f32; 2]> =
-                trials.iter().filter(|t| t.n == s.n).map(|t| xy(t.optimal, t.greedy)).collect();
-            rec.log("fig3_monte_carlo/trials", &rerun::Points2D::new(pts).with_radii([0.015f32]))?;
-            let outline: Vec<[f32; 2]> = s.ellipse.outline(120).iter().map(|q| xy(q[0], q[1])).collect();
-            rec.log("fig3_monte_carlo/ellipse", &rerun::LineStrips2D::new([outline]).with_colors([rerun::Color::from_rgb(210, 40, 40)]))?;
-            rec.log("fig3_means/optimal", &rerun::Scalars::single(s.mean_optimal))?;
+            let pts: Vec<[f32; 2]> = trials
+                .iter()
+                .filter(|t| t.n == s.n)
+                .map(|t| xy(t.optimal, t.greedy))
+                .collect();
+            rec.log(
+                "fig3_monte_carlo/trials",
+                &rerun::Points2D::new(pts).with_radii([0.015f32]),
+            )?;
+            let outline: Vec<[f32; 2]> = s
+                .ellipse
+                .outline(120)
+                .iter()
+                .map(|q| xy(q[0], q[1]))
+                .collect();
+            rec.log(
+                "fig3_monte_carlo/ellipse",
+                &rerun::LineStrips2D::new([outline])
+                    .with_colors([rerun::Color::from_rgb(210, 40, 40)]),
+            )?;
+            rec.log(
+                "fig3_means/optimal",
+                &rerun::Scalars::single(s.mean_optimal),
+            )?;
             rec.log("fig3_means/greedy", &rerun::Scalars::single(s.mean_greedy))?;
         }
         rec.reset_time();
-        rec.log_static("lp_spacing/circle", &rerun::LineStrips2D::new([circle(1.0)]).with_colors([grey]))?;
+        rec.log_static(
+            "lp_spacing/circle",
+            &rerun::LineStrips2D::new([circle(1.0)]).with_colors([grey]),
+        )?;
         for r in lp {
             rec.set_time_sequence("n", r.n as i64);
             let lp_pts: Vec<[f32; 2]> = r.angles.iter().map(|&a| on_circle(a, 1.0)).collect();
-            let db_pts: Vec<[f32; 2]> = r.doubling_angles.iter().map(|&a| on_circle(a, 0.9)).collect();
-            rec.log("lp_spacing/lp", &rerun::Points2D::new(lp_pts).with_radii([0.035f32]).with_colors([rerun::Color::from_rgb(20, 20, 20)]))?;
-            rec.log("lp_spacing/doubling", &rerun::Points2D::new(db_pts).with_radii([0.025f32]).with_colors([rerun::Color::from_rgb(20, 150, 60)]))?;
+            let db_pts: Vec<[f32; 2]> = r
+                .doubling_angles
+                .iter()
+                .map(|&a| on_circle(a, 0.9))
+                .collect();
+            rec.log(
+                "lp_spacing/lp",
+                &rerun::Points2D::new(lp_pts)
+                    .with_radii([0.035f32])
+                    .with_colors([rerun::Color::from_rgb(20, 20, 20)]),
+            )?;
+            rec.log(
+                "lp_spacing/doubling",
+                &rerun::Points2D::new(db_pts)
+                    .with_radii([0.025f32])
+                    .with_colors([rerun::Color::from_rgb(20, 150, 60)]),
+            )?;
             rec.log("lp_optimum/lp", &rerun::Scalars::single(r.lp_optimum))?;
-            rec.log("lp_optimum/two_pi_minus_alpha_opt", &rerun::Scalars::single(r.doubling_length))?;
+            rec.log(
+                "lp_optimum/two_pi_minus_alpha_opt",
+                &rerun::Scalars::single(r.doubling_length),
+            )?;
         }
         rec.reset_time();
     }
     let n_cases = case_views.len() as u32;
-    let grid = Grid::new(case_views.into_iter().map(Into::into)).with_grid_columns(n_cases.clamp(1, 6));
+    let grid =
+        Grid::new(case_views.into_iter().map(Into::into)).with_grid_columns(n_cases.clamp(1, 6));
     ctx.blueprint(Tabs::new([
         grid.with_name("Fig. 4: turret paths").into(),
-        Spatial2DView::new("Fig. 3: optimal vs greedy").with_origin("fig3_monte_carlo").into(),
-        TimeSeriesView::new("Fig. 3: mean lengths").with_origin("fig3_means").into(),
-        Spatial2DView::new("LP best spacing (black) vs doubling (green)").with_origin("lp_spacing").into(),
-        TimeSeriesView::new("LP optimum vs 2 pi - alpha_opt").with_origin("lp_optimum").into(),
+        Spatial2DView::new("Fig. 3: optimal vs greedy")
+            .with_origin("fig3_monte_carlo")
+            .into(),
+        TimeSeriesView::new("Fig. 3: mean lengths")
+            .with_origin("fig3_means")
+            .into(),
+        Spatial2DView::new("LP best spacing (black) vs doubling (green)")
+            .with_origin("lp_spacing")
+            .into(),
+        TimeSeriesView::new("LP optimum vs 2 pi - alpha_opt")
+            .with_origin("lp_optimum")
+            .into(),
     ]))?;
     Ok(())
 }

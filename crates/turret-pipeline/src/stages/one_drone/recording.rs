@@ -41,8 +41,12 @@ pub(super) fn record_fig2(p: &Params, ctx: &mut StageContext) -> anyhow::Result<
     let v = p.v;
     // One view for Fig. 2, the stage description beside it.
     ctx.blueprint(rerun::blueprint::Horizontal::new([
-        rerun::blueprint::Spatial2DView::new("Fig. 2: safety regions and tangent escapes").with_origin("fig2").into(),
-        rerun::blueprint::TextDocumentView::new("About").with_origin("about").into(),
+        rerun::blueprint::Spatial2DView::new("Fig. 2: safety regions and tangent escapes")
+            .with_origin("fig2")
+            .into(),
+        rerun::blueprint::TextDocumentView::new("About")
+            .with_origin("about")
+            .into(),
     ]))?;
     let rec = ctx.recording()?;
     let strip = |pts: &[Vector2<f64>]| pts.iter().map(|&q| pt(q)).collect::<Vec<_>>();

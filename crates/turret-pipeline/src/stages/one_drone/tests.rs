@@ -72,10 +72,7 @@ fn one_drone_rejects_bad_params_naming_the_field() {
         ("dt", |p| p.dt = 0.0),
         ("start_radius_max", |p| p.start_radius_max = 0.5),
         ("record_every", |p| p.record_every = 0),
-        (
-            "recorded_starts[0][1]",
-            |p| p.recorded_starts[0][1] = 4.0,
-        ),
+        ("recorded_starts[0][1]", |p| p.recorded_starts[0][1] = 4.0),
         ("figure_start[0]", |p| p.figure_start[0] = 0.9),
     ];
     crate::validate::assert_rejects_each(&base, cases);

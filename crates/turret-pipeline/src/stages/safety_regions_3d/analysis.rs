@@ -4,10 +4,12 @@ use super::{Params, Regions};
 use crate::prelude::*;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
-use turret_theory::regions_3d::evasion::{DronePolicy, EvasionConfig, EvasionRun, TurretKind, run_evasion};
+use turret_theory::regions_3d::evasion::{
+    DronePolicy, EvasionConfig, EvasionRun, TurretKind, run_evasion,
+};
 use turret_theory::regions_3d::kinematics::{
-    JointState, SingularGrid, distance_to_singular_tilt, forward, jacobian, jacobian_fd, refine_singular_extension,
-    refine_singular_tilts, smallest_singular_value_closed_form,
+    JointState, SingularGrid, distance_to_singular_tilt, forward, jacobian, jacobian_fd,
+    refine_singular_extension, refine_singular_tilts, smallest_singular_value_closed_form,
 };
 use turret_theory::regions_3d::{PanTiltCylinder, safety_radius};
 
@@ -21,18 +23,34 @@ pub(super) fn regions_table(p: &Params, r: &Regions, ctx: &mut StageContext) -> 
     let rows: [(&str, f64, &str); 14] = [
         ("drone_speed", p.drone_speed_m_s, "m/s"),
         ("traverse_rate", p.traverse_rate_deg_s, "deg/s"),
-        ("traverse_rate_rad", p.traverse_rate_deg_s.to_radians(), "rad/s"),
+        (
+            "traverse_rate_rad",
+            p.traverse_rate_deg_s.to_radians(),
+            "rad/s",
+        ),
         ("safety_radius", radius, "m"),
         ("sphere_radius", r.sphere.radius, "m"),
         ("cylinder_pan_radius", r.cylinder.pan_radius, "m"),
         ("cylinder_tilt_radius", r.cylinder.tilt_radius, "m"),
-        ("cone_upper_half_angle", r.cones.upper_half_angle().to_degrees(), "deg"),
-        ("cone_lower_half_angle", r.cones.lower_half_angle().to_degrees(), "deg"),
+        (
+            "cone_upper_half_angle",
+            r.cones.upper_half_angle().to_degrees(),
+            "deg",
+        ),
+        (
+            "cone_lower_half_angle",
+            r.cones.lower_half_angle().to_degrees(),
+            "deg",
+        ),
         ("mount_tilt", p.mount_tilt_deg, "deg"),
         ("mount_axis_x", axis.x, ""),
         ("mount_axis_y", axis.y, ""),
         ("mount_axis_z", axis.z, ""),
-        ("mount_axis_angle_from_z", axis.angle(&Vector3::z()).to_degrees(), "deg"),
+        (
+            "mount_axis_angle_from_z",
+            axis.angle(&Vector3::z()).to_degrees(),
+            "deg",
+        ),
     ];
     let mut df = df!(
         "quantity" => rows.iter().map(|r| r.0).collect::<Vec<_>>(),
@@ -43,7 +61,12 @@ pub(super) fn regions_table(p: &Params, r: &Regions, ctx: &mut StageContext) -> 
 }
 
 fn grid(p: &Params) -> SingularGrid {
-    SingularGrid { n_pan: p.n_pan, n_tilt: p.n_tilt, n_extension: p.n_extension, max_extension: p.max_extension_m }
+    SingularGrid {
+        n_pan: p.n_pan,
+        n_tilt: p.n_tilt,
+        n_extension: p.n_extension,
+        max_extension: p.max_extension_m,
+    }
 }
 
 /// Is `q` on the analytic singular set (tilt 0 or pi, or zero extension)?
@@ -55,15 +78,35 @@ pub(super) fn jacobian_checks(p: &Params, ctx: &mut StageContext) -> anyhow::Res
     let g = grid(p);
     let samples = g.scan();
     let scale = |q: &JointState| 1.0 + q.extension.abs();
-    let fd_err: Vec<f64> = samples.iter().map(|s| (jacobian(&s.q) - jacobian_fd(&s.q, 1e-6)).abs().max()).collect();
-    let det_num: Vec<f64> = samples.iter().map(|s| jacobian(&s.q).determinant()).collect();
-    let sigma_closed: Vec<f64> = samples.iter().map(|s| smallest_singular_value_closed_form(&s.q)).collect();
-    let singular: Vec<bool> = samples.iter().map(|s| s.sigma_min < SINGULAR_EPS * scale(&s.q)).collect();
+    let fd_err: Vec<f64> = samples
+        .iter()
+        .map(|s| (jacobian(&s.q) - jacobian_fd(&s.q, 1e-6)).abs().max())
+        .collect();
+    let det_num: Vec<f64> = samples
+        .iter()
+        .map(|s| jacobian(&s.q).determinant())
+        .collect();
+    let sigma_closed: Vec<f64> = samples
+        .iter()
+        .map(|s| smallest_singular_value_closed_form(&s.q))
+        .collect();
+    let singular: Vec<bool> = samples
+        .iter()
+        .map(|s| s.sigma_min < SINGULAR_EPS * scale(&s.q))
+        .collect();
 
     // The printed matrix (our `jacobian`, entry for entry) against finite
     // differences of the nalgebra forward kinematics.
-    let worst_fd = samples.iter().zip(&fd_err).map(|(s, e)| e / scale(&s.q)).fold(0.0, f64::max);
-    let worst_det = samples.iter().zip(&det_num).map(|(s, d)| (d - s.det).abs() / scale(&s.q).powi(2)).fold(0.0, f64::max);
+    let worst_fd = samples
+        .iter()
+        .zip(&fd_err)
+        .map(|(s, e)| e / scale(&s.q))
+        .fold(0.0, f64::max);
+    let worst_det = samples
+        .iter()
+        .zip(&det_num)
+        .map(|(s, d)| (d - s.det).abs() / scale(&s.q).powi(2))
+        .fold(0.0, f64::max);
     let jac_ok = worst_fd < 1e-6 && worst_det < 1e-9;
     ctx.report(
         "jacobian",
@@ -78,12 +121,34 @@ pub(super) fn jacobian_checks(p: &Params, ctx: &mut StageContext) -> anyhow::Res
 
     // Singular set: grid points where the SVD says sigma_min = 0 must be exactly
     // the analytic set; Brent-refined minima must sit at phi in {0, pi}, d = 0.
-    let mismatches = samples.iter().zip(&singular).filter(|(s, z)| **z != on_singular_set(&s.q)).count();
-    let sigma_gap = samples.iter().zip(&sigma_closed).map(|(s, c)| (s.sigma_min - c).abs()).fold(0.0, f64::max);
+    let mismatches = samples
+        .iter()
+        .zip(&singular)
+        .filter(|(s, z)| **z != on_singular_set(&s.q))
+        .count();
+    let sigma_gap = samples
+        .iter()
+        .zip(&sigma_closed)
+        .map(|(s, c)| (s.sigma_min - c).abs())
+        .fold(0.0, f64::max);
     let minima = refine_singular_tilts(&g).map_err(|e| anyhow::anyhow!("Brent along tilt: {e}"))?;
-    let worst_tilt = minima.iter().map(|(q, _)| distance_to_singular_tilt(q.tilt)).fold(0.0, f64::max);
-    let worst_sigma = minima.iter().map(|(q, c)| c / q.extension).fold(0.0, f64::max);
-    let n_at_zero = minima.iter().filter(|(q, _)| q.tilt.rem_euclid(2.0 * PI).min(2.0 * PI - q.tilt.rem_euclid(2.0 * PI)) < 1e-6).count();
+    let worst_tilt = minima
+        .iter()
+        .map(|(q, _)| distance_to_singular_tilt(q.tilt))
+        .fold(0.0, f64::max);
+    let worst_sigma = minima
+        .iter()
+        .map(|(q, c)| c / q.extension)
+        .fold(0.0, f64::max);
+    let n_at_zero = minima
+        .iter()
+        .filter(|(q, _)| {
+            q.tilt
+                .rem_euclid(2.0 * PI)
+                .min(2.0 * PI - q.tilt.rem_euclid(2.0 * PI))
+                < 1e-6
+        })
+        .count();
     let n_at_pi = minima.len() - n_at_zero;
     let expected_minima = g.n_pan * (g.n_extension - 1) * 2;
     let mut worst_d = 0.0f64;
@@ -138,7 +203,11 @@ pub(super) fn jacobian_checks(p: &Params, ctx: &mut StageContext) -> anyhow::Res
 
 /// Fig. 6D: the mounted robot reaches `R p(q)` with Jacobian `R J(q)`; its
 /// singular configurations must exist and point along the rotated pan axis.
-pub(super) fn tilted_mount_check(p: &Params, r: &Regions, ctx: &mut StageContext) -> anyhow::Result<()> {
+pub(super) fn tilted_mount_check(
+    p: &Params,
+    r: &Regions,
+    ctx: &mut StageContext,
+) -> anyhow::Result<()> {
     let rot = r.mount.rotation;
     let axis = r.mount.pan_axis().into_inner();
     let g = grid(p);
@@ -152,16 +221,27 @@ pub(super) fn tilted_mount_check(p: &Params, r: &Regions, ctx: &mut StageContext
             worst_dir = worst_dir.max(dir.cross(&axis).norm());
         }
         let q = JointState::new(g.pan(i), 1.0, g.max_extension);
-        min_regular = min_regular.min((rot.matrix() * jacobian(&q)).svd(false, false).singular_values.min());
+        min_regular = min_regular.min(
+            (rot.matrix() * jacobian(&q))
+                .svd(false, false)
+                .singular_values
+                .min(),
+        );
     }
     let moved = axis.angle(&Vector3::z());
     // Membership follows the axis: high on the old axis is no longer safe.
-    let high_old = Vector3::new(0.5 * r.cylinder.pan_radius, 0.0, 3.0 * p.display_half_length_m);
-    let high_new = axis * 3.0 * p.display_half_length_m + rot * Vector3::new(0.5 * r.cylinder.pan_radius, 0.0, 0.0);
+    let high_old = Vector3::new(
+        0.5 * r.cylinder.pan_radius,
+        0.0,
+        3.0 * p.display_half_length_m,
+    );
+    let high_new = axis * 3.0 * p.display_half_length_m
+        + rot * Vector3::new(0.5 * r.cylinder.pan_radius, 0.0, 0.0);
     let follows = r.cylinder.contains(&high_old)
         && r.mount.cylinder_contains(&r.cylinder, &high_new)
         && (moved < 1e-9 || !r.mount.cylinder_contains(&r.cylinder, &high_old));
-    let ok = worst_sigma < 1e-9 && worst_dir < 1e-9 && min_regular > 1e-3 && moved > 1e-9 && follows;
+    let ok =
+        worst_sigma < 1e-9 && worst_dir < 1e-9 && min_regular > 1e-3 && moved > 1e-9 && follows;
     ctx.report(
         "tilted-mount",
         Reproduced::holds(
@@ -182,7 +262,13 @@ pub(crate) struct NamedRun {
     pub run: EvasionRun,
 }
 
-fn evasion_config(p: &Params, kind: TurretKind, radius: f64, height: f64, horizon: f64) -> EvasionConfig {
+fn evasion_config(
+    p: &Params,
+    kind: TurretKind,
+    radius: f64,
+    height: f64,
+    horizon: f64,
+) -> EvasionConfig {
     EvasionConfig {
         kind,
         policy: DronePolicy::KeepLead,
@@ -202,13 +288,21 @@ fn evasion_config(p: &Params, kind: TurretKind, radius: f64, height: f64, horizo
     }
 }
 
-pub(super) fn evasion(p: &Params, r: &Regions, ctx: &mut StageContext) -> anyhow::Result<Vec<NamedRun>> {
+pub(super) fn evasion(
+    p: &Params,
+    r: &Regions,
+    ctx: &mut StageContext,
+) -> anyhow::Result<Vec<NamedRun>> {
     let h = p.drone_height_m;
     let specs = [
         ("inside_pan_tilt", TurretKind::PanTilt, p.inside_radius_m),
         ("outside_pan_tilt", TurretKind::PanTilt, p.outside_radius_m),
         ("inside_geodesic", TurretKind::Geodesic, p.inside_radius_m),
-        ("inside_blind_circling", TurretKind::PanTilt, p.inside_radius_m),
+        (
+            "inside_blind_circling",
+            TurretKind::PanTilt,
+            p.inside_radius_m,
+        ),
     ];
     let runs: Vec<NamedRun> = specs
         .iter()
@@ -217,7 +311,11 @@ pub(super) fn evasion(p: &Params, r: &Regions, ctx: &mut StageContext) -> anyhow
             if name.ends_with("blind_circling") {
                 cfg.policy = DronePolicy::ConstantCircling;
             }
-            NamedRun { name, cfg, run: run_evasion(&cfg) }
+            NamedRun {
+                name,
+                cfg,
+                run: run_evasion(&cfg),
+            }
         })
         .collect();
     let [inside, outside, geodesic, blind] = [&runs[0], &runs[1], &runs[2], &runs[3]];
@@ -225,7 +323,8 @@ pub(super) fn evasion(p: &Params, r: &Regions, ctx: &mut StageContext) -> anyhow
     let out_pos = Vector3::new(p.outside_radius_m, 0.0, h);
     let geometry_ok = PanTiltCylinder::axial_distance(&in_pos) < r.cylinder.pan_radius
         && PanTiltCylinder::axial_distance(&out_pos) >= r.cylinder.pan_radius;
-    let evades = inside.run.caught_at.is_none() && inside.run.min_miss_distance >= p.catch_distance_m;
+    let evades =
+        inside.run.caught_at.is_none() && inside.run.min_miss_distance >= p.catch_distance_m;
     let ok = geometry_ok && evades && outside.run.caught_at.is_some();
     let fmt_t = |t: Option<f64>| t.map_or("never".to_string(), |t| format!("at {t:.2} s"));
     ctx.report(
@@ -254,7 +353,10 @@ pub(super) fn evasion(p: &Params, r: &Regions, ctx: &mut StageContext) -> anyhow
             cols.1.push(s.t);
             cols.2.push(s.aim_error.to_degrees());
             cols.3.push(s.miss_distance);
-            for (k, v) in [s.drone.x, s.drone.y, s.drone.z, s.aim.x, s.aim.y, s.aim.z].into_iter().enumerate() {
+            for (k, v) in [s.drone.x, s.drone.y, s.drone.z, s.aim.x, s.aim.y, s.aim.z]
+                .into_iter()
+                .enumerate()
+            {
                 xyz[k].push(v);
             }
         }
@@ -272,15 +374,32 @@ pub(super) fn evasion(p: &Params, r: &Regions, ctx: &mut StageContext) -> anyhow
 /// Escape in the time-stepped chase against pan-cylinder membership, over radii
 /// on both sides of `v / omega_pan` and heights above the sphere.
 fn sweep(p: &Params, r: &Regions, ctx: &mut StageContext) -> anyhow::Result<()> {
-    let pb = ctx.progress((p.sweep_radius_factors.len() * p.sweep_heights_m.len()) as u64, "evasion sweep");
+    let pb = ctx.progress(
+        (p.sweep_radius_factors.len() * p.sweep_heights_m.len()) as u64,
+        "evasion sweep",
+    );
     let mut rows: Vec<(f64, f64, bool, bool, bool, f64, f64)> = Vec::new();
     for &f in &p.sweep_radius_factors {
         for &h in &p.sweep_heights_m {
             let radius = f * r.cylinder.pan_radius;
-            let run = run_evasion(&evasion_config(p, TurretKind::PanTilt, radius, h, p.sweep_horizon_s));
+            let run = run_evasion(&evasion_config(
+                p,
+                TurretKind::PanTilt,
+                radius,
+                h,
+                p.sweep_horizon_s,
+            ));
             let pos = Vector3::new(radius, 0.0, h);
             let in_cyl = PanTiltCylinder::axial_distance(&pos) < r.cylinder.pan_radius;
-            rows.push((radius, h, in_cyl, r.sphere.contains(&pos), run.caught_at.is_none(), run.caught_at.unwrap_or(f64::NAN), run.min_miss_distance));
+            rows.push((
+                radius,
+                h,
+                in_cyl,
+                r.sphere.contains(&pos),
+                run.caught_at.is_none(),
+                run.caught_at.unwrap_or(f64::NAN),
+                run.min_miss_distance,
+            ));
             pb.inc(1);
         }
     }

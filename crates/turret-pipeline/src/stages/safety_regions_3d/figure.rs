@@ -41,26 +41,52 @@ impl CrossSections {
     pub(super) fn new(p: &Params, r: &Regions, runs: &[NamedRun]) -> Self {
         let axis = r.mount.pan_axis();
         let panels = vec![
-            Panel { kind: Kind::Sphere, title: format!("A: geodesic rate, sphere r = {:.2} m", r.sphere.radius), axis: (0.0, 1.0) },
+            Panel {
+                kind: Kind::Sphere,
+                title: format!("A: geodesic rate, sphere r = {:.2} m", r.sphere.radius),
+                axis: (0.0, 1.0),
+            },
             Panel {
                 kind: Kind::Cylinder,
-                title: format!("B: pan/tilt rates, cylinder r = {:.2} m", r.cylinder.pan_radius),
+                title: format!(
+                    "B: pan/tilt rates, cylinder r = {:.2} m",
+                    r.cylinder.pan_radius
+                ),
                 axis: (0.0, 1.0),
             },
             Panel {
                 kind: Kind::Cones,
-                title: format!("C: tilt limits {:.0}..{:.0} deg, cones", p.tilt_min_deg, p.tilt_max_deg),
+                title: format!(
+                    "C: tilt limits {:.0}..{:.0} deg, cones",
+                    p.tilt_min_deg, p.tilt_max_deg
+                ),
                 axis: (0.0, 1.0),
             },
-            Panel { kind: Kind::Tilted, title: format!("D: mount tilted {:.0} deg", p.mount_tilt_deg), axis: (axis.x, axis.z) },
+            Panel {
+                kind: Kind::Tilted,
+                title: format!("D: mount tilted {:.0} deg", p.mount_tilt_deg),
+                axis: (axis.x, axis.z),
+            },
         ];
         // the evasion drones, where their circles cross the section plane
         let drones = runs
             .iter()
             .filter(|nr| nr.name.ends_with("pan_tilt"))
-            .map(|nr| (nr.cfg.drone_radius, nr.cfg.drone_height, nr.run.caught_at.is_none()))
+            .map(|nr| {
+                (
+                    nr.cfg.drone_radius,
+                    nr.cfg.drone_height,
+                    nr.run.caught_at.is_none(),
+                )
+            })
             .collect();
-        Self { panels, regions: *r, half_height: p.section_half_width_m, pixels: p.section_pixels, drones }
+        Self {
+            panels,
+            regions: *r,
+            half_height: p.section_half_width_m,
+            pixels: p.section_pixels,
+            drones,
+        }
     }
 
     /// Pixel class from the membership tests: 0 free, 1 red, 2 blue, 3 both.
@@ -70,7 +96,10 @@ impl CrossSections {
             Kind::Sphere => (r.sphere.contains(q), false),
             Kind::Cylinder => (r.cylinder.contains(q), false),
             Kind::Cones => (r.cylinder.contains(q), r.cones.contains(q)),
-            Kind::Tilted => (r.mount.cylinder_contains(&r.cylinder, q), r.mount.cones_contain(&r.cones, q)),
+            Kind::Tilted => (
+                r.mount.cylinder_contains(&r.cylinder, q),
+                r.mount.cones_contain(&r.cones, q),
+            ),
         };
         red as u8 + 2 * blue as u8
     }
@@ -97,7 +126,11 @@ impl Figure for CrossSections {
 }
 
 impl CrossSections {
-    fn draw_panel<DB: DrawingBackend>(&self, panel: &Panel, area: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
+    fn draw_panel<DB: DrawingBackend>(
+        &self,
+        panel: &Panel,
+        area: &DrawingArea<DB, Shift>,
+    ) -> anyhow::Result<()>
     where
         DB::ErrorType: 'static,
     {
@@ -114,7 +147,13 @@ impl CrossSections {
             .y_label_area_size(45)
             .build_cartesian_2d(-wx..wx, -w..w)
             .map_err(plot_err)?;
-        chart.configure_mesh().x_desc("x (m)").y_desc("z (m)").label_style((FONT_FAMILY, 13)).draw().map_err(plot_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("x (m)")
+            .y_desc("z (m)")
+            .label_style((FONT_FAMILY, 13))
+            .draw()
+            .map_err(plot_err)?;
         // run-length rectangles per pixel row keep the SVG small
         let nz = self.pixels;
         let nx = ((nz as f64) * wx / w).round().max(1.0) as usize;
@@ -124,8 +163,14 @@ impl CrossSections {
         for j in 0..nz {
             let z1 = w - j as f64 * px;
             let zc = z1 - 0.5 * px;
-            let row: Vec<u8> =
-                (0..nx).map(|i| self.class(panel.kind, &Vector3::new(-wx + (i as f64 + 0.5) * pxx, 0.0, zc))).collect();
+            let row: Vec<u8> = (0..nx)
+                .map(|i| {
+                    self.class(
+                        panel.kind,
+                        &Vector3::new(-wx + (i as f64 + 0.5) * pxx, 0.0, zc),
+                    )
+                })
+                .collect();
             let mut i = 0;
             while i < row.len() {
                 let c = row[i];
@@ -140,7 +185,10 @@ impl CrossSections {
                     _ => continue,
                 };
                 let x0 = -wx + start as f64 * pxx;
-                rects.push(Rectangle::new([(x0, z1), (x0 + (i - start) as f64 * pxx, z1 - px)], color.filled()));
+                rects.push(Rectangle::new(
+                    [(x0, z1), (x0 + (i - start) as f64 * pxx, z1 - px)],
+                    color.filled(),
+                ));
             }
         }
         chart.draw_series(rects).map_err(plot_err)?;
@@ -149,14 +197,23 @@ impl CrossSections {
         // stay inside the plot: plotters clamps, rather than clips, outside points
         let t = (w / az.abs().max(1e-12)).min(wx / ax.abs().max(1e-12));
         chart
-            .draw_series(LineSeries::new([(-t * ax, -t * az), (t * ax, t * az)], BLACK.stroke_width(1)))
+            .draw_series(LineSeries::new(
+                [(-t * ax, -t * az), (t * ax, t * az)],
+                BLACK.stroke_width(1),
+            ))
             .map_err(plot_err)?
             .label("pan axis")
             .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK));
-        chart.draw_series([Circle::new((0.0, 0.0), 4, BLACK.filled())]).map_err(plot_err)?;
+        chart
+            .draw_series([Circle::new((0.0, 0.0), 4, BLACK.filled())])
+            .map_err(plot_err)?;
         if panel.kind == Kind::Cylinder {
             for &(rho, h, escaped) in &self.drones {
-                let (color, label) = if escaped { (GREEN, "drone: evades") } else { (BLACK, "drone: caught") };
+                let (color, label) = if escaped {
+                    (GREEN, "drone: evades")
+                } else {
+                    (BLACK, "drone: caught")
+                };
                 chart
                     .draw_series([Cross::new((rho, h), 6, color.stroke_width(2))])
                     .map_err(plot_err)?

@@ -22,7 +22,9 @@ fn quick_params() -> Params {
 #[test]
 fn safety_regions_3d_stage_runs_on_quick_profile() {
     let cfg = StageConfig::load(&toml_path()).unwrap();
-    let prepared = SafetyRegions3d.prepare(cfg, Profile::Quick).expect("params validate");
+    let prepared = SafetyRegions3d
+        .prepare(cfg, Profile::Quick)
+        .expect("params validate");
     let dir = tempfile::tempdir().unwrap();
     let multi = MultiProgress::with_draw_target(ProgressDrawTarget::hidden());
     let mut ctx = StageContext::new(
@@ -35,11 +37,22 @@ fn safety_regions_3d_stage_runs_on_quick_profile() {
     );
     prepared.run(&mut ctx).expect("stage runs");
     let (reports, files) = ctx.finish().unwrap();
-    let Some(Reproduced::Value(r)) = reports.get("safety-radius-ciws") else { panic!("radius not reported: {reports:?}") };
+    let Some(Reproduced::Value(r)) = reports.get("safety-radius-ciws") else {
+        panic!("radius not reported: {reports:?}")
+    };
     // one lap of the drone at r lasts one full turn of the turret
     assert!((2.0 * std::f64::consts::PI * r / 5.0 - 360.0 / 115.0).abs() < 1e-12);
-    for id in ["jacobian", "singularities", "cylinder", "evasion", "tilted-mount"] {
-        assert!(matches!(reports.get(id), Some(Reproduced::Holds { .. })), "{id}: {reports:?}");
+    for id in [
+        "jacobian",
+        "singularities",
+        "cylinder",
+        "evasion",
+        "tilted-mount",
+    ] {
+        assert!(
+            matches!(reports.get(id), Some(Reproduced::Holds { .. })),
+            "{id}: {reports:?}"
+        );
     }
     for f in [
         "regions.parquet",
@@ -75,7 +88,9 @@ fn safety_regions_3d_rejects_bad_params_naming_the_field() {
         ("dt_s", |p| p.dt_s = 2.0 * p.horizon_s),
         ("catch_distance_m", |p| p.catch_distance_m = f64::INFINITY),
         ("sweep_radius_factors", |p| p.sweep_radius_factors.clear()),
-        ("sweep_radius_factors", |p| p.sweep_radius_factors.push(-1.0)),
+        ("sweep_radius_factors", |p| {
+            p.sweep_radius_factors.push(-1.0)
+        }),
         ("record_every", |p| p.record_every = 0),
     ];
     crate::validate::assert_rejects_each(&base, cases);

@@ -31,17 +31,29 @@ fn graticule() -> Vec<Vec<[f32; 3]>> {
     for k in 1..6 {
         let z = -1.0 + k as f64 / 3.0;
         let r = (1.0 - z * z).sqrt();
-        strips.push((0..=96).map(|j| {
-            let a = std::f64::consts::TAU * j as f64 / 96.0;
-            [(r * a.cos()) as f32, (r * a.sin()) as f32, z as f32]
-        }).collect());
+        strips.push(
+            (0..=96)
+                .map(|j| {
+                    let a = std::f64::consts::TAU * j as f64 / 96.0;
+                    [(r * a.cos()) as f32, (r * a.sin()) as f32, z as f32]
+                })
+                .collect(),
+        );
     }
     for k in 0..6 {
         let a = std::f64::consts::PI * k as f64 / 6.0;
-        strips.push((0..=96).map(|j| {
-            let t = std::f64::consts::TAU * j as f64 / 96.0;
-            [(t.sin() * a.cos()) as f32, (t.sin() * a.sin()) as f32, t.cos() as f32]
-        }).collect());
+        strips.push(
+            (0..=96)
+                .map(|j| {
+                    let t = std::f64::consts::TAU * j as f64 / 96.0;
+                    [
+                        (t.sin() * a.cos()) as f32,
+                        (t.sin() * a.sin()) as f32,
+                        t.cos() as f32,
+                    ]
+                })
+                .collect(),
+        );
     }
     strips
 }
@@ -53,22 +65,35 @@ pub fn record(p: &Params, ctx: &mut StageContext, rows: &[Row]) -> anyhow::Resul
         for root in ["fig7_point_sets", "fig8_paths"] {
             rec.log_static(
                 format!("{root}/{}/sphere", set.as_str()),
-                &rerun::LineStrips3D::new(graticule()).with_colors([grey]).with_radii([0.002f32]),
+                &rerun::LineStrips3D::new(graticule())
+                    .with_colors([grey])
+                    .with_radii([0.002f32]),
             )?;
         }
     }
     for r in rows {
         let set = r.point_set.as_str();
         rec.set_time_sequence("n", r.n as i64);
-        rec.log(format!("fig8_lengths/{set}/nn"), &rerun::Scalars::single(r.nn.length))?;
-        rec.log(format!("fig8_lengths/{set}/shp"), &rerun::Scalars::single(r.shp.length))?;
-        rec.log(format!("fig8_lengths/{set}/lower_bound"), &rerun::Scalars::single(r.lower_bound))?;
+        rec.log(
+            format!("fig8_lengths/{set}/nn"),
+            &rerun::Scalars::single(r.nn.length),
+        )?;
+        rec.log(
+            format!("fig8_lengths/{set}/shp"),
+            &rerun::Scalars::single(r.shp.length),
+        )?;
+        rec.log(
+            format!("fig8_lengths/{set}/lower_bound"),
+            &rerun::Scalars::single(r.lower_bound),
+        )?;
         if r.n > p.record_max_n {
             continue;
         }
         let pts: Vec<[f32; 3]> = r.points.iter().map(f32s).collect();
         let red = rerun::Color::from_rgb(210, 40, 40);
-        let points = rerun::Points3D::new(pts).with_radii([0.012f32]).with_colors([red]);
+        let points = rerun::Points3D::new(pts)
+            .with_radii([0.012f32])
+            .with_colors([red]);
         rec.log(format!("fig7_point_sets/{set}/points"), &points)?;
         rec.log(format!("fig8_paths/{set}/points"), &points)?;
         if r.n >= 4 {
@@ -76,24 +101,33 @@ pub fn record(p: &Params, ctx: &mut StageContext, rows: &[Row]) -> anyhow::Resul
                 .iter()
                 .map(|c| {
                     let m = c.vertices.len();
-                    (0..m).flat_map(|k| arc(&c.vertices[k], &c.vertices[(k + 1) % m], 4)).map(|v| f32s(&v)).collect()
+                    (0..m)
+                        .flat_map(|k| arc(&c.vertices[k], &c.vertices[(k + 1) % m], 4))
+                        .map(|v| f32s(&v))
+                        .collect()
                 })
                 .collect();
             let blue = rerun::Color::from_rgb(70, 110, 210);
             rec.log(
                 format!("fig7_point_sets/{set}/cells"),
-                &rerun::LineStrips3D::new(cells).with_colors([blue]).with_radii([0.003f32]),
+                &rerun::LineStrips3D::new(cells)
+                    .with_colors([blue])
+                    .with_radii([0.003f32]),
             )?;
         }
         let green = rerun::Color::from_rgb(20, 160, 60);
         let blue = rerun::Color::from_rgb(30, 80, 220);
         rec.log(
             format!("fig8_paths/{set}/nn"),
-            &rerun::LineStrips3D::new([path_strip(&r.points, &r.nn.order)]).with_colors([green]).with_radii([0.004f32]),
+            &rerun::LineStrips3D::new([path_strip(&r.points, &r.nn.order)])
+                .with_colors([green])
+                .with_radii([0.004f32]),
         )?;
         rec.log(
             format!("fig8_paths/{set}/shp"),
-            &rerun::LineStrips3D::new([path_strip(&r.points, &r.shp.order)]).with_colors([blue]).with_radii([0.004f32]),
+            &rerun::LineStrips3D::new([path_strip(&r.points, &r.shp.order)])
+                .with_colors([blue])
+                .with_radii([0.004f32]),
         )?;
     }
     blueprint(p, ctx)

@@ -76,9 +76,20 @@ pub fn point_set(
         PointSet::Fibonacci => (fibonacci_sphere(n), None),
         PointSet::Lloyd => {
             let start = uniform_sphere(n, rng);
-            let opts = LloydOptions { tolerance: p.lloyd_tolerance, max_iterations: p.lloyd_max_iterations };
-            let r = lloyd_relax(start, opts).with_context(|| format!("Lloyd relaxation, n = {n}"))?;
-            (r.points, Some(LloydTrace { energy: r.energy, max_move: r.max_move, converged: r.converged }))
+            let opts = LloydOptions {
+                tolerance: p.lloyd_tolerance,
+                max_iterations: p.lloyd_max_iterations,
+            };
+            let r =
+                lloyd_relax(start, opts).with_context(|| format!("Lloyd relaxation, n = {n}"))?;
+            (
+                r.points,
+                Some(LloydTrace {
+                    energy: r.energy,
+                    max_move: r.max_move,
+                    converged: r.converged,
+                }),
+            )
         }
     })
 }
@@ -88,7 +99,12 @@ pub fn lloyd_stream(n: usize) -> u64 {
     n as u64
 }
 
-fn solve(p: &Params, set: PointSet, n: usize, mut rng: rand_chacha::ChaCha8Rng) -> anyhow::Result<Row> {
+fn solve(
+    p: &Params,
+    set: PointSet,
+    n: usize,
+    mut rng: rand_chacha::ChaCha8Rng,
+) -> anyhow::Result<Row> {
     let (points, lloyd) = point_set(p, set, n, &mut rng)?;
     let heuristic_seed: u64 = rng.random();
     let inst = Instance::new(points, p.metric.metric());
@@ -238,7 +254,11 @@ pub fn least_squares(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
     let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
     let m = sxy / sxx;
     let c = my - m * mx;
-    let ss_res: f64 = x.iter().zip(y).map(|(a, b)| (b - (m * a + c)).powi(2)).sum();
+    let ss_res: f64 = x
+        .iter()
+        .zip(y)
+        .map(|(a, b)| (b - (m * a + c)).powi(2))
+        .sum();
     let ss_tot: f64 = y.iter().map(|b| (b - my).powi(2)).sum();
     (m, c, 1.0 - ss_res / ss_tot)
 }
@@ -247,11 +267,20 @@ pub fn fits(p: &Params, rows: &[Row]) -> Vec<Fit> {
     let mut out = vec![];
     for &set in &p.point_sets {
         for path in ["nn", "shp"] {
-            let sel: Vec<&Row> = rows.iter().filter(|r| r.point_set == set && r.n >= p.fit_min_n).collect();
+            let sel: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.point_set == set && r.n >= p.fit_min_n)
+                .collect();
             if sel.len() < 3 {
                 continue;
             }
-            let len = |r: &Row| if path == "nn" { r.nn.length } else { r.shp.length };
+            let len = |r: &Row| {
+                if path == "nn" {
+                    r.nn.length
+                } else {
+                    r.shp.length
+                }
+            };
             let sqrt_n: Vec<f64> = sel.iter().map(|r| (r.n as f64).sqrt()).collect();
             let ln_n: Vec<f64> = sel.iter().map(|r| (r.n as f64).ln()).collect();
             let l: Vec<f64> = sel.iter().map(|r| len(r)).collect();
@@ -297,9 +326,19 @@ impl Quartiles {
         let q = |f: f64| {
             let x = f * (sorted.len() - 1) as f64;
             let (i, t) = (x.floor() as usize, x - x.floor());
-            if i + 1 < sorted.len() { sorted[i] * (1.0 - t) + sorted[i + 1] * t } else { sorted[i] }
+            if i + 1 < sorted.len() {
+                sorted[i] * (1.0 - t) + sorted[i + 1] * t
+            } else {
+                sorted[i]
+            }
         };
-        Quartiles { min: sorted[0], q1: q(0.25), median: q(0.5), q3: q(0.75), max: sorted[sorted.len() - 1] }
+        Quartiles {
+            min: sorted[0],
+            q1: q(0.25),
+            median: q(0.5),
+            q3: q(0.75),
+            max: sorted[sorted.len() - 1],
+        }
     }
 }
 
@@ -383,7 +422,10 @@ mod tests {
     #[test]
     fn quartiles_of_a_small_sample() {
         let q = Quartiles::of(&[1.0, 2.0, 3.0, 4.0, 5.0]);
-        assert_eq!((q.min, q.q1, q.median, q.q3, q.max), (1.0, 2.0, 3.0, 4.0, 5.0));
+        assert_eq!(
+            (q.min, q.q1, q.median, q.q3, q.max),
+            (1.0, 2.0, 3.0, 4.0, 5.0)
+        );
     }
 
     #[test]
