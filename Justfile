@@ -2,7 +2,7 @@
 
 # Run every stage (full profile by default): `just reproduce quick` for the quick one.
 reproduce profile="full":
-    cargo run --release --locked -p turret-cli --bin turret -- reproduce --profile {{profile}}
+    cargo run --locked -p turret-cli --bin turret -- reproduce --profile {{profile}}
 
 # The whole test suite, as CI runs it.
 test:
@@ -10,19 +10,19 @@ test:
 
 # Rerun one stage: `just stage one-drone` (add `quick` for the quick profile).
 stage name profile="full":
-    cargo run --release --locked -p turret-cli --bin turret -- stage {{name}} --profile {{profile}}
+    cargo run --locked -p turret-cli --bin turret -- stage {{name}} --profile {{profile}}
 
 # Open a stage's recording in the rerun viewer (pip install rerun-sdk==0.36.3).
 view name:
-    cargo run --release --locked -p turret-cli --bin turret -- view {{name}}
+    cargo run --locked -p turret-cli --bin turret -- view {{name}}
 
 # Print the claim ledger; fails on an undocumented deviation.
 check:
-    cargo run --release --locked -p turret-cli --bin turret -- check
+    cargo run --locked -p turret-cli --bin turret -- check
 
 # Re-render results/REPORT.md from paper/*.md and the existing results.
 report:
-    cargo run --release --locked -p turret-cli --bin turret -- report
+    cargo run --locked -p turret-cli --bin turret -- report
 
 # Criterion benchmarks of the math crates.
 bench:
