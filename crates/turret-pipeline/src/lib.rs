@@ -23,6 +23,8 @@ pub mod runner;
 pub mod stage;
 pub mod stages;
 pub mod tables;
+#[cfg(test)]
+pub(crate) mod testing;
 pub mod validate;
 
 /// What a stage module needs, in one import.

@@ -1,42 +1,17 @@
 //! The stage end to end on the quick profile of the real TOML, and its
 //! parameter validation.
 
-use std::path::PathBuf;
-
-use indicatif::{MultiProgress, ProgressDrawTarget};
-
 use super::*;
-use crate::config::{Profile, StageConfig};
-use crate::stage::DynStage;
-
-fn toml_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../pipelines/one-drone.toml")
-}
+use crate::testing::{quick_params as quick, run_quick};
 
 fn quick_params() -> Params {
-    let cfg = StageConfig::load(&toml_path()).expect("pipelines/one-drone.toml loads");
-    let merged = toml::Value::Table(cfg.params_for(Profile::Quick));
-    merged.try_into().expect("quick params deserialise")
+    quick::<OneDrone>()
 }
 
 #[test]
 fn one_drone_stage_runs_on_quick_profile() {
-    let cfg = StageConfig::load(&toml_path()).unwrap();
-    let prepared = OneDrone
-        .prepare(cfg, Profile::Quick)
-        .expect("params validate");
-    let dir = tempfile::tempdir().unwrap();
-    let multi = MultiProgress::with_draw_target(ProgressDrawTarget::hidden());
-    let mut ctx = StageContext::new(
-        OneDrone::NAME,
-        OneDrone::TITLE,
-        Profile::Quick,
-        1,
-        dir.path().to_path_buf(),
-        multi,
-    );
-    prepared.run(&mut ctx).expect("stage runs");
-    let (reports, files) = ctx.finish().unwrap();
+    let run = run_quick::<OneDrone>();
+    let (reports, files, dir) = (&run.reports, &run.files, &run.dir);
     let Some(Reproduced::Value(g)) = reports.get("gamma-max") else {
         panic!("gamma-max not reported: {reports:?}")
     };
@@ -80,9 +55,9 @@ fn one_drone_rejects_bad_params_naming_the_field() {
 
 #[test]
 fn one_drone_rejects_unknown_fields() {
-    let mut t = StageConfig::load(&toml_path())
+    let mut t = crate::config::StageConfig::load(&crate::testing::stage_file::<OneDrone>())
         .unwrap()
-        .params_for(Profile::Quick);
+        .params_for(crate::config::Profile::Quick);
     t.insert("speed".into(), toml::Value::Float(1.0));
     let r: Result<Params, _> = toml::Value::Table(t).try_into();
     assert!(r.unwrap_err().to_string().contains("speed"));

@@ -1,42 +1,17 @@
 //! The stage end to end on the quick profile of the real TOML, and its
 //! parameter validation.
 
-use std::path::PathBuf;
-
-use indicatif::{MultiProgress, ProgressDrawTarget};
-
 use super::*;
-use crate::config::{Profile, StageConfig};
-use crate::stage::DynStage;
-
-fn toml_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../pipelines/safety-regions-3d.toml")
-}
+use crate::testing::{quick_params as quick, run_quick};
 
 fn quick_params() -> Params {
-    let cfg = StageConfig::load(&toml_path()).expect("pipelines/safety-regions-3d.toml loads");
-    let merged = toml::Value::Table(cfg.params_for(Profile::Quick));
-    merged.try_into().expect("quick params deserialise")
+    quick::<SafetyRegions3d>()
 }
 
 #[test]
 fn safety_regions_3d_stage_runs_on_quick_profile() {
-    let cfg = StageConfig::load(&toml_path()).unwrap();
-    let prepared = SafetyRegions3d
-        .prepare(cfg, Profile::Quick)
-        .expect("params validate");
-    let dir = tempfile::tempdir().unwrap();
-    let multi = MultiProgress::with_draw_target(ProgressDrawTarget::hidden());
-    let mut ctx = StageContext::new(
-        SafetyRegions3d::NAME,
-        SafetyRegions3d::TITLE,
-        Profile::Quick,
-        1,
-        dir.path().to_path_buf(),
-        multi,
-    );
-    prepared.run(&mut ctx).expect("stage runs");
-    let (reports, files) = ctx.finish().unwrap();
+    let run = run_quick::<SafetyRegions3d>();
+    let (reports, files, dir) = (&run.reports, &run.files, &run.dir);
     let Some(Reproduced::Value(r)) = reports.get("safety-radius-ciws") else {
         panic!("radius not reported: {reports:?}")
     };

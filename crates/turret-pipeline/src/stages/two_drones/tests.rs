@@ -1,17 +1,7 @@
 use super::*;
 
 fn quick_params() -> Params {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../pipelines/two-drones.toml"
-    ))
-    .unwrap();
-    let doc: toml::Table = toml::from_str(&text).unwrap();
-    let mut params = doc["params"].as_table().unwrap().clone();
-    for (k, v) in doc["profiles"]["quick"].as_table().unwrap() {
-        params.insert(k.clone(), v.clone());
-    }
-    toml::Value::Table(params).try_into().unwrap()
+    crate::testing::quick_params::<TwoDrones>()
 }
 
 #[test]
