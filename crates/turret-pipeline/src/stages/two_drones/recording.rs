@@ -32,7 +32,45 @@ pub(super) fn record(
     es: &[Engagement],
     ctx: &mut StageContext,
 ) -> anyhow::Result<()> {
+    use rerun::blueprint::{Grid, Spatial2DView, Vertical};
+    // Fig. 5: the r_max curves on top, the four optimal engagements below.
+    let panels = es.iter().enumerate().map(|(k, e)| {
+        Spatial2DView::new(format!(
+            "Fig. 5{}: alpha1 = {:.2}, {}",
+            (b'A' + k as u8) as char,
+            e.alpha1,
+            e.family.name()
+        ))
+        .with_origin(format!("fig5_paths/p{k}_alpha1_{:.2}", e.alpha1))
+        .into()
+    });
+    ctx.blueprint(Vertical::new([
+        // (the same curves are also scalars on the `alpha1_mrad` timeline, under fig5_r_max/)
+        Spatial2DView::new("Fig. 5 (top): r_max / v against alpha1 (up = larger r)")
+            .with_origin("fig5_r_max_curves")
+            .into(),
+        Grid::new(panels).into(),
+    ]))?;
     let rec = ctx.recording()?;
+    // The curves as 2D strips too, so they show whatever timeline is active;
+    // rerun's 2D y axis points down, hence -r.
+    for (k, f) in Family::ALL.iter().enumerate() {
+        let strips: Vec<Vec<[f32; 2]>> = rows
+            .split(|r| !r.family[k].is_finite())
+            .filter(|run| run.len() > 1)
+            .map(|run| {
+                run.iter()
+                    .map(|r| [r.alpha1 as f32, -r.family[k] as f32])
+                    .collect()
+            })
+            .collect();
+        rec.log_static(
+            format!("fig5_r_max_curves/{}", f.name()),
+            &LineStrips2D::new(strips)
+                .with_colors([color(family_color(*f))])
+                .with_labels([f.name()]),
+        )?;
+    }
     for r in rows {
         rec.set_time_sequence("alpha1_mrad", (r.alpha1 * 1000.0).round() as i64);
         for (k, f) in Family::ALL.iter().enumerate() {
