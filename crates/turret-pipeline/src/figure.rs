@@ -57,6 +57,13 @@ pub fn render<F: Figure>(dir: &Path, name: &str, size: (u32, u32), fig: &F) -> a
     Ok(())
 }
 
+/// A chart with plain f64 axes, the kind every figure here draws on.
+pub type XyChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
 /// The house legend: boxed, translucent white, in the bundled font.
 pub fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,

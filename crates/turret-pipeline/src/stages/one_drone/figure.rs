@@ -111,14 +111,7 @@ impl Figure for SafetyRegions {
 impl SafetyRegions {
     fn draw_escape<DB: DrawingBackend>(
         &self,
-        chart: &mut ChartContext<
-            '_,
-            DB,
-            Cartesian2d<
-                plotters::coord::types::RangedCoordf64,
-                plotters::coord::types::RangedCoordf64,
-            >,
-        >,
+        chart: &mut crate::figure::XyChart<'_, DB>,
     ) -> anyhow::Result<()>
     where
         DB::ErrorType: 'static,
@@ -178,14 +171,7 @@ impl SafetyRegions {
 
     fn label<DB: DrawingBackend>(
         &self,
-        chart: &mut ChartContext<
-            '_,
-            DB,
-            Cartesian2d<
-                plotters::coord::types::RangedCoordf64,
-                plotters::coord::types::RangedCoordf64,
-            >,
-        >,
+        chart: &mut crate::figure::XyChart<'_, DB>,
         at: Vector2<f64>,
         text: &str,
         col: RGBColor,
