@@ -258,7 +258,7 @@ mod tests {
     #[test]
     fn bad_params_name_their_field() {
         assert!(quick().validate().is_ok());
-        let cases: &[(&str, fn(&mut Params))] = &[
+        let cases: &[crate::validate::BrokenRule<Params>] = &[
             ("point_sets", |p| p.point_sets = vec![PointSet::Lloyd]),
             ("n_min", |p| p.n_min = 1),
             ("n_max", |p| p.n_max = 10),

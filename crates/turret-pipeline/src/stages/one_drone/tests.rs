@@ -38,7 +38,7 @@ fn one_drone_toml_params_validate() {
 #[test]
 fn one_drone_rejects_bad_params_naming_the_field() {
     let base = quick_params();
-    let cases: &[(&str, fn(&mut Params))] = &[
+    let cases: &[crate::validate::BrokenRule<Params>] = &[
         ("v", |p| p.v = -1.0),
         ("v", |p| p.v = f64::NAN),
         ("v", |p| p.v = f64::INFINITY),

@@ -52,7 +52,7 @@ fn safety_regions_3d_toml_params_validate() {
 #[test]
 fn safety_regions_3d_rejects_bad_params_naming_the_field() {
     let base = quick_params();
-    let cases: &[(&str, fn(&mut Params))] = &[
+    let cases: &[crate::validate::BrokenRule<Params>] = &[
         ("drone_speed_m_s", |p| p.drone_speed_m_s = -5.0),
         ("traverse_rate_deg_s", |p| p.traverse_rate_deg_s = f64::NAN),
         ("pan_rate_deg_s", |p| p.pan_rate_deg_s = 0.0),
