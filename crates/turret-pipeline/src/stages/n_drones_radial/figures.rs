@@ -16,15 +16,9 @@ pub fn draw(
     spacings: &[SpacingRow],
     lp: &[LpRow],
 ) -> anyhow::Result<()> {
-    let mc = MonteCarloFigure {
-        trials: trials.to_vec(),
-        summary: summary.to_vec(),
-    };
+    let mc = MonteCarloFigure { trials, summary };
     ctx.figure("fig-monte-carlo", (1000, 900), &mc)?;
-    let sp = SpacingFigure {
-        rows: spacings.to_vec(),
-        lp: lp.to_vec(),
-    };
+    let sp = SpacingFigure { rows: spacings, lp };
     ctx.figure("fig-spacing-paths", (1100, 800), &sp)?;
     Ok(())
 }
@@ -39,12 +33,12 @@ pub fn n_colour(n: usize, n_max: usize) -> HSLColor {
     HSLColor(0.66 * (1.0 - t), 0.85, 0.45)
 }
 
-struct MonteCarloFigure {
-    trials: Vec<Trial>,
-    summary: Vec<Summary>,
+struct MonteCarloFigure<'a> {
+    trials: &'a [Trial],
+    summary: &'a [Summary],
 }
 
-impl Figure for MonteCarloFigure {
+impl Figure for MonteCarloFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
     where
         DB::ErrorType: 'static,
@@ -92,7 +86,7 @@ impl Figure for MonteCarloFigure {
             }))
             .map_err(plot_err)?;
         let labelled = [1, 2, 5, 10, 15, 20];
-        for s in &self.summary {
+        for s in self.summary {
             let c = n_colour(s.n, n_max);
             let outline: Vec<(f64, f64)> = s
                 .ellipse
@@ -114,12 +108,12 @@ impl Figure for MonteCarloFigure {
     }
 }
 
-struct SpacingFigure {
-    rows: Vec<SpacingRow>,
-    lp: Vec<LpRow>,
+struct SpacingFigure<'a> {
+    rows: &'a [SpacingRow],
+    lp: &'a [LpRow],
 }
 
-impl SpacingFigure {
+impl SpacingFigure<'_> {
     fn series(&self, spacing: &str, turret: &str, formula: bool) -> Vec<(f64, f64)> {
         self.rows
             .iter()
@@ -138,7 +132,7 @@ impl SpacingFigure {
     }
 }
 
-impl Figure for SpacingFigure {
+impl Figure for SpacingFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
     where
         DB::ErrorType: 'static,
