@@ -2,13 +2,37 @@
 //!
 //! The pipeline stage maps its TOML params onto this; the simulator itself
 //! never does I/O. Defaults are the values argued for in `paper/attack-sim.md`.
+//!
+//! This module depends on no other module of the crate: the choice enums
+//! ([`KillRule`], [`TargetRule`]) are plain data and live here, and `turret`
+//! re-exports them. Keeping the configuration at the bottom of the module
+//! graph is what keeps `config`, `turret` and `drone` free of import cycles.
 
 use std::f64::consts::PI;
 
-use crate::turret::{KillRule, TargetRule};
-
 /// Gravitational acceleration, m/s^2.
 pub const GRAVITY: f64 = 9.81;
+
+/// When a drone counts as hit by the gun.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum KillRule {
+    /// The angle between the aim line and the drone's direction is below
+    /// `tolerance` (rad). The paper's instant-kill model.
+    Angular { tolerance: f64 },
+    /// The drone is in front of the gun and within `radius` (m) of the aim line.
+    MissDistance { radius: f64 },
+}
+
+/// How the turret picks its next target among live drones.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TargetRule {
+    /// Least time to slew onto it, both axes moving at once (the paper's rule).
+    PanTiltTime,
+    /// Least angle between the aim and the drone's direction.
+    Geodesic,
+    /// Closest drone to the turret.
+    Range,
+}
 
 /// Quadrotor point-mass parameters.
 #[derive(Debug, Clone, PartialEq)]

@@ -10,6 +10,7 @@
 
 use nalgebra::Vector3;
 
+pub use crate::angles::wrap_angle;
 use crate::config::{DroneConfig, GRAVITY};
 
 /// The kinematic state of one drone.
@@ -168,17 +169,6 @@ pub fn separation_force(
     force
 }
 
-/// Wraps an angle to (-pi, pi].
-pub fn wrap_angle(a: f64) -> f64 {
-    let two_pi = std::f64::consts::TAU;
-    let r = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
-    if r <= -std::f64::consts::PI {
-        r + two_pi
-    } else {
-        r
-    }
-}
-
 /// Rotates unit vector `from` toward unit vector `to` by at most `max_angle`.
 fn rotate_towards(from: &Vector3<f64>, to: &Vector3<f64>, max_angle: f64) -> Vector3<f64> {
     let angle = from.dot(to).clamp(-1.0, 1.0).acos();
@@ -311,17 +301,5 @@ mod tests {
             separation_force(0, &p, &[true, false, true], 2.0),
             Vector3::zeros()
         );
-    }
-
-    #[test]
-    fn wrap_angle_range() {
-        for a in [-10.0, -3.2, -1.0, 0.0, 3.2, 7.0, std::f64::consts::PI] {
-            let w = wrap_angle(a);
-            assert!(w > -std::f64::consts::PI - 1e-12 && w <= std::f64::consts::PI + 1e-12);
-            assert!(
-                ((a - w) / std::f64::consts::TAU).fract().abs() < 1e-9
-                    || ((a - w) / std::f64::consts::TAU).fract().abs() > 1.0 - 1e-9
-            );
-        }
     }
 }

@@ -16,6 +16,7 @@
 //! * [`engagement`]: the fixed-step loop, outcomes, events and frames.
 //! * [`search`]: the max-start-distance search and the parallel sweep.
 
+pub mod angles;
 pub mod config;
 pub mod drone;
 pub mod engagement;

@@ -4,29 +4,10 @@
 
 use nalgebra::Vector3;
 
+use crate::angles::wrap_angle;
+pub use crate::angles::{aim_vector, pan_tilt_of};
 use crate::config::TurretConfig;
-use crate::drone::wrap_angle;
-
-/// When a drone counts as hit by the gun.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum KillRule {
-    /// The angle between the aim line and the drone's direction is below
-    /// `tolerance` (rad). The paper's instant-kill model.
-    Angular { tolerance: f64 },
-    /// The drone is in front of the gun and within `radius` (m) of the aim line.
-    MissDistance { radius: f64 },
-}
-
-/// How the turret picks its next target among live drones.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TargetRule {
-    /// Least time to slew onto it, both axes moving at once (the paper's rule).
-    PanTiltTime,
-    /// Least angle between the aim and the drone's direction.
-    Geodesic,
-    /// Closest drone to the turret.
-    Range,
-}
+pub use crate::config::{KillRule, TargetRule};
 
 /// Pan and elevation of the gun, rad. Pan is unbounded (continuous rotation).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,16 +21,6 @@ impl TurretState {
     pub fn aim(&self) -> Vector3<f64> {
         aim_vector(self.pan, self.tilt)
     }
-}
-
-/// Unit vector for pan `pan` and elevation `tilt`.
-pub fn aim_vector(pan: f64, tilt: f64) -> Vector3<f64> {
-    Vector3::new(tilt.cos() * pan.cos(), tilt.cos() * pan.sin(), tilt.sin())
-}
-
-/// Pan and elevation of the direction to `p` (turret at the origin).
-pub fn pan_tilt_of(p: &Vector3<f64>) -> (f64, f64) {
-    (p.y.atan2(p.x), p.z.atan2(p.x.hypot(p.y)))
 }
 
 /// The turret with its limits.
