@@ -12,6 +12,7 @@ use nalgebra::Vector3;
 
 pub use crate::angles::wrap_angle;
 use crate::config::{DroneConfig, GRAVITY};
+use crate::prefilter;
 
 /// The kinematic state of one drone.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,7 +52,8 @@ pub struct Command {
     pub thrust: Vector3<f64>,
 }
 
-/// Drone parameters with the derived constants (weight, drag coefficients).
+/// Drone parameters with the derived constants (weight, drag coefficients,
+/// and the trigonometry of the tilt limit, computed once instead of per step).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DroneModel {
     pub config: DroneConfig,
@@ -61,17 +63,48 @@ pub struct DroneModel {
     pub drag_linear: f64,
     /// Quadratic drag coefficient, N s^2/m^2.
     pub drag_quadratic: f64,
+    tilt: TiltLimit,
+    weight_sq: f64,
+    max_thrust_sq: f64,
+}
+
+/// `tan`, `cos` and `sin` of the maximum tilt.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TiltLimit {
+    tan: f64,
+    cos: f64,
+    sin: f64,
+}
+
+/// The per-step constants of a fixed time step `dt`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeStep {
+    dt: f64,
+    /// Largest turn of the thrust axis in one step, rad.
+    max_turn: f64,
+    /// Cosine above which the axis reaches its command in one step.
+    cos_reachable: f64,
+    dt_over_mass: f64,
+    max_yaw_step: f64,
 }
 
 impl DroneModel {
     pub fn new(config: &DroneConfig) -> Self {
         let weight = config.mass * GRAVITY;
+        let max_thrust = config.thrust_to_weight * weight;
         let mut model = Self {
             config: config.clone(),
             weight,
-            max_thrust: config.thrust_to_weight * weight,
+            max_thrust,
             drag_linear: 0.0,
             drag_quadratic: 0.0,
+            tilt: TiltLimit {
+                tan: config.max_tilt.tan(),
+                cos: config.max_tilt.cos(),
+                sin: config.max_tilt.sin(),
+            },
+            weight_sq: weight * weight,
+            max_thrust_sq: max_thrust.powi(2),
         };
         // Drag is chosen so that the largest level net force balances it
         // exactly at the stated top speed.
@@ -82,6 +115,18 @@ impl DroneModel {
         model
     }
 
+    /// The constants of stepping this drone at a fixed `dt`.
+    pub fn time_step(&self, dt: f64) -> TimeStep {
+        let max_turn = self.config.max_tilt_rate * dt;
+        TimeStep {
+            dt,
+            max_turn,
+            cos_reachable: prefilter::cos_certainly_at_most(max_turn),
+            dt_over_mass: dt / self.config.mass,
+            max_yaw_step: self.config.max_yaw_rate * dt,
+        }
+    }
+
     /// Largest `s >= 0` such that `s * dir` is a feasible net force: the thrust
     /// `s * dir + W z` stays within `max_thrust` and within `max_tilt` of vertical.
     pub fn max_net_force(&self, dir: &Vector3<f64>) -> f64 {
@@ -89,10 +134,10 @@ impl DroneModel {
         let nz = dir.z;
         let nh = (dir.x * dir.x + dir.y * dir.y).sqrt();
         // |s n + W z|^2 <= T_max^2, a quadratic in s with roots of opposite sign.
-        let disc = (w * nz).powi(2) - w * w + self.max_thrust.powi(2);
+        let disc = (w * nz).powi(2) - self.weight_sq + self.max_thrust_sq;
         let by_thrust = -w * nz + disc.max(0.0).sqrt();
         // s nh <= tan(max_tilt) (s nz + W): binding only when the left side grows faster.
-        let tan_tilt = self.config.max_tilt.tan();
+        let tan_tilt = self.tilt.tan;
         let slope = nh - tan_tilt * nz;
         let by_tilt = if slope > 1e-12 {
             tan_tilt * w / slope
@@ -121,30 +166,49 @@ impl DroneModel {
 
     /// Advances one drone by `dt` under `cmd` (semi-implicit Euler).
     pub fn step(&self, s: &mut DroneState, cmd: &Command, dt: f64) {
+        self.advance(s, cmd, &self.time_step(dt));
+    }
+
+    /// [`DroneModel::step`] with the per-step constants computed once.
+    pub fn advance(&self, s: &mut DroneState, cmd: &Command, k: &TimeStep) {
         let axis_cmd = cmd.thrust.try_normalize(1e-12).unwrap_or_else(Vector3::z);
-        s.thrust_axis = rotate_towards(&s.thrust_axis, &axis_cmd, self.config.max_tilt_rate * dt);
-        s.thrust_axis = clamp_tilt(&s.thrust_axis, self.config.max_tilt);
+        s.thrust_axis = rotate_towards(&s.thrust_axis, &axis_cmd, k);
+        s.thrust_axis = self.clamp_tilt(&s.thrust_axis);
         // While the attitude lags its command, thrust only the desired thrust's
         // component along the actual axis (standard quadrotor practice), so a
         // turn does not make the drone climb.
         s.thrust = cmd.thrust.dot(&s.thrust_axis).clamp(0.0, self.max_thrust);
         let force = s.thrust_axis * s.thrust - Vector3::z() * self.weight + self.drag(&s.velocity);
-        s.velocity += force * (dt / self.config.mass);
-        s.position += s.velocity * dt;
-        s.yaw = self.next_yaw(s, dt);
+        s.velocity += force * k.dt_over_mass;
+        s.position += s.velocity * k.dt;
+        s.yaw = next_yaw(s, k.max_yaw_step);
     }
 
-    /// The nose turns toward the horizontal velocity at the bounded yaw rate
-    /// (the dynamics are yaw-symmetric, so this only matters for the pose).
-    fn next_yaw(&self, s: &DroneState, dt: f64) -> f64 {
-        let (vx, vy) = (s.velocity.x, s.velocity.y);
-        if vx.hypot(vy) < 0.5 {
-            return s.yaw;
+    /// Pulls a unit axis back onto the cone of half-angle `max_tilt` around +z.
+    fn clamp_tilt(&self, axis: &Vector3<f64>) -> Vector3<f64> {
+        if axis.z >= self.tilt.cos {
+            return *axis;
         }
-        let error = wrap_angle(vy.atan2(vx) - s.yaw);
-        let max_step = self.config.max_yaw_rate * dt;
-        wrap_angle(s.yaw + error.clamp(-max_step, max_step))
+        let horizontal = Vector3::new(axis.x, axis.y, 0.0)
+            .try_normalize(1e-12)
+            .unwrap_or_else(Vector3::x);
+        horizontal * self.tilt.sin + Vector3::z() * self.tilt.cos
     }
+}
+
+/// The nose turns toward the horizontal velocity at the bounded yaw rate
+/// (the dynamics are yaw-symmetric, so this only matters for the pose).
+fn next_yaw(s: &DroneState, max_step: f64) -> f64 {
+    let (vx, vy) = (s.velocity.x, s.velocity.y);
+    let slow = match prefilter::longer_than(vx * vx + vy * vy, 0.5) {
+        Some(longer) => !longer,
+        None => vx.hypot(vy) < 0.5,
+    };
+    if slow {
+        return s.yaw;
+    }
+    let error = wrap_angle(vy.atan2(vx) - s.yaw);
+    wrap_angle(s.yaw + error.clamp(-max_step, max_step))
 }
 
 /// Drone-drone repulsion on drone `i`: away from each neighbour within
@@ -155,12 +219,28 @@ pub fn separation_force(
     alive: &[bool],
     radius: f64,
 ) -> Vector3<f64> {
+    let live = (0..positions.len()).filter(|&j| alive[j]);
+    separation_among(i, positions, live, radius)
+}
+
+/// [`separation_force`] over the neighbours `others` (ascending indices into
+/// `positions`; `i` itself is skipped). Neighbours are added in index order,
+/// so the sum is the same whichever of them are listed beyond the radius.
+pub fn separation_among(
+    i: usize,
+    positions: &[Vector3<f64>],
+    others: impl IntoIterator<Item = usize>,
+    radius: f64,
+) -> Vector3<f64> {
     let mut force = Vector3::zeros();
-    for (j, other) in positions.iter().enumerate() {
-        if j == i || !alive[j] {
+    for j in others {
+        if j == i {
             continue;
         }
-        let away = positions[i] - other;
+        let away = positions[i] - positions[j];
+        if prefilter::longer_than(away.norm_squared(), radius) == Some(true) {
+            continue;
+        }
         let dist = away.norm();
         if dist < radius && dist > 1e-9 {
             force += away * ((1.0 - dist / radius) / dist);
@@ -169,9 +249,15 @@ pub fn separation_force(
     force
 }
 
-/// Rotates unit vector `from` toward unit vector `to` by at most `max_angle`.
-fn rotate_towards(from: &Vector3<f64>, to: &Vector3<f64>, max_angle: f64) -> Vector3<f64> {
-    let angle = from.dot(to).clamp(-1.0, 1.0).acos();
+/// Rotates unit vector `from` toward unit vector `to` by at most `k.max_turn`.
+fn rotate_towards(from: &Vector3<f64>, to: &Vector3<f64>, k: &TimeStep) -> Vector3<f64> {
+    let cos = from.dot(to);
+    // Within reach (the common case in steady flight): no acos needed.
+    if cos >= k.cos_reachable {
+        return *to;
+    }
+    let angle = cos.clamp(-1.0, 1.0).acos();
+    let max_angle = k.max_turn;
     if angle <= max_angle || angle < 1e-12 {
         return *to;
     }
@@ -179,17 +265,6 @@ fn rotate_towards(from: &Vector3<f64>, to: &Vector3<f64>, max_angle: f64) -> Vec
     let t = max_angle / angle;
     let sin = angle.sin();
     ((from * ((1.0 - t) * angle).sin() + to * (t * angle).sin()) / sin).normalize()
-}
-
-/// Pulls a unit axis back onto the cone of half-angle `max_tilt` around +z.
-fn clamp_tilt(axis: &Vector3<f64>, max_tilt: f64) -> Vector3<f64> {
-    if axis.z >= max_tilt.cos() {
-        return *axis;
-    }
-    let horizontal = Vector3::new(axis.x, axis.y, 0.0)
-        .try_normalize(1e-12)
-        .unwrap_or_else(Vector3::x);
-    horizontal * max_tilt.sin() + Vector3::z() * max_tilt.cos()
 }
 
 #[cfg(test)]

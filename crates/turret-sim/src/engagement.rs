@@ -6,11 +6,12 @@
 use nalgebra::Vector3;
 
 use crate::config::SimConfig;
-use crate::drone::{DroneModel, DroneState, separation_force};
+use crate::drone::{Command, DroneModel, DroneState, TimeStep, separation_among};
 use crate::formation::{Formation, start_positions};
-use crate::repulsion::{desired_net_force, gun_repulsion};
+use crate::prefilter;
+use crate::repulsion::{GunRepulsion, desired_net_force};
 use crate::strategy::{Phase, Strategy, goal_direction, phase};
-use crate::turret::{Turret, TurretState};
+use crate::turret::{Sweep, Turret, TurretState};
 
 /// What is simulated: formation, strategy, repulsion weight and start distance.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -98,7 +99,9 @@ pub struct Engagement<'a> {
     cfg: &'a SimConfig,
     setup: Setup,
     model: DroneModel,
+    time_step: TimeStep,
     turret: Turret,
+    repulsion: GunRepulsion,
     safety_radius: f64,
     horizon: f64,
     pub time: f64,
@@ -111,6 +114,51 @@ pub struct Engagement<'a> {
     pan_travel: f64,
     drone_steps: u64,
     events: Vec<Event>,
+    scratch: Scratch,
+}
+
+/// Buffers reused from step to step, so that stepping allocates nothing.
+struct Scratch {
+    /// Indices of the live drones, ascending (the order every loop keeps).
+    live: Vec<usize>,
+    /// Drone positions at the start of the step.
+    before: Vec<Vector3<f64>>,
+    /// Drone positions after the move (for target selection).
+    after: Vec<Vector3<f64>>,
+    /// Desired net force and motor command of each live drone (by live rank).
+    desired: Vec<Vector3<f64>>,
+    commands: Vec<Command>,
+    /// The turret state whose barrel direction is `gun`.
+    gun_of: TurretState,
+    gun: Vector3<f64>,
+    sweep: Sweep,
+}
+
+impl Scratch {
+    fn new(n: usize, turret: &TurretState) -> Self {
+        Self {
+            live: (0..n).collect(),
+            before: Vec::with_capacity(n),
+            after: Vec::with_capacity(n),
+            desired: Vec::with_capacity(n),
+            commands: Vec::with_capacity(n),
+            gun_of: *turret,
+            gun: turret.aim(),
+            sweep: Sweep::default(),
+        }
+    }
+
+    /// The barrel direction of `s`, recomputed only when the state changed
+    /// (compared bit for bit, so a sign of zero is never mixed up).
+    fn gun(&mut self, s: &TurretState) -> Vector3<f64> {
+        let same = s.pan.to_bits() == self.gun_of.pan.to_bits()
+            && s.tilt.to_bits() == self.gun_of.tilt.to_bits();
+        if !same {
+            self.gun_of = *s;
+            self.gun = s.aim();
+        }
+        self.gun
+    }
 }
 
 impl<'a> Engagement<'a> {
@@ -130,15 +178,19 @@ impl<'a> Engagement<'a> {
         let model = DroneModel::new(&cfg.drone);
         let turret = Turret::new(&cfg.turret);
         let e = &cfg.engagement;
+        let turret_state = turret.initial_state();
         Self {
             cfg,
             setup,
+            time_step: model.time_step(e.dt),
+            repulsion: GunRepulsion::new(cfg.repulsion.cone),
             safety_radius: cfg.safety_radius(),
             horizon: e.horizon_min + e.horizon_transits * setup.distance / cfg.drone.top_speed,
             time: 0.0,
-            turret_state: turret.initial_state(),
+            turret_state,
             target: None,
             alive: vec![true; drones.len()],
+            scratch: Scratch::new(drones.len(), &turret_state),
             drones,
             model,
             turret,
@@ -180,49 +232,83 @@ impl<'a> Engagement<'a> {
     pub fn step(&mut self) -> Option<Outcome> {
         let dt = self.cfg.engagement.dt;
         self.time += dt;
-        let before: Vec<Vector3<f64>> = self.drones.iter().map(|d| d.position).collect();
-        self.move_drones(&before, dt);
-        if let Some(hit) = self.first_hit() {
-            return Some(hit);
+        self.sync_live();
+        let mut before = std::mem::take(&mut self.scratch.before);
+        before.clear();
+        before.extend(self.drones.iter().map(|d| d.position));
+        self.move_drones(&before);
+        let outcome = self.first_hit().or_else(|| {
+            let turret_before = self.turret_state;
+            self.aim_turret(dt);
+            self.shoot(&turret_before, &before);
+            if self.scratch.live.is_empty() {
+                return Some(Outcome::AllKilled);
+            }
+            (self.time >= self.horizon - 1e-9).then_some(Outcome::Timeout)
+        });
+        self.scratch.before = before;
+        outcome
+    }
+
+    /// Rebuilds the live list if `alive` was changed from outside.
+    fn sync_live(&mut self) {
+        let live = &self.scratch.live;
+        let count = self.alive.iter().filter(|&&a| a).count();
+        if count != live.len() || live.iter().any(|&i| !self.alive[i]) {
+            let alive = &self.alive;
+            self.scratch.live = (0..alive.len()).filter(|&i| alive[i]).collect();
         }
-        let turret_before = self.turret_state;
-        self.aim_turret(dt);
-        self.shoot(&turret_before, &before);
-        if self.alive.iter().all(|a| !a) {
-            return Some(Outcome::AllKilled);
-        }
-        (self.time >= self.horizon - 1e-9).then_some(Outcome::Timeout)
     }
 
     /// Each live drone steers by its goal, the gun repulsion and its neighbours.
-    fn move_drones(&mut self, before: &[Vector3<f64>], dt: f64) {
-        let gun = self.turret_state.aim();
+    ///
+    /// The work is done stage by stage over all live drones (desired force,
+    /// then motor command, then integration) rather than drone by drone: the
+    /// drones are independent within a stage, so the processor overlaps the
+    /// latencies of their square roots and divisions. Each drone still sees
+    /// exactly the same operations in the same order.
+    fn move_drones(&mut self, before: &[Vector3<f64>]) {
+        let gun = self.scratch.gun(&self.turret_state);
         let (cfg, setup) = (self.cfg, self.setup);
-        for (i, &p) in before.iter().enumerate() {
-            if !self.alive[i] {
-                continue;
-            }
+        let radius = cfg.drone.separation_radius;
+        let Scratch {
+            live,
+            desired,
+            commands,
+            ..
+        } = &mut self.scratch;
+        desired.clear();
+        desired.extend(live.iter().map(|&i| {
+            let p = before[i];
             let to_goal =
                 goal_direction(setup.strategy, &p, &gun, &cfg.indirect, self.safety_radius);
-            let repel = gun_repulsion(&gun, &p, cfg.repulsion.cone);
-            let neighbours = separation_force(i, before, &self.alive, cfg.drone.separation_radius);
-            let desired = desired_net_force(&to_goal, &repel, setup.xi)
-                + neighbours * cfg.drone.separation_weight;
+            let repel = self.repulsion.force(&gun, &p);
+            let neighbours = separation_among(i, before, live.iter().copied(), radius);
+            desired_net_force(&to_goal, &repel, setup.xi) + neighbours * cfg.drone.separation_weight
+        }));
+        commands.clear();
+        commands.extend(desired.iter().map(|d| {
             let effort = if cfg.repulsion.full_effort {
                 1.0
             } else {
-                desired.norm().min(1.0)
+                d.norm().min(1.0)
             };
-            let cmd = self.model.command(&desired, effort);
-            self.model.step(&mut self.drones[i], &cmd, dt);
-            self.drone_steps += 1;
+            self.model.command(d, effort)
+        }));
+        for (&i, cmd) in live.iter().zip(commands.iter()) {
+            self.model
+                .advance(&mut self.drones[i], cmd, &self.time_step);
         }
+        self.drone_steps += live.len() as u64;
     }
 
     fn first_hit(&mut self) -> Option<Outcome> {
         let r = self.cfg.engagement.hit_radius;
-        let drone = (0..self.drones.len())
-            .find(|&i| self.alive[i] && self.drones[i].position.norm() <= r)?;
+        let drones = &self.drones;
+        let drone = self.scratch.live.iter().copied().find(|&i| {
+            let p = &drones[i].position;
+            prefilter::longer_than(p.norm_squared(), r).map_or_else(|| p.norm() <= r, |l| !l)
+        })?;
         self.events.push(Event {
             time: self.time,
             drone,
@@ -234,24 +320,23 @@ impl<'a> Engagement<'a> {
 
     /// Keeps (or re-picks) a target and slews toward where it is now.
     fn aim_turret(&mut self, dt: f64) {
-        let positions: Vec<Vector3<f64>> = self.drones.iter().map(|d| d.position).collect();
         let keep =
             self.target.is_some_and(|t| self.alive[t]) && !self.cfg.turret.retarget_every_step;
         if !keep {
+            let after = &mut self.scratch.after;
+            after.clear();
+            after.extend(self.drones.iter().map(|d| d.position));
             self.target = self
                 .turret
-                .select_target(&self.turret_state, &positions, &self.alive);
+                .select_target(&self.turret_state, after, &self.alive);
         }
         if let Some(t) = self.target {
             let next = self
                 .turret
-                .slew_towards(&self.turret_state, &positions[t], dt);
-            self.aim_path += self
-                .turret_state
-                .aim()
-                .dot(&next.aim())
-                .clamp(-1.0, 1.0)
-                .acos();
+                .slew_towards(&self.turret_state, &self.drones[t].position, dt);
+            let gun = self.scratch.gun(&self.turret_state);
+            let next_gun = self.scratch.gun(&next);
+            self.aim_path += gun.dot(&next_gun).clamp(-1.0, 1.0).acos();
             self.pan_travel += (next.pan - self.turret_state.pan).abs();
             self.turret_state = next;
         }
@@ -259,22 +344,25 @@ impl<'a> Engagement<'a> {
 
     /// Every live drone the barrel passed over this step is destroyed.
     fn shoot(&mut self, turret_before: &TurretState, before: &[Vector3<f64>]) {
-        for (i, p0) in before.iter().enumerate() {
+        let sweep = &mut self.scratch.sweep;
+        sweep.start(turret_before, &self.turret_state);
+        let mut k = 0;
+        while k < self.scratch.live.len() {
+            let i = self.scratch.live[k];
             let p = self.drones[i].position;
-            if self.alive[i]
-                && self
-                    .turret
-                    .sweeps_over(turret_before, &self.turret_state, p0, &p)
-            {
-                self.alive[i] = false;
-                self.kills += 1;
-                self.events.push(Event {
-                    time: self.time,
-                    drone: i,
-                    kind: EventKind::Kill,
-                    position: p,
-                });
+            if !self.scratch.sweep.passes_over(&self.turret, &before[i], &p) {
+                k += 1;
+                continue;
             }
+            self.scratch.live.remove(k);
+            self.alive[i] = false;
+            self.kills += 1;
+            self.events.push(Event {
+                time: self.time,
+                drone: i,
+                kind: EventKind::Kill,
+                position: p,
+            });
         }
     }
 

@@ -21,6 +21,7 @@ pub mod config;
 pub mod drone;
 pub mod engagement;
 pub mod formation;
+pub mod prefilter;
 pub mod repulsion;
 pub mod search;
 pub mod strategy;

@@ -9,20 +9,49 @@
 
 use nalgebra::Vector3;
 
+use crate::prefilter;
+
 /// Gun-line repulsion `F_r` on a drone at `p` (turret at the origin) when the
 /// gun points along unit `gun`.
 pub fn gun_repulsion(gun: &Vector3<f64>, p: &Vector3<f64>, cone: f64) -> Vector3<f64> {
-    let Some(bearing) = p.try_normalize(1e-12) else {
-        return Vector3::zeros();
-    };
-    let psi = gun.dot(&bearing).clamp(-1.0, 1.0).acos();
-    if psi >= cone {
-        return Vector3::zeros();
+    GunRepulsion::new(cone).force(gun, p)
+}
+
+/// The repulsion of one cone, with the cosine that rules out most drones
+/// without an `acos` computed once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GunRepulsion {
+    cone: f64,
+    /// Below this cosine of the angle to the gun a drone is certainly outside.
+    cos_outside: f64,
+}
+
+impl GunRepulsion {
+    pub fn new(cone: f64) -> Self {
+        Self {
+            cone,
+            cos_outside: prefilter::cos_certainly_at_least(cone),
+        }
     }
-    // On the aim line itself the sideways direction is undefined.
-    match gun.cross(&bearing).cross(&bearing).try_normalize(1e-12) {
-        Some(dir) => dir * (1.0 - psi / cone),
-        None => Vector3::zeros(),
+
+    /// [`gun_repulsion`] for this cone.
+    pub fn force(&self, gun: &Vector3<f64>, p: &Vector3<f64>) -> Vector3<f64> {
+        let Some(bearing) = p.try_normalize(1e-12) else {
+            return Vector3::zeros();
+        };
+        let cos = gun.dot(&bearing);
+        if cos <= self.cos_outside {
+            return Vector3::zeros();
+        }
+        let psi = cos.clamp(-1.0, 1.0).acos();
+        if psi >= self.cone {
+            return Vector3::zeros();
+        }
+        // On the aim line itself the sideways direction is undefined.
+        match gun.cross(&bearing).cross(&bearing).try_normalize(1e-12) {
+            Some(dir) => dir * (1.0 - psi / self.cone),
+            None => Vector3::zeros(),
+        }
     }
 }
 

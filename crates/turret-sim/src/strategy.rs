@@ -11,6 +11,7 @@
 use nalgebra::Vector3;
 
 use crate::config::IndirectConfig;
+use crate::prefilter;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Strategy {
@@ -50,12 +51,15 @@ pub fn phase(
 ) -> Phase {
     match strategy {
         Strategy::Direct => Phase::Dive,
-        Strategy::Indirect if p.x.hypot(p.y) > cfg.entry_fraction * safety_radius => {
-            Phase::Approach
-        }
+        Strategy::Indirect if outside(p, cfg.entry_fraction * safety_radius) => Phase::Approach,
         Strategy::Indirect if p.z > cfg.dive_height => Phase::Spiral,
         Strategy::Indirect => Phase::Dive,
     }
+}
+
+/// `hypot(p.x, p.y) > radius`: farther from the pan axis than `radius`.
+fn outside(p: &Vector3<f64>, radius: f64) -> bool {
+    prefilter::longer_than(p.x * p.x + p.y * p.y, radius).unwrap_or_else(|| p.x.hypot(p.y) > radius)
 }
 
 /// The goal point of a drone at `p` on `phase`, the gun pointing along unit `gun`.

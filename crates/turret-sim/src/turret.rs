@@ -8,6 +8,7 @@ use crate::angles::wrap_angle;
 pub use crate::angles::{aim_vector, pan_tilt_of};
 use crate::config::TurretConfig;
 pub use crate::config::{KillRule, TargetRule};
+use crate::prefilter;
 
 /// Pan and elevation of the gun, rad. Pan is unbounded (continuous rotation).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,12 +28,19 @@ impl TurretState {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Turret {
     pub config: TurretConfig,
+    /// Cosine of the angular kill tolerance (computed once, used per drone).
+    cos_tolerance: f64,
 }
 
 impl Turret {
     pub fn new(config: &TurretConfig) -> Self {
+        let cos_tolerance = match config.kill_rule {
+            KillRule::Angular { tolerance } => tolerance.cos(),
+            KillRule::MissDistance { .. } => f64::NAN,
+        };
         Self {
             config: config.clone(),
+            cos_tolerance,
         }
     }
 
@@ -104,11 +112,27 @@ impl Turret {
             return false;
         }
         match self.config.kill_rule {
-            KillRule::Angular { tolerance } => along >= p.norm() * tolerance.cos(),
+            KillRule::Angular { .. } => self.within_tolerance(along, p),
             KillRule::MissDistance { radius } => {
                 (p - aim * along).norm_squared() <= radius * radius
             }
         }
+    }
+
+    /// `along >= |p| cos(tolerance)` for `along > 0`, decided by squares
+    /// when that is certain and by the original expression otherwise.
+    fn within_tolerance(&self, along: f64, p: &Vector3<f64>) -> bool {
+        let c = self.cos_tolerance;
+        if c > 0.0 {
+            let (lhs, rhs) = (along * along, p.norm_squared() * (c * c));
+            if lhs < rhs * (1.0 - prefilter::MARGIN) {
+                return false;
+            }
+            if lhs > rhs * (1.0 + prefilter::MARGIN) {
+                return true;
+            }
+        }
+        along >= p.norm() * c
     }
 
     /// Whether the gun, moving from `s0` to `s1` while the drone moves from
@@ -121,20 +145,76 @@ impl Turret {
         p0: &Vector3<f64>,
         p1: &Vector3<f64>,
     ) -> bool {
-        let turned = (s1.pan - s0.pan).abs().max((s1.tilt - s0.tilt).abs());
+        let mut sweep = Sweep::default();
+        sweep.start(s0, s1);
+        sweep.passes_over(self, p0, p1)
+    }
+
+    /// How many sub-steps the kill test takes for a barrel that turned
+    /// `turned` (rad, the larger axis) toward a drone now at `p1`.
+    fn samples(&self, turned: f64, p1: &Vector3<f64>) -> usize {
         let width = match self.config.kill_rule {
             KillRule::Angular { tolerance } => tolerance,
             KillRule::MissDistance { radius } => radius / p1.norm().max(radius),
         };
-        let samples = ((turned / width).ceil() as usize).clamp(1, 64);
+        ((turned / width).ceil() as usize).clamp(1, 64)
+    }
+}
+
+/// The barrel's motion over one step for the kill test of every drone: the
+/// sub-sampled aim lines depend only on the turret, so they are computed once
+/// per step and sub-sample count and shared by all drones (the buffers are
+/// kept between steps, so stepping allocates nothing).
+#[derive(Debug, Clone, Default)]
+pub struct Sweep {
+    s0: Option<TurretState>,
+    s1: Option<TurretState>,
+    turned: f64,
+    /// `(samples, start)`: the aims for `samples` sub-steps are
+    /// `aims[start..=start + samples]`, for fractions 0, 1/samples, ..., 1.
+    spans: Vec<(usize, usize)>,
+    aims: Vec<Vector3<f64>>,
+}
+
+impl Sweep {
+    /// Begins the step in which the gun moves from `s0` to `s1`.
+    pub fn start(&mut self, s0: &TurretState, s1: &TurretState) {
+        self.s0 = Some(*s0);
+        self.s1 = Some(*s1);
+        self.turned = (s1.pan - s0.pan).abs().max((s1.tilt - s0.tilt).abs());
+        self.spans.clear();
+        self.aims.clear();
+    }
+
+    /// [`Turret::sweeps_over`] for this step's barrel motion.
+    pub fn passes_over(&mut self, turret: &Turret, p0: &Vector3<f64>, p1: &Vector3<f64>) -> bool {
+        let samples = turret.samples(self.turned, p1);
+        let start = self.span(samples);
         (0..=samples).rev().any(|k| {
             let f = k as f64 / samples as f64;
-            let aim = aim_vector(
+            turret.on_aim_line(&self.aims[start + k], &(p0 + (p1 - p0) * f))
+        })
+    }
+
+    /// Where the aims for `samples` sub-steps start, computing them if new.
+    fn span(&mut self, samples: usize) -> usize {
+        if let Some(&(_, start)) = self.spans.iter().find(|(n, _)| *n == samples) {
+            return start;
+        }
+        let (s0, s1) = (
+            self.s0.expect("Sweep::start before use"),
+            self.s1.expect("Sweep::start before use"),
+        );
+        let start = self.aims.len();
+        for k in 0..=samples {
+            let f = k as f64 / samples as f64;
+            self.aims.push(aim_vector(
                 s0.pan + (s1.pan - s0.pan) * f,
                 s0.tilt + (s1.tilt - s0.tilt) * f,
-            );
-            self.on_aim_line(&aim, &(p0 + (p1 - p0) * f))
-        })
+            ));
+        }
+        self.spans.push((samples, start));
+        start
     }
 }
 
