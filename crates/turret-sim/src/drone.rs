@@ -13,6 +13,7 @@ use nalgebra::Vector3;
 pub use crate::angles::wrap_angle;
 use crate::config::{DroneConfig, GRAVITY};
 use crate::prefilter;
+pub use crate::separation::{separation_among, separation_force};
 
 /// The kinematic state of one drone.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,6 +87,17 @@ pub struct TimeStep {
     cos_reachable: f64,
     dt_over_mass: f64,
     max_yaw_step: f64,
+    /// Whether to turn the nose (see [`TimeStep::without_yaw`]).
+    yaw: bool,
+}
+
+impl TimeStep {
+    /// The same step without the yaw update. The dynamics are yaw-symmetric,
+    /// so the yaw only orients the recorded pose; a run that records no pose
+    /// skips its `atan2`, and every position and velocity stays the same.
+    pub fn without_yaw(self) -> Self {
+        Self { yaw: false, ..self }
+    }
 }
 
 impl DroneModel {
@@ -124,6 +136,7 @@ impl DroneModel {
             cos_reachable: prefilter::cos_certainly_at_most(max_turn),
             dt_over_mass: dt / self.config.mass,
             max_yaw_step: self.config.max_yaw_rate * dt,
+            yaw: true,
         }
     }
 
@@ -181,7 +194,9 @@ impl DroneModel {
         let force = s.thrust_axis * s.thrust - Vector3::z() * self.weight + self.drag(&s.velocity);
         s.velocity += force * k.dt_over_mass;
         s.position += s.velocity * k.dt;
-        s.yaw = next_yaw(s, k.max_yaw_step);
+        if k.yaw {
+            s.yaw = next_yaw(s, k.max_yaw_step);
+        }
     }
 
     /// Pulls a unit axis back onto the cone of half-angle `max_tilt` around +z.
@@ -209,44 +224,6 @@ fn next_yaw(s: &DroneState, max_step: f64) -> f64 {
     }
     let error = wrap_angle(vy.atan2(vx) - s.yaw);
     wrap_angle(s.yaw + error.clamp(-max_step, max_step))
-}
-
-/// Drone-drone repulsion on drone `i`: away from each neighbour within
-/// `radius`, growing linearly from 0 at the radius to 1 at contact.
-pub fn separation_force(
-    i: usize,
-    positions: &[Vector3<f64>],
-    alive: &[bool],
-    radius: f64,
-) -> Vector3<f64> {
-    let live = (0..positions.len()).filter(|&j| alive[j]);
-    separation_among(i, positions, live, radius)
-}
-
-/// [`separation_force`] over the neighbours `others` (ascending indices into
-/// `positions`; `i` itself is skipped). Neighbours are added in index order,
-/// so the sum is the same whichever of them are listed beyond the radius.
-pub fn separation_among(
-    i: usize,
-    positions: &[Vector3<f64>],
-    others: impl IntoIterator<Item = usize>,
-    radius: f64,
-) -> Vector3<f64> {
-    let mut force = Vector3::zeros();
-    for j in others {
-        if j == i {
-            continue;
-        }
-        let away = positions[i] - positions[j];
-        if prefilter::longer_than(away.norm_squared(), radius) == Some(true) {
-            continue;
-        }
-        let dist = away.norm();
-        if dist < radius && dist > 1e-9 {
-            force += away * ((1.0 - dist / radius) / dist);
-        }
-    }
-    force
 }
 
 /// Rotates unit vector `from` toward unit vector `to` by at most `k.max_turn`.
@@ -361,20 +338,5 @@ mod tests {
             m.step(&mut s, &m.command(&Vector3::zeros(), 1.0), 0.01);
         }
         assert!((s.position - Vector3::new(1.0, 2.0, 3.0)).norm() < 1e-9);
-    }
-
-    #[test]
-    fn separation_pushes_apart_and_ignores_dead_or_far() {
-        let p = [
-            Vector3::zeros(),
-            Vector3::new(1.0, 0.0, 0.0),
-            Vector3::new(0.0, 5.0, 0.0),
-        ];
-        let f = separation_force(0, &p, &[true, true, true], 2.0);
-        assert!((f - Vector3::new(-0.5, 0.0, 0.0)).norm() < 1e-12);
-        assert_eq!(
-            separation_force(0, &p, &[true, false, true], 2.0),
-            Vector3::zeros()
-        );
     }
 }

@@ -6,10 +6,11 @@
 use nalgebra::Vector3;
 
 use crate::config::SimConfig;
-use crate::drone::{Command, DroneModel, DroneState, TimeStep, separation_among};
+use crate::drone::{Command, DroneModel, DroneState, TimeStep};
 use crate::formation::{Formation, start_positions};
 use crate::prefilter;
 use crate::repulsion::{GunRepulsion, desired_net_force};
+use crate::separation::{CloseDrones, separation_among};
 use crate::strategy::{Phase, Strategy, goal_direction, phase};
 use crate::turret::{Sweep, Turret, TurretState};
 
@@ -125,6 +126,7 @@ struct Scratch {
     before: Vec<Vector3<f64>>,
     /// Drone positions after the move (for target selection).
     after: Vec<Vector3<f64>>,
+    close: CloseDrones,
     /// Desired net force and motor command of each live drone (by live rank).
     desired: Vec<Vector3<f64>>,
     commands: Vec<Command>,
@@ -140,6 +142,7 @@ impl Scratch {
             live: (0..n).collect(),
             before: Vec::with_capacity(n),
             after: Vec::with_capacity(n),
+            close: CloseDrones::default(),
             desired: Vec::with_capacity(n),
             commands: Vec::with_capacity(n),
             gun_of: *turret,
@@ -273,17 +276,20 @@ impl<'a> Engagement<'a> {
         let radius = cfg.drone.separation_radius;
         let Scratch {
             live,
+            close,
             desired,
             commands,
             ..
         } = &mut self.scratch;
+        close.find(before, live, radius);
         desired.clear();
-        desired.extend(live.iter().map(|&i| {
+        desired.extend(live.iter().enumerate().map(|(a, &i)| {
             let p = before[i];
             let to_goal =
                 goal_direction(setup.strategy, &p, &gun, &cfg.indirect, self.safety_radius);
             let repel = self.repulsion.force(&gun, &p);
-            let neighbours = separation_among(i, before, live.iter().copied(), radius);
+            let near = close.of(a).iter().map(|&b| live[b]);
+            let neighbours = separation_among(i, before, near, radius);
             desired_net_force(&to_goal, &repel, setup.xi) + neighbours * cfg.drone.separation_weight
         }));
         commands.clear();
@@ -368,7 +374,13 @@ impl<'a> Engagement<'a> {
 
     /// Runs to the end; with `record_stride = Some(k)` keeps every k-th frame
     /// (plus the first and last).
+    ///
+    /// Without frames nothing shows the drones' poses, so their yaw is not
+    /// updated (it does not act on the motion).
     pub fn run(mut self, record_stride: Option<usize>) -> EngagementResult {
+        if record_stride.is_none() {
+            self.time_step = self.time_step.without_yaw();
+        }
         let mut frames = Vec::new();
         if record_stride.is_some() {
             frames.push(self.frame());

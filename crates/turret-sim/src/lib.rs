@@ -24,6 +24,7 @@ pub mod formation;
 pub mod prefilter;
 pub mod repulsion;
 pub mod search;
+pub mod separation;
 pub mod strategy;
 pub mod turret;
 

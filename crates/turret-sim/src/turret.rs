@@ -170,10 +170,20 @@ pub struct Sweep {
     s0: Option<TurretState>,
     s1: Option<TurretState>,
     turned: f64,
-    /// `(samples, start)`: the aims for `samples` sub-steps are
-    /// `aims[start..=start + samples]`, for fractions 0, 1/samples, ..., 1.
-    spans: Vec<(usize, usize)>,
+    spans: Vec<Span>,
+    /// Sub-step fractions 0, 1/samples, ..., 1 and the aim at each, per span.
+    fractions: Vec<f64>,
     aims: Vec<Vector3<f64>>,
+}
+
+/// The sub-samples of one sub-step count: `aims[start..=start + samples]`.
+#[derive(Debug, Clone, Copy)]
+struct Span {
+    samples: usize,
+    start: usize,
+    /// Largest distance of a sampled aim from the first one (a chord, so an
+    /// upper bound of how far the barrel's unit vector moved).
+    chord: f64,
 }
 
 impl Sweep {
@@ -183,23 +193,58 @@ impl Sweep {
         self.s1 = Some(*s1);
         self.turned = (s1.pan - s0.pan).abs().max((s1.tilt - s0.tilt).abs());
         self.spans.clear();
+        self.fractions.clear();
         self.aims.clear();
     }
 
     /// [`Turret::sweeps_over`] for this step's barrel motion.
     pub fn passes_over(&mut self, turret: &Turret, p0: &Vector3<f64>, p1: &Vector3<f64>) -> bool {
-        let samples = turret.samples(self.turned, p1);
-        let start = self.span(samples);
-        (0..=samples).rev().any(|k| {
-            let f = k as f64 / samples as f64;
-            turret.on_aim_line(&self.aims[start + k], &(p0 + (p1 - p0) * f))
-        })
+        let span = self.span(turret.samples(self.turned, p1));
+        if self.certainly_missed(turret, &span, p0, p1) {
+            return false;
+        }
+        let range = span.start..=span.start + span.samples;
+        let (fractions, aims) = (&self.fractions[range.clone()], &self.aims[range]);
+        fractions
+            .iter()
+            .zip(aims)
+            .rev()
+            .any(|(&f, aim)| turret.on_aim_line(aim, &(p0 + (p1 - p0) * f)))
     }
 
-    /// Where the aims for `samples` sub-steps start, computing them if new.
-    fn span(&mut self, samples: usize) -> usize {
-        if let Some(&(_, start)) = self.spans.iter().find(|(n, _)| *n == samples) {
-            return start;
+    /// A bound that rules out a kill under the angular rule without the
+    /// sub-samples. With `a0` the first aim, `D` the span's chord and `q` any
+    /// sampled drone position, `a . q <= max(a0 . p0, a0 . p1) + D |q|` and
+    /// `|q| >= |p1| - |p1 - p0|`; if the first term stays below
+    /// `(cos(tol) - D) (|p1| - |p1 - p0|)`, no sample can be within the
+    /// tolerance. Lengths are bounded without square roots (the 1-norm bounds
+    /// the step from above) and a relative slack of 1e-6 covers all rounding,
+    /// so a `true` here is always a miss under the exact per-sample test.
+    fn certainly_missed(
+        &self,
+        turret: &Turret,
+        span: &Span,
+        p0: &Vector3<f64>,
+        p1: &Vector3<f64>,
+    ) -> bool {
+        let KillRule::Angular { .. } = turret.config.kill_rule else {
+            return false;
+        };
+        let slack = turret.cos_tolerance - span.chord;
+        if !(slack > 0.0) {
+            return false;
+        }
+        let a0 = &self.aims[span.start];
+        let along = a0.dot(p0).max(a0.dot(p1)).max(0.0);
+        let step = (p1 - p0).abs().sum();
+        let lhs = along + slack * step;
+        lhs * lhs < slack * slack * p1.norm_squared() * (1.0 - 1e-6)
+    }
+
+    /// The span for `samples` sub-steps, computing its aims if new.
+    fn span(&mut self, samples: usize) -> Span {
+        if let Some(span) = self.spans.iter().find(|s| s.samples == samples) {
+            return *span;
         }
         let (s0, s1) = (
             self.s0.expect("Sweep::start before use"),
@@ -208,13 +253,24 @@ impl Sweep {
         let start = self.aims.len();
         for k in 0..=samples {
             let f = k as f64 / samples as f64;
+            self.fractions.push(f);
             self.aims.push(aim_vector(
                 s0.pan + (s1.pan - s0.pan) * f,
                 s0.tilt + (s1.tilt - s0.tilt) * f,
             ));
         }
-        self.spans.push((samples, start));
-        start
+        let first = self.aims[start];
+        let chord = self.aims[start..]
+            .iter()
+            .map(|a| (a - first).norm())
+            .fold(0.0, f64::max);
+        let span = Span {
+            samples,
+            start,
+            chord,
+        };
+        self.spans.push(span);
+        span
     }
 }
 

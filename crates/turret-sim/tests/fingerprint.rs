@@ -12,7 +12,10 @@
 //! * `engagement`: outcome, end time, kills, aim path, pan travel, drone-steps
 //!   and every kill/hit event of one engagement;
 //! * `search`: the max start distance of a search and every trial's distance,
-//!   outcome and end time.
+//!   outcome and end time;
+//! * `frames`: a hash of every recorded frame of one engagement run with
+//!   frames (as the recordings are made), including the pose (thrust axis,
+//!   thrust, yaw) and phases, which the other tiers do not see.
 //!
 //! A change that is meant to alter floating-point order must still leave
 //! every `search` line alone and has to say why in its commit; the failure
@@ -173,6 +176,39 @@ fn trace_line(out: &mut String, name: &str, cfg: &SimConfig, setup: Setup) {
     .unwrap();
 }
 
+fn frames_line(out: &mut String, name: &str, cfg: &SimConfig, setup: Setup) {
+    let r = Engagement::new(cfg, setup).run(Some(7));
+    let mut h = Fnv::new();
+    for f in &r.frames {
+        h.f(f.time);
+        h.f(f.turret.pan);
+        h.f(f.turret.tilt);
+        h.word(f.target.map_or(u64::MAX, |t| t as u64));
+        for ((d, &alive), phase) in f.drones.iter().zip(&f.alive).zip(&f.phases) {
+            h.word(u64::from(alive));
+            h.word(*phase as u64);
+            for v in [d.position, d.velocity, d.thrust_axis] {
+                for k in 0..3 {
+                    h.f(v[k]);
+                }
+            }
+            h.f(d.thrust);
+            h.f(d.yaw);
+        }
+    }
+    writeln!(
+        out,
+        "frames {name} {} {} xi={} d={} frames={} hash={:016x}",
+        setup.formation.name(),
+        setup.strategy.name(),
+        setup.xi,
+        setup.distance,
+        r.frames.len(),
+        h.0
+    )
+    .unwrap();
+}
+
 fn engagement_line(out: &mut String, name: &str, cfg: &SimConfig, setup: Setup) {
     let r = simulate(cfg, setup);
     let mut events = String::new();
@@ -265,6 +301,7 @@ fn fingerprint() -> String {
                     distance,
                 };
                 trace_line(&mut out, name, &cfg, setup(0.5, 35.0));
+                frames_line(&mut out, name, &cfg, setup(0.4, 30.0));
                 engagement_line(&mut out, name, &cfg, setup(0.2, 25.0));
                 let (search_cfg, xis) = if is_default {
                     (cfg.clone(), full_xi_grid())
@@ -335,10 +372,11 @@ fn simulator_output_is_bit_identical_to_the_recorded_fingerprint() {
             .count()
     };
     let mut msg = format!(
-        "{} of {} lines differ (trace {}, engagement {}, search {}); first ones:\n",
+        "{} of {} lines differ (trace {}, frames {}, engagement {}, search {}); first ones:\n",
         differing.len(),
         old.len(),
         tier_count("trace "),
+        tier_count("frames "),
         tier_count("engagement "),
         tier_count("search ")
     );
