@@ -11,7 +11,7 @@ use crate::formation::{Formation, start_positions};
 use crate::prefilter;
 use crate::repulsion::{GunRepulsion, desired_net_force};
 use crate::separation::{CloseDrones, separation_among};
-use crate::strategy::{Phase, Strategy, goal_direction, phase};
+use crate::strategy::{Phase, Strategy, direct_goal_from_bearing, goal_direction, phase};
 use crate::turret::{Sweep, Turret, TurretState};
 
 /// What is simulated: formation, strategy, repulsion weight and start distance.
@@ -285,9 +285,16 @@ impl<'a> Engagement<'a> {
         desired.clear();
         desired.extend(live.iter().enumerate().map(|(a, &i)| {
             let p = before[i];
-            let to_goal =
-                goal_direction(setup.strategy, &p, &gun, &cfg.indirect, self.safety_radius);
-            let repel = self.repulsion.force(&gun, &p);
+            let bearing = p.try_normalize(1e-12);
+            let repel = self.repulsion.on_bearing(&gun, bearing.as_ref());
+            // The direct goal direction is minus the bearing just computed.
+            let direct = match (setup.strategy, &bearing) {
+                (Strategy::Direct, Some(b)) => direct_goal_from_bearing(b),
+                _ => None,
+            };
+            let to_goal = direct.unwrap_or_else(|| {
+                goal_direction(setup.strategy, &p, &gun, &cfg.indirect, self.safety_radius)
+            });
             let near = close.of(a).iter().map(|&b| live[b]);
             let neighbours = separation_among(i, before, near, radius);
             desired_net_force(&to_goal, &repel, setup.xi) + neighbours * cfg.drone.separation_weight

@@ -36,7 +36,13 @@ impl GunRepulsion {
 
     /// [`gun_repulsion`] for this cone.
     pub fn force(&self, gun: &Vector3<f64>, p: &Vector3<f64>) -> Vector3<f64> {
-        let Some(bearing) = p.try_normalize(1e-12) else {
+        self.on_bearing(gun, p.try_normalize(1e-12).as_ref())
+    }
+
+    /// [`GunRepulsion::force`] from the drone's unit bearing
+    /// (`p.try_normalize(1e-12)`, `None` at the turret).
+    pub fn on_bearing(&self, gun: &Vector3<f64>, bearing: Option<&Vector3<f64>>) -> Vector3<f64> {
+        let Some(bearing) = bearing else {
             return Vector3::zeros();
         };
         let cos = gun.dot(&bearing);
@@ -48,7 +54,7 @@ impl GunRepulsion {
             return Vector3::zeros();
         }
         // On the aim line itself the sideways direction is undefined.
-        match gun.cross(&bearing).cross(&bearing).try_normalize(1e-12) {
+        match gun.cross(bearing).cross(bearing).try_normalize(1e-12) {
             Some(dir) => dir * (1.0 - psi / self.cone),
             None => Vector3::zeros(),
         }

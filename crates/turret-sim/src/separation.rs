@@ -49,12 +49,17 @@ pub fn separation_among(
 /// the ranks of the drones that may lie within the radius, ascending. A pair
 /// is left out only when it is certainly farther apart than the radius, so
 /// [`separation_among`] over these lists equals it over all drones.
+///
+/// The pairs are found by sort and sweep along the axis in which the drones
+/// spread widest: two drones farther apart than the radius along one axis are
+/// farther apart in space, so only neighbours in that order need a distance
+/// test (a few per drone, instead of every other drone).
 #[derive(Debug, Clone, Default)]
 pub struct CloseDrones {
-    xs: Vec<f64>,
-    ys: Vec<f64>,
-    zs: Vec<f64>,
-    gaps: Vec<f64>,
+    coords: Vec<Vector3<f64>>,
+    /// Live ranks sorted by their coordinate along `axis`.
+    order: Vec<usize>,
+    axis: usize,
     pairs: Vec<(usize, usize)>,
     /// `neighbours[offsets[a]..offsets[a + 1]]` are the close ranks of rank `a`.
     offsets: Vec<usize>,
@@ -65,7 +70,8 @@ pub struct CloseDrones {
 impl CloseDrones {
     /// Finds the close pairs among `positions[live[..]]`.
     pub fn find(&mut self, positions: &[Vector3<f64>], live: &[usize], radius: f64) {
-        self.load(positions, live);
+        self.coords.clear();
+        self.coords.extend(live.iter().map(|&i| positions[i]));
         self.pair_up(radius);
         self.index(live.len());
     }
@@ -75,34 +81,36 @@ impl CloseDrones {
         &self.neighbours[self.offsets[a]..self.offsets[a + 1]]
     }
 
-    fn load(&mut self, positions: &[Vector3<f64>], live: &[usize]) {
-        let coord = |k: usize| live.iter().map(move |&i| positions[i][k]);
-        self.xs.clear();
-        self.xs.extend(coord(0));
-        self.ys.clear();
-        self.ys.extend(coord(1));
-        self.zs.clear();
-        self.zs.extend(coord(2));
-    }
-
     /// Every pair `(a, b)`, `a < b`, not certainly beyond `radius`, in
     /// lexicographic order.
     fn pair_up(&mut self, radius: f64) {
         self.pairs.clear();
-        let n = self.xs.len();
-        for a in 0..n {
-            let (x, y, z) = (self.xs[a], self.ys[a], self.zs[a]);
-            // Squared gaps to every later drone, in a loop the compiler vectorises.
-            self.gaps.clear();
-            self.gaps.extend((a + 1..n).map(|b| {
-                (x - self.xs[b]).powi(2) + (y - self.ys[b]).powi(2) + (z - self.zs[b]).powi(2)
-            }));
-            for (k, &gap) in self.gaps.iter().enumerate() {
+        let axis = widest_axis(&self.coords);
+        let coords = &self.coords;
+        // The drones move little per step, so last step's order (while the
+        // axis and the number of live drones stay) is nearly sorted and an
+        // insertion sort puts it right in about n comparisons.
+        if axis != self.axis || self.order.len() != coords.len() {
+            self.axis = axis;
+            self.order.clear();
+            self.order.extend(0..coords.len());
+        }
+        insertion_sort_by_key(&mut self.order, |a| coords[a][axis]);
+        // Farther apart than this along the axis means beyond the radius.
+        let reach = radius * (1.0 + prefilter::MARGIN);
+        for (u, &a) in self.order.iter().enumerate() {
+            let key = coords[a][axis];
+            for &b in &self.order[u + 1..] {
+                if !(coords[b][axis] - key <= reach) {
+                    break;
+                }
+                let gap = (coords[a] - coords[b]).norm_squared();
                 if prefilter::longer_than(gap, radius) != Some(true) {
-                    self.pairs.push((a, a + 1 + k));
+                    self.pairs.push((a.min(b), a.max(b)));
                 }
             }
         }
+        self.pairs.sort_unstable();
     }
 
     /// Per-rank neighbour lists from the pairs. Filling in pair order puts
@@ -128,6 +136,40 @@ impl CloseDrones {
             self.neighbours[self.fill[b]] = a;
             self.fill[b] += 1;
         }
+    }
+}
+
+/// Sorts `items` by `key` (total order on f64), fast when nearly sorted.
+fn insertion_sort_by_key(items: &mut [usize], key: impl Fn(usize) -> f64) {
+    for k in 1..items.len() {
+        let item = items[k];
+        let at = key(item);
+        let mut j = k;
+        while j > 0 && key(items[j - 1]).total_cmp(&at).is_gt() {
+            items[j] = items[j - 1];
+            j -= 1;
+        }
+        items[j] = item;
+    }
+}
+
+/// The coordinate axis with the largest extent (max - min) over `points`.
+fn widest_axis(points: &[Vector3<f64>]) -> usize {
+    let extent = |k: usize| {
+        let (lo, hi) = points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p[k]), hi.max(p[k]))
+            });
+        hi - lo
+    };
+    let (x, y, z) = (extent(0), extent(1), extent(2));
+    if x >= y && x >= z {
+        0
+    } else if y >= z {
+        1
+    } else {
+        2
     }
 }
 

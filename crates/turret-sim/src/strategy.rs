@@ -95,3 +95,42 @@ pub fn goal_direction(
         .try_normalize(1e-12)
         .unwrap_or_else(Vector3::zeros)
 }
+
+/// The direct attack's goal direction from the drone's unit bearing
+/// `b = p / |p|` (when that is already known): `0 - b`. It equals
+/// [`goal_direction`]'s `(0 - p) / |p|` bit for bit, because negation commutes
+/// with the division and the norm of `-p` is the norm of `p`; only where a
+/// quotient is zero could the signs of zero differ (an underflow), so those
+/// bearings return `None` and take the long way.
+pub fn direct_goal_from_bearing(bearing: &Vector3<f64>) -> Option<Vector3<f64>> {
+    bearing
+        .iter()
+        .all(|&c| c != 0.0)
+        .then(|| Vector3::zeros() - bearing)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn direct_goal_from_the_bearing_is_the_goal_direction_bit_for_bit() {
+        let cfg = IndirectConfig::default();
+        let gun = Vector3::x();
+        let mut checked = 0;
+        for k in 0..5000 {
+            let t = k as f64;
+            let scale = 10f64.powf((k % 13) as f64 - 4.0);
+            let p =
+                Vector3::new((t * 0.37).sin(), (t * 0.91).cos(), (t * 0.13).sin() * 0.7) * scale;
+            let b = p.normalize();
+            let slow = goal_direction(Strategy::Direct, &p, &gun, &cfg, 6.0);
+            if let Some(fast) = direct_goal_from_bearing(&b) {
+                assert_eq!(fast.map(f64::to_bits), slow.map(f64::to_bits), "p = {p:?}");
+                checked += 1;
+            }
+        }
+        assert!(checked >= 4990, "answered {checked} of 5000");
+        assert_eq!(direct_goal_from_bearing(&Vector3::new(0.0, 0.6, 0.8)), None);
+    }
+}

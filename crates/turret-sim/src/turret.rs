@@ -199,7 +199,12 @@ impl Sweep {
 
     /// [`Turret::sweeps_over`] for this step's barrel motion.
     pub fn passes_over(&mut self, turret: &Turret, p0: &Vector3<f64>, p1: &Vector3<f64>) -> bool {
-        let span = self.span(turret.samples(self.turned, p1));
+        // Under the angular rule every drone gets the same sub-step count, so
+        // the first span of the step serves them all.
+        let span = match (turret.config.kill_rule, self.spans.first()) {
+            (KillRule::Angular { .. }, Some(&span)) => span,
+            _ => self.span(turret.samples(self.turned, p1)),
+        };
         if self.certainly_missed(turret, &span, p0, p1) {
             return false;
         }
