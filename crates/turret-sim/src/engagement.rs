@@ -358,7 +358,7 @@ impl<'a> Engagement<'a> {
     /// Every live drone the barrel passed over this step is destroyed.
     fn shoot(&mut self, turret_before: &TurretState, before: &[Vector3<f64>]) {
         let sweep = &mut self.scratch.sweep;
-        sweep.start(turret_before, &self.turret_state);
+        sweep.start(&self.turret, turret_before, &self.turret_state);
         let mut k = 0;
         while k < self.scratch.live.len() {
             let i = self.scratch.live[k];

@@ -57,9 +57,10 @@ pub fn separation_among(
 #[derive(Debug, Clone, Default)]
 pub struct CloseDrones {
     coords: Vec<Vector3<f64>>,
-    /// Live ranks sorted by their coordinate along `axis`.
-    order: Vec<usize>,
+    /// `(coordinate along axis, live rank)`, sorted by coordinate.
+    sorted: Vec<(f64, usize)>,
     axis: usize,
+    steps_on_axis: usize,
     pairs: Vec<(usize, usize)>,
     /// `neighbours[offsets[a]..offsets[a + 1]]` are the close ranks of rank `a`.
     offsets: Vec<usize>,
@@ -85,23 +86,28 @@ impl CloseDrones {
     /// lexicographic order.
     fn pair_up(&mut self, radius: f64) {
         self.pairs.clear();
-        let axis = widest_axis(&self.coords);
         let coords = &self.coords;
         // The drones move little per step, so last step's order (while the
-        // axis and the number of live drones stay) is nearly sorted and an
-        // insertion sort puts it right in about n comparisons.
-        if axis != self.axis || self.order.len() != coords.len() {
-            self.axis = axis;
-            self.order.clear();
-            self.order.extend(0..coords.len());
+        // number of live drones stays) is nearly sorted and an insertion sort
+        // puts it right in about n comparisons. The axis is re-chosen now and
+        // then; it only affects the speed, never the pairs.
+        if self.sorted.len() != coords.len() || self.steps_on_axis >= 16 {
+            self.axis = widest_axis(coords);
+            self.steps_on_axis = 0;
+            self.sorted.clear();
+            self.sorted.extend((0..coords.len()).map(|a| (0.0, a)));
         }
-        insertion_sort_by_key(&mut self.order, |a| coords[a][axis]);
+        self.steps_on_axis += 1;
+        let axis = self.axis;
+        for entry in &mut self.sorted {
+            entry.0 = coords[entry.1][axis];
+        }
+        insertion_sort(&mut self.sorted);
         // Farther apart than this along the axis means beyond the radius.
         let reach = radius * (1.0 + prefilter::MARGIN);
-        for (u, &a) in self.order.iter().enumerate() {
-            let key = coords[a][axis];
-            for &b in &self.order[u + 1..] {
-                if !(coords[b][axis] - key <= reach) {
+        for (u, &(key, a)) in self.sorted.iter().enumerate() {
+            for &(other, b) in &self.sorted[u + 1..] {
+                if !(other - key <= reach) {
                     break;
                 }
                 let gap = (coords[a] - coords[b]).norm_squared();
@@ -119,6 +125,10 @@ impl CloseDrones {
     fn index(&mut self, n: usize) {
         self.offsets.clear();
         self.offsets.resize(n + 1, 0);
+        self.neighbours.clear();
+        if self.pairs.is_empty() {
+            return;
+        }
         for &(a, b) in &self.pairs {
             self.offsets[a + 1] += 1;
             self.offsets[b + 1] += 1;
@@ -126,7 +136,6 @@ impl CloseDrones {
         for k in 0..n {
             self.offsets[k + 1] += self.offsets[k];
         }
-        self.neighbours.clear();
         self.neighbours.resize(self.offsets[n], 0);
         self.fill.clear();
         self.fill.extend_from_slice(&self.offsets[..n]);
@@ -139,13 +148,13 @@ impl CloseDrones {
     }
 }
 
-/// Sorts `items` by `key` (total order on f64), fast when nearly sorted.
-fn insertion_sort_by_key(items: &mut [usize], key: impl Fn(usize) -> f64) {
+/// Sorts `(key, rank)` entries by key (total order on f64), fast when
+/// nearly sorted.
+fn insertion_sort(items: &mut [(f64, usize)]) {
     for k in 1..items.len() {
         let item = items[k];
-        let at = key(item);
         let mut j = k;
-        while j > 0 && key(items[j - 1]).total_cmp(&at).is_gt() {
+        while j > 0 && items[j - 1].0.total_cmp(&item.0).is_gt() {
             items[j] = items[j - 1];
             j -= 1;
         }

@@ -146,7 +146,7 @@ impl Turret {
         p1: &Vector3<f64>,
     ) -> bool {
         let mut sweep = Sweep::default();
-        sweep.start(s0, s1);
+        sweep.start(self, s0, s1);
         sweep.passes_over(self, p0, p1)
     }
 
@@ -174,6 +174,8 @@ pub struct Sweep {
     /// Sub-step fractions 0, 1/samples, ..., 1 and the aim at each, per span.
     fractions: Vec<f64>,
     aims: Vec<Vector3<f64>>,
+    /// The quick miss test of the angular rule, when it can be made.
+    bound: Option<MissBound>,
 }
 
 /// The sub-samples of one sub-step count: `aims[start..=start + samples]`.
@@ -186,28 +188,73 @@ struct Span {
     chord: f64,
 }
 
+/// A test that rules out a kill under the angular rule without the
+/// sub-samples. With `a0` the first aim, `D` the span's chord and `q` any
+/// sampled drone position, `a . q <= max(a0 . p0, a0 . p1) + D |q|` and
+/// `|q| >= |p1| - |p1 - p0|`; if the first term stays below
+/// `(cos(tol) - D) (|p1| - |p1 - p0|)`, no sample can be within the
+/// tolerance. Lengths are bounded without square roots (the 1-norm bounds the
+/// step from above) and a relative slack of 1e-6 covers all rounding, so a
+/// miss here is always a miss under the exact per-sample test.
+#[derive(Debug, Clone, Copy)]
+struct MissBound {
+    a0: Vector3<f64>,
+    /// `cos(tol) - D`, positive.
+    slack: f64,
+    /// `slack^2 (1 - 1e-6)`.
+    slack_sq: f64,
+}
+
+impl MissBound {
+    #[inline]
+    fn certainly_missed(&self, p0: &Vector3<f64>, p1: &Vector3<f64>) -> bool {
+        let along = self.a0.dot(p0).max(self.a0.dot(p1)).max(0.0);
+        let step = (p1 - p0).abs().sum();
+        let lhs = along + self.slack * step;
+        lhs * lhs < self.slack_sq * p1.norm_squared()
+    }
+}
+
 impl Sweep {
-    /// Begins the step in which the gun moves from `s0` to `s1`.
-    pub fn start(&mut self, s0: &TurretState, s1: &TurretState) {
+    /// Begins the step in which `turret`'s gun moves from `s0` to `s1`.
+    pub fn start(&mut self, turret: &Turret, s0: &TurretState, s1: &TurretState) {
         self.s0 = Some(*s0);
         self.s1 = Some(*s1);
         self.turned = (s1.pan - s0.pan).abs().max((s1.tilt - s0.tilt).abs());
         self.spans.clear();
         self.fractions.clear();
         self.aims.clear();
+        self.bound = None;
+        // Under the angular rule every drone gets the same sub-step count
+        // (the position does not enter it), so one span serves them all.
+        if let KillRule::Angular { .. } = turret.config.kill_rule {
+            let span = self.span(turret.samples(self.turned, &Vector3::zeros()));
+            let slack = turret.cos_tolerance - span.chord;
+            self.bound = (slack > 0.0).then(|| MissBound {
+                a0: self.aims[span.start],
+                slack,
+                slack_sq: slack * slack * (1.0 - 1e-6),
+            });
+        }
     }
 
     /// [`Turret::sweeps_over`] for this step's barrel motion.
+    #[inline]
     pub fn passes_over(&mut self, turret: &Turret, p0: &Vector3<f64>, p1: &Vector3<f64>) -> bool {
-        // Under the angular rule every drone gets the same sub-step count, so
-        // the first span of the step serves them all.
+        if let Some(bound) = &self.bound
+            && bound.certainly_missed(p0, p1)
+        {
+            return false;
+        }
+        self.sampled_pass(turret, p0, p1)
+    }
+
+    /// The exact test: the kill rule at every sub-sample of the step.
+    fn sampled_pass(&mut self, turret: &Turret, p0: &Vector3<f64>, p1: &Vector3<f64>) -> bool {
         let span = match (turret.config.kill_rule, self.spans.first()) {
             (KillRule::Angular { .. }, Some(&span)) => span,
             _ => self.span(turret.samples(self.turned, p1)),
         };
-        if self.certainly_missed(turret, &span, p0, p1) {
-            return false;
-        }
         let range = span.start..=span.start + span.samples;
         let (fractions, aims) = (&self.fractions[range.clone()], &self.aims[range]);
         fractions
@@ -215,35 +262,6 @@ impl Sweep {
             .zip(aims)
             .rev()
             .any(|(&f, aim)| turret.on_aim_line(aim, &(p0 + (p1 - p0) * f)))
-    }
-
-    /// A bound that rules out a kill under the angular rule without the
-    /// sub-samples. With `a0` the first aim, `D` the span's chord and `q` any
-    /// sampled drone position, `a . q <= max(a0 . p0, a0 . p1) + D |q|` and
-    /// `|q| >= |p1| - |p1 - p0|`; if the first term stays below
-    /// `(cos(tol) - D) (|p1| - |p1 - p0|)`, no sample can be within the
-    /// tolerance. Lengths are bounded without square roots (the 1-norm bounds
-    /// the step from above) and a relative slack of 1e-6 covers all rounding,
-    /// so a `true` here is always a miss under the exact per-sample test.
-    fn certainly_missed(
-        &self,
-        turret: &Turret,
-        span: &Span,
-        p0: &Vector3<f64>,
-        p1: &Vector3<f64>,
-    ) -> bool {
-        let KillRule::Angular { .. } = turret.config.kill_rule else {
-            return false;
-        };
-        let slack = turret.cos_tolerance - span.chord;
-        if !(slack > 0.0) {
-            return false;
-        }
-        let a0 = &self.aims[span.start];
-        let along = a0.dot(p0).max(a0.dot(p1)).max(0.0);
-        let step = (p1 - p0).abs().sum();
-        let lhs = along + slack * step;
-        lhs * lhs < slack * slack * p1.norm_squared() * (1.0 - 1e-6)
     }
 
     /// The span for `samples` sub-steps, computing its aims if new.
