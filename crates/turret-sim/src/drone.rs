@@ -142,6 +142,7 @@ impl DroneModel {
 
     /// Largest `s >= 0` such that `s * dir` is a feasible net force: the thrust
     /// `s * dir + W z` stays within `max_thrust` and within `max_tilt` of vertical.
+    #[inline]
     pub fn max_net_force(&self, dir: &Vector3<f64>) -> f64 {
         let w = self.weight;
         let nz = dir.z;
@@ -162,6 +163,7 @@ impl DroneModel {
 
     /// Thrust and attitude that realise the largest net force along `desired`
     /// (scaled by `effort` in [0, 1]); a zero direction means hover.
+    #[inline]
     pub fn command(&self, desired: &Vector3<f64>, effort: f64) -> Command {
         let net = match desired.try_normalize(1e-12) {
             Some(dir) => dir * (effort.clamp(0.0, 1.0) * self.max_net_force(&dir)),
@@ -184,6 +186,36 @@ impl DroneModel {
 
     /// [`DroneModel::step`] with the per-step constants computed once.
     pub fn advance(&self, s: &mut DroneState, cmd: &Command, k: &TimeStep) {
+        self.fly(s, cmd, k);
+        if k.yaw {
+            s.yaw = next_yaw(s, k.max_yaw_step);
+        }
+    }
+
+    /// [`DroneModel::advance`] for `drones[live[r]]` under `commands[r]`. The
+    /// yaw is updated in a second pass: each drone gets the same operations,
+    /// but the passes are short and independent across drones, so their
+    /// latencies overlap.
+    pub fn advance_all(
+        &self,
+        drones: &mut [DroneState],
+        live: &[usize],
+        commands: &[Command],
+        k: &TimeStep,
+    ) {
+        for (&i, cmd) in live.iter().zip(commands) {
+            self.fly(&mut drones[i], cmd, k);
+        }
+        if k.yaw {
+            for &i in live {
+                drones[i].yaw = next_yaw(&drones[i], k.max_yaw_step);
+            }
+        }
+    }
+
+    /// Attitude, thrust, velocity and position for one step (not the yaw).
+    #[inline]
+    fn fly(&self, s: &mut DroneState, cmd: &Command, k: &TimeStep) {
         let axis_cmd = cmd.thrust.try_normalize(1e-12).unwrap_or_else(Vector3::z);
         s.thrust_axis = rotate_towards(&s.thrust_axis, &axis_cmd, k);
         s.thrust_axis = self.clamp_tilt(&s.thrust_axis);
@@ -194,9 +226,6 @@ impl DroneModel {
         let force = s.thrust_axis * s.thrust - Vector3::z() * self.weight + self.drag(&s.velocity);
         s.velocity += force * k.dt_over_mass;
         s.position += s.velocity * k.dt;
-        if k.yaw {
-            s.yaw = next_yaw(s, k.max_yaw_step);
-        }
     }
 
     /// Pulls a unit axis back onto the cone of half-angle `max_tilt` around +z.

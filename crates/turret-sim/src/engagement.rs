@@ -295,8 +295,12 @@ impl<'a> Engagement<'a> {
             let to_goal = direct.unwrap_or_else(|| {
                 goal_direction(setup.strategy, &p, &gun, &cfg.indirect, self.safety_radius)
             });
-            let near = close.of(a).iter().map(|&b| live[b]);
-            let neighbours = separation_among(i, before, near, radius);
+            let near = close.of(a);
+            let neighbours = if near.is_empty() {
+                Vector3::zeros()
+            } else {
+                separation_among(i, before, near.iter().map(|&b| live[b]), radius)
+            };
             desired_net_force(&to_goal, &repel, setup.xi) + neighbours * cfg.drone.separation_weight
         }));
         commands.clear();
@@ -308,10 +312,8 @@ impl<'a> Engagement<'a> {
             };
             self.model.command(d, effort)
         }));
-        for (&i, cmd) in live.iter().zip(commands.iter()) {
-            self.model
-                .advance(&mut self.drones[i], cmd, &self.time_step);
-        }
+        self.model
+            .advance_all(&mut self.drones, live, commands, &self.time_step);
         self.drone_steps += live.len() as u64;
     }
 

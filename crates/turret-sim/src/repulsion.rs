@@ -41,6 +41,7 @@ impl GunRepulsion {
 
     /// [`GunRepulsion::force`] from the drone's unit bearing
     /// (`p.try_normalize(1e-12)`, `None` at the turret).
+    #[inline]
     pub fn on_bearing(&self, gun: &Vector3<f64>, bearing: Option<&Vector3<f64>>) -> Vector3<f64> {
         let Some(bearing) = bearing else {
             return Vector3::zeros();

@@ -22,6 +22,7 @@ pub fn separation_force(
 /// [`separation_force`] over the neighbours `others` (ascending indices into
 /// `positions`; `i` itself is skipped). Neighbours are added in index order,
 /// so the sum is the same whichever of them are listed beyond the radius.
+#[inline]
 pub fn separation_among(
     i: usize,
     positions: &[Vector3<f64>],
@@ -56,7 +57,6 @@ pub fn separation_among(
 /// test (a few per drone, instead of every other drone).
 #[derive(Debug, Clone, Default)]
 pub struct CloseDrones {
-    coords: Vec<Vector3<f64>>,
     /// `(coordinate along axis, live rank)`, sorted by coordinate.
     sorted: Vec<(f64, usize)>,
     axis: usize,
@@ -71,46 +71,57 @@ pub struct CloseDrones {
 impl CloseDrones {
     /// Finds the close pairs among `positions[live[..]]`.
     pub fn find(&mut self, positions: &[Vector3<f64>], live: &[usize], radius: f64) {
-        self.coords.clear();
-        self.coords.extend(live.iter().map(|&i| positions[i]));
-        self.pair_up(radius);
+        self.sort(positions, live);
+        self.pair_up(positions, live, radius);
         self.index(live.len());
     }
 
     /// The close ranks of the drone at live rank `a`, ascending.
+    #[inline]
     pub fn of(&self, a: usize) -> &[usize] {
+        if self.neighbours.is_empty() {
+            return &[];
+        }
         &self.neighbours[self.offsets[a]..self.offsets[a + 1]]
     }
 
-    /// Every pair `(a, b)`, `a < b`, not certainly beyond `radius`, in
-    /// lexicographic order.
-    fn pair_up(&mut self, radius: f64) {
-        self.pairs.clear();
-        let coords = &self.coords;
-        // The drones move little per step, so last step's order (while the
-        // number of live drones stays) is nearly sorted and an insertion sort
-        // puts it right in about n comparisons. The axis is re-chosen now and
-        // then; it only affects the speed, never the pairs.
-        if self.sorted.len() != coords.len() || self.steps_on_axis >= 16 {
-            self.axis = widest_axis(coords);
+    /// Orders the live ranks along the sweep axis. The drones move little per
+    /// step, so last step's order (while the number of live drones stays) is
+    /// nearly sorted and an insertion sort puts it right in about n
+    /// comparisons. The axis is re-chosen now and then; it only affects the
+    /// speed, never the pairs.
+    fn sort(&mut self, positions: &[Vector3<f64>], live: &[usize]) {
+        let n = live.len();
+        if self.sorted.len() != n || self.steps_on_axis >= 16 {
+            let axis = widest_axis(live.iter().map(|&i| &positions[i]));
+            if self.sorted.len() != n || axis != self.axis {
+                self.sorted.clear();
+                self.sorted.extend((0..n).map(|a| (0.0, a)));
+            }
+            self.axis = axis;
             self.steps_on_axis = 0;
-            self.sorted.clear();
-            self.sorted.extend((0..coords.len()).map(|a| (0.0, a)));
         }
         self.steps_on_axis += 1;
         let axis = self.axis;
         for entry in &mut self.sorted {
-            entry.0 = coords[entry.1][axis];
+            entry.0 = positions[live[entry.1]][axis];
         }
         insertion_sort(&mut self.sorted);
+    }
+
+    /// Every pair `(a, b)`, `a < b`, not certainly beyond `radius`, in
+    /// lexicographic order.
+    fn pair_up(&mut self, positions: &[Vector3<f64>], live: &[usize], radius: f64) {
+        self.pairs.clear();
         // Farther apart than this along the axis means beyond the radius.
         let reach = radius * (1.0 + prefilter::MARGIN);
-        for (u, &(key, a)) in self.sorted.iter().enumerate() {
-            for &(other, b) in &self.sorted[u + 1..] {
+        let sorted = &self.sorted;
+        for (u, &(key, a)) in sorted.iter().enumerate() {
+            for &(other, b) in &sorted[u + 1..] {
                 if !(other - key <= reach) {
                     break;
                 }
-                let gap = (coords[a] - coords[b]).norm_squared();
+                let gap = (positions[live[a]] - positions[live[b]]).norm_squared();
                 if prefilter::longer_than(gap, radius) != Some(true) {
                     self.pairs.push((a.min(b), a.max(b)));
                 }
@@ -163,16 +174,15 @@ fn insertion_sort(items: &mut [(f64, usize)]) {
 }
 
 /// The coordinate axis with the largest extent (max - min) over `points`.
-fn widest_axis(points: &[Vector3<f64>]) -> usize {
-    let extent = |k: usize| {
-        let (lo, hi) = points
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p[k]), hi.max(p[k]))
-            });
-        hi - lo
-    };
-    let (x, y, z) = (extent(0), extent(1), extent(2));
+fn widest_axis<'p>(points: impl Iterator<Item = &'p Vector3<f64>>) -> usize {
+    let (lo, hi) = points.fold(
+        (
+            Vector3::repeat(f64::INFINITY),
+            Vector3::repeat(f64::NEG_INFINITY),
+        ),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    );
+    let (x, y, z) = (hi.x - lo.x, hi.y - lo.y, hi.z - lo.z);
     if x >= y && x >= z {
         0
     } else if y >= z {
