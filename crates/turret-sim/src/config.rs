@@ -64,8 +64,14 @@ pub struct TurretConfig {
     pub pan_rate: f64,
     /// Maximum tilt rate, rad/s.
     pub tilt_rate: f64,
-    /// Optional elevation limits (min, max), rad; `None` means [-pi/2, pi/2].
+    /// Optional elevation limits (min, max), rad; `None` means [-pi/2, pi/2]
+    /// (the paper's analysis assumes no joint limits). A maximum above pi/2
+    /// lets the barrel swing over the top, up to pi (the rear horizon).
     pub tilt_limits: Option<(f64, f64)>,
+    /// Optional slew acceleration limits (pan, tilt), rad/s^2; `None` is the
+    /// paper's rate-of-traverse model, in which each axis reaches its rate at
+    /// once.
+    pub slew_acceleration: Option<(f64, f64)>,
     /// Initial pan angle, rad (0 = +x, facing the plane formation).
     pub initial_pan: f64,
     /// Initial elevation, rad.
@@ -189,6 +195,7 @@ impl Default for TurretConfig {
             pan_rate: 115f64.to_radians(),
             tilt_rate: 115f64.to_radians(),
             tilt_limits: None,
+            slew_acceleration: None,
             initial_pan: 0.0,
             initial_tilt: 0.0,
             kill_rule: KillRule::Angular {

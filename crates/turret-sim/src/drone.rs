@@ -368,4 +368,79 @@ mod tests {
         }
         assert!((s.position - Vector3::new(1.0, 2.0, 3.0)).norm() < 1e-9);
     }
+
+    /// Level flight from hover at full effort until the speed settles.
+    fn terminal_speed(config: &DroneConfig) -> f64 {
+        let m = DroneModel::new(config);
+        let mut s = DroneState::hover(Vector3::new(0.0, 0.0, 50.0), 0.0, m.weight);
+        for _ in 0..6000 {
+            let cmd = m.command(&Vector3::x(), 1.0);
+            m.step(&mut s, &cmd, 0.01);
+        }
+        s.velocity.norm()
+    }
+
+    #[test]
+    fn top_speed_option_sets_the_level_terminal_speed() {
+        // The paper's 5 m/s (Sec. III), the default 12 m/s and a fast 18 m/s:
+        // integrating to steady state must land on the configured speed,
+        // which only the drag derivation links to the dynamics.
+        for v in [5.0, 12.0, 18.0] {
+            let cfg = DroneConfig {
+                top_speed: v,
+                ..DroneConfig::default()
+            };
+            let reached = terminal_speed(&cfg);
+            assert!(
+                (reached - v).abs() < 0.005 * v,
+                "{v} m/s: reached {reached}"
+            );
+        }
+    }
+
+    #[test]
+    fn thrust_to_weight_sets_the_climb_acceleration_of_one_step() {
+        // From hover, full effort straight up: thrust T = TWR m g, so the
+        // first step gains (TWR - 1) g dt of vertical speed (no drag at rest).
+        let dt = 0.01;
+        for twr in [1.5, 3.0, 5.0] {
+            let m = DroneModel::new(&DroneConfig {
+                thrust_to_weight: twr,
+                ..DroneConfig::default()
+            });
+            let mut s = DroneState::hover(Vector3::zeros(), 0.0, m.weight);
+            m.step(&mut s, &m.command(&Vector3::z(), 1.0), dt);
+            let expected = (twr - 1.0) * GRAVITY * dt;
+            assert!(
+                (s.velocity.z - expected).abs() < 1e-12 * expected.max(1.0),
+                "TWR {twr}: {} vs {expected}",
+                s.velocity.z
+            );
+            assert!(s.velocity.x.abs() < 1e-15 && s.velocity.y.abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn max_tilt_sets_the_level_acceleration_of_one_step() {
+        // Already banked at the tilt limit and at rest, a level command keeps
+        // the height (vertical thrust = weight) and accelerates by g tan(tilt).
+        let dt = 0.01;
+        for tilt_deg in [30.0f64, 45.0, 65.0] {
+            let tilt = tilt_deg.to_radians();
+            let m = DroneModel::new(&DroneConfig {
+                max_tilt: tilt,
+                ..DroneConfig::default()
+            });
+            let mut s = DroneState::hover(Vector3::zeros(), 0.0, m.weight);
+            s.thrust_axis = Vector3::new(tilt.sin(), 0.0, tilt.cos());
+            m.step(&mut s, &m.command(&Vector3::x(), 1.0), dt);
+            let expected = GRAVITY * tilt.tan() * dt;
+            assert!(
+                (s.velocity.x - expected).abs() < 1e-9 * expected,
+                "{tilt_deg} deg: {} vs {expected}",
+                s.velocity.x
+            );
+            assert!(s.velocity.z.abs() < 1e-12, "holds height: {}", s.velocity.z);
+        }
+    }
 }

@@ -541,4 +541,106 @@ mod tests {
                 .count()
         );
     }
+
+    /// A turret that cannot turn and points away from +x: nothing is shot.
+    fn inert_turret(cfg: &mut SimConfig) {
+        cfg.turret.pan_rate = 1e-9;
+        cfg.turret.tilt_rate = 1e-9;
+        cfg.turret.initial_pan = std::f64::consts::PI;
+        cfg.engagement.horizon_min = 100.0;
+    }
+
+    /// Speed of a lone direct attacker after 15 s of level flight from 400 m.
+    fn cruise_speed(full_effort: bool, xi: f64) -> f64 {
+        let mut cfg = SimConfig::default();
+        inert_turret(&mut cfg);
+        cfg.repulsion.full_effort = full_effort;
+        let weight = DroneModel::new(&cfg.drone).weight;
+        let setup = Setup {
+            formation: Formation::Plane,
+            strategy: Strategy::Direct,
+            xi,
+            distance: 400.0,
+        };
+        let start = DroneState::hover(Vector3::new(400.0, 0.0, 0.0), 0.0, weight);
+        let mut e = Engagement::with_drones(&cfg, setup, vec![start]);
+        for _ in 0..1500 {
+            assert_eq!(e.step(), None);
+        }
+        e.drones[0].velocity.norm()
+    }
+
+    #[test]
+    fn force_balance_slows_the_drone_by_the_blend_and_full_thrust_does_not() {
+        // Outside the repulsion cone the blend is (1 - xi) F_g. Full thrust
+        // flies at top speed V whatever xi; under the paper's force balance
+        // the net force is (1 - xi) F_level, and drag
+        // F_level (0.2 v / V + 0.8 v^2 / V^2) balances it at
+        // v / V = (-0.2 + sqrt(0.04 + 3.2 (1 - xi))) / 1.6.
+        let top = SimConfig::default().drone.top_speed;
+        for xi in [0.0, 0.5, 0.8] {
+            let balance = top * (-0.2 + (0.04f64 + 3.2 * (1.0 - xi)).sqrt()) / 1.6;
+            let (full, fb) = (cruise_speed(true, xi), cruise_speed(false, xi));
+            assert!(
+                (full - top).abs() < 0.01 * top,
+                "xi {xi}: full thrust {full}"
+            );
+            assert!(
+                (fb - balance).abs() < 0.01 * top,
+                "xi {xi}: {fb} vs {balance}"
+            );
+        }
+    }
+
+    #[test]
+    fn over_the_top_shoots_a_drone_behind_and_above_sooner() {
+        // Gun 80 deg up at pan 0; drone 30 m out at pan 180 deg, 80 deg up,
+        // diving radially (constant bearing). The kill comes when the aim is
+        // within the 1 deg tolerance: panning, a pan offset d is an angle of
+        // d cos(80 deg), so after (pi - tol / cos(80 deg)) / w = 1.52 s; over the
+        // top, tilting, after (20 deg - tol) / w = 0.17 s.
+        let (w, tol) = (115f64.to_radians(), 1f64.to_radians());
+        let mut cfg = SimConfig::default();
+        cfg.turret.initial_tilt = 80f64.to_radians();
+        let p = aim_vector(std::f64::consts::PI, 80f64.to_radians()) * 30.0;
+        let plain = lone(&cfg, Strategy::Direct, p, 0.0);
+        cfg.turret.tilt_limits = Some((-std::f64::consts::FRAC_PI_2, std::f64::consts::PI));
+        let over = lone(&cfg, Strategy::Direct, p, 0.0);
+        assert_eq!(plain.outcome, Outcome::AllKilled);
+        assert_eq!(over.outcome, Outcome::AllKilled);
+        let expect_plain = (std::f64::consts::PI - tol / 80f64.to_radians().cos()) / w;
+        let expect_over = (20f64.to_radians() - tol) / w;
+        assert!(
+            (plain.time - expect_plain).abs() < 0.02,
+            "{} vs {expect_plain}",
+            plain.time
+        );
+        assert!(
+            (over.time - expect_over).abs() < 0.02,
+            "{} vs {expect_over}",
+            over.time
+        );
+    }
+
+    #[test]
+    fn a_slew_acceleration_limit_delays_the_kill_by_the_triangle_profile() {
+        // The lone off-axis drone of the test above: pan offset 1.2 rad at
+        // 0.3 rad up. With a = 2 rad/s^2 the pan slew never reaches the rate
+        // limit (w^2 / a = 2.0 rad > 1.2 rad): rest to rest takes
+        // 2 sqrt(1.2 / a) = 1.55 s (0.60 s at the rate limit alone). The kill
+        // comes when the remaining pan offset is tol / cos(0.3), which the
+        // braking axis covers in sqrt(2 tol / (a cos 0.3)) before the end.
+        let (a, tol) = (2.0f64, 1f64.to_radians());
+        let mut cfg = SimConfig::default();
+        cfg.turret.slew_acceleration = Some((a, a));
+        let p = aim_vector(1.2, 0.3) * 40.0;
+        let r = lone(&cfg, Strategy::Direct, p, 0.0);
+        assert_eq!(r.outcome, Outcome::AllKilled);
+        let expected = 2.0 * (1.2 / a).sqrt() - (2.0 * tol / (a * 0.3f64.cos())).sqrt();
+        assert!(
+            (r.time - expected).abs() < 0.02,
+            "killed at {} vs {expected}",
+            r.time
+        );
+    }
 }

@@ -152,4 +152,29 @@ mod tests {
             )
         );
     }
+
+    #[test]
+    fn drone_count_rows_and_row_heights_are_as_configured() {
+        // Rows sit at the cell centres height_ratio d (r + 1/2) / rows, and the
+        // n drones are spread over them with at most one more in the first ones.
+        let d = 40.0;
+        for (n, rows, ratio) in [(12, 3, 1.0), (24, 4, 1.0), (48, 6, 0.5), (25, 4, 2.0)] {
+            let cfg = FormationConfig {
+                n,
+                rows,
+                height_ratio: ratio,
+                ..FormationConfig::default()
+            };
+            for f in Formation::ALL {
+                let p = start_positions(f, d, &cfg);
+                assert_eq!(p.len(), n);
+                for r in 0..rows {
+                    let z = ratio * d * (r as f64 + 0.5) / rows as f64;
+                    let in_row = p.iter().filter(|q| (q.z - z).abs() < 1e-9).count();
+                    let expected = n / rows + usize::from(r < n % rows);
+                    assert_eq!(in_row, expected, "{n} drones, row {r} at {z} m");
+                }
+            }
+        }
+    }
 }

@@ -106,4 +106,28 @@ mod tests {
         assert_eq!(desired_net_force(&g, &r, 0.0), g);
         assert_eq!(desired_net_force(&g, &r, 1.0), r);
     }
+
+    #[test]
+    fn the_cone_sets_where_and_how_hard_drones_are_pushed() {
+        // The weight is 1 - psi / cone inside the cone and 0 outside: at
+        // psi = 0.3 rad it is 0.618 under the text's pi/4 cone and 0.236 under
+        // the equation's pi/8; at 0.5 rad only the pi/4 cone pushes (0.363).
+        let gun = Vector3::x();
+        let at = |psi: f64| Vector3::new(psi.cos(), psi.sin(), 0.0) * 20.0;
+        for (psi, cone, weight) in [
+            (0.3, PI / 4.0, 1.0 - 0.3 / (PI / 4.0)),
+            (0.3, PI / 8.0, 1.0 - 0.3 / (PI / 8.0)),
+            (0.2, PI / 4.0, 1.0 - 0.2 / (PI / 4.0)),
+            (0.2, PI / 8.0, 1.0 - 0.2 / (PI / 8.0)),
+            (0.5, PI / 8.0, 0.0),
+            (0.5, PI / 4.0, 1.0 - 0.5 / (PI / 4.0)),
+        ] {
+            let f = gun_repulsion(&gun, &at(psi), cone);
+            assert!(
+                (f.norm() - weight).abs() < 1e-12,
+                "psi {psi} cone {cone}: {}",
+                f.norm()
+            );
+        }
+    }
 }

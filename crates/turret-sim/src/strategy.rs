@@ -133,4 +133,32 @@ mod tests {
         assert!(checked >= 4990, "answered {checked} of 5000");
         assert_eq!(direct_goal_from_bearing(&Vector3::new(0.0, 0.6, 0.8)), None);
     }
+
+    #[test]
+    fn dive_height_ends_the_spiral() {
+        // Inside the safety cylinder the indirect attacker spirals while above
+        // the dive height and dives below it; outside it approaches.
+        let radius = 6.0;
+        let inside = |z| Vector3::new(2.0, 1.0, z);
+        for dive_height in [3.0, 5.0, 8.0] {
+            let cfg = IndirectConfig {
+                dive_height,
+                ..IndirectConfig::default()
+            };
+            let at = |p: Vector3<f64>| phase(Strategy::Indirect, &p, &cfg, radius);
+            assert_eq!(at(inside(dive_height + 0.1)), Phase::Spiral);
+            assert_eq!(at(inside(dive_height - 0.1)), Phase::Dive);
+            assert_eq!(at(Vector3::new(7.0, 0.0, 1.0)), Phase::Approach);
+            // A diving drone heads for the turret itself.
+            let dir = goal_direction(
+                Strategy::Indirect,
+                &inside(dive_height - 0.1),
+                &Vector3::x(),
+                &cfg,
+                radius,
+            );
+            let p = inside(dive_height - 0.1);
+            assert!((dir + p.normalize()).norm() < 1e-12);
+        }
+    }
 }

@@ -1,6 +1,13 @@
 //! The pan-tilt turret: rate-limited pointing, target selection and the kill
 //! test (paper Sec. III: 115 deg/s rate of traverse, instant kill on the aim
 //! line, nearest-neighbour target choice).
+//!
+//! Two choices the paper leaves open are options of [`TurretConfig`]: a slew
+//! acceleration limit (the paper's model has rate limits only), and whether
+//! the barrel may swing over the top (an elevation limit above 90 deg), which
+//! gives every direction a second pointing, turned round by pi in pan.
+
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use nalgebra::Vector3;
 
@@ -10,14 +17,28 @@ use crate::config::TurretConfig;
 pub use crate::config::{KillRule, TargetRule};
 use crate::prefilter;
 
-/// Pan and elevation of the gun, rad. Pan is unbounded (continuous rotation).
+/// Pan and elevation of the gun, rad, and their rates, rad/s. Pan is
+/// unbounded (continuous rotation); elevation above pi/2 means the barrel has
+/// swung over the top.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TurretState {
     pub pan: f64,
     pub tilt: f64,
+    pub pan_speed: f64,
+    pub tilt_speed: f64,
 }
 
 impl TurretState {
+    /// At rest, pointing at pan `pan` and elevation `tilt`.
+    pub fn at(pan: f64, tilt: f64) -> Self {
+        Self {
+            pan,
+            tilt,
+            pan_speed: 0.0,
+            tilt_speed: 0.0,
+        }
+    }
+
     /// Unit vector along the barrel.
     pub fn aim(&self) -> Vector3<f64> {
         aim_vector(self.pan, self.tilt)
@@ -45,30 +66,51 @@ impl Turret {
     }
 
     pub fn initial_state(&self) -> TurretState {
-        TurretState {
-            pan: self.config.initial_pan,
-            tilt: self.clamp_tilt(self.config.initial_tilt),
-        }
+        TurretState::at(
+            self.config.initial_pan,
+            self.clamp_tilt(self.config.initial_tilt),
+        )
+    }
+
+    /// The elevation range, rad.
+    fn tilt_range(&self) -> (f64, f64) {
+        self.config.tilt_limits.unwrap_or((-FRAC_PI_2, FRAC_PI_2))
     }
 
     fn clamp_tilt(&self, tilt: f64) -> f64 {
-        let (lo, hi) = self
-            .config
-            .tilt_limits
-            .unwrap_or((-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2));
+        let (lo, hi) = self.tilt_range();
         tilt.clamp(lo, hi)
     }
 
-    /// Signed pan and tilt the gun must turn through to point at `p`.
+    /// Signed pan and tilt the gun must turn through to point at `p`. When
+    /// the barrel may swing over the top, the direction can also be reached
+    /// turned round (pan + pi, elevation pi - tilt); the quicker of the two
+    /// pointings (by the pan-tilt time) is taken, the ordinary one on a tie.
     pub fn offsets_to(&self, s: &TurretState, p: &Vector3<f64>) -> (f64, f64) {
         let (pan, tilt) = pan_tilt_of(p);
-        (wrap_angle(pan - s.pan), self.clamp_tilt(tilt) - s.tilt)
+        let ordinary = (wrap_angle(pan - s.pan), self.clamp_tilt(tilt) - s.tilt);
+        let (_, hi) = self.tilt_range();
+        let over = PI - tilt;
+        if hi <= FRAC_PI_2 || over > hi {
+            return ordinary;
+        }
+        let turned_round = (wrap_angle(pan + PI - s.pan), over - s.tilt);
+        if self.slew_time(turned_round) < self.slew_time(ordinary) {
+            turned_round
+        } else {
+            ordinary
+        }
     }
 
-    /// Time to point at `p`, both axes slewing at their rate limits at once.
-    pub fn pan_tilt_time(&self, s: &TurretState, p: &Vector3<f64>) -> f64 {
-        let (dp, dt) = self.offsets_to(s, p);
+    /// Time to turn through the offsets `(pan, tilt)` at the rate limits.
+    fn slew_time(&self, (dp, dt): (f64, f64)) -> f64 {
         (dp.abs() / self.config.pan_rate).max(dt.abs() / self.config.tilt_rate)
+    }
+
+    /// Time to point at `p`, both axes slewing at their rate limits at once
+    /// (the paper's rule; an acceleration limit, if set, is not counted).
+    pub fn pan_tilt_time(&self, s: &TurretState, p: &Vector3<f64>) -> f64 {
+        self.slew_time(self.offsets_to(s, p))
     }
 
     /// The live drone the rule prefers; ties go to the lowest index.
@@ -94,14 +136,36 @@ impl Turret {
         best.map(|(i, _)| i)
     }
 
-    /// Slews each axis toward `p` by at most its rate times `dt`, stopping on it.
+    /// Slews each axis toward `p` for `dt`, stopping on it: at most its rate
+    /// times `dt` (the paper's model), or, with a slew acceleration limit,
+    /// by a speed that changes at most by the acceleration times `dt` and
+    /// brakes in time to stop on the target.
     pub fn slew_towards(&self, s: &TurretState, p: &Vector3<f64>, dt: f64) -> TurretState {
         let (dp, dtilt) = self.offsets_to(s, p);
-        let max_pan = self.config.pan_rate * dt;
-        let max_tilt = self.config.tilt_rate * dt;
+        let Some((pan_accel, tilt_accel)) = self.config.slew_acceleration else {
+            let pan_step = dp.clamp(-self.config.pan_rate * dt, self.config.pan_rate * dt);
+            let tilt_step = dtilt.clamp(-self.config.tilt_rate * dt, self.config.tilt_rate * dt);
+            let tilt = self.clamp_tilt(s.tilt + tilt_step);
+            return TurretState {
+                pan: s.pan + pan_step,
+                tilt,
+                pan_speed: pan_step / dt,
+                tilt_speed: (tilt - s.tilt) / dt,
+            };
+        };
+        let pan_speed = braked_speed(dp, s.pan_speed, self.config.pan_rate, pan_accel, dt);
+        let tilt_speed = braked_speed(dtilt, s.tilt_speed, self.config.tilt_rate, tilt_accel, dt);
+        let tilt = self.clamp_tilt(s.tilt + tilt_speed * dt);
         TurretState {
-            pan: s.pan + dp.clamp(-max_pan, max_pan),
-            tilt: self.clamp_tilt(s.tilt + dtilt.clamp(-max_tilt, max_tilt)),
+            pan: s.pan + pan_speed * dt,
+            tilt,
+            pan_speed,
+            // An axis that runs into its limit stops there.
+            tilt_speed: if tilt == s.tilt + tilt_speed * dt {
+                tilt_speed
+            } else {
+                0.0
+            },
         }
     }
 
@@ -159,6 +223,21 @@ impl Turret {
         };
         ((turned / width).ceil() as usize).clamp(1, 64)
     }
+}
+
+/// The speed of one axis after a step of `dt` toward an offset `error`, from
+/// speed `speed`, under rate limit `rate` and acceleration limit `accel`: the
+/// axis heads for the largest speed `v` from which it can still stop on the
+/// target, changing its speed by at most `accel dt`. Braking in steps of
+/// `accel dt` from `v` covers `v^2 / (2 accel) + v dt / 2` beyond this step,
+/// which gives `v = sqrt((accel dt / 2)^2 + 2 accel |error|) - accel dt / 2`
+/// (the continuous `sqrt(2 accel |error|)` would brake a step late and
+/// overshoot); nor more than reaches the target within the step.
+fn braked_speed(error: f64, speed: f64, rate: f64, accel: f64, dt: f64) -> f64 {
+    let half_step = 0.5 * accel * dt;
+    let stoppable = (half_step * half_step + 2.0 * accel * error.abs()).sqrt() - half_step;
+    let wanted = error.signum() * rate.min(stoppable).min(error.abs() / dt);
+    speed + (wanted - speed).clamp(-accel * dt, accel * dt)
 }
 
 /// The barrel's motion over one step for the kill test of every drone: the
@@ -349,10 +428,7 @@ mod tests {
         let a = aim_vector(150f64.to_radians(), 30f64.to_radians()) * 10.0;
         let b = aim_vector(140f64.to_radians(), 0.0) * 10.0;
         let mut cfg = TurretConfig::default();
-        let s = TurretState {
-            pan: 0.0,
-            tilt: 0.0,
-        };
+        let s = TurretState::at(0.0, 0.0);
         assert_eq!(
             Turret::new(&cfg).select_target(&s, &[a, b], &[true, true]),
             Some(1)
@@ -377,14 +453,8 @@ mod tests {
         let t = turret();
         // 0.03 rad from either end (tolerance 1 deg = 0.0175 rad).
         let p = aim_vector(0.03, 0.0) * 20.0;
-        let s0 = TurretState {
-            pan: 0.0,
-            tilt: 0.0,
-        };
-        let s1 = TurretState {
-            pan: 0.06,
-            tilt: 0.0,
-        };
+        let s0 = TurretState::at(0.0, 0.0);
+        let s1 = TurretState::at(0.06, 0.0);
         // Neither end of the step is on the drone; the middle is.
         assert!(!t.on_aim_line(&s0.aim(), &p) && !t.on_aim_line(&s1.aim(), &p));
         assert!(t.sweeps_over(&s0, &s1, &p, &p));
@@ -401,5 +471,128 @@ mod tests {
         });
         assert!(miss.on_aim_line(&Vector3::x(), &Vector3::new(50.0, 0.4, 0.0)));
         assert!(!miss.on_aim_line(&Vector3::x(), &Vector3::new(-50.0, 0.4, 0.0)));
+    }
+
+    /// Steps of `dt` until the gun rests on the fixed `target`.
+    fn time_to_settle(t: &Turret, s: TurretState, target: &Vector3<f64>, dt: f64) -> f64 {
+        let mut s = s;
+        let mut steps = 0;
+        while (t.offsets_to(&s, target) != (0.0, 0.0) || s.pan_speed != 0.0) && steps < 100_000 {
+            s = t.slew_towards(&s, target, dt);
+            steps += 1;
+        }
+        steps as f64 * dt
+    }
+
+    #[test]
+    fn slew_acceleration_follows_the_trapezoid_and_vanishes_in_the_limit() {
+        // Pan only, from rest at 0 to a fixed target at pan `angle`. With rate
+        // w and acceleration a the quickest rest-to-rest slew takes
+        // angle / w + w / a if angle >= w^2 / a (trapezoid), else 2 sqrt(angle / a)
+        // (triangle). The discrete braking law stays within a few steps of it.
+        let dt = 0.01;
+        let w = 115f64.to_radians();
+        for (angle, accel) in [(2.5f64, 4.0f64), (0.5, 4.0), (1.2, 2.0), (3.0, 20.0)] {
+            let t = Turret::new(&TurretConfig {
+                slew_acceleration: Some((accel, accel)),
+                ..TurretConfig::default()
+            });
+            let target = aim_vector(angle, 0.0) * 30.0;
+            let expected = if angle >= w * w / accel {
+                angle / w + w / accel
+            } else {
+                2.0 * (angle / accel).sqrt()
+            };
+            let took = time_to_settle(&t, t.initial_state(), &target, dt);
+            assert!(
+                (took - expected).abs() <= 3.0 * dt,
+                "angle {angle}, accel {accel}: {took} s vs {expected} s"
+            );
+            let rate_only = turret().pan_tilt_time(&t.initial_state(), &target);
+            assert!(took > rate_only, "slower than the rate-only model");
+        }
+        // A huge acceleration limit is the rate-only model again.
+        let fast = Turret::new(&TurretConfig {
+            slew_acceleration: Some((1e9, 1e9)),
+            ..TurretConfig::default()
+        });
+        let (rate_only, target) = (turret(), Vector3::new(-3.0, 2.0, 4.0));
+        let (mut a, mut b) = (fast.initial_state(), rate_only.initial_state());
+        for _ in 0..300 {
+            a = fast.slew_towards(&a, &target, dt);
+            b = rate_only.slew_towards(&b, &target, dt);
+            assert!((a.pan - b.pan).abs() < 1e-9 && (a.tilt - b.tilt).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn over_the_top_reaches_a_drone_behind_and_above_by_tilting() {
+        // Gun at pan 0, 80 deg up; drone at pan 180 deg, 80 deg up (20 deg
+        // past the zenith from the gun). Without swinging over the top the
+        // gun must pan 180 deg (pi / w = 1.565 s); with it, tilting 20 deg to
+        // an elevation of 100 deg does (20 deg / w = 0.174 s).
+        let w = 115f64.to_radians();
+        let drone = aim_vector(PI, 80f64.to_radians()) * 25.0;
+        let gun = TurretState::at(0.0, 80f64.to_radians());
+        let plain = turret();
+        let over = Turret::new(&TurretConfig {
+            tilt_limits: Some((-FRAC_PI_2, PI)),
+            ..TurretConfig::default()
+        });
+        let expect_plain = PI / w;
+        let expect_over = 20f64.to_radians() / w;
+        assert!((plain.pan_tilt_time(&gun, &drone) - expect_plain).abs() < 1e-9);
+        assert!((over.pan_tilt_time(&gun, &drone) - expect_over).abs() < 1e-9);
+        // Slewing there, the barrel passes the zenith and ends on the drone.
+        let dt = 0.01;
+        let mut s = gun;
+        let mut steps = 0;
+        while over.offsets_to(&s, &drone) != (0.0, 0.0) {
+            s = over.slew_towards(&s, &drone, dt);
+            steps += 1;
+        }
+        assert!((steps as f64 * dt - expect_over).abs() <= dt);
+        assert!(s.tilt > FRAC_PI_2 && over.on_aim_line(&s.aim(), &drone));
+        // A limit below the turned-round elevation keeps the ordinary pointing.
+        let short = Turret::new(&TurretConfig {
+            tilt_limits: Some((-FRAC_PI_2, 95f64.to_radians())),
+            ..TurretConfig::default()
+        });
+        assert!((short.pan_tilt_time(&gun, &drone) - expect_plain).abs() < 1e-9);
+    }
+
+    #[test]
+    fn kill_tolerance_decides_a_near_miss() {
+        // A still gun, a drone 0.75 deg off the aim line at 40 m.
+        let gun = TurretState::at(0.0, 0.0);
+        let drone = aim_vector(0.75f64.to_radians(), 0.0) * 40.0;
+        let with = |deg: f64| {
+            Turret::new(&TurretConfig {
+                kill_rule: KillRule::Angular {
+                    tolerance: deg.to_radians(),
+                },
+                ..TurretConfig::default()
+            })
+        };
+        assert!(with(1.0).sweeps_over(&gun, &gun, &drone, &drone));
+        assert!(!with(0.5).sweeps_over(&gun, &gun, &drone, &drone));
+    }
+
+    #[test]
+    fn range_rule_picks_the_closest_drone() {
+        // a: on the aim line but 50 m out; b: 10 m out, 90 deg round.
+        let a = Vector3::new(50.0, 0.0, 0.0);
+        let b = Vector3::new(0.0, 10.0, 0.0);
+        let s = TurretState::at(0.0, 0.0);
+        let pick = |rule| {
+            Turret::new(&TurretConfig {
+                target_rule: rule,
+                ..TurretConfig::default()
+            })
+            .select_target(&s, &[a, b], &[true, true])
+        };
+        assert_eq!(pick(TargetRule::PanTiltTime), Some(0));
+        assert_eq!(pick(TargetRule::Geodesic), Some(0));
+        assert_eq!(pick(TargetRule::Range), Some(1));
     }
 }
