@@ -80,7 +80,7 @@ mod tests {
 
     #[test]
     fn cosine_thresholds_agree_with_acos() {
-        for cone in [0.01, 0.3927, 0.785, 2.0] {
+        for cone in [0.01, std::f64::consts::FRAC_PI_8, 0.785, 2.0] {
             let lo = cos_certainly_at_least(cone);
             let hi = cos_certainly_at_most(cone);
             for k in 0..=20_000 {

@@ -46,7 +46,7 @@ impl GunRepulsion {
         let Some(bearing) = bearing else {
             return Vector3::zeros();
         };
-        let cos = gun.dot(&bearing);
+        let cos = gun.dot(bearing);
         if cos <= self.cos_outside {
             return Vector3::zeros();
         }

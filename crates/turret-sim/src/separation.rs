@@ -118,7 +118,8 @@ impl CloseDrones {
         let sorted = &self.sorted;
         for (u, &(key, a)) in sorted.iter().enumerate() {
             for &(other, b) in &sorted[u + 1..] {
-                if !(other - key <= reach) {
+                // Also stops on NaN: such a pair never pushes (its distance is NaN).
+                if other - key > reach || (other - key).is_nan() {
                     break;
                 }
                 let gap = (positions[live[a]] - positions[live[b]]).norm_squared();
