@@ -260,6 +260,7 @@ impl<'a> Engagement<'a> {
         if count != live.len() || live.iter().any(|&i| !self.alive[i]) {
             let alive = &self.alive;
             self.scratch.live = (0..alive.len()).filter(|&i| alive[i]).collect();
+            self.scratch.close.forget();
         }
     }
 

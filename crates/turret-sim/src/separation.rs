@@ -66,14 +66,77 @@ pub struct CloseDrones {
     offsets: Vec<usize>,
     neighbours: Vec<usize>,
     fill: Vec<usize>,
+    apart: Option<Apart>,
 }
+
+/// A certificate that no live pair can be within the radius: at the last
+/// full search every pair was at least `clearance` farther apart than the
+/// radius. By the triangle inequality that holds as long as no drone has moved
+/// more than half the clearance from where it was (`anchor`), so the search
+/// can be skipped until then.
+#[derive(Debug, Clone, Default)]
+struct Apart {
+    clearance: f64,
+    anchor: Vec<Vector3<f64>>,
+}
+
+/// How far beyond the radius the full search measures gaps (m): the larger,
+/// the longer a certificate lasts and the more pairs each search tests.
+const SEARCH_MARGIN: f64 = 4.0;
 
 impl CloseDrones {
     /// Finds the close pairs among `positions[live[..]]`.
     pub fn find(&mut self, positions: &[Vector3<f64>], live: &[usize], radius: f64) {
+        if self.still_apart(positions, live) {
+            self.pairs.clear();
+            self.neighbours.clear();
+            return;
+        }
         self.sort(positions, live);
-        self.pair_up(positions, live, radius);
+        let nearest = self.pair_up(positions, live, radius);
         self.index(live.len());
+        self.certify(positions, radius, nearest);
+    }
+
+    /// Drops the certificate (when the set of live drones changed other than
+    /// by losing drones).
+    pub fn forget(&mut self) {
+        self.apart = None;
+    }
+
+    /// Whether the certificate still covers every live drone at `positions`.
+    fn still_apart(&self, positions: &[Vector3<f64>], live: &[usize]) -> bool {
+        let Some(apart) = &self.apart else {
+            return false;
+        };
+        if apart.anchor.len() != positions.len() {
+            return false;
+        }
+        // The 1-norm bounds each drone's move from above; a NaN anywhere
+        // voids the certificate (`f64::max` would drop it).
+        let mut moved = 0.0;
+        for &i in live {
+            let d = (positions[i] - apart.anchor[i]).abs().sum();
+            if d > moved || d.is_nan() {
+                moved = d;
+            }
+        }
+        2.0 * moved * (1.0 + prefilter::MARGIN) < apart.clearance
+    }
+
+    /// Records a certificate from a full search whose closest pair (or the
+    /// search reach) was `nearest` apart.
+    fn certify(&mut self, positions: &[Vector3<f64>], radius: f64, nearest: f64) {
+        let clearance = nearest * (1.0 - prefilter::MARGIN) - radius * (1.0 + prefilter::MARGIN);
+        if clearance.is_nan() || clearance <= 0.0 {
+            self.apart = None;
+            return;
+        }
+        let mut apart = self.apart.take().unwrap_or_default();
+        apart.clearance = clearance;
+        apart.anchor.clear();
+        apart.anchor.extend_from_slice(positions);
+        self.apart = Some(apart);
     }
 
     /// The close ranks of the drone at live rank `a`, ascending.
@@ -110,11 +173,13 @@ impl CloseDrones {
     }
 
     /// Every pair `(a, b)`, `a < b`, not certainly beyond `radius`, in
-    /// lexicographic order.
-    fn pair_up(&mut self, positions: &[Vector3<f64>], live: &[usize], radius: f64) {
+    /// lexicographic order. Returns the distance of the closest pair, or the
+    /// search reach `radius + SEARCH_MARGIN` if no pair is that close.
+    fn pair_up(&mut self, positions: &[Vector3<f64>], live: &[usize], radius: f64) -> f64 {
         self.pairs.clear();
-        // Farther apart than this along the axis means beyond the radius.
-        let reach = radius * (1.0 + prefilter::MARGIN);
+        // Farther apart than this along the axis means farther apart in space.
+        let reach = radius + SEARCH_MARGIN;
+        let mut nearest_sq = reach * reach;
         let sorted = &self.sorted;
         for (u, &(key, a)) in sorted.iter().enumerate() {
             for &(other, b) in &sorted[u + 1..] {
@@ -123,12 +188,14 @@ impl CloseDrones {
                     break;
                 }
                 let gap = (positions[live[a]] - positions[live[b]]).norm_squared();
+                nearest_sq = nearest_sq.min(gap);
                 if prefilter::longer_than(gap, radius) != Some(true) {
                     self.pairs.push((a.min(b), a.max(b)));
                 }
             }
         }
         self.pairs.sort_unstable();
+        nearest_sq.sqrt()
     }
 
     /// Per-rank neighbour lists from the pairs. Filling in pair order puts
@@ -247,5 +314,40 @@ mod tests {
             pushed += usize::from(full != Vector3::zeros());
         }
         assert!(pushed > 10, "the cluster is close enough to push: {pushed}");
+    }
+
+    #[test]
+    fn a_kept_certificate_never_hides_a_close_pair() {
+        // Drones on converging straight lines: the search that may skip work
+        // on a certificate must give the same lists, step by step, as a
+        // fresh search every step.
+        let n = 12;
+        let start: Vec<Vector3<f64>> = (0..n)
+            .map(|k| {
+                let a = k as f64 * 0.52;
+                Vector3::new(30.0 * a.cos(), 30.0 * a.sin(), k as f64)
+            })
+            .collect();
+        let live: Vec<usize> = (0..n).collect();
+        let mut kept = CloseDrones::default();
+        let mut skipped = 0;
+        let mut close_seen = 0;
+        for step in 0..400 {
+            let f = step as f64 / 400.0;
+            let positions: Vec<Vector3<f64>> = start
+                .iter()
+                .map(|p| p * (1.0 - 0.97 * f) + Vector3::new(0.0, 0.0, 5.0 * f))
+                .collect();
+            skipped += usize::from(kept.still_apart(&positions, &live));
+            kept.find(&positions, &live, 2.0);
+            let mut fresh = CloseDrones::default();
+            fresh.find(&positions, &live, 2.0);
+            for a in 0..n {
+                assert_eq!(kept.of(a), fresh.of(a), "step {step}, drone {a}");
+            }
+            close_seen += usize::from(!fresh.pairs.is_empty());
+        }
+        assert!(skipped > 50, "the certificate is used: {skipped}");
+        assert!(close_seen > 10, "pairs do come close: {close_seen}");
     }
 }
