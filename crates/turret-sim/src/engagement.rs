@@ -133,6 +133,8 @@ struct Scratch {
     /// The turret state whose barrel direction is `gun`.
     gun_of: TurretState,
     gun: Vector3<f64>,
+    /// This step's barrel directions before and after the slew.
+    step_aims: Option<(Vector3<f64>, Vector3<f64>)>,
     sweep: Sweep,
 }
 
@@ -147,6 +149,7 @@ impl Scratch {
             commands: Vec::with_capacity(n),
             gun_of: *turret,
             gun: turret.aim(),
+            step_aims: None,
             sweep: Sweep::default(),
         }
     }
@@ -352,6 +355,7 @@ impl<'a> Engagement<'a> {
                 .slew_towards(&self.turret_state, &self.drones[t].position, dt);
             let gun = self.scratch.gun(&self.turret_state);
             let next_gun = self.scratch.gun(&next);
+            self.scratch.step_aims = Some((gun, next_gun));
             self.aim_path += gun.dot(&next_gun).clamp(-1.0, 1.0).acos();
             self.pan_travel += (next.pan - self.turret_state.pan).abs();
             self.turret_state = next;
@@ -361,7 +365,8 @@ impl<'a> Engagement<'a> {
     /// Every live drone the barrel passed over this step is destroyed.
     fn shoot(&mut self, turret_before: &TurretState, before: &[Vector3<f64>]) {
         let sweep = &mut self.scratch.sweep;
-        sweep.start(&self.turret, turret_before, &self.turret_state);
+        let aims = self.scratch.step_aims.take();
+        sweep.start(&self.turret, turret_before, &self.turret_state, aims);
         let mut k = 0;
         while k < self.scratch.live.len() {
             let i = self.scratch.live[k];

@@ -18,7 +18,7 @@ pub const MARGIN: f64 = 1e-9;
 /// `r >= 0`; `None` when too close to call (or `r` is negative or not finite).
 #[inline]
 pub fn longer_than(sq: f64, r: f64) -> Option<bool> {
-    if !(r >= 0.0 && r.is_finite()) {
+    if !(0.0..f64::INFINITY).contains(&r) {
         return None;
     }
     let r2 = r * r;

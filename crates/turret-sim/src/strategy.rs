@@ -43,6 +43,7 @@ pub enum Phase {
 }
 
 /// The phase of a drone at `p` (turret at the origin).
+#[inline]
 pub fn phase(
     strategy: Strategy,
     p: &Vector3<f64>,
@@ -58,6 +59,7 @@ pub fn phase(
 }
 
 /// `hypot(p.x, p.y) > radius`: farther from the pan axis than `radius`.
+#[inline]
 fn outside(p: &Vector3<f64>, radius: f64) -> bool {
     prefilter::longer_than(p.x * p.x + p.y * p.y, radius).unwrap_or_else(|| p.x.hypot(p.y) > radius)
 }
@@ -83,6 +85,7 @@ pub fn goal(
 }
 
 /// Unit vector from `p` toward its goal (zero at the goal).
+#[inline]
 pub fn goal_direction(
     strategy: Strategy,
     p: &Vector3<f64>,

@@ -210,7 +210,7 @@ impl Turret {
         p1: &Vector3<f64>,
     ) -> bool {
         let mut sweep = Sweep::default();
-        sweep.start(self, s0, s1);
+        sweep.start(self, s0, s1, None);
         sweep.passes_over(self, p0, p1)
     }
 
@@ -255,6 +255,8 @@ pub struct Sweep {
     aims: Vec<Vector3<f64>>,
     /// The quick miss test of the angular rule, when it can be made.
     bound: Option<MissBound>,
+    /// `s0.aim()` and `s1.aim()`, when the caller passed them.
+    end_aims: Option<(Vector3<f64>, Vector3<f64>)>,
 }
 
 /// The sub-samples of one sub-step count: `aims[start..=start + samples]`.
@@ -262,13 +264,11 @@ pub struct Sweep {
 struct Span {
     samples: usize,
     start: usize,
-    /// Largest distance of a sampled aim from the first one (a chord, so an
-    /// upper bound of how far the barrel's unit vector moved).
-    chord: f64,
 }
 
 /// A test that rules out a kill under the angular rule without the
-/// sub-samples. With `a0` the first aim, `D` the span's chord and `q` any
+/// sub-samples. With `a0` the first aim, `D` a bound on the distance of any
+/// sampled aim from it and `q` any
 /// sampled drone position, `a . q <= max(a0 . p0, a0 . p1) + D |q|` and
 /// `|q| >= |p1| - |p1 - p0|`; if the first term stays below
 /// `(cos(tol) - D) (|p1| - |p1 - p0|)`, no sample can be within the
@@ -296,21 +296,33 @@ impl MissBound {
 
 impl Sweep {
     /// Begins the step in which `turret`'s gun moves from `s0` to `s1`.
-    pub fn start(&mut self, turret: &Turret, s0: &TurretState, s1: &TurretState) {
+    /// `aims`, if the caller has them, are `s0.aim()` and `s1.aim()`: the
+    /// sub-samples that fall exactly on either end reuse them.
+    pub fn start(
+        &mut self,
+        turret: &Turret,
+        s0: &TurretState,
+        s1: &TurretState,
+        aims: Option<(Vector3<f64>, Vector3<f64>)>,
+    ) {
         self.s0 = Some(*s0);
         self.s1 = Some(*s1);
+        self.end_aims = aims;
         self.turned = (s1.pan - s0.pan).abs().max((s1.tilt - s0.tilt).abs());
         self.spans.clear();
         self.fractions.clear();
         self.aims.clear();
         self.bound = None;
-        // Under the angular rule every drone gets the same sub-step count
-        // (the position does not enter it), so one span serves them all.
         if let KillRule::Angular { .. } = turret.config.kill_rule {
-            let span = self.span(turret.samples(self.turned, &Vector3::zeros()));
-            let slack = turret.cos_tolerance - span.chord;
+            // Every sampled aim lies on the path of the barrel, whose length
+            // is at most |d pan| + |d tilt| (a pan step moves the unit vector
+            // by cos(tilt) times it, a tilt step by exactly it); rounding is
+            // covered by the padding.
+            let path = (s1.pan - s0.pan).abs() + (s1.tilt - s0.tilt).abs();
+            let chord = path * (1.0 + prefilter::MARGIN) + 1e-12;
+            let slack = turret.cos_tolerance - chord;
             self.bound = (slack > 0.0).then(|| MissBound {
-                a0: self.aims[span.start],
+                a0: aims.map_or_else(|| s0.aim(), |(a0, _)| a0),
                 slack,
                 slack_sq: slack * slack * (1.0 - 1e-6),
             });
@@ -328,12 +340,10 @@ impl Sweep {
         self.sampled_pass(turret, p0, p1)
     }
 
-    /// The exact test: the kill rule at every sub-sample of the step.
+    /// The exact test: the kill rule at every sub-sample of the step (the
+    /// sampled aims are computed on first need and shared).
     fn sampled_pass(&mut self, turret: &Turret, p0: &Vector3<f64>, p1: &Vector3<f64>) -> bool {
-        let span = match (turret.config.kill_rule, self.spans.first()) {
-            (KillRule::Angular { .. }, Some(&span)) => span,
-            _ => self.span(turret.samples(self.turned, p1)),
-        };
+        let span = self.span(turret.samples(self.turned, p1));
         let range = span.start..=span.start + span.samples;
         let (fractions, aims) = (&self.fractions[range.clone()], &self.aims[range]);
         fractions
@@ -353,24 +363,22 @@ impl Sweep {
             self.s1.expect("Sweep::start before use"),
         );
         let start = self.aims.len();
+        let same = |pan: f64, tilt: f64, s: &TurretState| {
+            pan.to_bits() == s.pan.to_bits() && tilt.to_bits() == s.tilt.to_bits()
+        };
         for k in 0..=samples {
             let f = k as f64 / samples as f64;
+            let pan = s0.pan + (s1.pan - s0.pan) * f;
+            let tilt = s0.tilt + (s1.tilt - s0.tilt) * f;
+            let aim = match self.end_aims {
+                Some((a0, _)) if same(pan, tilt, &s0) => a0,
+                Some((_, a1)) if same(pan, tilt, &s1) => a1,
+                _ => aim_vector(pan, tilt),
+            };
             self.fractions.push(f);
-            self.aims.push(aim_vector(
-                s0.pan + (s1.pan - s0.pan) * f,
-                s0.tilt + (s1.tilt - s0.tilt) * f,
-            ));
+            self.aims.push(aim);
         }
-        let first = self.aims[start];
-        let chord = self.aims[start..]
-            .iter()
-            .map(|a| (a - first).norm())
-            .fold(0.0, f64::max);
-        let span = Span {
-            samples,
-            start,
-            chord,
-        };
+        let span = Span { samples, start };
         self.spans.push(span);
         span
     }
