@@ -2,6 +2,14 @@
 //! fixed `dt` until a drone reaches the turret, all drones are shot, or the
 //! horizon passes. Fully deterministic: drones are updated from a snapshot of
 //! the previous step, so the update order does not matter.
+//!
+//! The step is the simulator's hot loop. It keeps its buffers between steps,
+//! visits only live drones, works stage by stage over them, and skips work
+//! that conservative tests show cannot change a result ([`crate::prefilter`],
+//! the clearance certificate of [`crate::separation`], the kill-test bound of
+//! [`crate::turret::Sweep`]). Every drone still sees the same floating-point
+//! operations in the same order as the plain drone-by-drone loop, which
+//! `tests/fingerprint.rs` checks bit for bit against that loop's output.
 
 use nalgebra::Vector3;
 
@@ -167,6 +175,48 @@ impl Scratch {
     }
 }
 
+/// What the drones steer by in one step: the goal, the gun repulsion and the
+/// blend weight, with the barrel direction at the start of the step.
+struct Steering<'c> {
+    cfg: &'c SimConfig,
+    setup: Setup,
+    repulsion: GunRepulsion,
+    safety_radius: f64,
+    gun: Vector3<f64>,
+}
+
+impl Steering<'_> {
+    /// The desired net force of drone `i` (paper: `(1 - xi) F_g + xi F_r`)
+    /// plus the push of its neighbours `near` (ascending indices).
+    #[inline]
+    fn desired(
+        &self,
+        i: usize,
+        before: &[Vector3<f64>],
+        near: impl ExactSizeIterator<Item = usize>,
+    ) -> Vector3<f64> {
+        let (cfg, strategy, p) = (self.cfg, self.setup.strategy, before[i]);
+        let bearing = p.try_normalize(1e-12);
+        let repel = self.repulsion.on_bearing(&self.gun, bearing.as_ref());
+        // The direct goal direction is minus the bearing just computed.
+        let direct = match (strategy, &bearing) {
+            (Strategy::Direct, Some(b)) => direct_goal_from_bearing(b),
+            _ => None,
+        };
+        let to_goal = direct.unwrap_or_else(|| {
+            goal_direction(strategy, &p, &self.gun, &cfg.indirect, self.safety_radius)
+        });
+        let radius = cfg.drone.separation_radius;
+        let neighbours = if near.len() == 0 {
+            Vector3::zeros()
+        } else {
+            separation_among(i, before, near, radius)
+        };
+        desired_net_force(&to_goal, &repel, self.setup.xi)
+            + neighbours * cfg.drone.separation_weight
+    }
+}
+
 impl<'a> Engagement<'a> {
     /// The formation of `setup`, hovering at rest and facing the turret.
     pub fn new(cfg: &'a SimConfig, setup: Setup) -> Self {
@@ -275,9 +325,13 @@ impl<'a> Engagement<'a> {
     /// latencies of their square roots and divisions. Each drone still sees
     /// exactly the same operations in the same order.
     fn move_drones(&mut self, before: &[Vector3<f64>]) {
-        let gun = self.scratch.gun(&self.turret_state);
-        let (cfg, setup) = (self.cfg, self.setup);
-        let radius = cfg.drone.separation_radius;
+        let steering = Steering {
+            cfg: self.cfg,
+            setup: self.setup,
+            repulsion: self.repulsion,
+            safety_radius: self.safety_radius,
+            gun: self.scratch.gun(&self.turret_state),
+        };
         let Scratch {
             live,
             close,
@@ -285,31 +339,15 @@ impl<'a> Engagement<'a> {
             commands,
             ..
         } = &mut self.scratch;
-        close.find(before, live, radius);
+        close.find(before, live, self.cfg.drone.separation_radius);
         desired.clear();
         desired.extend(live.iter().enumerate().map(|(a, &i)| {
-            let p = before[i];
-            let bearing = p.try_normalize(1e-12);
-            let repel = self.repulsion.on_bearing(&gun, bearing.as_ref());
-            // The direct goal direction is minus the bearing just computed.
-            let direct = match (setup.strategy, &bearing) {
-                (Strategy::Direct, Some(b)) => direct_goal_from_bearing(b),
-                _ => None,
-            };
-            let to_goal = direct.unwrap_or_else(|| {
-                goal_direction(setup.strategy, &p, &gun, &cfg.indirect, self.safety_radius)
-            });
-            let near = close.of(a);
-            let neighbours = if near.is_empty() {
-                Vector3::zeros()
-            } else {
-                separation_among(i, before, near.iter().map(|&b| live[b]), radius)
-            };
-            desired_net_force(&to_goal, &repel, setup.xi) + neighbours * cfg.drone.separation_weight
+            let near = close.of(a).iter().map(|&b| live[b]);
+            steering.desired(i, before, near)
         }));
         commands.clear();
         commands.extend(desired.iter().map(|d| {
-            let effort = if cfg.repulsion.full_effort {
+            let effort = if self.cfg.repulsion.full_effort {
                 1.0
             } else {
                 d.norm().min(1.0)
