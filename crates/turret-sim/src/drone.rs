@@ -214,7 +214,7 @@ impl DroneModel {
     }
 
     /// Attitude, thrust, velocity and position for one step (not the yaw).
-    #[inline]
+    #[inline(always)]
     fn fly(&self, s: &mut DroneState, cmd: &Command, k: &TimeStep) {
         let axis_cmd = cmd.thrust.try_normalize(1e-12).unwrap_or_else(Vector3::z);
         s.thrust_axis = rotate_towards(&s.thrust_axis, &axis_cmd, k);
