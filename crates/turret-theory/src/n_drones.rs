@@ -20,9 +20,15 @@
 //! * [`lp`]: the drones' best spacing, found as a linear programme (clarabel)
 //!   over the finite family of turn-at-most-once turret plans.
 //! * [`ellipse`]: the 95% confidence ellipse of a 2D sample (chi-square, 2 dof).
+//! * [`coverage`]: the share of a sample inside its ellipse, and the ellipse
+//!   of the mean (the other reading of Fig. 3's caption).
+//! * [`exploit_steps`]: the greedy turret's decisions on eq. (8)'s spacing,
+//!   step by step (the ties behind "never turns clockwise").
 
+pub mod coverage;
 pub mod ellipse;
 pub mod exact;
+pub mod exploit_steps;
 pub mod greedy;
 pub mod lp;
 pub mod path;

@@ -16,9 +16,12 @@
 //! * [`area`]: areas of both survivable regions by quadrature.
 //! * [`sim`]: a time-stepped kinematic engagement, the independent check of
 //!   the closed forms.
+//! * [`heading_search`]: direct searches over straight headings, radii and
+//!   time steps that recompute the closed forms without them (the ledger's checks).
 
 pub mod area;
 pub mod geometry;
+pub mod heading_search;
 pub mod involute;
 pub mod regions;
 pub mod sim;

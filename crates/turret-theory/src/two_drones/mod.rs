@@ -10,11 +10,14 @@
 //! - [`optimiser`]: the general optimiser (independent check);
 //! - [`replay`]: a time-stepped replay of an engagement (independent check);
 //! - [`search`]: argmin wrappers (root, 1-D and Nelder-Mead).
+//! - [`comparison`]: across families: peaks over alpha1, drone 2's start,
+//!   drone 2 further out, the ranking at one alpha1.
 //!
 //! Angles: bearings and headings are measured CCW from the turret's initial
 //! aim. Units: the turret turns at 1 rad/s, the drones fly at v (length per
 //! rad of turret travel); r_max scales with v, and tables report r_max / v.
 
+pub mod comparison;
 pub mod engagement;
 pub mod escape;
 pub mod optimiser;
