@@ -22,8 +22,11 @@
 //! cylinder evades a per-axis rate-limited turret indefinitely; [`mesh`] builds
 //! the triangle meshes and wireframes the figures show; [`units`] turns the
 //! physical rates (deg/s, m/s) into the safety radius.
+//! [`fig6_search`] finds the sphere's and cylinder's radii and the cones'
+//! half-angles by search (finite differences, forward kinematics), not formula.
 
 pub mod evasion;
+pub mod fig6_search;
 pub mod kinematics;
 pub mod mesh;
 pub mod regions;
