@@ -14,6 +14,8 @@
 //!   2-opt/Or-opt local search, Held-Karp dynamic programme (n <= 15), and the
 //!   Held-Karp 1-tree lower bound with subgradient ascent.
 //! * [`solve`]: all of them at once, giving a path with a certified gap.
+//! * [`state_space`]: the turret's turn between positions at any distance,
+//!   and evenly spread points on a cap (the "sphere is an upper limit" check).
 //!
 //! No I/O.
 
@@ -27,6 +29,7 @@ pub mod nn;
 pub mod path;
 pub mod points;
 pub mod solve;
+pub mod state_space;
 pub mod voronoi;
 
 pub use metric::{Instance, Metric};
