@@ -15,10 +15,16 @@
 //! * [`formation`]: plane, half-cylinder and cylinder start formations.
 //! * [`engagement`]: the fixed-step loop, outcomes, events and frames.
 //! * [`search`]: the max-start-distance search and the parallel sweep.
+//! * [`distance_grid`]: outcomes on a grid of start distances, their flips,
+//!   and the jumps of a max-distance curve (the paper's discontinuities).
+//! * [`exposure`]: how long each drone is inside the repulsion cone before it
+//!   is shot (what repulsion has time to do).
 
 pub mod config;
+pub mod distance_grid;
 pub mod drone;
 pub mod engagement;
+pub mod exposure;
 pub mod formation;
 pub mod repulsion;
 pub mod search;
