@@ -64,7 +64,10 @@ pub fn percentile_interval(
     level: f64,
     seed: u64,
 ) -> Option<Interval> {
-    assert!(level > 0.0 && level < 1.0, "level must lie in (0, 1), got {level}");
+    assert!(
+        level > 0.0 && level < 1.0,
+        "level must lie in (0, 1), got {level}"
+    );
     let all: Vec<usize> = (0..n_cases).collect();
     let estimate = statistic(&all)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -136,7 +139,11 @@ mod tests {
         let s = (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (x.len() - 1) as f64).sqrt();
         let half = 1.959964 * s / (x.len() as f64).sqrt();
         assert_eq!(b.estimate, m);
-        assert!((b.half_width() / half - 1.0).abs() < 0.1, "{} vs {half}", b.half_width());
+        assert!(
+            (b.half_width() / half - 1.0).abs() < 0.1,
+            "{} vs {half}",
+            b.half_width()
+        );
         assert!((0.5 * (b.lo + b.hi) - m).abs() < 0.1 * half);
         assert_eq!((b.used, b.skipped), (4000, 0));
     }

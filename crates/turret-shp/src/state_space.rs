@@ -57,7 +57,10 @@ pub fn radially_moved(points: &[Vector3<f64>], radii: &[f64]) -> Vec<Vector3<f64
 /// `[-1, 1)`; `-1` is the whole sphere): equal-area bands in `z`, each turned
 /// by the golden angle from the previous one.
 pub fn fibonacci_cap(n: usize, z_min: f64) -> Vec<Vector3<f64>> {
-    assert!((-1.0..1.0).contains(&z_min), "z_min must lie in [-1, 1), got {z_min}");
+    assert!(
+        (-1.0..1.0).contains(&z_min),
+        "z_min must lie in [-1, 1), got {z_min}"
+    );
     let golden_angle = std::f64::consts::PI * (3.0 - 5f64.sqrt());
     let height = 1.0 - z_min;
     (0..n)
@@ -104,7 +107,9 @@ mod tests {
     fn drones_off_the_sphere_give_the_same_path() {
         let mut rng = ChaCha8Rng::seed_from_u64(12);
         let pts = fibonacci_sphere(150);
-        let radii: Vec<f64> = (0..pts.len()).map(|_| rng.random_range(0.2..50.0)).collect();
+        let radii: Vec<f64> = (0..pts.len())
+            .map(|_| rng.random_range(0.2..50.0))
+            .collect();
         let moved = radially_moved(&pts, &radii);
         for metric in [Metric::Geodesic, Metric::PanTilt] {
             let inst = Instance::new(pts.clone(), metric);
@@ -124,7 +129,10 @@ mod tests {
     fn fibonacci_cap_stays_in_its_cap_and_covers_the_sphere_at_minus_one() {
         assert_eq!(fibonacci_cap(100, -1.0), fibonacci_sphere(100));
         let cap = fibonacci_cap(200, 0.0);
-        assert!(cap.iter().all(|p| p.z >= 0.0 && (p.norm() - 1.0).abs() < 1e-12));
+        assert!(
+            cap.iter()
+                .all(|p| p.z >= 0.0 && (p.norm() - 1.0).abs() < 1e-12)
+        );
         assert!((cap_fraction(0.0) - 0.5).abs() < 1e-15);
     }
 
@@ -142,7 +150,10 @@ mod tests {
             let ratio = cap / full;
             let predicted = cap_fraction(z_min).sqrt();
             assert!(ratio < 1.0, "z_min {z_min}: {cap} vs {full}");
-            assert!((ratio / predicted - 1.0).abs() < 0.15, "z_min {z_min}: {ratio} vs {predicted}");
+            assert!(
+                (ratio / predicted - 1.0).abs() < 0.15,
+                "z_min {z_min}: {ratio} vs {predicted}"
+            );
         }
     }
 }

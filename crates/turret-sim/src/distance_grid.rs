@@ -53,7 +53,10 @@ impl SuccessProfile {
 /// Start distances `d_min, d_min + step, ...` up to and including `d_max`
 /// (to rounding).
 pub fn distances(d_min: f64, d_max: f64, step: f64) -> Vec<f64> {
-    assert!(step > 0.0 && d_max >= d_min, "need step > 0 and d_max >= d_min");
+    assert!(
+        step > 0.0 && d_max >= d_min,
+        "need step > 0 and d_max >= d_min"
+    );
     let n = ((d_max - d_min) / step + 1e-9).floor() as usize;
     (0..=n).map(|k| d_min + k as f64 * step).collect()
 }
@@ -98,7 +101,11 @@ mod tests {
                 strategy: Strategy::Direct,
                 xi: 0.0,
             },
-            outcomes: bits.iter().enumerate().map(|(k, &b)| (k as f64, b)).collect(),
+            outcomes: bits
+                .iter()
+                .enumerate()
+                .map(|(k, &b)| (k as f64, b))
+                .collect(),
         }
     }
 
@@ -121,7 +128,13 @@ mod tests {
 
     #[test]
     fn curve_jumps_use_the_threshold() {
-        let c = [(0.0, 10.0), (0.1, 10.4), (0.2, 20.0), (0.3, 19.0), (0.4, 9.0)];
+        let c = [
+            (0.0, 10.0),
+            (0.1, 10.4),
+            (0.2, 20.0),
+            (0.3, 19.0),
+            (0.4, 9.0),
+        ];
         assert_eq!(curve_jumps(&c, 0.5), 3);
         assert_eq!(curve_jumps(&c, 2.0), 2);
         assert_eq!(curve_jumps(&c, 100.0), 0);

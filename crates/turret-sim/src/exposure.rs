@@ -62,8 +62,7 @@ pub fn repulsion_exposure(cfg: &SimConfig, setup: Setup) -> (Outcome, Vec<Exposu
         let gun = e.turret_state.aim();
         for (x, (d, &alive)) in out.iter_mut().zip(e.drones.iter().zip(&e.alive)) {
             if alive && in_cone(&gun, &d.position, cone) {
-                x.first_in_cone
-                    .get_or_insert((e.time, d.position.norm()));
+                x.first_in_cone.get_or_insert((e.time, d.position.norm()));
                 x.time_in_cone += dt;
             }
         }

@@ -155,7 +155,10 @@ mod tests {
             })
             .count();
         let share = hits as f64 / reps as f64;
-        assert!((share - 0.95).abs() < 4.0 * coverage_standard_error(0.95, reps), "{share}");
+        assert!(
+            (share - 0.95).abs() < 4.0 * coverage_standard_error(0.95, reps),
+            "{share}"
+        );
     }
 
     #[test]

@@ -112,9 +112,7 @@ pub fn search_boundary(v: f64, alpha: f64) -> BoundarySearch {
     let r_max = largest_survivable(v, &|r0| best_heading(v, r0, alpha).1);
     let (heading, _) = best_heading(v, r_max, alpha);
     let leg = flight(r_max, alpha, heading);
-    let meet_angle = leg
-        .safe_time(v)
-        .map_or(0.0, |t| leg.bearing(v, t) - alpha);
+    let meet_angle = leg.safe_time(v).map_or(0.0, |t| leg.bearing(v, t) - alpha);
     BoundarySearch {
         alpha,
         r_max,
@@ -183,7 +181,10 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     fn alphas() -> Vec<f64> {
-        (1..=12).map(|k| PI * k as f64 / 12.0).chain([-0.4, -2.9]).collect()
+        (1..=12)
+            .map(|k| PI * k as f64 / 12.0)
+            .chain([-0.4, -2.9])
+            .collect()
     }
 
     #[test]
@@ -192,7 +193,11 @@ mod tests {
         for alpha in alphas() {
             let s = search_boundary(v, alpha);
             let rho = tangent_boundary(v, alpha);
-            assert!((s.r_max - rho).abs() < 1e-8 * v, "alpha {alpha}: {} vs {rho}", s.r_max);
+            assert!(
+                (s.r_max - rho).abs() < 1e-8 * v,
+                "alpha {alpha}: {} vs {rho}",
+                s.r_max
+            );
             // The best heading points at the tangent point, on the far side.
             let p0 = s.r_max * unit(alpha);
             let tp = tangent_point(v, p0, 0.0);
@@ -232,7 +237,10 @@ mod tests {
         let v = 0.7;
         for alpha in alphas() {
             let r = radial_search_boundary(v, alpha);
-            assert!((r - radial_boundary(v, alpha)).abs() < 1e-10, "alpha {alpha}");
+            assert!(
+                (r - radial_boundary(v, alpha)).abs() < 1e-10,
+                "alpha {alpha}"
+            );
         }
     }
 
@@ -272,7 +280,10 @@ mod tests {
             let r = simulated_boundary(v, alpha, dt, 1e-5);
             let rho = tangent_boundary(v, alpha);
             // Survival is decided to within a step: the boundary to ~ v dt.
-            assert!((r - rho).abs() < 3.0 * v * dt, "alpha {alpha}: {r} vs {rho}");
+            assert!(
+                (r - rho).abs() < 3.0 * v * dt,
+                "alpha {alpha}: {r} vs {rho}"
+            );
         }
     }
 }

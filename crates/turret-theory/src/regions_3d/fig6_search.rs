@@ -68,8 +68,7 @@ pub fn cylinder_radius_by_search(
     let at = |rho: f64| Vector3::new(rho * pan.cos(), rho * pan.sin(), z);
     let f = |rho: f64| fastest_pan_rate(&at(rho), v, dirs) - omega_pan;
     let guess = v / omega_pan;
-    find_root(&f, 0.1 * guess, 10.0 * guess, 1e-12 * guess)
-        .expect("the pan rate crosses omega_pan")
+    find_root(&f, 0.1 * guess, 10.0 * guess, 1e-12 * guess).expect("the pan rate crosses omega_pan")
 }
 
 /// Half-angles (rad) of the unreachable cones about +z and -z for a turret
@@ -115,7 +114,11 @@ mod tests {
             let polar = PI * j as f64 / n_lat as f64;
             for i in 0..n_lon {
                 let lon = TAU * i as f64 / n_lon as f64;
-                out.push(Vector3::new(polar.sin() * lon.cos(), polar.sin() * lon.sin(), polar.cos()));
+                out.push(Vector3::new(
+                    polar.sin() * lon.cos(),
+                    polar.sin() * lon.sin(),
+                    polar.cos(),
+                ));
             }
         }
         out
@@ -125,11 +128,19 @@ mod tests {
     fn regions_3d_searched_sphere_radius_is_v_over_omega() {
         let dirs = grid_directions();
         let sphere = GeodesicSphere::from_rates(V, omega());
-        for d in [Vector3::x(), Vector3::new(0.3, -0.5, 0.8).normalize(), -Vector3::z()] {
+        for d in [
+            Vector3::x(),
+            Vector3::new(0.3, -0.5, 0.8).normalize(),
+            -Vector3::z(),
+        ] {
             let r = sphere_radius_by_search(V, omega(), &d, &dirs);
             // The fastest direction is missed by at most half a grid
             // spacing (0.025 rad): a relative error below 1e-3.
-            assert!((r / sphere.radius - 1.0).abs() < 1e-3, "{r} vs {}", sphere.radius);
+            assert!(
+                (r / sphere.radius - 1.0).abs() < 1e-3,
+                "{r} vs {}",
+                sphere.radius
+            );
         }
     }
 
@@ -146,14 +157,14 @@ mod tests {
     #[test]
     fn regions_3d_searched_cones_follow_the_tilt_limits() {
         let cones = TiltLimitCones::from_degrees(-25.0, 85.0);
-        let (up, down) = unreachable_cone_half_angles(
-            cones.min_elevation,
-            cones.max_elevation,
-            36,
-            111,
-        );
+        let (up, down) =
+            unreachable_cone_half_angles(cones.min_elevation, cones.max_elevation, 36, 111);
         assert!((up.to_degrees() - 5.0).abs() < 1e-9, "{}", up.to_degrees());
-        assert!((down.to_degrees() - 65.0).abs() < 1e-9, "{}", down.to_degrees());
+        assert!(
+            (down.to_degrees() - 65.0).abs() < 1e-9,
+            "{}",
+            down.to_degrees()
+        );
         assert!((up - cones.upper_half_angle()).abs() < 1e-12);
         assert!((down - cones.lower_half_angle()).abs() < 1e-12);
         // A direction just inside either cone is never a barrel direction.

@@ -15,7 +15,7 @@
 
 use super::engagement::{Leg, drones_margin};
 use super::escape::wrap;
-use super::optimiser::{general_legs, general_optimum, params_of, Reaction};
+use super::optimiser::{Reaction, general_legs, general_optimum, params_of};
 use super::search::{largest_winning_radius, minimise_1d, nelder_mead};
 use super::strategies::{Family, Optimum, Readings, paper_drone2_start, tangent_heading};
 use std::f64::consts::PI;
@@ -55,7 +55,9 @@ fn legs_with_start(family: Family, rd: &Readings, alpha1: f64, a2: f64, r: f64) 
             Leg::from_polar(r, alpha1, tangent_heading(v, r, alpha1, s1)),
             Leg::from_polar(r, a2, tangent_heading(v, r, a2, s2)),
         ],
-        other => panic!("drone 2's start is only free in the radial and tangent families, not {other:?}"),
+        other => {
+            panic!("drone 2's start is only free in the radial and tangent families, not {other:?}")
+        }
     }
 }
 
@@ -162,7 +164,10 @@ fn r_max_further(rd: &Readings, alpha1: f64, k: f64, x: &[f64]) -> f64 {
 /// at every family's optimum, so the search for `k > 1` is at least as
 /// well seeded as the one it is compared with.
 pub fn r_max_with_drone2_further(rd: &Readings, alpha1: f64, k: f64) -> f64 {
-    assert!(k >= 1.0, "drone 2 starts at least as far out as drone 1, got k = {k}");
+    assert!(
+        k >= 1.0,
+        "drone 2 starts at least as far out as drone 1, got k = {k}"
+    );
     let (_, general) = general_optimum(rd, alpha1, Reaction::Fixed);
     let mut seeds = vec![general];
     for f in Family::ALL {
@@ -233,7 +238,11 @@ mod tests {
         let high = drone2_start_scan(Family::Radial, &rd, 2.0, 90);
         assert!((high.best_r_max - (1.0 + 2.0 * PI - 2.0)).abs() < 1e-6);
         assert!((high.paper_r_max - high.best_r_max).abs() < 1e-7);
-        assert!(high.optimal_width(1e-6) > 0.5, "{}", high.optimal_width(1e-6));
+        assert!(
+            high.optimal_width(1e-6) > 0.5,
+            "{}",
+            high.optimal_width(1e-6)
+        );
         // A start next to drone 1 is much worse.
         assert!(r_max_with_start(Family::Radial, &rd, 1.0, 1.2) < low.best_r_max - 1.0);
     }
