@@ -99,30 +99,35 @@ pub struct BoundarySearch {
     pub meet_angle: f64,
 }
 
-/// Largest `r0` in `(v, SEARCH_R_HI v]` at which `margin(r0) >= 0`; the margin
-/// must be positive just outside the circle and negative at the top.
-fn largest_survivable(v: f64, margin: &dyn Fn(f64) -> f64) -> f64 {
+/// Largest `r0` in `(v, SEARCH_R_HI v]` at which `margin(r0) >= 0`, or `None`
+/// when the margin does not change sign there (on the aim ray, `alpha = 0`,
+/// the drone is shot at once from any radius).
+fn largest_survivable(v: f64, margin: &dyn Fn(f64) -> f64) -> Option<f64> {
     let (lo, hi) = (v * (1.0 + 1e-9), SEARCH_R_HI * v);
-    find_root(margin, lo, hi, 1e-13 * v).expect("the survivable radius is bracketed")
+    if margin(lo) <= 0.0 || margin(hi) >= 0.0 {
+        return None;
+    }
+    find_root(margin, lo, hi, 1e-13 * v)
 }
 
 /// The survivable radius over all straight headings at relative bearing
-/// `alpha` (non-zero: on the aim ray the drone is shot at once).
-pub fn search_boundary(v: f64, alpha: f64) -> BoundarySearch {
-    let r_max = largest_survivable(v, &|r0| best_heading(v, r0, alpha).1);
+/// `alpha`; `None` on the aim ray (`alpha = 0`), where there is none.
+pub fn search_boundary(v: f64, alpha: f64) -> Option<BoundarySearch> {
+    let r_max = largest_survivable(v, &|r0| best_heading(v, r0, alpha).1)?;
     let (heading, _) = best_heading(v, r_max, alpha);
     let leg = flight(r_max, alpha, heading);
     let meet_angle = leg.safe_time(v).map_or(0.0, |t| leg.bearing(v, t) - alpha);
-    BoundarySearch {
+    Some(BoundarySearch {
         alpha,
         r_max,
         heading,
         meet_angle,
-    }
+    })
 }
 
-/// The survivable radius of the radial dive (heading `alpha + pi`).
-pub fn radial_search_boundary(v: f64, alpha: f64) -> f64 {
+/// The survivable radius of the radial dive (heading `alpha + pi`); `None`
+/// on the aim ray.
+pub fn radial_search_boundary(v: f64, alpha: f64) -> Option<f64> {
     largest_survivable(v, &|r0| {
         straight_margin(v, r0, alpha, alpha + PI).unwrap_or_else(|| missed(v, r0))
     })
@@ -191,7 +196,7 @@ mod tests {
     fn one_drone_heading_search_finds_the_involute_and_the_tangent() {
         let v = 1.3;
         for alpha in alphas() {
-            let s = search_boundary(v, alpha);
+            let s = search_boundary(v, alpha).expect("off the aim ray");
             let rho = tangent_boundary(v, alpha);
             assert!(
                 (s.r_max - rho).abs() < 1e-8 * v,
@@ -213,7 +218,7 @@ mod tests {
         // On the searched boundary the best flight ties with the aim; a bit
         // further out every heading loses, a bit further in one wins.
         let (v, alpha) = (1.0, 2.0);
-        let s = search_boundary(v, alpha);
+        let s = search_boundary(v, alpha).expect("off the aim ray");
         assert!(best_heading(v, s.r_max, alpha).1.abs() < 1e-9);
         assert!(best_heading(v, s.r_max * 1.001, alpha).1 < 0.0);
         assert!(best_heading(v, s.r_max * 0.999, alpha).1 > 0.0);
@@ -236,12 +241,15 @@ mod tests {
     fn one_drone_radial_search_matches_eq_1() {
         let v = 0.7;
         for alpha in alphas() {
-            let r = radial_search_boundary(v, alpha);
+            let r = radial_search_boundary(v, alpha).unwrap();
             assert!(
                 (r - radial_boundary(v, alpha)).abs() < 1e-10,
                 "alpha {alpha}"
             );
         }
+        // On the aim ray neither search has a boundary.
+        assert_eq!(radial_search_boundary(v, 0.0), None);
+        assert_eq!(search_boundary(v, 0.0), None);
     }
 
     #[test]

@@ -158,22 +158,29 @@ fn r_max_further(rd: &Readings, alpha1: f64, k: f64, x: &[f64]) -> f64 {
     largest_winning_radius(&margin, rd.v, rd.r_hi).unwrap_or(rd.v)
 }
 
-/// The best `r_max` (drone 1's start radius) over drone 1's heading and drone
-/// 2's start bearing and heading when drone 2 starts `k >= 1` times as far
-/// out. Multi-start Nelder-Mead, seeded at the general optimum for `k = 1` and
-/// at every family's optimum, so the search for `k > 1` is at least as
-/// well seeded as the one it is compared with.
-pub fn r_max_with_drone2_further(rd: &Readings, alpha1: f64, k: f64) -> f64 {
-    assert!(
-        k >= 1.0,
-        "drone 2 starts at least as far out as drone 1, got k = {k}"
-    );
+/// Nelder-Mead seeds for [`r_max_with_drone2_further`] at `alpha1`: the
+/// general optimum (drones at the same radius) and every family's optimum,
+/// as general parameters. Computed once per alpha1 and reused for every k.
+pub fn further_seeds(rd: &Readings, alpha1: f64) -> Vec<Vec<f64>> {
     let (_, general) = general_optimum(rd, alpha1, Reaction::Fixed);
     let mut seeds = vec![general];
     for f in Family::ALL {
         let o = f.optimum(rd, alpha1);
         seeds.push(params_of(alpha1, &f.legs(rd, alpha1, o.r_max, &o.x), rd.v));
     }
+    seeds
+}
+
+/// The best `r_max` (drone 1's start radius) over drone 1's heading and drone
+/// 2's start bearing and heading when drone 2 starts `k >= 1` times as far
+/// out. Multi-start Nelder-Mead from `seeds` ([`further_seeds`]): seeded at
+/// the same-radius optimum and every family's, the search for `k > 1` is at
+/// least as well started as the one it is compared with.
+pub fn r_max_with_drone2_further(rd: &Readings, alpha1: f64, k: f64, seeds: &[Vec<f64>]) -> f64 {
+    assert!(
+        k >= 1.0,
+        "drone 2 starts at least as far out as drone 1, got k = {k}"
+    );
     let neg = |x: &[f64]| -r_max_further(rd, alpha1, k, x);
     seeds
         .iter()
@@ -253,15 +260,17 @@ mod tests {
         // alpha1 = 1 (hybrid): drone 2 is the survivor and must be behind
         // the aim at R_behind when drone 1 dies, so starting further out
         // costs r_max.
-        let same = r_max_with_drone2_further(&rd, 1.0, 1.0);
-        let further = r_max_with_drone2_further(&rd, 1.0, 1.2);
+        let seeds = further_seeds(&rd, 1.0);
+        let same = r_max_with_drone2_further(&rd, 1.0, 1.0, &seeds);
+        let further = r_max_with_drone2_further(&rd, 1.0, 1.2, &seeds);
         assert!(further < same - 1e-3, "{further} vs {same}");
         // alpha1 = 2: the drones can swap roles. Drone 2, further out, is
         // the decoy and drone 1 rides the continued involute, so r_max stays
         // at its closed form: no gain, but no strict loss either.
         let closed = continued_involute_r_max(1.0, 2.0);
+        let seeds = further_seeds(&rd, 2.0);
         for k in [1.0, 1.2] {
-            let r = r_max_with_drone2_further(&rd, 2.0, k);
+            let r = r_max_with_drone2_further(&rd, 2.0, k, &seeds);
             assert!((r - closed).abs() < 1e-6, "k {k}: {r} vs {closed}");
         }
     }
