@@ -102,17 +102,21 @@ mod tests {
         }
     }
 
+    fn direct(formation: Formation, xi: f64, distance: f64) -> Setup {
+        Setup {
+            formation,
+            strategy: Strategy::Direct,
+            xi,
+            distance,
+        }
+    }
+
     #[test]
     fn every_shot_drone_was_in_the_cone_first() {
         // The kill tolerance (1 deg) is inside the cone (22.5 deg), so a shot
         // drone was inside the cone no later than the step it died in.
         let cfg = small();
-        let setup = Setup {
-            formation: Formation::HalfCylinder,
-            strategy: Strategy::Direct,
-            xi: 0.5,
-            distance: 60.0,
-        };
+        let setup = direct(Formation::HalfCylinder, 0.5, 60.0);
         let (outcome, ex) = repulsion_exposure(&cfg, setup);
         // Same engagement as the plain simulation.
         let plain = simulate(&cfg, setup);
@@ -132,13 +136,7 @@ mod tests {
         // The turret starts aimed along +x; the plane's middle drones are in
         // front of it within the cone from t = 0, at their start range.
         let cfg = small();
-        let setup = Setup {
-            formation: Formation::Plane,
-            strategy: Strategy::Direct,
-            xi: 0.0,
-            distance: 40.0,
-        };
-        let (_, ex) = repulsion_exposure(&cfg, setup);
+        let (_, ex) = repulsion_exposure(&cfg, direct(Formation::Plane, 0.0, 40.0));
         let at_start: Vec<&Exposure> = ex
             .iter()
             .filter(|x| x.first_in_cone.is_some_and(|(t, _)| t == 0.0))
