@@ -28,12 +28,15 @@ PARTITION=local
 say() { echo "slurm-local: $*"; }
 die() { echo "slurm-local: error: $*" >&2; exit 1; }
 
-# The pid recorded in $STATE_DIR/<name>.pid, when that process still runs.
+# The pid recorded in $STATE_DIR/<name>.pid, when that process still runs and
+# is still <name> (a pid left from a crash may belong to another program now).
 live_pid() {
     local file="$STATE_DIR/$1.pid" pid
     [[ -s "$file" ]] || return 1
     pid=$(<"$file")
-    [[ "$pid" =~ ^[0-9]+$ ]] && kill -0 "$pid" 2>/dev/null && echo "$pid"
+    [[ "$pid" =~ ^[0-9]+$ ]] && kill -0 "$pid" 2>/dev/null || return 1
+    [[ "$(cat "/proc/$pid/comm" 2>/dev/null)" == "$1" ]] || return 1
+    echo "$pid"
 }
 
 node_state() {
@@ -101,6 +104,9 @@ MpiDefault=none
 MailProg=/bin/true
 SwitchType=switch/none
 SchedulerType=sched/backfill
+# Start jobs as soon as a CPU frees up rather than in the default few-second
+# batches: on one node the latency, not the throughput, is what shows.
+SchedulerParameters=batch_sched_delay=0,sched_min_interval=0
 # Cores are the consumable resource; memory is not, so a job that asks for no
 # memory does not take the whole node and array tasks share it.
 SelectType=select/cons_tres
@@ -195,27 +201,32 @@ cmd_start() {
     say "config $CONF, logs $STATE_DIR/log/; try: sbatch --wrap hostname && squeue"
 }
 
-stop_pid() {
-    local name=$1 pid i
-    pid=$(live_pid "$name") || { rm -f "$STATE_DIR/$name.pid"; return 0; }
-    kill "$pid"
-    for ((i = 0; i < 100; i++)); do
-        kill -0 "$pid" 2>/dev/null || break
-        sleep 0.1
-    done
-    if kill -0 "$pid" 2>/dev/null; then
-        say "$name (pid $pid) ignored SIGTERM for 10 s; sending SIGKILL"
-        kill -9 "$pid"
-    fi
-    rm -f "$STATE_DIR/$name.pid"
-    say "stopped $name (pid $pid)"
-}
-
+# Each daemon takes about 2 s to notice SIGTERM, so all are signalled first
+# and then waited for (each bounded to 10 s, then SIGKILL).
 cmd_stop() {
     require_root
-    stop_pid slurmd
-    stop_pid slurmctld
-    stop_pid munged
+    local name pid i signalled=()
+    for name in slurmd slurmctld munged; do
+        if pid=$(live_pid "$name"); then
+            kill "$pid"
+            signalled+=("$name:$pid")
+        else
+            rm -f "$STATE_DIR/$name.pid"
+        fi
+    done
+    for entry in "${signalled[@]}"; do
+        name=${entry%%:*} pid=${entry#*:}
+        for ((i = 0; i < 100; i++)); do
+            kill -0 "$pid" 2>/dev/null || break
+            sleep 0.1
+        done
+        if kill -0 "$pid" 2>/dev/null; then
+            say "$name (pid $pid) ignored SIGTERM for 10 s; sending SIGKILL"
+            kill -9 "$pid"
+        fi
+        rm -f "$STATE_DIR/$name.pid"
+        say "stopped $name (pid $pid)"
+    done
     if [[ -e "$STATE_DIR/linked-system-conf" ]]; then
         [[ -L "$SYSTEM_CONF" && "$(readlink "$SYSTEM_CONF")" == "$CONF" ]] && rm -f "$SYSTEM_CONF"
         rm -f "$STATE_DIR/linked-system-conf"

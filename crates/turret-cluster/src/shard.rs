@@ -42,11 +42,15 @@ pub struct ShardSpec {
 /// Why a `K/N` text is not a shard spec; each message quotes the input.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ShardSpecError {
-    #[error("`{input}` is not a shard spec: expected K/N, two whole numbers without spaces (shard K of N), e.g. 2/8")]
+    #[error(
+        "`{input}` is not a shard spec: expected K/N, two whole numbers without spaces (shard K of N), e.g. 2/8"
+    )]
     Malformed { input: String },
     #[error("`{input}`: shards are numbered from 1, so K must be at least 1")]
     IndexZero { input: String },
-    #[error("`{input}`: shard {index} does not exist in a split into {count} (K must be at most N)")]
+    #[error(
+        "`{input}`: shard {index} does not exist in a split into {count} (K must be at most N)"
+    )]
     IndexAboveCount {
         input: String,
         index: u64,
@@ -61,7 +65,11 @@ pub enum ShardSpecError {
 impl ShardSpec {
     /// Shard `index` of `count`, checked like the text form.
     pub fn new(index: u32, count: u32) -> Result<Self, ShardSpecError> {
-        Self::checked(u64::from(index), u64::from(count), &format!("{index}/{count}"))
+        Self::checked(
+            u64::from(index),
+            u64::from(count),
+            &format!("{index}/{count}"),
+        )
     }
 
     fn checked(index: u64, count: u64, input: &str) -> Result<Self, ShardSpecError> {
@@ -122,7 +130,8 @@ impl ShardSpec {
 
     /// How many of `n_cells` cells this shard computes.
     pub fn cell_count(&self, n_cells: usize) -> usize {
-        n_cells.saturating_sub(self.array_task_id() as usize)
+        n_cells
+            .saturating_sub(self.array_task_id() as usize)
             .div_ceil(self.count as usize)
     }
 
@@ -290,7 +299,11 @@ mod tests {
         assert!(matches!(err("0/4"), ShardSpecError::IndexZero { .. }));
         assert!(matches!(
             err("5/4"),
-            ShardSpecError::IndexAboveCount { index: 5, count: 4, .. }
+            ShardSpecError::IndexAboveCount {
+                index: 5,
+                count: 4,
+                ..
+            }
         ));
         assert!(matches!(err("1/0"), ShardSpecError::CountZero { .. }));
         assert!(matches!(err("0/0"), ShardSpecError::CountZero { .. }));
@@ -303,8 +316,8 @@ mod tests {
             ShardSpecError::Malformed { .. }
         ));
         for bad in [
-            "", "3", "/4", "3/", "3/4/5", "a/4", "3/b", "three/4", " 3/4", "3/4 ", "3 /4",
-            "3/ 4", "+3/4", "-1/4", "3/-4", "3.0/4", "3,4", "3:4", "٣/4",
+            "", "3", "/4", "3/", "3/4/5", "a/4", "3/b", "three/4", " 3/4", "3/4 ", "3 /4", "3/ 4",
+            "+3/4", "-1/4", "3/-4", "3.0/4", "3,4", "3:4", "٣/4",
         ] {
             assert!(
                 matches!(err(bad), ShardSpecError::Malformed { .. }),

@@ -210,7 +210,10 @@ mod tests {
         write_shard(tmp.path(), &manifest("1/1", "old"), "old cells");
         let place = write_shard(tmp.path(), &manifest("1/1", "new"), "new cells");
         assert_eq!(names(tmp.path()), vec!["shard-1-of-1"]);
-        assert_eq!(fs::read_to_string(place.join("cells.txt")).unwrap(), "new cells");
+        assert_eq!(
+            fs::read_to_string(place.join("cells.txt")).unwrap(),
+            "new cells"
+        );
         assert_eq!(read_manifest(&place).unwrap().params_hash, "new");
     }
 
@@ -241,7 +244,11 @@ mod tests {
         assert!(scan(&tmp.path().join("absent")).unwrap().is_empty());
         fs::create_dir(tmp.path().join("shard-1-of-2")).unwrap();
         fs::create_dir(tmp.path().join("shard-2-of-2")).unwrap();
-        fs::write(tmp.path().join("shard-2-of-2").join(MANIFEST_FILE), "{ not json").unwrap();
+        fs::write(
+            tmp.path().join("shard-2-of-2").join(MANIFEST_FILE),
+            "{ not json",
+        )
+        .unwrap();
         fs::write(tmp.path().join("shard-notes.txt"), "").unwrap();
         fs::create_dir(tmp.path().join(".staging-shard-1-of-2-1-0")).unwrap();
         fs::write(tmp.path().join("README"), "").unwrap();
@@ -254,6 +261,9 @@ mod tests {
         assert_eq!(summary[0].0, "shard-1-of-2");
         assert!(summary[0].1.starts_with("shard.json: "), "{summary:?}");
         assert!(summary[1].1.contains("key must be a string"), "{summary:?}");
-        assert_eq!(summary[2], ("shard-notes.txt".into(), "not a folder".into()));
+        assert_eq!(
+            summary[2],
+            ("shard-notes.txt".into(), "not a folder".into())
+        );
     }
 }

@@ -146,7 +146,7 @@ pub fn verdict(expected: &Expected, found: &[FoundShard]) -> Result<CompleteSet,
             .collect();
         return Ok(CompleteSet { shards });
     }
-    problems.sort_by(|a, b| problem_order(a).cmp(&problem_order(b)));
+    problems.sort_by_key(problem_order);
     Err(IncompleteSet {
         stage: expected.stage.clone(),
         params_hash: expected.params_hash.clone(),
@@ -515,7 +515,10 @@ mod tests {
             e.problems,
             vec![ShardProblem::Duplicate {
                 shard: spec("2/3"),
-                locations: vec!["shards/shard-2-of-3".into(), "other/shards/shard-2-of-3".into()],
+                locations: vec![
+                    "shards/shard-2-of-3".into(),
+                    "other/shards/shard-2-of-3".into()
+                ],
             }]
         );
         assert_eq!(e.rerun, vec![]);
@@ -568,7 +571,10 @@ mod tests {
         assert_eq!(e.rerun, vec![spec("1/3")]);
         assert_eq!(e.problems.len(), 2, "{e}");
         assert!(!e.to_string().contains("1/3: missing"), "{e}");
-        assert!(e.to_string().contains("shards/shard-junk: unreadable: no shard.json"));
+        assert!(
+            e.to_string()
+                .contains("shards/shard-junk: unreadable: no shard.json")
+        );
         assert!(!e.rerun_suffices());
         shards.pop();
         assert!(problems(&expected(3), &shards).rerun_suffices());

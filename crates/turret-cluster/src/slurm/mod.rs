@@ -69,7 +69,11 @@ pub struct SlurmInputError {
     pub rule: String,
 }
 
-fn invalid(option: &'static str, value: impl fmt::Display, rule: impl Into<String>) -> SlurmInputError {
+fn invalid(
+    option: &'static str,
+    value: impl fmt::Display,
+    rule: impl Into<String>,
+) -> SlurmInputError {
     SlurmInputError {
         option,
         value: value.to_string(),
@@ -89,9 +93,18 @@ pub struct SweepPlan {
 impl SweepRequest {
     /// Checks every option; the first one broken is the error.
     pub fn plan(self) -> Result<SweepPlan, SlurmInputError> {
-        check_name("stage", &self.stage, "a stage name is lower-case letters, digits and '-'")?;
-        check_name("--profile", &self.profile, "a profile name is lower-case letters, digits, '-' and '_'")?;
-        let all = ShardSpec::all(self.tasks).map_err(|e| invalid("--tasks", self.tasks, e.to_string()))?;
+        check_name(
+            "stage",
+            &self.stage,
+            "a stage name is lower-case letters, digits and '-'",
+        )?;
+        check_name(
+            "--profile",
+            &self.profile,
+            "a profile name is lower-case letters, digits, '-' and '_'",
+        )?;
+        let all = ShardSpec::all(self.tasks)
+            .map_err(|e| invalid("--tasks", self.tasks, e.to_string()))?;
         let shards = match &self.only {
             None => all,
             Some(only) => check_subset(self.tasks, only)?,
@@ -99,7 +112,11 @@ impl SweepRequest {
         let out_dir = sbatch_path("--out", &self.out_dir)?;
         let workdir = sbatch_path("workdir", &self.workdir)?;
         if self.turret.first().is_none_or(String::is_empty) {
-            return Err(invalid("turret command", "", "needs the program that runs the turret CLI"));
+            return Err(invalid(
+                "turret command",
+                "",
+                "needs the program that runs the turret CLI",
+            ));
         }
         if let Some(p) = &self.partition {
             check_partition(p)?;
@@ -110,7 +127,11 @@ impl SweepRequest {
         if let Some(c) = self.cpus_per_task
             && !(1..=MAX_CPUS_PER_TASK).contains(&c)
         {
-            return Err(invalid("--cpus", c, format!("CPUs per task must be 1 to {MAX_CPUS_PER_TASK}")));
+            return Err(invalid(
+                "--cpus",
+                c,
+                format!("CPUs per task must be 1 to {MAX_CPUS_PER_TASK}"),
+            ));
         }
         Ok(SweepPlan {
             request: self,
@@ -127,13 +148,26 @@ fn check_name(option: &'static str, value: &str, rule: &str) -> Result<(), Slurm
         && value
             .bytes()
             .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-' || b == b'_');
-    if ok { Ok(()) } else { Err(invalid(option, value, rule)) }
+    if ok {
+        Ok(())
+    } else {
+        Err(invalid(option, value, rule))
+    }
 }
 
 fn check_subset(tasks: u32, only: &[ShardSpec]) -> Result<Vec<ShardSpec>, SlurmInputError> {
-    let listed = || only.iter().map(ToString::to_string).collect::<Vec<_>>().join(",");
+    let listed = || {
+        only.iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join(",")
+    };
     if only.is_empty() {
-        return Err(invalid("shards to run", "", "no shard to run: nothing to resubmit"));
+        return Err(invalid(
+            "shards to run",
+            "",
+            "no shard to run: nothing to resubmit",
+        ));
     }
     if let Some(other) = only.iter().find(|s| s.count() != tasks) {
         return Err(invalid(
@@ -157,13 +191,21 @@ fn sbatch_path(option: &'static str, path: &Path) -> Result<String, SlurmInputEr
         .to_str()
         .ok_or_else(|| invalid(option, path.display(), "must be valid UTF-8"))?;
     if !path.is_absolute() {
-        return Err(invalid(option, text, "must be an absolute path (the jobs run on other nodes)"));
+        return Err(invalid(
+            option,
+            text,
+            "must be an absolute path (the jobs run on other nodes)",
+        ));
     }
     if let Some(c) = text
         .chars()
         .find(|c| c.is_whitespace() || c.is_control() || "%'\"$`\\#".contains(*c))
     {
-        return Err(invalid(option, text, format!("{c:?} cannot appear in an sbatch script's paths")));
+        return Err(invalid(
+            option,
+            text,
+            format!("{c:?} cannot appear in an sbatch script's paths"),
+        ));
     }
     Ok(text.to_string())
 }
@@ -245,7 +287,11 @@ fn sh_word(s: &str) -> String {
 }
 
 fn sh_words(words: &[&str]) -> String {
-    words.iter().map(|w| sh_word(w)).collect::<Vec<_>>().join(" ")
+    words
+        .iter()
+        .map(|w| sh_word(w))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 impl SweepPlan {
@@ -426,10 +472,19 @@ pub(crate) mod tests {
         assert_eq!(array_spec(&all), "0-3");
         assert_eq!(array_spec(&[spec("3/8")]), "2");
         assert_eq!(
-            array_spec(&[spec("6/8"), spec("2/8"), spec("5/8"), spec("7/8"), spec("2/8")]),
+            array_spec(&[
+                spec("6/8"),
+                spec("2/8"),
+                spec("5/8"),
+                spec("7/8"),
+                spec("2/8")
+            ]),
             "1,4-6"
         );
-        assert_eq!(array_spec(&[spec("1/8"), spec("3/8"), spec("8/8")]), "0,2,7");
+        assert_eq!(
+            array_spec(&[spec("1/8"), spec("3/8"), spec("8/8")]),
+            "0,2,7"
+        );
         assert_eq!(array_spec(&[]), "");
     }
 
@@ -557,7 +612,9 @@ pub(crate) mod tests {
             ..request(2)
         };
         assert!(refused(with_out("results")).rule.contains("absolute"));
-        for bad in ["/a b", "/a%b", "/a'b", "/a\"b", "/a$b", "/a`b", "/a\\b", "/a#b", "/a\nb"] {
+        for bad in [
+            "/a b", "/a%b", "/a'b", "/a\"b", "/a$b", "/a`b", "/a\\b", "/a#b", "/a\nb",
+        ] {
             let e = refused(with_out(bad));
             assert_eq!(e.option, "--out", "{bad:?}");
             assert!(e.rule.contains("cannot appear"), "{bad:?}: {e}");
@@ -608,7 +665,19 @@ pub(crate) mod tests {
         for ok in ["30", "30:00", "2:00:00", "1-0", "1-12:30", "1-12:30:15"] {
             assert!(time(ok).plan().is_ok(), "{ok}");
         }
-        for bad in ["", "0", "00:00", "1h", "1:2:3:4", "1-", "-1", "1-2-3", "a:b", " 30", "1-1:2:3:4"] {
+        for bad in [
+            "",
+            "0",
+            "00:00",
+            "1h",
+            "1:2:3:4",
+            "1-",
+            "-1",
+            "1-2-3",
+            "a:b",
+            " 30",
+            "1-1:2:3:4",
+        ] {
             assert_eq!(refused(time(bad)).option, "--time", "{bad:?}");
         }
 

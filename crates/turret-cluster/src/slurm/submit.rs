@@ -194,10 +194,7 @@ pub enum SlurmError {
     )]
     SbatchNotFound,
     #[error("cannot run {}: {source}", program.display())]
-    Spawn {
-        program: PathBuf,
-        source: io::Error,
-    },
+    Spawn { program: PathBuf, source: io::Error },
     #[error("sbatch refused {} ({status}): {stderr}", script.display())]
     Rejected {
         script: PathBuf,
@@ -260,7 +257,16 @@ mod tests {
         assert_eq!(on.to_string(), "77 (cluster big-cluster)");
         // A stray line before the id (some sites print a banner) is skipped.
         assert_eq!(parse_job_id("note: queue busy\n456\n\n").unwrap().id, 456);
-        for bad in ["", "\n", "Submitted batch job 12", "12;", ";c", "x12", "-3", "99999999999999999999999"] {
+        for bad in [
+            "",
+            "\n",
+            "Submitted batch job 12",
+            "12;",
+            ";c",
+            "x12",
+            "-3",
+            "99999999999999999999999",
+        ] {
             assert!(
                 matches!(parse_job_id(bad), Err(SlurmError::UnparsableJobId { .. })),
                 "{bad:?}"
@@ -326,10 +332,19 @@ mod tests {
             )
         );
         let merge = fs::read_to_string(dir.join(MERGE_SCRIPT)).unwrap();
-        assert!(merge.contains("#SBATCH --dependency=afterok:101\n"), "{merge}");
-        assert_eq!(fs::read_to_string(dir.join(ARRAY_SCRIPT)).unwrap(), plan.array_script());
+        assert!(
+            merge.contains("#SBATCH --dependency=afterok:101\n"),
+            "{merge}"
+        );
+        assert_eq!(
+            fs::read_to_string(dir.join(ARRAY_SCRIPT)).unwrap(),
+            plan.array_script()
+        );
         let follow = sub.follow_up();
-        assert!(follow.contains("squeue --states=all -j 101,102"), "{follow}");
+        assert!(
+            follow.contains("squeue --states=all -j 101,102"),
+            "{follow}"
+        );
         assert!(follow.contains("scontrol show job 102"), "{follow}");
         assert!(follow.contains("--resubmit-failed"), "{follow}");
     }
