@@ -377,6 +377,16 @@ mod tests {
         s.parse().unwrap()
     }
 
+    /// The one problem of a set whose shard `shard` alone is stale.
+    fn stale(shard: &str, reason: StaleReason) -> Vec<ShardProblem> {
+        let shard = spec(shard);
+        vec![ShardProblem::Stale {
+            shard,
+            location: PathBuf::from("shards").join(shard.dir_name()),
+            reasons: vec![reason],
+        }]
+    }
+
     fn problems(e: &Expected, f: &[FoundShard]) -> IncompleteSet {
         verdict(e, f).unwrap_err()
     }
@@ -398,11 +408,7 @@ mod tests {
         let e = problems(&expected(2), &shards);
         assert_eq!(
             e.problems,
-            vec![ShardProblem::Stale {
-                shard: spec("2/2"),
-                location: "shards/shard-2-of-2".into(),
-                reasons: vec![StaleReason::ToolVersion { found: "v2".into() }],
-            }]
+            stale("2/2", StaleReason::ToolVersion { found: "v2".into() })
         );
         let any_version = Expected {
             tool_version: None,
@@ -446,11 +452,7 @@ mod tests {
         let e = problems(&expected(3), &shards);
         assert_eq!(
             e.problems,
-            vec![ShardProblem::Stale {
-                shard: spec("2/3"),
-                location: "shards/shard-2-of-3".into(),
-                reasons: vec![StaleReason::ParamsHash { found: "h0".into() }],
-            }]
+            stale("2/3", StaleReason::ParamsHash { found: "h0".into() })
         );
         assert_eq!(e.rerun, vec![spec("2/3")]);
         assert!(e.rerun_suffices());

@@ -243,13 +243,21 @@ fn gathered_cells(sweep: &Sweep) -> Vec<String> {
     shard::gather(N_CELLS, TASKS, parts).unwrap()
 }
 
+/// Runs `test` on a fresh sweep folder with the local cluster up, one test
+/// at a time; returns without running it when the cluster cannot be had.
+fn on_local_slurm(test: impl FnOnce(&Sweep)) {
+    let _one_at_a_time = CLUSTER.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some(_cluster) = LocalSlurm::up() {
+        test(&Sweep::new());
+    }
+}
+
 #[test]
 fn four_array_tasks_and_an_afterok_merge_cover_every_cell_once() {
-    let _one_at_a_time = CLUSTER.lock().unwrap_or_else(|p| p.into_inner());
-    let Some(_cluster) = LocalSlurm::up() else {
-        return;
-    };
-    let sweep = Sweep::new();
+    on_local_slurm(four_tasks_and_a_merge);
+}
+
+fn four_tasks_and_a_merge(sweep: &Sweep) {
     let start = Instant::now();
     let sub = sweep.submit(None);
     assert_eq!(wait_for_end(&sub.merge.id.to_string()), "COMPLETED");
@@ -268,7 +276,7 @@ fn four_array_tasks_and_an_afterok_merge_cover_every_cell_once() {
         Some(all_cells_in_order().as_str())
     );
     let expected: Vec<String> = (0..N_CELLS).map(|i| format!("cell {i}")).collect();
-    assert_eq!(gathered_cells(&sweep), expected);
+    assert_eq!(gathered_cells(sweep), expected);
     let logs = slurm_dir(&sweep.out, STAGE);
     let log = fs::read_to_string(logs.join(format!("shards-{}_2.out", sub.array.id))).unwrap();
     assert!(log.contains("shard 3/4"), "{log}");
@@ -276,11 +284,10 @@ fn four_array_tasks_and_an_afterok_merge_cover_every_cell_once() {
 
 #[test]
 fn a_failed_shard_keeps_the_merge_from_running_and_a_resubmission_completes_it() {
-    let _one_at_a_time = CLUSTER.lock().unwrap_or_else(|p| p.into_inner());
-    let Some(_cluster) = LocalSlurm::up() else {
-        return;
-    };
-    let sweep = Sweep::new();
+    on_local_slurm(failed_shard_then_resubmission);
+}
+
+fn failed_shard_then_resubmission(sweep: &Sweep) {
     let marker = sweep.out.join("fail-3");
     fs::write(&marker, "").unwrap();
     let sub = sweep.submit(None);

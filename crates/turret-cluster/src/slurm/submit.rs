@@ -243,6 +243,21 @@ mod tests {
         path
     }
 
+    /// A two-shard sweep submitted to a stand-in sbatch running `body`, with
+    /// results in a fresh temp dir (returned to keep it alive).
+    fn submit_to(body: &str) -> (tempfile::TempDir, Result<Submission, SlurmError>) {
+        let tmp = tempfile::tempdir().unwrap();
+        let sbatch = script(tmp.path(), "sbatch", body);
+        let plan = SweepRequest {
+            out_dir: tmp.path().join("results"),
+            ..request(2)
+        }
+        .plan()
+        .unwrap();
+        let result = plan.submit(&Sbatch::at(sbatch));
+        (tmp, result)
+    }
+
     #[test]
     fn job_ids_parse_in_both_parsable_forms() {
         assert_eq!(
@@ -351,19 +366,9 @@ mod tests {
 
     #[test]
     fn a_refusal_is_reported_with_sbatch_s_own_words() {
-        let tmp = tempfile::tempdir().unwrap();
-        let sbatch = script(
-            tmp.path(),
-            "sbatch",
-            "echo 'sbatch: error: invalid partition specified: nope' >&2; exit 1",
-        );
-        let plan = SweepRequest {
-            out_dir: tmp.path().join("results"),
-            ..request(2)
-        }
-        .plan()
-        .unwrap();
-        let err = plan.submit(&Sbatch::at(sbatch)).unwrap_err();
+        let (_tmp, result) =
+            submit_to("echo 'sbatch: error: invalid partition specified: nope' >&2; exit 1");
+        let err = result.unwrap_err();
         assert_eq!(err.exit_code(), 1);
         let text = err.to_string();
         assert!(text.contains("sbatch refused"), "{text}");
@@ -372,19 +377,10 @@ mod tests {
 
     #[test]
     fn a_lost_merge_job_names_the_array_that_did_go_out() {
-        let tmp = tempfile::tempdir().unwrap();
-        let sbatch = script(
-            tmp.path(),
-            "sbatch",
+        let (_tmp, result) = submit_to(
             "case \"$2\" in *merge*) echo 'sbatch: error: QOSMaxSubmitJobPerUserLimit' >&2; exit 1;; esac; echo 55",
         );
-        let plan = SweepRequest {
-            out_dir: tmp.path().join("results"),
-            ..request(2)
-        }
-        .plan()
-        .unwrap();
-        let err = plan.submit(&Sbatch::at(sbatch)).unwrap_err();
+        let err = result.unwrap_err();
         assert!(
             matches!(&err, SlurmError::MergeNotSubmitted { array, .. } if array.id == 55),
             "{err:?}"
