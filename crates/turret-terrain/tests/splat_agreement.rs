@@ -1,0 +1,107 @@
+//! Cross-check of our viewshed against SPLAT! itself, on the Jacksboro DEM.
+//!
+//! SPLAT! is installed with `tools/splat-install.sh` when missing and the
+//! test runs as root (as CI does); otherwise the test says it is skipped.
+//!
+//! How the comparison matches SPLAT!'s documented model, and nothing more:
+//! * earth radius: SPLAT!'s 20 902 230.97 ft is our 6371.0 km; `-m k` gives
+//!   it our effective radius factor (its default is k = 1, no refraction);
+//! * the site is a DEM cell centre, so SPLAT!'s nearest-post ground under the
+//!   antenna is our bilinear ground there; antenna height from the QTH file,
+//!   receiver height from `-c` (both metres with `-metric`);
+//! * SPLAT! reads terrain at the nearest post of points sampled along great
+//!   circles from the site to every edge pixel of the map, and marks a post
+//!   visible when any such path sees it; ours interpolates bilinearly along
+//!   the straight segment to each cell centre. Those differences are left in:
+//!   they are what the criterion's edge clause is for.
+//!
+//! Agreement criterion, DECLARED BEFORE THE FIRST COMPARISON RUN (commit
+//! "splat agreement test: criterion declared before the first run"): for
+//! each receiver height in {10, 30, 60, 120} m,
+//!   (a) at least 95 % of the DEM cells SPLAT! gives a verdict for agree;
+//!   (b) at least 90 % of the disagreeing cells lie on a visibility edge of
+//!       our viewshed (a cell with an 8-neighbour of the other verdict);
+//!   (c) at most 0.1 % of DEM cells get no verdict (marker or odd colour).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use turret_terrain::splat::{SplatJob, compare, version, visibility_on_dem};
+use turret_terrain::viewshed::Viewshed;
+use turret_terrain::{Dem, Earth, PlacedSite, Site};
+
+const HEIGHTS_M: [f64; 4] = [10.0, 30.0, 60.0, 120.0];
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn splat_available() -> bool {
+    Command::new("splat").output().is_ok()
+}
+
+fn is_root() -> bool {
+    Command::new("id")
+        .arg("-u")
+        .output()
+        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
+}
+
+/// Installs SPLAT! when missing and possible; false when it stays missing.
+fn ensure_splat() -> bool {
+    if splat_available() {
+        return true;
+    }
+    if !is_root() {
+        return false;
+    }
+    let status = Command::new("bash")
+        .arg(repo().join("tools/splat-install.sh"))
+        .status()
+        .expect("run tools/splat-install.sh");
+    assert!(status.success(), "tools/splat-install.sh failed");
+    splat_available()
+}
+
+#[test]
+fn viewshed_agrees_with_splat_on_the_jacksboro_dem() {
+    if !ensure_splat() {
+        eprintln!("SKIPPED: splat is not installed and this is not root (run tools/splat-install.sh)");
+        return;
+    }
+    let splat_version = version("splat").expect("SPLAT! version banner");
+    let dem = Dem::read_asc(&repo().join("assets/terrain/jacksboro_fault_dem.asc")).expect("DEM asset");
+    let earth = Earth::new(Earth::STANDARD_K).unwrap();
+    let site = Site::new(dem.cell_centre(dem.nrows() / 2, dem.ncols() / 2), Site::TOWER_HEIGHT_M);
+    let placed = PlacedSite::new(&dem, site).unwrap();
+    let ours = Viewshed::compute(&dem, &earth, &placed);
+
+    let dir = tempfile::tempdir().unwrap();
+    let job = SplatJob::prepare("splat", dir.path(), &dem, &site, earth.k(), 0).expect("SPLAT! inputs");
+    eprintln!("SPLAT! v{splat_version}, site {site:?}, -R {:.3} km", job.range_km);
+    eprintln!("height_m  compared  agree_%  ours_only  splat_only  on_edge_%  no_verdict");
+    let mut failures = Vec::new();
+    for h in HEIGHTS_M {
+        let (map, geo) = job.line_of_sight_map(h).expect("SPLAT! line-of-sight map");
+        let theirs = visibility_on_dem(&dem, &map, &geo);
+        let a = compare(&ours.mask(h), &theirs, dem.nrows(), dem.ncols());
+        eprintln!(
+            "{h:8}  {:8}  {:7.3}  {:9}  {:10}  {:9.1}  {:10}",
+            a.compared,
+            100.0 * a.fraction(),
+            a.ours_only,
+            a.splat_only,
+            100.0 * a.edge_fraction(),
+            a.unclassified()
+        );
+        if a.fraction() < 0.95 {
+            failures.push(format!("h {h}: agreement {:.4} < 0.95", a.fraction()));
+        }
+        if a.edge_fraction() < 0.90 {
+            failures.push(format!("h {h}: on-edge share {:.4} < 0.90", a.edge_fraction()));
+        }
+        if a.unclassified() as f64 > 0.001 * a.cells as f64 {
+            failures.push(format!("h {h}: {} cells without a verdict", a.unclassified()));
+        }
+    }
+    assert!(failures.is_empty(), "SPLAT! v{splat_version} disagrees: {failures:#?}");
+}
