@@ -81,6 +81,9 @@ pub struct Dem {
     elevation_m: Vec<f64>,
 }
 
+/// Tolerance (post units) for positions on the outer posts.
+const GRID_EPS: f64 = 1e-9;
+
 /// Plausible range of land and sea-floor elevations; beyond it a value is
 /// corrupt, not terrain.
 const ELEVATION_RANGE_M: (f64, f64) = (-11_000.0, 9_000.0);
@@ -188,8 +191,10 @@ impl Dem {
 
     /// Whether `g` lies in the hull of the posts, where terrain is defined.
     pub fn contains(&self, g: GridPoint) -> bool {
-        (0.0..=(self.nrows - 1) as f64).contains(&g.row)
-            && (0.0..=(self.ncols - 1) as f64).contains(&g.col)
+        // A point on the outer posts may come back from a lon/lat round trip
+        // a rounding error outside; it is still on them.
+        let inside = |x: f64, n: usize| (-GRID_EPS..=(n - 1) as f64 + GRID_EPS).contains(&x);
+        inside(g.row, self.nrows) && inside(g.col, self.ncols)
     }
 
     /// Bilinear terrain at `g`, `None` outside the hull of the posts.
@@ -197,9 +202,10 @@ impl Dem {
         if !self.contains(g) {
             return None;
         }
-        let r0 = (g.row.floor() as usize).min(self.nrows - 2);
-        let c0 = (g.col.floor() as usize).min(self.ncols - 2);
-        let (u, v) = (g.row - r0 as f64, g.col - c0 as f64);
+        let (row, col) = (g.row.clamp(0.0, (self.nrows - 1) as f64), g.col.clamp(0.0, (self.ncols - 1) as f64));
+        let r0 = (row.floor() as usize).min(self.nrows - 2);
+        let c0 = (col.floor() as usize).min(self.ncols - 2);
+        let (u, v) = (row - r0 as f64, col - c0 as f64);
         let top = self.at(r0, c0) * (1.0 - v) + self.at(r0, c0 + 1) * v;
         let bottom = self.at(r0 + 1, c0) * (1.0 - v) + self.at(r0 + 1, c0 + 1) * v;
         Some(top * (1.0 - u) + bottom * u)
@@ -293,6 +299,11 @@ fn partial_row_len(data: &[(usize, &str)], ncols: usize) -> usize {
         .unwrap_or(0)
 }
 
+/// Header keys of an ESRI ASCII grid (lower case).
+const KNOWN_KEYS: [&str; 8] = [
+    "ncols", "nrows", "xllcorner", "xllcenter", "yllcorner", "yllcenter", "cellsize", "nodata_value",
+];
+
 /// The six-line header of an ESRI ASCII grid.
 struct AscHeader {
     nrows: usize,
@@ -324,6 +335,9 @@ impl AscHeader {
                 break; // first data row (a leading `NaN` included)
             }
             let key = key.to_ascii_lowercase();
+            if !KNOWN_KEYS.contains(&key.as_str()) {
+                return Err(bad(i + 1, format!("unknown header key `{key}`")));
+            }
             let value = parts
                 .next()
                 .ok_or_else(|| bad(i + 1, format!("`{key}` has no value")))?;
@@ -339,13 +353,6 @@ impl AscHeader {
             lines.next();
         }
         let get = |names: &[&str]| fields.iter().find(|(k, _, _)| names.contains(&k.as_str()));
-        let known = [
-            "ncols", "nrows", "xllcorner", "xllcenter", "yllcorner", "yllcenter", "cellsize",
-            "nodata_value",
-        ];
-        if let Some((k, _, line)) = fields.iter().find(|(k, _, _)| !known.contains(&k.as_str())) {
-            return Err(bad(*line, format!("unknown header key `{k}`")));
-        }
         let first = fields.first().map_or(1, |f| f.2);
         let count = |name: &str| -> Result<usize, DemError> {
             let (_, v, line) = get(&[name]).ok_or_else(|| bad(first, format!("missing `{name}`")))?;
@@ -428,10 +435,15 @@ mod tests {
 
     const P: &str = "test.asc";
 
+    const HEADER: &str = "ncols 3\nnrows 2\nxllcorner -84.5\nyllcorner 36.5\ncellsize 0.5\nNODATA_value -9999\n";
+
     fn small() -> String {
-        "ncols 3\nnrows 2\nxllcorner -84.5\nyllcorner 36.5\ncellsize 0.5\nNODATA_value -9999\n\
-         1 2 3\n4 5 6\n"
-            .to_string()
+        format!("{HEADER}1 2 3\n4 5 6\n")
+    }
+
+    /// `small()` with one data token replaced (the header is left alone).
+    fn small_with(from: &str, to: &str) -> String {
+        format!("{HEADER}{}", "1 2 3\n4 5 6\n".replacen(from, to, 1))
     }
 
     fn parse(s: &str) -> Result<Dem, DemError> {
@@ -496,9 +508,9 @@ mod tests {
 
     #[test]
     fn wrong_sizes_are_refused() {
-        let e = err(&small().replace("1 2 3", "1 2 3 7"));
+        let e = err(&small_with("1 2 3", "1 2 3 7"));
         assert!(e.contains("line 7: wrong size: row 0 has 4 values"), "{e}");
-        let e = err(&small().replace("1 2 3", "1 2"));
+        let e = err(&small_with("1 2 3", "1 2"));
         assert!(e.contains("wrong size: row 0 has 2 values"), "{e}");
         let e = err(&format!("{}7 8 9\n", small()));
         assert!(e.contains("data beyond the 2 rows"), "{e}");
@@ -506,15 +518,15 @@ mod tests {
 
     #[test]
     fn nan_and_no_data_cells_are_refused() {
-        let e = err(&small().replace("4", "NaN"));
+        let e = err(&small_with("4", "NaN"));
         assert!(e.contains("row 1, column 0") && e.contains("not finite"), "{e}");
-        let e = err(&small().replace("5", "NaN"));
+        let e = err(&small_with("5", "NaN"));
         assert!(e.contains("row 1, column 1") && e.contains("not finite"), "{e}");
-        let e = err(&small().replace("5", "-9999"));
+        let e = err(&small_with("5", "-9999"));
         assert!(e.contains("no-data value -9999"), "{e}");
-        let e = err(&small().replace("5", "x5"));
+        let e = err(&small_with("5", "x5"));
         assert!(e.contains("\"x5\"") && e.contains("not a number"), "{e}");
-        let e = err(&small().replace("5", "-32768"));
+        let e = err(&small_with("5", "-32768"));
         assert!(e.contains("outside the plausible"), "{e}");
     }
 

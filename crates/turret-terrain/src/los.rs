@@ -176,11 +176,12 @@ mod tests {
 
     #[test]
     fn flat_ground_reproduces_the_radar_horizon() {
-        // 0.5 deg square of flat ground, site in the middle: wider than the
-        // 25.4 km horizon of a 10 m drone seen from 9 m.
-        let dem = flat(61, 1.0 / 120.0);
+        // Flat ground of 30" cells, +-40 cells around the site (over 29 km
+        // east-west, 37 km north-south): wider than the 25.4 km horizon of a
+        // 10 m drone seen from 9 m.
+        let dem = flat(81, 1.0 / 120.0);
         let earth = Earth::new(Earth::STANDARD_K).unwrap();
-        let site = PlacedSite::new(&dem, Site::new(dem.cell_centre(30, 30), 9.0)).unwrap();
+        let site = PlacedSite::new(&dem, Site::new(dem.cell_centre(40, 40), 9.0)).unwrap();
         let horizon = earth.radar_horizon_m(9.0, 10.0);
         for bearing in [0.0, 90.0, 135.0, 250.0] {
             for (d, want) in [(horizon - 100.0, true), (horizon + 100.0, false)] {

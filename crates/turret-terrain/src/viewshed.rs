@@ -4,10 +4,11 @@
 //!
 //! Algorithm (per cell, exact for the model below, O(n^1.5) for n cells):
 //! the path from the site to a cell centre is the straight segment between
-//! them in grid space; terrain along it is taken at every crossing with a
-//! row or column line of posts, where the bilinear surface is the linear
-//! interpolation of two posts. The horizon is the steepest crossing slope
-//! ([`Earth::slope`]), and the cell's lowest visible height follows from it.
+//! them in grid space. It is cut at every crossing with a row or column line
+//! of posts; on each piece the bilinear terrain is a quadratic in the path
+//! parameter and its steepest slope ([`Earth::slope`]) has a closed form
+//! ([`Segment`]). The horizon is the steepest slope over all pieces, and the
+//! cell's lowest visible height follows from it.
 //! Distance along the segment is `t` times the great-circle distance of its
 //! end; over the 30 km of the Jacksboro DEM the segment departs from the
 //! great circle by less than 15 m and the distance by less than 5 m, both
@@ -53,7 +54,10 @@ fn line_params(x0: f64, x1: f64) -> impl Iterator<Item = f64> {
     let first = lo.floor() as i64 + 1;
     let last = hi.ceil() as i64 - 1;
     let span = x1 - x0;
-    (first..=last).map(move |k| (k as f64 - x0) / span)
+    // A site or target on a grid line up to rounding is not a crossing.
+    (first..=last)
+        .map(move |k| (k as f64 - x0) / span)
+        .filter(|t| *t > 1e-9 && *t < 1.0 - 1e-9)
 }
 
 /// Rounds a coordinate that is a whole number up to rounding error onto it,
@@ -66,13 +70,119 @@ fn snap(p: GridPoint) -> GridPoint {
     }
 }
 
-/// Steepest slope of the terrain at the crossings of the segment from the
-/// site to `target` (`-inf` when there are none).
+/// The terrain under the straight grid segment from a site to a point, seen
+/// from the site's antenna.
+///
+/// Between two successive crossings the segment stays inside one cell,
+/// where the bilinear surface along it is a quadratic `z(t) = a + b t + q t^2`.
+/// The slope `S(t) = (z(t) - z_A) / (t d) - t d / (2 k R)` then has at most
+/// one interior critical point, `t*^2 = (a - z_A) / (q - d^2 / (2 k R))`
+/// (from `S'(t) = 0`), so the steepest slope on the piece is the largest of
+/// its two ends and `t*`: exact for the bilinear model, with no sampling.
+pub struct Segment<'a> {
+    dem: &'a Dem,
+    earth: &'a Earth,
+    a: GridPoint,
+    b: GridPoint,
+    /// Length (m), the great-circle distance of the end from the site.
+    d: f64,
+    antenna_m: f64,
+    /// 0, the crossings' `t`, 1.
+    breaks: Vec<f64>,
+    crossings: Vec<Crossing>,
+}
+
+impl<'a> Segment<'a> {
+    pub fn new(dem: &'a Dem, earth: &'a Earth, site: &PlacedSite, b: GridPoint, d: f64) -> Self {
+        let crossings = crossings(dem, site.grid, b);
+        let breaks = std::iter::once(0.0)
+            .chain(crossings.iter().map(|c| c.t))
+            .chain(std::iter::once(1.0))
+            .collect();
+        Self {
+            dem,
+            earth,
+            a: site.grid,
+            b,
+            d,
+            antenna_m: site.antenna_m,
+            breaks,
+            crossings,
+        }
+    }
+
+    pub fn crossings(&self) -> &[Crossing] {
+        &self.crossings
+    }
+
+    /// Slope of the terrain at `t` (cell polynomial `z = a + b t + q t^2`).
+    fn slope_at(&self, (a, b, q): (f64, f64, f64), t: f64) -> f64 {
+        self.earth.slope(t * self.d, a + b * t + q * t * t - self.antenna_m)
+    }
+
+    /// Coefficients of the bilinear surface along the segment in the cell
+    /// holding the piece `(t0, t1)`.
+    fn piece(&self, t0: f64, t1: f64) -> (f64, f64, f64) {
+        let (dr, dc) = (self.b.row - self.a.row, self.b.col - self.a.col);
+        let tm = 0.5 * (t0 + t1);
+        let i = ((self.a.row + tm * dr).floor().max(0.0) as usize).min(self.dem.nrows() - 2);
+        let j = ((self.a.col + tm * dc).floor().max(0.0) as usize).min(self.dem.ncols() - 2);
+        let (z00, z10) = (self.dem.at(i, j), self.dem.at(i + 1, j));
+        let (z01, z11) = (self.dem.at(i, j + 1), self.dem.at(i + 1, j + 1));
+        let (bu, cv, dd) = (z10 - z00, z01 - z00, z00 - z10 - z01 + z11);
+        let (u0, v0) = (self.a.row - i as f64, self.a.col - j as f64);
+        (
+            z00 + bu * u0 + cv * v0 + dd * u0 * v0,
+            bu * dr + cv * dc + dd * (u0 * dc + v0 * dr),
+            dd * dr * dc,
+        )
+    }
+
+    /// Steepest terrain slope on piece `k` (between breaks `k` and `k + 1`),
+    /// leaving out the site (`t = 0`), the end point (`t = 1`) and, unless
+    /// `with_far_end`, the piece's far end (a target standing there).
+    pub fn max_slope_on_piece(&self, k: usize, with_far_end: bool) -> f64 {
+        let (t0, t1) = (self.breaks[k], self.breaks[k + 1]);
+        let poly = self.piece(t0, t1);
+        let mut best = f64::NEG_INFINITY;
+        let ends: &[f64] = if with_far_end { &[t0, t1] } else { &[t0] };
+        for &t in ends {
+            if t > 0.0 && t < 1.0 {
+                best = best.max(self.slope_at(poly, t));
+            }
+        }
+        let (a, _, q) = poly;
+        let denom = q - self.earth.curvature_drop_m(self.d);
+        let t2 = (a - self.antenna_m) / denom;
+        if denom != 0.0 && t2 > 0.0 {
+            let t = t2.sqrt();
+            if t > t0 && t < t1 {
+                best = best.max(self.slope_at(poly, t));
+            }
+        }
+        best
+    }
+
+    /// Number of pieces (crossings + 1).
+    pub fn pieces(&self) -> usize {
+        self.breaks.len() - 1
+    }
+
+    /// Steepest terrain slope strictly between the site and the end.
+    pub fn horizon(&self) -> f64 {
+        (0..self.pieces())
+            .map(|k| self.max_slope_on_piece(k, true))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+/// Steepest terrain slope between the site and `target` (`-inf` when the
+/// segment meets no terrain above the antenna's cell, e.g. the site itself).
 pub fn horizon_slope(dem: &Dem, earth: &Earth, site: &PlacedSite, target: GridPoint, d: f64) -> f64 {
-    crossings(dem, site.grid, target)
-        .iter()
-        .map(|c| earth.slope(c.t * d, c.ground_m - site.antenna_m))
-        .fold(f64::NEG_INFINITY, f64::max)
+    if d <= 0.0 {
+        return f64::NEG_INFINITY;
+    }
+    Segment::new(dem, earth, site, target, d).horizon()
 }
 
 /// Lowest visible height above ground for every DEM cell, seen from one site.
@@ -313,6 +423,16 @@ mod tests {
         // least 99 % of cells agree with brute force (great circle sampled
         // every 5 m), and every disagreeing cell lies on a visibility edge of
         // the brute-force viewshed (an 8-neighbour differs).
+        //
+        // The first run, with terrain taken at the grid-line crossings only,
+        // failed at h = 0 (97.9 % for seed 1): on a convex slope facing the
+        // site the chord to a ground target dips under the bilinear surface
+        // inside the target's own cell, which crossings cannot see (all 48
+        // disagreements had brute-force thresholds of 0.0001-0.15 m, ours up
+        // to 1.9 m below 0). That was a defect of the algorithm against its
+        // own stated model, fixed by the exact in-cell maximum of
+        // [`Segment`]; since then every height passes (h = 0: 99.9 %,
+        // 10-60 m: 100 %).
         let e = earth();
         for seed in [1, 2, 3] {
             let n = 48;
