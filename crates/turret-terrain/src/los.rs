@@ -108,6 +108,26 @@ pub struct Sight {
     pub min_visible_height_m: f64,
 }
 
+/// How terrain is read between posts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lookup {
+    /// The bilinear surface: this crate's terrain model.
+    Bilinear,
+    /// The nearest post, as SPLAT! reads its SDF tiles: used only to explain
+    /// where SPLAT! and our viewshed differ, never for results.
+    NearestPost,
+}
+
+impl Lookup {
+    fn read(self, dem: &Dem, p: LonLat) -> Option<f64> {
+        let g = dem.to_grid(p);
+        match self {
+            Self::Bilinear => dem.bilinear(g),
+            Self::NearestPost => dem.contains(g).then(|| dem.at(g.row.round() as usize, g.col.round() as usize)),
+        }
+    }
+}
+
 /// Brute-force line of sight from `site` to a target `height_m` above the
 /// ground at `target`, sampling the great circle every `step_m` metres.
 /// A target outside the DEM's posts is reported as not visible.
@@ -119,8 +139,22 @@ pub fn line_of_sight(
     height_m: f64,
     step_m: f64,
 ) -> Sight {
+    line_of_sight_with(dem, earth, site, target, height_m, step_m, Lookup::Bilinear)
+}
+
+/// [`line_of_sight`] with a choice of terrain lookup (target ground and
+/// obstacles; the antenna stays on the site's bilinear ground).
+pub fn line_of_sight_with(
+    dem: &Dem,
+    earth: &Earth,
+    site: &PlacedSite,
+    target: LonLat,
+    height_m: f64,
+    step_m: f64,
+    lookup: Lookup,
+) -> Sight {
     let d = great_circle_distance_m(site.site.position, target);
-    let Some(ground) = dem.bilinear(dem.to_grid(target)) else {
+    let Some(ground) = lookup.read(dem, target) else {
         return Sight {
             visible: false,
             distance_m: d,
@@ -134,7 +168,7 @@ pub fn line_of_sight(
         .filter_map(|t| {
             let p = intermediate(site.site.position, target, t);
             // Off the posts (a great circle bulging past the edge): no obstacle.
-            let z = dem.bilinear(dem.to_grid(p))?;
+            let z = lookup.read(dem, p)?;
             Some(earth.slope(t * d, z - site.antenna_m))
         })
         .fold(f64::NEG_INFINITY, f64::max);
@@ -190,6 +224,21 @@ mod tests {
                 assert_eq!(s.visible, want, "bearing {bearing} d {d}");
             }
         }
+    }
+
+    #[test]
+    fn nearest_post_lookup_moves_a_post_half_a_cell_nearer() {
+        // A 20 m post one cell east of a site on flat ground: read bilinearly
+        // it rises over a whole cell, read at the nearest post it stands from
+        // half a cell on, so it hides more of the ground behind it.
+        let cell = 1.0 / 1200.0;
+        let dem = Dem::from_fn(5, 40, -84.5, 36.5, cell, |r, c| if r == 2 && c == 11 { 320.0 } else { 300.0 });
+        let earth = Earth::new(Earth::STANDARD_K).unwrap();
+        let site = PlacedSite::new(&dem, Site::new(dem.cell_centre(2, 10), 9.0)).unwrap();
+        let target = dem.cell_centre(2, 30);
+        let bil = line_of_sight_with(&dem, &earth, &site, target, 0.0, 2.0, Lookup::Bilinear);
+        let near = line_of_sight_with(&dem, &earth, &site, target, 0.0, 2.0, Lookup::NearestPost);
+        assert!(near.min_visible_height_m > bil.min_visible_height_m + 5.0, "{bil:?} {near:?}");
     }
 
     #[test]

@@ -30,7 +30,7 @@
 
 use crate::dem::Dem;
 use crate::geodesy::LonLat;
-use crate::los::Site;
+use crate::los::{Lookup, Site, line_of_sight_with};
 use crate::viewshed::on_edge;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -372,20 +372,70 @@ pub fn classify(rgb: [u8; 3]) -> Pixel {
     }
 }
 
-/// SPLAT!'s verdict for every DEM cell (row-major), `None` where the pixel
-/// is a marker, unknown or off the map.
-pub fn visibility_on_dem(dem: &Dem, map: &Ppm, geo: &GeoRef) -> Vec<Option<bool>> {
+/// The map pixel of every DEM cell (row-major), `None` off the map.
+pub fn pixels_on_dem(dem: &Dem, map: &Ppm, geo: &GeoRef) -> Vec<Option<Pixel>> {
     (0..dem.nrows())
         .flat_map(|r| (0..dem.ncols()).map(move |c| (r, c)))
         .map(|(r, c)| {
             let (col, row) = geo.pixel_of(dem.cell_centre(r, c))?;
-            match classify(map.pixel(col, row)) {
-                Pixel::LineOfSight => Some(true),
-                Pixel::NoSight => Some(false),
-                Pixel::Marker | Pixel::Unknown => None,
-            }
+            Some(classify(map.pixel(col, row)))
         })
         .collect()
+}
+
+/// SPLAT!'s verdict for every DEM cell (row-major), `None` where the pixel
+/// is a marker, unknown or off the map.
+pub fn visibility_on_dem(dem: &Dem, map: &Ppm, geo: &GeoRef) -> Vec<Option<bool>> {
+    pixels_on_dem(dem, map, geo)
+        .into_iter()
+        .map(|p| match p? {
+            Pixel::LineOfSight => Some(true),
+            Pixel::NoSight => Some(false),
+            Pixel::Marker | Pixel::Unknown => None,
+        })
+        .collect()
+}
+
+/// Disagreements off our visibility edges, and how many of them SPLAT!'s
+/// own terrain lookup explains: our brute-force line of sight, reading the
+/// terrain at the nearest post as SPLAT! does ([`Lookup::NearestPost`]),
+/// reaches SPLAT!'s verdict there.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OffEdge {
+    pub cells: usize,
+    pub explained_by_nearest_post: usize,
+}
+
+impl OffEdge {
+    pub fn explained_fraction(&self) -> f64 {
+        if self.cells == 0 { 1.0 } else { self.explained_by_nearest_post as f64 / self.cells as f64 }
+    }
+}
+
+/// Counts [`OffEdge`] for one drone height (`ours` is our mask at it).
+pub fn explain_off_edge(
+    dem: &Dem,
+    earth: &crate::geodesy::Earth,
+    site: &crate::los::PlacedSite,
+    height_m: f64,
+    ours: &[bool],
+    splat: &[Option<bool>],
+) -> OffEdge {
+    let (nrows, ncols) = (dem.nrows(), dem.ncols());
+    let mut out = OffEdge::default();
+    for (i, (&o, s)) in ours.iter().zip(splat).enumerate() {
+        let (r, c) = (i / ncols, i % ncols);
+        let Some(s) = *s else { continue };
+        if o == s || on_edge(ours, nrows, ncols, r, c) {
+            continue;
+        }
+        out.cells += 1;
+        let near = line_of_sight_with(dem, earth, site, dem.cell_centre(r, c), height_m, 10.0, Lookup::NearestPost);
+        if near.visible == s {
+            out.explained_by_nearest_post += 1;
+        }
+    }
+    out
 }
 
 /// Cell-by-cell agreement of our viewshed with SPLAT!'s.
