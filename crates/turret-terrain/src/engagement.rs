@@ -18,9 +18,10 @@
 //!   at `r = 1`): the `v / omega` at which the drone would just reach, i.e. how
 //!   much faster the drone (or slower the turret) must be for masking along
 //!   this azimuth to matter;
-//! * **resolvability**: masking nearer than the DEM's first terrain sample
-//!   (half a cell, about 40 m on a 3" grid) cannot be represented, so a region
-//!   smaller than that is below the DEM's resolution, whatever it says.
+//! * **resolvability**: along a ray the first target is the first grid-line
+//!   crossing, one cell out (74-119 m on the Jacksboro 3" grid, depending on
+//!   the azimuth), so a region smaller than that is below the DEM's
+//!   resolution, whatever the yes/no says.
 
 use crate::ranges::{DetectionRanges, flat_first_detection_m};
 use crate::geodesy::Earth;
