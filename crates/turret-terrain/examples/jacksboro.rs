@@ -15,21 +15,38 @@ const HEIGHTS_M: [f64; 4] = [10.0, 30.0, 60.0, 120.0];
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 fn main() {
-    let n_az: usize = std::env::args().nth(1).map_or(360, |s| s.parse().expect("n_azimuths"));
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/terrain/jacksboro_fault_dem.asc");
+    let n_az: usize = std::env::args()
+        .nth(1)
+        .map_or(360, |s| s.parse().expect("n_azimuths"));
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/terrain/jacksboro_fault_dem.asc");
     let dem = Dem::read_asc(&path).expect("DEM");
     let earth = Earth::new(Earth::STANDARD_K).unwrap();
-    let site = Site::new(dem.cell_centre(dem.nrows() / 2, dem.ncols() / 2), Site::TOWER_HEIGHT_M);
+    let site = Site::new(
+        dem.cell_centre(dem.nrows() / 2, dem.ncols() / 2),
+        Site::TOWER_HEIGHT_M,
+    );
     let placed = PlacedSite::new(&dem, site).unwrap();
-    println!("site {:?}, ground {:.1} m, antenna {:.1} m", site.position, placed.ground_m, placed.antenna_m);
+    println!(
+        "site {:?}, ground {:.1} m, antenna {:.1} m",
+        site.position, placed.ground_m, placed.antenna_m
+    );
 
     let t = std::time::Instant::now();
     let vs = Viewshed::compute(&dem, &earth, &placed);
-    println!("viewshed of {} cells in {:.2} s", dem.nrows() * dem.ncols(), t.elapsed().as_secs_f64());
+    println!(
+        "viewshed of {} cells in {:.2} s",
+        dem.nrows() * dem.ncols(),
+        t.elapsed().as_secs_f64()
+    );
     println!("height_m  visible_cells  visible_%  area_km2  farthest_km  flat_horizon_km");
     for h in HEIGHTS_M {
         let s = vs.summary(h);
@@ -43,9 +60,14 @@ fn main() {
         );
     }
 
-    let profiles: Vec<_> = azimuths(n_az).into_iter().map(|az| azimuth_profile(&dem, &earth, &placed, az)).collect();
+    let profiles: Vec<_> = azimuths(n_az)
+        .into_iter()
+        .map(|az| azimuth_profile(&dem, &earth, &placed, az))
+        .collect();
     println!("\nper-azimuth ({n_az}): medians and extremes (m)");
-    println!("height_m  first_det_med  first_det_min  first_det_max  farthest_med  flat_med  to_edge  nearest_sample_max");
+    println!(
+        "height_m  first_det_med  first_det_min  first_det_max  farthest_med  flat_med  to_edge  nearest_sample_max"
+    );
     for h in HEIGHTS_M {
         let r: Vec<_> = profiles.iter().map(|p| p.ranges(h)).collect();
         let fd: Vec<f64> = r.iter().map(|x| x.first_detection_m).collect();
@@ -72,11 +94,19 @@ fn main() {
         turret.drone_speed_m_s,
         turret.safety_radius_m()
     );
-    println!("height_m  reach_radial  reach_tangent  flat_reach  resolvable  min_critical_speed_m_s (az)  median_masking_gain_m");
+    println!(
+        "height_m  reach_radial  reach_tangent  flat_reach  resolvable  min_critical_speed_m_s (az)  median_masking_gain_m"
+    );
     for h in HEIGHTS_M {
         let r: Vec<_> = profiles.iter().map(|p| p.ranges(h)).collect();
         let e = engage(&r, 0.0, &turret, &earth, site.antenna_height_m);
-        let crit = e.iter().min_by(|a, b| a.critical_drone_speed_m_s.total_cmp(&b.critical_drone_speed_m_s)).unwrap();
+        let crit = e
+            .iter()
+            .min_by(|a, b| {
+                a.critical_drone_speed_m_s
+                    .total_cmp(&b.critical_drone_speed_m_s)
+            })
+            .unwrap();
         println!(
             "{h:8}  {:12}  {:13}  {:10}  {:10}  {:16.0} ({:5.1})  {:21.0}",
             e.iter().filter(|x| x.reaches_radial).count(),

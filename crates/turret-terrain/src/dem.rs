@@ -101,7 +101,11 @@ impl Dem {
         elevation_m: Vec<f64>,
     ) -> Self {
         assert!(nrows >= 2 && ncols >= 2, "a DEM needs at least 2 x 2 posts");
-        assert_eq!(elevation_m.len(), nrows * ncols, "elevations must be nrows x ncols");
+        assert_eq!(
+            elevation_m.len(),
+            nrows * ncols,
+            "elevations must be nrows x ncols"
+        );
         assert!(cellsize_deg > 0.0 && cellsize_deg.is_finite());
         assert!(elevation_m.iter().all(|z| z.is_finite()));
         Self {
@@ -202,7 +206,10 @@ impl Dem {
         if !self.contains(g) {
             return None;
         }
-        let (row, col) = (g.row.clamp(0.0, (self.nrows - 1) as f64), g.col.clamp(0.0, (self.ncols - 1) as f64));
+        let (row, col) = (
+            g.row.clamp(0.0, (self.nrows - 1) as f64),
+            g.col.clamp(0.0, (self.ncols - 1) as f64),
+        );
         let r0 = (row.floor() as usize).min(self.nrows - 2);
         let c0 = (col.floor() as usize).min(self.ncols - 2);
         let (u, v) = (row - r0 as f64, col - c0 as f64);
@@ -284,7 +291,9 @@ impl Dem {
         let _ = writeln!(s, "cellsize {:?}", self.cellsize_deg);
         let _ = writeln!(s, "NODATA_value -32768");
         for r in 0..self.nrows {
-            let row: Vec<String> = (0..self.ncols).map(|c| format!("{}", self.at(r, c))).collect();
+            let row: Vec<String> = (0..self.ncols)
+                .map(|c| format!("{}", self.at(r, c)))
+                .collect();
             let _ = writeln!(s, "{}", row.join(" "));
         }
         s
@@ -301,7 +310,14 @@ fn partial_row_len(data: &[(usize, &str)], ncols: usize) -> usize {
 
 /// Header keys of an ESRI ASCII grid (lower case).
 const KNOWN_KEYS: [&str; 8] = [
-    "ncols", "nrows", "xllcorner", "xllcenter", "yllcorner", "yllcenter", "cellsize", "nodata_value",
+    "ncols",
+    "nrows",
+    "xllcorner",
+    "xllcenter",
+    "yllcorner",
+    "yllcenter",
+    "cellsize",
+    "nodata_value",
 ];
 
 /// The six-line header of an ESRI ASCII grid.
@@ -345,7 +361,12 @@ impl AscHeader {
                 .parse()
                 .ok()
                 .filter(|v: &f64| v.is_finite())
-                .ok_or_else(|| bad(i + 1, format!("`{key}` value {value:?} is not a finite number")))?;
+                .ok_or_else(|| {
+                    bad(
+                        i + 1,
+                        format!("`{key}` value {value:?} is not a finite number"),
+                    )
+                })?;
             if fields.iter().any(|(k, _, _)| *k == key) {
                 return Err(bad(i + 1, format!("`{key}` given twice")));
             }
@@ -355,9 +376,13 @@ impl AscHeader {
         let get = |names: &[&str]| fields.iter().find(|(k, _, _)| names.contains(&k.as_str()));
         let first = fields.first().map_or(1, |f| f.2);
         let count = |name: &str| -> Result<usize, DemError> {
-            let (_, v, line) = get(&[name]).ok_or_else(|| bad(first, format!("missing `{name}`")))?;
+            let (_, v, line) =
+                get(&[name]).ok_or_else(|| bad(first, format!("missing `{name}`")))?;
             if v.fract() != 0.0 || *v < 2.0 {
-                return Err(bad(*line, format!("`{name}` must be an integer >= 2, got {v}")));
+                return Err(bad(
+                    *line,
+                    format!("`{name}` must be an integer >= 2, got {v}"),
+                ));
             }
             Ok(*v as usize)
         };
@@ -365,19 +390,26 @@ impl AscHeader {
         let (_, cellsize, cs_line) =
             get(&["cellsize"]).ok_or_else(|| bad(first, "missing `cellsize`".into()))?;
         if *cellsize <= 0.0 {
-            return Err(bad(*cs_line, format!("`cellsize` must be positive, got {cellsize}")));
+            return Err(bad(
+                *cs_line,
+                format!("`cellsize` must be positive, got {cellsize}"),
+            ));
         }
         let corner = |corner: &str, centre: &str| -> Result<f64, DemError> {
             match (get(&[corner]), get(&[centre])) {
                 (Some((_, v, _)), None) => Ok(*v),
                 (None, Some((_, v, _))) => Ok(v - 0.5 * cellsize),
-                (Some(_), Some((_, _, line))) => {
-                    Err(bad(*line, format!("give `{corner}` or `{centre}`, not both")))
-                }
+                (Some(_), Some((_, _, line))) => Err(bad(
+                    *line,
+                    format!("give `{corner}` or `{centre}`, not both"),
+                )),
                 (None, None) => Err(bad(first, format!("missing `{corner}` (or `{centre}`)"))),
             }
         };
-        let (west_deg, south_deg) = (corner("xllcorner", "xllcenter")?, corner("yllcorner", "yllcenter")?);
+        let (west_deg, south_deg) = (
+            corner("xllcorner", "xllcenter")?,
+            corner("yllcorner", "yllcenter")?,
+        );
         let north = south_deg + nrows as f64 * cellsize;
         let east = west_deg + ncols as f64 * cellsize;
         if south_deg < -90.0 || north > 90.0 || west_deg < -180.0 || east > 360.0 {
@@ -399,7 +431,14 @@ impl AscHeader {
     }
 
     /// One elevation token, checked against NaN, no-data and plausibility.
-    fn value(&self, tok: &str, path: &Path, line: usize, row: usize, col: usize) -> Result<f64, DemError> {
+    fn value(
+        &self,
+        tok: &str,
+        path: &Path,
+        line: usize,
+        row: usize,
+        col: usize,
+    ) -> Result<f64, DemError> {
         let v: f64 = tok.parse().map_err(|_| DemError::BadValue {
             path: path.to_owned(),
             line,
@@ -435,7 +474,8 @@ mod tests {
 
     const P: &str = "test.asc";
 
-    const HEADER: &str = "ncols 3\nnrows 2\nxllcorner -84.5\nyllcorner 36.5\ncellsize 0.5\nNODATA_value -9999\n";
+    const HEADER: &str =
+        "ncols 3\nnrows 2\nxllcorner -84.5\nyllcorner 36.5\ncellsize 0.5\nNODATA_value -9999\n";
 
     fn small() -> String {
         format!("{HEADER}1 2 3\n4 5 6\n")
@@ -489,7 +529,13 @@ mod tests {
         assert_eq!(d.bilinear(GridPoint { row: 1.0, col: 2.0 }), Some(6.0));
         // Centre of the four posts 1, 2, 4, 5.
         assert_eq!(d.bilinear(GridPoint { row: 0.5, col: 0.5 }), Some(3.0));
-        assert_eq!(d.bilinear(GridPoint { row: -0.1, col: 0.5 }), None);
+        assert_eq!(
+            d.bilinear(GridPoint {
+                row: -0.1,
+                col: 0.5
+            }),
+            None
+        );
     }
 
     fn err(s: &str) -> String {
@@ -519,9 +565,15 @@ mod tests {
     #[test]
     fn nan_and_no_data_cells_are_refused() {
         let e = err(&small_with("4", "NaN"));
-        assert!(e.contains("row 1, column 0") && e.contains("not finite"), "{e}");
+        assert!(
+            e.contains("row 1, column 0") && e.contains("not finite"),
+            "{e}"
+        );
         let e = err(&small_with("5", "NaN"));
-        assert!(e.contains("row 1, column 1") && e.contains("not finite"), "{e}");
+        assert!(
+            e.contains("row 1, column 1") && e.contains("not finite"),
+            "{e}"
+        );
         let e = err(&small_with("5", "-9999"));
         assert!(e.contains("no-data value -9999"), "{e}");
         let e = err(&small_with("5", "x5"));
@@ -535,10 +587,22 @@ mod tests {
         for (from, to, msg) in [
             ("ncols 3\n", "", "missing `ncols`"),
             ("ncols 3", "ncols 3.5", "`ncols` must be an integer"),
-            ("cellsize 0.5", "cellsize -0.5", "`cellsize` must be positive"),
+            (
+                "cellsize 0.5",
+                "cellsize -0.5",
+                "`cellsize` must be positive",
+            ),
             ("cellsize 0.5", "cellsize abc", "not a finite number"),
-            ("cellsize 0.5", "cellsize 0.5\ncolour red", "unknown header key `colour`"),
-            ("yllcorner 36.5", "yllcorner 3650000", "not in geographic degrees"),
+            (
+                "cellsize 0.5",
+                "cellsize 0.5\ncolour red",
+                "unknown header key `colour`",
+            ),
+            (
+                "yllcorner 36.5",
+                "yllcorner 3650000",
+                "not in geographic degrees",
+            ),
             ("nrows 2\n", "nrows 2\nnrows 2\n", "given twice"),
         ] {
             let e = err(&small().replacen(from, to, 1));
@@ -548,7 +612,9 @@ mod tests {
 
     #[test]
     fn missing_file_names_the_path() {
-        let e = Dem::read_asc(Path::new("/nonexistent/dem.asc")).unwrap_err().to_string();
+        let e = Dem::read_asc(Path::new("/nonexistent/dem.asc"))
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("/nonexistent/dem.asc: cannot read"), "{e}");
     }
 }

@@ -23,8 +23,8 @@
 //!   the azimuth), so a region smaller than that is below the DEM's
 //!   resolution, whatever the yes/no says.
 
-use crate::ranges::{DetectionRanges, flat_first_detection_m};
 use crate::geodesy::Earth;
+use crate::ranges::{DetectionRanges, flat_first_detection_m};
 use turret_theory::one_drone::{radial_boundary, tangent_boundary, wrap_angle};
 
 /// Turret traverse rate and drone speed.
@@ -144,7 +144,13 @@ mod tests {
         let e = Earth::new(Earth::STANDARD_K).unwrap();
         let r = TurretDrone::CIWS.safety_radius_m();
         // Directly behind the aim: radial r (1 + pi); tangent larger.
-        let out = engage(&[ranges(180.0, 5.0), ranges(0.0, 5.0)], 0.0, &TurretDrone::CIWS, &e, 9.0);
+        let out = engage(
+            &[ranges(180.0, 5.0), ranges(0.0, 5.0)],
+            0.0,
+            &TurretDrone::CIWS,
+            &e,
+            9.0,
+        );
         assert!((out[0].alpha_rad.abs() - PI).abs() < 1e-12);
         assert!((out[0].radial_limit_m - r * (1.0 + PI)).abs() < 1e-12);
         assert!(out[0].tangent_limit_m > out[0].radial_limit_m);
@@ -169,8 +175,14 @@ mod tests {
         // A ~10 m region is below a 40 m first sample: not resolvable.
         assert!(!a.resolvable);
         // 600 m at alpha = pi/2 needs v / omega = 600 / B(pi/2).
-        assert!((a.critical_drone_speed_m_s - a.critical_safety_radius_m * 115f64.to_radians()).abs() < 1e-9);
-        let fast = TurretDrone { turret_rate_deg_s: 115.0, drone_speed_m_s: a.critical_drone_speed_m_s * 1.01 };
+        assert!(
+            (a.critical_drone_speed_m_s - a.critical_safety_radius_m * 115f64.to_radians()).abs()
+                < 1e-9
+        );
+        let fast = TurretDrone {
+            turret_rate_deg_s: 115.0,
+            drone_speed_m_s: a.critical_drone_speed_m_s * 1.01,
+        };
         assert!(engage(&[ranges(90.0, 600.0)], 0.0, &fast, &e, 9.0)[0].reaches_tangent);
     }
 }

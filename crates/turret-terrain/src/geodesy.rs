@@ -201,7 +201,12 @@ mod tests {
     #[test]
     fn destination_inverts_distance_and_bearing() {
         let o = LonLat::new(-84.25, 36.6);
-        for (b, d) in [(0.0, 1000.0), (37.0, 15_000.0), (200.0, 8_000.0), (315.0, 40_000.0)] {
+        for (b, d) in [
+            (0.0, 1000.0),
+            (37.0, 15_000.0),
+            (200.0, 8_000.0),
+            (315.0, 40_000.0),
+        ] {
             let p = destination(o, b, d);
             assert!((great_circle_distance_m(o, p) - d).abs() < 1e-6);
             assert!((initial_bearing_deg(o, p) - b).abs() < 1e-9);

@@ -16,12 +16,14 @@
 //!   visible from there all the way in) and farthest visible point.
 //! * [`engagement`]: where along each azimuth a drone first detected there
 //!   still reaches the turret (radial and tangent regions of Sec. II-A).
+//! * [`display`]: hillshade and terrain mesh for the figure and recording.
 //! * [`splat`]: SPLAT! file formats (SDF tiles, QTH site, PPM map) and a
 //!   runner for its line-of-sight mode, the independent cross-check.
 //!
 //! Pure computation except [`dem::Dem::read_asc`] and [`splat`].
 
 pub mod dem;
+pub mod display;
 pub mod engagement;
 pub mod geodesy;
 pub mod los;

@@ -123,7 +123,9 @@ impl Lookup {
         let g = dem.to_grid(p);
         match self {
             Self::Bilinear => dem.bilinear(g),
-            Self::NearestPost => dem.contains(g).then(|| dem.at(g.row.round() as usize, g.col.round() as usize)),
+            Self::NearestPost => dem
+                .contains(g)
+                .then(|| dem.at(g.row.round() as usize, g.col.round() as usize)),
         }
     }
 }
@@ -186,7 +188,13 @@ pub fn line_of_sight_with(
 
 /// The height above `ground_m` at distance `d` whose slope equals `horizon`:
 /// solve `slope(d, ground + h - antenna) = horizon` for `h`.
-pub(crate) fn min_visible_height(earth: &Earth, antenna_m: f64, ground_m: f64, d: f64, horizon: f64) -> f64 {
+pub(crate) fn min_visible_height(
+    earth: &Earth,
+    antenna_m: f64,
+    ground_m: f64,
+    d: f64,
+    horizon: f64,
+) -> f64 {
     antenna_m - ground_m + d * horizon + earth.curvature_drop_m(d)
 }
 
@@ -204,7 +212,13 @@ mod tests {
         let e = PlacedSite::new(&dem, Site::new(LonLat::new(-90.0, 36.05), 9.0)).unwrap_err();
         assert!(e.to_string().starts_with("site: site -90 E"), "{e}");
         let e = PlacedSite::new(&dem, Site::new(LonLat::new(-84.45, 36.05), -1.0)).unwrap_err();
-        assert_eq!(e, TerrainError::NegativeHeight { field: "antenna_height_m", value: -1.0 });
+        assert_eq!(
+            e,
+            TerrainError::NegativeHeight {
+                field: "antenna_height_m",
+                value: -1.0
+            }
+        );
         assert!(check_height("drone_heights_m", f64::NAN).is_err());
     }
 
@@ -232,25 +246,46 @@ mod tests {
         // it rises over a whole cell, read at the nearest post it stands from
         // half a cell on, so it hides more of the ground behind it.
         let cell = 1.0 / 1200.0;
-        let dem = Dem::from_fn(5, 40, -84.5, 36.5, cell, |r, c| if r == 2 && c == 11 { 320.0 } else { 300.0 });
+        let dem = Dem::from_fn(5, 40, -84.5, 36.5, cell, |r, c| {
+            if r == 2 && c == 11 { 320.0 } else { 300.0 }
+        });
         let earth = Earth::new(Earth::STANDARD_K).unwrap();
         let site = PlacedSite::new(&dem, Site::new(dem.cell_centre(2, 10), 9.0)).unwrap();
         let target = dem.cell_centre(2, 30);
         let bil = line_of_sight_with(&dem, &earth, &site, target, 0.0, 2.0, Lookup::Bilinear);
         let near = line_of_sight_with(&dem, &earth, &site, target, 0.0, 2.0, Lookup::NearestPost);
-        assert!(near.min_visible_height_m > bil.min_visible_height_m + 5.0, "{bil:?} {near:?}");
+        assert!(
+            near.min_visible_height_m > bil.min_visible_height_m + 5.0,
+            "{bil:?} {near:?}"
+        );
     }
 
     #[test]
     fn min_visible_height_is_the_threshold() {
-        let dem = Dem::from_fn(21, 21, -84.5, 36.0, 1.0 / 1200.0, |_, c| if c == 12 { 400.0 } else { 300.0 });
+        let dem = Dem::from_fn(21, 21, -84.5, 36.0, 1.0 / 1200.0, |_, c| {
+            if c == 12 { 400.0 } else { 300.0 }
+        });
         let earth = Earth::new(Earth::STANDARD_K).unwrap();
         let site = PlacedSite::new(&dem, Site::new(dem.cell_centre(10, 5), 9.0)).unwrap();
         let target = dem.cell_centre(10, 18);
         let s = line_of_sight(&dem, &earth, &site, target, 0.0, 5.0);
         assert!(s.min_visible_height_m > 100.0, "behind a 100 m wall: {s:?}");
-        let above = line_of_sight(&dem, &earth, &site, target, s.min_visible_height_m + 0.01, 5.0);
-        let below = line_of_sight(&dem, &earth, &site, target, s.min_visible_height_m - 0.01, 5.0);
+        let above = line_of_sight(
+            &dem,
+            &earth,
+            &site,
+            target,
+            s.min_visible_height_m + 0.01,
+            5.0,
+        );
+        let below = line_of_sight(
+            &dem,
+            &earth,
+            &site,
+            target,
+            s.min_visible_height_m - 0.01,
+            5.0,
+        );
         assert!(above.visible && !below.visible);
     }
 }

@@ -71,7 +71,11 @@ fn ray_exit(dem: &Dem, from: GridPoint, lat_deg: f64, azimuth_deg: f64) -> GridP
             f64::INFINITY
         }
     };
-    let u = exit(from.col, dcol, (dem.ncols() - 1) as f64).min(exit(from.row, drow, (dem.nrows() - 1) as f64));
+    let u = exit(from.col, dcol, (dem.ncols() - 1) as f64).min(exit(
+        from.row,
+        drow,
+        (dem.nrows() - 1) as f64,
+    ));
     GridPoint {
         row: (from.row + u * drow).clamp(0.0, (dem.nrows() - 1) as f64),
         col: (from.col + u * dcol).clamp(0.0, (dem.ncols() - 1) as f64),
@@ -79,11 +83,20 @@ fn ray_exit(dem: &Dem, from: GridPoint, lat_deg: f64, azimuth_deg: f64) -> GridP
 }
 
 /// The profile of targets along one azimuth.
-pub fn azimuth_profile(dem: &Dem, earth: &Earth, site: &PlacedSite, azimuth_deg: f64) -> AzimuthProfile {
+pub fn azimuth_profile(
+    dem: &Dem,
+    earth: &Earth,
+    site: &PlacedSite,
+    azimuth_deg: f64,
+) -> AzimuthProfile {
     let end = ray_exit(dem, site.grid, site.site.position.lat_deg, azimuth_deg);
     let end_m = great_circle_distance_m(site.site.position, dem.to_lonlat(end));
     let seg = Segment::new(dem, earth, site, end, end_m);
-    let mut targets: Vec<(f64, f64)> = seg.crossings().iter().map(|c| (c.t * end_m, c.ground_m)).collect();
+    let mut targets: Vec<(f64, f64)> = seg
+        .crossings()
+        .iter()
+        .map(|c| (c.t * end_m, c.ground_m))
+        .collect();
     if let Some(z) = dem.bilinear(end) {
         targets.push((end_m, z));
     }
@@ -125,7 +138,10 @@ impl AzimuthProfile {
             Some(0) => (0.0, false),
             Some(j) => (self.distance_m[j - 1], false),
         };
-        let farthest_visible_m = (0..n).rev().find(|&i| visible(i)).map_or(0.0, |i| self.distance_m[i]);
+        let farthest_visible_m = (0..n)
+            .rev()
+            .find(|&i| visible(i))
+            .map_or(0.0, |i| self.distance_m[i]);
         DetectionRanges {
             azimuth_deg: self.azimuth_deg,
             height_m,
@@ -145,7 +161,12 @@ pub fn azimuths(n: usize) -> Vec<f64> {
 
 /// First-detection range on a smooth earth with no terrain: the radar
 /// horizon between antenna and drone, capped by the ray's length.
-pub fn flat_first_detection_m(earth: &Earth, antenna_height_m: f64, height_m: f64, end_m: f64) -> f64 {
+pub fn flat_first_detection_m(
+    earth: &Earth,
+    antenna_height_m: f64,
+    height_m: f64,
+    end_m: f64,
+) -> f64 {
     earth.radar_horizon_m(antenna_height_m, height_m).min(end_m)
 }
 
@@ -168,7 +189,10 @@ mod tests {
         let e = earth();
         let east = azimuth_profile(&dem, &e, &site, 90.0);
         // 49 columns east at 3" x cos(36.5 deg).
-        let want = 49.0 * EARTH_RADIUS_M * ARCSEC3.to_radians() * site.site.position.lat_deg.to_radians().cos();
+        let want = 49.0
+            * EARTH_RADIUS_M
+            * ARCSEC3.to_radians()
+            * site.site.position.lat_deg.to_radians().cos();
         assert!((east.end_m - want).abs() < 1.0, "{} vs {want}", east.end_m);
         let north = azimuth_profile(&dem, &e, &site, 0.0);
         assert!((north.end_m - 20.0 * EARTH_RADIUS_M * ARCSEC3.to_radians()).abs() < 1.0);
@@ -187,8 +211,14 @@ mod tests {
                 let horizon = e.radar_horizon_m(9.0, h);
                 assert!(!r.visible_to_edge);
                 // Within one 30" cell (< 930 m) of the horizon.
-                assert!((r.first_detection_m - horizon).abs() < 930.0, "az {az} h {h}: {r:?}");
-                assert!((r.farthest_visible_m - horizon).abs() < 930.0, "az {az} h {h}: {r:?}");
+                assert!(
+                    (r.first_detection_m - horizon).abs() < 930.0,
+                    "az {az} h {h}: {r:?}"
+                );
+                assert!(
+                    (r.farthest_visible_m - horizon).abs() < 930.0,
+                    "az {az} h {h}: {r:?}"
+                );
                 assert_eq!(flat_first_detection_m(&e, 9.0, h, r.end_m), horizon);
             }
         }
@@ -207,8 +237,13 @@ mod tests {
         let e = earth();
         let site = PlacedSite::new(&dem, Site::new(dem.cell_centre(10, 5), 9.0)).unwrap();
         let r = azimuth_profile(&dem, &e, &site, 90.0).ranges(30.0);
-        let col_m = |c: f64| (c - 5.0) * EARTH_RADIUS_M * ARCSEC3.to_radians() * 36.49f64.to_radians().cos();
-        assert!(r.first_detection_m > col_m(30.0) - 10.0 && r.first_detection_m < col_m(33.0), "{r:?}");
+        let col_m = |c: f64| {
+            (c - 5.0) * EARTH_RADIUS_M * ARCSEC3.to_radians() * 36.49f64.to_radians().cos()
+        };
+        assert!(
+            r.first_detection_m > col_m(30.0) - 10.0 && r.first_detection_m < col_m(33.0),
+            "{r:?}"
+        );
         // Hand computation: the drone on the plateau (171 m above the
         // antenna) is hidden beyond the d where 171/d - d/2kR equals the
         // steeper of two obstacles: the wall crest (51 m above the antenna at
@@ -219,8 +254,14 @@ mod tests {
         let crest = slope(51.0, col_m(30.0)).max(slope(141.0, col_m(70.0)));
         let b = 2.0 * re * crest;
         let edge = (-b + (b * b + 8.0 * re * 171.0).sqrt()) / 2.0;
-        assert!(edge > col_m(70.0), "the plateau's near edge must be visible: {edge}");
-        assert!((r.farthest_visible_m - edge).abs() < col_m(6.0) - col_m(5.0), "{r:?} vs {edge}");
+        assert!(
+            edge > col_m(70.0),
+            "the plateau's near edge must be visible: {edge}"
+        );
+        assert!(
+            (r.farthest_visible_m - edge).abs() < col_m(6.0) - col_m(5.0),
+            "{r:?} vs {edge}"
+        );
         assert!(!r.visible_to_edge || r.farthest_visible_m == r.end_m);
     }
 
@@ -258,7 +299,9 @@ mod tests {
                         continue;
                     }
                     total += 1;
-                    if line_of_sight(&dem, &e, &site, target, h, 5.0).visible != (h >= p.min_height_m[i]) {
+                    if line_of_sight(&dem, &e, &site, target, h, 5.0).visible
+                        != (h >= p.min_height_m[i])
+                    {
                         disagree += 1;
                     }
                 }

@@ -105,7 +105,11 @@ fn post_of(lat_deg: f64, lon_west_deg: f64, ppd: i64) -> (TileId, usize, usize) 
         min_north: gx.div_euclid(ppd),
         min_west: gy.div_euclid(ppd),
     };
-    (tile, gx.rem_euclid(ppd) as usize, gy.rem_euclid(ppd) as usize)
+    (
+        tile,
+        gx.rem_euclid(ppd) as usize,
+        gy.rem_euclid(ppd) as usize,
+    )
 }
 
 /// The DEM cut into SPLAT! tiles.
@@ -196,7 +200,11 @@ pub fn read_sdf(path: &Path, resolution: Resolution) -> Result<(TileId, Vec<i32>
     };
     let values: Vec<i64> = text
         .lines()
-        .map(|l| l.trim().parse::<i64>().map_err(|_| bad(format!("line {l:?} is not an integer"))))
+        .map(|l| {
+            l.trim()
+                .parse::<i64>()
+                .map_err(|_| bad(format!("line {l:?} is not an integer")))
+        })
         .collect::<Result<_, _>>()?;
     let n = (resolution.ppd() * resolution.ppd()) as usize;
     if values.len() != 4 + n {
@@ -269,12 +277,17 @@ impl Ppm {
         if fields[0] != "P6" {
             return Err(bad("magic is not P6"));
         }
-        let num = |s: &str| s.parse::<usize>().map_err(|_| bad("width, height or maxval is not a number"));
+        let num = |s: &str| {
+            s.parse::<usize>()
+                .map_err(|_| bad("width, height or maxval is not a number"))
+        };
         let (width, height, maxval) = (num(&fields[1])?, num(&fields[2])?, num(&fields[3])?);
         if maxval != 255 {
             return Err(bad("maxval is not 255"));
         }
-        let rgb = bytes.get(i..i + 3 * width * height).ok_or_else(|| bad("raster is truncated"))?;
+        let rgb = bytes
+            .get(i..i + 3 * width * height)
+            .ok_or_else(|| bad("raster is truncated"))?;
         Ok(Self {
             width,
             height,
@@ -311,12 +324,18 @@ impl GeoRef {
             .filter(|l| !l.starts_with('#'))
             .map(|l| l.split_whitespace().collect())
             .collect();
-        let ties: Vec<&Vec<&str>> = rows.iter().filter(|r| r.first() == Some(&"TIEPOINT")).collect();
+        let ties: Vec<&Vec<&str>> = rows
+            .iter()
+            .filter(|r| r.first() == Some(&"TIEPOINT"))
+            .collect();
         let size = rows
             .iter()
             .find(|r| r.first() == Some(&"IMAGESIZE"))
             .ok_or_else(|| bad("no IMAGESIZE"))?;
-        let f = |s: &str| s.parse::<f64>().map_err(|_| bad("tie point is not a number"));
+        let f = |s: &str| {
+            s.parse::<f64>()
+                .map_err(|_| bad("tie point is not a number"))
+        };
         if ties.len() != 2 || ties.iter().any(|t| t.len() != 5) || size.len() != 3 {
             return Err(bad("want two TIEPOINT lines and one IMAGESIZE"));
         }
@@ -408,7 +427,11 @@ pub struct OffEdge {
 
 impl OffEdge {
     pub fn explained_fraction(&self) -> f64 {
-        if self.cells == 0 { 1.0 } else { self.explained_by_nearest_post as f64 / self.cells as f64 }
+        if self.cells == 0 {
+            1.0
+        } else {
+            self.explained_by_nearest_post as f64 / self.cells as f64
+        }
     }
 }
 
@@ -430,7 +453,15 @@ pub fn explain_off_edge(
             continue;
         }
         out.cells += 1;
-        let near = line_of_sight_with(dem, earth, site, dem.cell_centre(r, c), height_m, 10.0, Lookup::NearestPost);
+        let near = line_of_sight_with(
+            dem,
+            earth,
+            site,
+            dem.cell_centre(r, c),
+            height_m,
+            10.0,
+            Lookup::NearestPost,
+        );
         if near.visible == s {
             out.explained_by_nearest_post += 1;
         }
@@ -460,7 +491,11 @@ impl Agreement {
     /// Share of the disagreeing cells that lie on one of our visibility edges.
     pub fn edge_fraction(&self) -> f64 {
         let d = self.compared - self.agree;
-        if d == 0 { 1.0 } else { self.disagree_on_edge as f64 / d as f64 }
+        if d == 0 {
+            1.0
+        } else {
+            self.disagree_on_edge as f64 / d as f64
+        }
     }
     pub fn unclassified(&self) -> usize {
         self.cells - self.compared
@@ -494,10 +529,12 @@ pub fn compare(ours: &[bool], splat: &[Option<bool>], nrows: usize, ncols: usize
 
 /// The version SPLAT! prints in its banner (`splat` with no arguments).
 pub fn version(program: &str) -> Result<String, SplatError> {
-    let out = Command::new(program).output().map_err(|e| SplatError::Run {
-        program: program.to_owned(),
-        detail: e.to_string(),
-    })?;
+    let out = Command::new(program)
+        .output()
+        .map_err(|e| SplatError::Run {
+            program: program.to_owned(),
+            detail: e.to_string(),
+        })?;
     let text = String::from_utf8_lossy(&out.stdout);
     text.split_whitespace()
         .skip_while(|w| *w != "SPLAT!" && *w != "SPLAT!-HD")
@@ -596,7 +633,10 @@ impl SplatJob {
                 ),
             });
         }
-        Ok((Ppm::read(&ppm)?, GeoRef::read(&self.dir.join(format!("{stem}.geo")))?))
+        Ok((
+            Ppm::read(&ppm)?,
+            GeoRef::read(&self.dir.join(format!("{stem}.geo")))?,
+        ))
     }
 }
 
@@ -609,9 +649,14 @@ mod tests {
     /// 3 x 4 posts, north-west centre at 36.7325 N, 84.4133333 W (the
     /// Jacksboro grid's corner), elevations 100 * row + col.
     fn tiny() -> Dem {
-        Dem::from_fn(3, 4, -84.41375, 36.7325 + 0.5 * ARCSEC3 - 3.0 * ARCSEC3, ARCSEC3, |r, c| {
-            (100 * r + c) as f64
-        })
+        Dem::from_fn(
+            3,
+            4,
+            -84.41375,
+            36.7325 + 0.5 * ARCSEC3 - 3.0 * ARCSEC3,
+            ARCSEC3,
+            |r, c| (100 * r + c) as f64,
+        )
     }
 
     #[test]
@@ -656,8 +701,28 @@ mod tests {
     #[test]
     fn posts_on_a_tile_edge_go_to_the_tile_that_holds_that_edge() {
         // 85 W belongs to tile 84:85 (its west edge, y = 1199); 84 W to 83:84.
-        assert_eq!(post_of(36.5, 85.0, 1200), (TileId { min_north: 36, min_west: 84 }, 600, 1199));
-        assert_eq!(post_of(36.5, 84.0, 1200), (TileId { min_north: 36, min_west: 83 }, 600, 1199));
+        assert_eq!(
+            post_of(36.5, 85.0, 1200),
+            (
+                TileId {
+                    min_north: 36,
+                    min_west: 84
+                },
+                600,
+                1199
+            )
+        );
+        assert_eq!(
+            post_of(36.5, 84.0, 1200),
+            (
+                TileId {
+                    min_north: 36,
+                    min_west: 83
+                },
+                600,
+                1199
+            )
+        );
         // 37 N is the south edge of tile 37:38.
         assert_eq!(post_of(37.0, 84.5, 1200).0.min_north, 37);
     }
@@ -675,7 +740,10 @@ mod tests {
     #[test]
     fn qth_names_west_longitude_and_metres() {
         let s = Site::new(LonLat::new(-84.2458333, 36.5891667), 9.0);
-        assert_eq!(qth_text("site", &s), "site\n36.58916670\n84.24583330\n9.000m\n");
+        assert_eq!(
+            qth_text("site", &s),
+            "site\n36.58916670\n84.24583330\n9.000m\n"
+        );
     }
 
     #[test]
@@ -704,8 +772,14 @@ mod tests {
         let g = GeoRef::read(&path).unwrap();
         assert_eq!((g.max_north, g.max_west, g.ppd), (37, 85, 1200));
         // Column i is 85 - i/1200 W, row j is 37 - (j+1)/1200 N.
-        assert_eq!(g.pixel_of(LonLat::new(-85.0, 36.0 + 1199.0 / 1200.0)), Some((0, 0)));
-        assert_eq!(g.pixel_of(LonLat::new(-84.0 - 1.0 / 1200.0, 36.0)), Some((1199, 1199)));
+        assert_eq!(
+            g.pixel_of(LonLat::new(-85.0, 36.0 + 1199.0 / 1200.0)),
+            Some((0, 0))
+        );
+        assert_eq!(
+            g.pixel_of(LonLat::new(-84.0 - 1.0 / 1200.0, 36.0)),
+            Some((1199, 1199))
+        );
         assert_eq!(g.pixel_of(LonLat::new(-84.0, 36.5)), None);
     }
 
@@ -717,7 +791,10 @@ mod tests {
         splat[4] = Some(true);
         splat[8] = None;
         let a = compare(&ours, &splat, 3, 3);
-        assert_eq!((a.cells, a.compared, a.agree, a.splat_only, a.ours_only), (9, 8, 7, 1, 0));
+        assert_eq!(
+            (a.cells, a.compared, a.agree, a.splat_only, a.ours_only),
+            (9, 8, 7, 1, 0)
+        );
         assert_eq!(a.disagree_on_edge, 1);
         assert_eq!(a.unclassified(), 1);
     }

@@ -63,7 +63,13 @@ fn line_params(x0: f64, x1: f64) -> impl Iterator<Item = f64> {
 /// Rounds a coordinate that is a whole number up to rounding error onto it,
 /// so the bilinear lookup on a grid line uses exactly two posts.
 fn snap(p: GridPoint) -> GridPoint {
-    let s = |x: f64| if (x - x.round()).abs() < 1e-9 { x.round() } else { x };
+    let s = |x: f64| {
+        if (x - x.round()).abs() < 1e-9 {
+            x.round()
+        } else {
+            x
+        }
+    };
     GridPoint {
         row: s(p.row),
         col: s(p.col),
@@ -117,7 +123,8 @@ impl<'a> Segment<'a> {
 
     /// Slope of the terrain at `t` (cell polynomial `z = a + b t + q t^2`).
     fn slope_at(&self, (a, b, q): (f64, f64, f64), t: f64) -> f64 {
-        self.earth.slope(t * self.d, a + b * t + q * t * t - self.antenna_m)
+        self.earth
+            .slope(t * self.d, a + b * t + q * t * t - self.antenna_m)
     }
 
     /// Coefficients of the bilinear surface along the segment in the cell
@@ -178,7 +185,13 @@ impl<'a> Segment<'a> {
 
 /// Steepest terrain slope between the site and `target` (`-inf` when the
 /// segment meets no terrain above the antenna's cell, e.g. the site itself).
-pub fn horizon_slope(dem: &Dem, earth: &Earth, site: &PlacedSite, target: GridPoint, d: f64) -> f64 {
+pub fn horizon_slope(
+    dem: &Dem,
+    earth: &Earth,
+    site: &PlacedSite,
+    target: GridPoint,
+    d: f64,
+) -> f64 {
     if d <= 0.0 {
         return f64::NEG_INFINITY;
     }
@@ -366,7 +379,9 @@ mod tests {
         // crossed exactly at the wall's posts, so the shadow edge is
         // (h - 9)/d - d/2kR = (91)/a - a/2kR, solved for d.
         let e = earth();
-        let dem = Dem::from_fn(41, 120, -84.5, 36.48, ARCSEC3, |_, c| if c == 40 { 400.0 } else { 300.0 });
+        let dem = Dem::from_fn(41, 120, -84.5, 36.48, ARCSEC3, |_, c| {
+            if c == 40 { 400.0 } else { 300.0 }
+        });
         let site = PlacedSite::new(&dem, Site::new(dem.cell_centre(20, 10), 9.0)).unwrap();
         let vs = Viewshed::compute(&dem, &e, &site);
         let a = vs.distance_m(20, 40);
@@ -380,7 +395,11 @@ mod tests {
                 let d = vs.distance_m(20, c);
                 let want = d <= edge;
                 if (d - edge).abs() > 1.0 {
-                    assert_eq!(vs.visible(20, c, h), want, "h {h} col {c} d {d} edge {edge}");
+                    assert_eq!(
+                        vs.visible(20, c, h),
+                        want,
+                        "h {h} col {c} d {d} edge {edge}"
+                    );
                 }
             }
             // The edge is inside the grid for these heights: both sides occur.
@@ -411,7 +430,8 @@ mod tests {
                 + bumps
                     .iter()
                     .map(|&(br, bc, w, h)| {
-                        h * (-((r as f64 - br).powi(2) + (c as f64 - bc).powi(2)) / (2.0 * w * w)).exp()
+                        h * (-((r as f64 - br).powi(2) + (c as f64 - bc).powi(2)) / (2.0 * w * w))
+                            .exp()
                     })
                     .sum::<f64>()
         })
@@ -441,24 +461,35 @@ mod tests {
             let vs = Viewshed::compute(&dem, &e, &site);
             for h in [0.0, 10.0, 30.0, 60.0] {
                 let brute: Vec<bool> = (0..n * n)
-                    .map(|i| line_of_sight(&dem, &e, &site, dem.cell_centre(i / n, i % n), h, 5.0).visible)
+                    .map(|i| {
+                        line_of_sight(&dem, &e, &site, dem.cell_centre(i / n, i % n), h, 5.0)
+                            .visible
+                    })
                     .collect();
                 let ours = vs.mask(h);
                 let disagree: Vec<usize> = (0..n * n).filter(|&i| brute[i] != ours[i]).collect();
                 let agree = 1.0 - disagree.len() as f64 / (n * n) as f64;
                 assert!(agree >= 0.99, "seed {seed} h {h}: agreement {agree}");
                 for &i in &disagree {
-                    assert!(on_edge(&brute, n, n, i / n, i % n), "seed {seed} h {h}: cell {i} off-edge");
+                    assert!(
+                        on_edge(&brute, n, n, i / n, i % n),
+                        "seed {seed} h {h}: cell {i} off-edge"
+                    );
                 }
                 let visible = ours.iter().filter(|&&v| v).count();
-                assert!(visible > 0 && visible < n * n, "seed {seed} h {h}: a test that cannot fail");
+                assert!(
+                    visible > 0 && visible < n * n,
+                    "seed {seed} h {h}: a test that cannot fail"
+                );
             }
         }
     }
 
     #[test]
     fn summary_counts_visible_cells() {
-        let dem = Dem::from_fn(5, 5, -84.0, 36.0, ARCSEC3, |_, c| if c == 3 { 500.0 } else { 300.0 });
+        let dem = Dem::from_fn(5, 5, -84.0, 36.0, ARCSEC3, |_, c| {
+            if c == 3 { 500.0 } else { 300.0 }
+        });
         let site = PlacedSite::new(&dem, Site::new(dem.cell_centre(2, 0), 9.0)).unwrap();
         let vs = Viewshed::compute(&dem, &earth(), &site);
         let s = vs.summary(10.0);

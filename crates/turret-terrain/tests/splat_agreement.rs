@@ -25,7 +25,9 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use turret_terrain::splat::{Pixel, SplatJob, compare, explain_off_edge, pixels_on_dem, version, visibility_on_dem};
+use turret_terrain::splat::{
+    Pixel, SplatJob, compare, explain_off_edge, pixels_on_dem, version, visibility_on_dem,
+};
 use turret_terrain::viewshed::Viewshed;
 use turret_terrain::{Dem, Earth, PlacedSite, Site};
 
@@ -65,20 +67,32 @@ fn ensure_splat() -> bool {
 #[test]
 fn viewshed_agrees_with_splat_on_the_jacksboro_dem() {
     if !ensure_splat() {
-        eprintln!("SKIPPED: splat is not installed and this is not root (run tools/splat-install.sh)");
+        eprintln!(
+            "SKIPPED: splat is not installed and this is not root (run tools/splat-install.sh)"
+        );
         return;
     }
     let splat_version = version("splat").expect("SPLAT! version banner");
-    let dem = Dem::read_asc(&repo().join("assets/terrain/jacksboro_fault_dem.asc")).expect("DEM asset");
+    let dem =
+        Dem::read_asc(&repo().join("assets/terrain/jacksboro_fault_dem.asc")).expect("DEM asset");
     let earth = Earth::new(Earth::STANDARD_K).unwrap();
-    let site = Site::new(dem.cell_centre(dem.nrows() / 2, dem.ncols() / 2), Site::TOWER_HEIGHT_M);
+    let site = Site::new(
+        dem.cell_centre(dem.nrows() / 2, dem.ncols() / 2),
+        Site::TOWER_HEIGHT_M,
+    );
     let placed = PlacedSite::new(&dem, site).unwrap();
     let ours = Viewshed::compute(&dem, &earth, &placed);
 
     let dir = tempfile::tempdir().unwrap();
-    let job = SplatJob::prepare("splat", dir.path(), &dem, &site, earth.k(), 0).expect("SPLAT! inputs");
-    eprintln!("SPLAT! v{splat_version}, site {site:?}, -R {:.3} km", job.range_km);
-    eprintln!("height_m  compared  agree_%  ours_only  splat_only  on_edge_%  no_verdict  off_edge  explained_%");
+    let job =
+        SplatJob::prepare("splat", dir.path(), &dem, &site, earth.k(), 0).expect("SPLAT! inputs");
+    eprintln!(
+        "SPLAT! v{splat_version}, site {site:?}, -R {:.3} km",
+        job.range_km
+    );
+    eprintln!(
+        "height_m  compared  agree_%  ours_only  splat_only  on_edge_%  no_verdict  off_edge  explained_%"
+    );
     let mut failures = Vec::new();
     for h in HEIGHTS_M {
         let (map, geo) = job.line_of_sight_map(h).expect("SPLAT! line-of-sight map");
@@ -103,7 +117,10 @@ fn viewshed_agrees_with_splat_on_the_jacksboro_dem() {
         }
         // (b'): the edge clause's deviation is explained by nearest-post terrain.
         if off.explained_fraction() < 0.80 {
-            failures.push(format!("h {h}: nearest-post lookup explains {:.3} < 0.80 of the off-edge cells", off.explained_fraction()));
+            failures.push(format!(
+                "h {h}: nearest-post lookup explains {:.3} < 0.80 of the off-edge cells",
+                off.explained_fraction()
+            ));
         }
         // (c'): cells without a verdict are SPLAT!'s site marker and label.
         let pixels = pixels_on_dem(&dem, &map, &geo);
@@ -118,5 +135,8 @@ fn viewshed_agrees_with_splat_on_the_jacksboro_dem() {
             }
         }
     }
-    assert!(failures.is_empty(), "SPLAT! v{splat_version} disagrees: {failures:#?}");
+    assert!(
+        failures.is_empty(),
+        "SPLAT! v{splat_version} disagrees: {failures:#?}"
+    );
 }
