@@ -29,6 +29,8 @@ pub mod geodesy;
 pub mod los;
 pub mod ranges;
 pub mod splat;
+#[cfg(test)]
+mod testing;
 pub mod viewshed;
 
 pub use dem::{Dem, DemError, GridPoint};

@@ -176,11 +176,7 @@ mod tests {
     use crate::los::{Site, line_of_sight};
     use crate::viewshed::Viewshed;
 
-    const ARCSEC3: f64 = 1.0 / 1200.0;
-
-    fn earth() -> Earth {
-        Earth::new(Earth::STANDARD_K).unwrap()
-    }
+    use crate::testing::{ARCSEC3, earth};
 
     #[test]
     fn ray_exits_on_the_boundary_in_the_right_direction() {

@@ -644,7 +644,7 @@ impl SplatJob {
 mod tests {
     use super::*;
 
-    const ARCSEC3: f64 = 1.0 / 1200.0;
+    use crate::testing::ARCSEC3;
 
     /// 3 x 4 posts, north-west centre at 36.7325 N, 84.4133333 W (the
     /// Jacksboro grid's corner), elevations 100 * row + col.

@@ -323,11 +323,7 @@ mod tests {
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    const ARCSEC3: f64 = 1.0 / 1200.0;
-
-    fn earth() -> Earth {
-        Earth::new(Earth::STANDARD_K).unwrap()
-    }
+    use crate::testing::{ARCSEC3, earth};
 
     #[test]
     fn crossings_are_ordered_and_on_grid_lines() {
