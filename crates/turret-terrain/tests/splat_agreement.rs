@@ -8,7 +8,9 @@
 //!   it our effective radius factor (its default is k = 1, no refraction);
 //! * the site is a DEM cell centre, so SPLAT!'s nearest-post ground under the
 //!   antenna is our bilinear ground there; antenna height from the QTH file,
-//!   receiver height from `-c` (both metres with `-metric`);
+//!   receiver height from `-c` (both metres with `-metric`). SPLAT! puts the
+//!   receiver that high above the nearest post of each path sample, we put it
+//!   above the cell centre, which is that post: the same ground per cell;
 //! * SPLAT! reads terrain at the nearest post of points sampled along great
 //!   circles from the site to every edge pixel of the map, and marks a post
 //!   visible when any such path sees it; ours interpolates bilinearly along
