@@ -26,7 +26,7 @@
 use crate::dem::{Dem, GridPoint};
 use crate::geodesy::{EARTH_RADIUS_M, Earth, great_circle_distance_m};
 use crate::los::{PlacedSite, min_visible_height};
-use crate::viewshed::Segment;
+use crate::viewshed::{Segment, snap};
 
 /// The targets along one azimuth and their lowest visible heights.
 #[derive(Debug, Clone, PartialEq)]
@@ -92,27 +92,28 @@ pub fn azimuth_profile(
     let end = ray_exit(dem, site.grid, site.site.position.lat_deg, azimuth_deg);
     let end_m = great_circle_distance_m(site.site.position, dem.to_lonlat(end));
     let seg = Segment::new(dem, earth, site, end, end_m);
-    let mut targets: Vec<(f64, f64)> = seg
-        .crossings()
-        .iter()
-        .map(|c| (c.t * end_m, c.ground_m))
-        .collect();
-    if let Some(z) = dem.bilinear(end) {
-        targets.push((end_m, z));
-    }
     let mut p = AzimuthProfile {
         azimuth_deg,
-        distance_m: Vec::with_capacity(targets.len()),
-        ground_m: Vec::with_capacity(targets.len()),
-        min_height_m: Vec::with_capacity(targets.len()),
+        distance_m: Vec::new(),
+        ground_m: Vec::new(),
+        min_height_m: Vec::new(),
         end_m,
     };
-    // Target k ends piece k: the horizon in front of it is the steepest
-    // slope over pieces 0..k and piece k short of the target itself.
+    // Each piece ends at a target (a crossing, or the ray's end): the horizon
+    // in front of it is the steepest slope over the earlier pieces and this
+    // piece short of the target itself.
     let mut behind = f64::NEG_INFINITY;
-    for (k, (d, z)) in targets.into_iter().enumerate() {
-        let horizon = behind.max(seg.max_slope_on_piece(k, false));
-        behind = behind.max(seg.max_slope_on_piece(k, true));
+    for piece in seg.pieces() {
+        let horizon = behind.max(piece.inner);
+        behind = horizon.max(piece.far_end);
+        let d = piece.t_end * end_m;
+        let point = GridPoint {
+            row: site.grid.row + piece.t_end * (end.row - site.grid.row),
+            col: site.grid.col + piece.t_end * (end.col - site.grid.col),
+        };
+        let Some(z) = dem.bilinear(snap(point)) else {
+            continue;
+        };
         if d <= 0.0 {
             continue;
         }

@@ -32,37 +32,25 @@ pub struct Crossing {
 /// in order of `t` (the end points themselves excluded). Crossings outside
 /// the posts are skipped.
 pub fn crossings(dem: &Dem, a: GridPoint, b: GridPoint) -> Vec<Crossing> {
-    let cols = line_params(a.col, b.col);
-    let rows = line_params(a.row, b.row);
-    let mut ts: Vec<f64> = cols.chain(rows).collect();
-    ts.sort_by(f64::total_cmp);
-    ts.into_iter()
+    breaks_between(a, b)
         .filter_map(|t| {
-            let point = GridPoint {
-                row: a.row + t * (b.row - a.row),
-                col: a.col + t * (b.col - a.col),
-            };
+            let point = at(a, b, t);
             let ground_m = dem.bilinear(snap(point))?;
             Some(Crossing { t, point, ground_m })
         })
         .collect()
 }
 
-/// Parameters `t` in (0, 1) where `x0 + t (x1 - x0)` is a whole number.
-fn line_params(x0: f64, x1: f64) -> impl Iterator<Item = f64> {
-    let (lo, hi) = (x0.min(x1), x0.max(x1));
-    let first = lo.floor() as i64 + 1;
-    let last = hi.ceil() as i64 - 1;
-    let span = x1 - x0;
-    // A site or target on a grid line up to rounding is not a crossing.
-    (first..=last)
-        .map(move |k| (k as f64 - x0) / span)
-        .filter(|t| *t > 1e-9 && *t < 1.0 - 1e-9)
+fn at(a: GridPoint, b: GridPoint, t: f64) -> GridPoint {
+    GridPoint {
+        row: a.row + t * (b.row - a.row),
+        col: a.col + t * (b.col - a.col),
+    }
 }
 
 /// Rounds a coordinate that is a whole number up to rounding error onto it,
 /// so the bilinear lookup on a grid line uses exactly two posts.
-fn snap(p: GridPoint) -> GridPoint {
+pub(crate) fn snap(p: GridPoint) -> GridPoint {
     let s = |x: f64| {
         if (x - x.round()).abs() < 1e-9 {
             x.round()
@@ -74,6 +62,44 @@ fn snap(p: GridPoint) -> GridPoint {
         row: s(p.row),
         col: s(p.col),
     }
+}
+
+/// Increasing parameters `t` in (0, 1) where `x0 + t (x1 - x0)` is a whole
+/// number (a site or target on a grid line up to rounding is not a crossing).
+fn line_params(x0: f64, x1: f64) -> impl Iterator<Item = f64> {
+    let span = x1 - x0;
+    let (first, last) = if span > 0.0 {
+        (x0.floor() as i64 + 1, x1.ceil() as i64 - 1)
+    } else {
+        (x0.ceil() as i64 - 1, x1.floor() as i64 + 1)
+    };
+    let n = if span == 0.0 {
+        0
+    } else {
+        (last - first).abs() + 1
+    };
+    let step = if span > 0.0 { 1 } else { -1 };
+    (0..n.max(0))
+        .map(move |i| ((first + i * step) as f64 - x0) / span)
+        .filter(|t| *t > 1e-9 && *t < 1.0 - 1e-9)
+}
+
+/// The crossing parameters of both line families, merged in increasing order
+/// without allocating.
+fn breaks_between(a: GridPoint, b: GridPoint) -> impl Iterator<Item = f64> {
+    let mut cols = line_params(a.col, b.col).peekable();
+    let mut rows = line_params(a.row, b.row).peekable();
+    std::iter::from_fn(move || match (cols.peek(), rows.peek()) {
+        (Some(&c), Some(&r)) => {
+            if c <= r {
+                cols.next()
+            } else {
+                rows.next()
+            }
+        }
+        (Some(_), None) => cols.next(),
+        (None, _) => rows.next(),
+    })
 }
 
 /// The terrain under the straight grid segment from a site to a point, seen
@@ -93,18 +119,21 @@ pub struct Segment<'a> {
     /// Length (m), the great-circle distance of the end from the site.
     d: f64,
     antenna_m: f64,
-    /// 0, the crossings' `t`, 1.
-    breaks: Vec<f64>,
-    crossings: Vec<Crossing>,
+}
+
+/// The steepest terrain slopes on one piece of a [`Segment`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    /// Where the piece ends: a crossing, or 1 for the segment's end.
+    pub t_end: f64,
+    /// Steepest slope short of the far end (a target standing there).
+    pub inner: f64,
+    /// Slope of the terrain at the far end (`-inf` at the segment's end).
+    pub far_end: f64,
 }
 
 impl<'a> Segment<'a> {
     pub fn new(dem: &'a Dem, earth: &'a Earth, site: &PlacedSite, b: GridPoint, d: f64) -> Self {
-        let crossings = crossings(dem, site.grid, b);
-        let breaks = std::iter::once(0.0)
-            .chain(crossings.iter().map(|c| c.t))
-            .chain(std::iter::once(1.0))
-            .collect();
         Self {
             dem,
             earth,
@@ -112,13 +141,7 @@ impl<'a> Segment<'a> {
             b,
             d,
             antenna_m: site.antenna_m,
-            breaks,
-            crossings,
         }
-    }
-
-    pub fn crossings(&self) -> &[Crossing] {
-        &self.crossings
     }
 
     /// Slope of the terrain at `t` (cell polynomial `z = a + b t + q t^2`).
@@ -129,7 +152,7 @@ impl<'a> Segment<'a> {
 
     /// Coefficients of the bilinear surface along the segment in the cell
     /// holding the piece `(t0, t1)`.
-    fn piece(&self, t0: f64, t1: f64) -> (f64, f64, f64) {
+    fn poly(&self, t0: f64, t1: f64) -> (f64, f64, f64) {
         let (dr, dc) = (self.b.row - self.a.row, self.b.col - self.a.col);
         let tm = 0.5 * (t0 + t1);
         let i = ((self.a.row + tm * dr).floor().max(0.0) as usize).min(self.dem.nrows() - 2);
@@ -145,46 +168,58 @@ impl<'a> Segment<'a> {
         )
     }
 
-    /// Steepest terrain slope on piece `k` (between breaks `k` and `k + 1`),
-    /// leaving out the site (`t = 0`), the end point (`t = 1`) and, unless
-    /// `with_far_end`, the piece's far end (a target standing there).
-    pub fn max_slope_on_piece(&self, k: usize, with_far_end: bool) -> f64 {
-        let (t0, t1) = (self.breaks[k], self.breaks[k + 1]);
-        let poly = self.piece(t0, t1);
-        let mut best = f64::NEG_INFINITY;
-        let ends: &[f64] = if with_far_end { &[t0, t1] } else { &[t0] };
-        for &t in ends {
-            if t > 0.0 && t < 1.0 {
-                best = best.max(self.slope_at(poly, t));
-            }
-        }
+    /// Steepest slopes on the piece `(t0, t1)`, leaving out the site
+    /// (`t = 0`) and the segment's end (`t = 1`).
+    fn piece(&self, t0: f64, t1: f64) -> Piece {
+        let poly = self.poly(t0, t1);
+        let mut inner = if t0 > 0.0 {
+            self.slope_at(poly, t0)
+        } else {
+            f64::NEG_INFINITY
+        };
         let (a, _, q) = poly;
         let denom = q - self.earth.curvature_drop_m(self.d);
         let t2 = (a - self.antenna_m) / denom;
         if denom != 0.0 && t2 > 0.0 {
             let t = t2.sqrt();
             if t > t0 && t < t1 {
-                best = best.max(self.slope_at(poly, t));
+                inner = inner.max(self.slope_at(poly, t));
             }
         }
-        best
+        let far_end = if t1 < 1.0 {
+            self.slope_at(poly, t1)
+        } else {
+            f64::NEG_INFINITY
+        };
+        Piece {
+            t_end: t1,
+            inner,
+            far_end,
+        }
     }
 
-    /// Number of pieces (crossings + 1).
-    pub fn pieces(&self) -> usize {
-        self.breaks.len() - 1
+    /// The pieces in order: one per crossing, and the last to the end.
+    pub fn pieces(&self) -> impl Iterator<Item = Piece> + '_ {
+        let mut t0 = 0.0;
+        breaks_between(self.a, self.b)
+            .chain(std::iter::once(1.0))
+            .map(move |t1| {
+                let p = self.piece(t0, t1);
+                t0 = t1;
+                p
+            })
     }
 
     /// Steepest terrain slope strictly between the site and the end.
     pub fn horizon(&self) -> f64 {
-        (0..self.pieces())
-            .map(|k| self.max_slope_on_piece(k, true))
+        self.pieces()
+            .map(|p| p.inner.max(p.far_end))
             .fold(f64::NEG_INFINITY, f64::max)
     }
 }
 
 /// Steepest terrain slope between the site and `target` (`-inf` when the
-/// segment meets no terrain above the antenna's cell, e.g. the site itself).
+/// segment meets no terrain, e.g. the site itself).
 pub fn horizon_slope(
     dem: &Dem,
     earth: &Earth,
@@ -340,6 +375,12 @@ mod tests {
             assert!(on_line && x.t > 0.0 && x.t < 1.0);
             // The posts form a plane, so bilinear = the plane itself.
             assert!((x.ground_m - (x.point.row * 10.0 + x.point.col)).abs() < 1e-9);
+        }
+        // Walked backwards: the same points, in reverse order, at 1 - t.
+        let back = crossings(&dem, b, a);
+        assert_eq!(back.len(), xs.len());
+        for (x, y) in xs.iter().zip(back.iter().rev()) {
+            assert!((x.t - (1.0 - y.t)).abs() < 1e-12 && (x.ground_m - y.ground_m).abs() < 1e-9);
         }
     }
 
