@@ -6,7 +6,8 @@
 use std::path::Path;
 
 use turret_pipeline::config::Profile;
-use turret_pipeline::runner::{self, Options, Outcome, Paths};
+use turret_pipeline::paths::Paths;
+use turret_pipeline::runner::{self, Options, Outcome};
 
 fn ledger_of(stage: &str) -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -21,7 +22,7 @@ fn ledger_of(stage: &str) -> String {
         force: true,
     };
     let outcomes =
-        runner::reproduce(&paths, &opts).unwrap_or_else(|e| panic!("stage {stage}: {e}"));
+        runner::reproduce(&paths, &turret_stages::registry(), &opts).unwrap_or_else(|e| panic!("stage {stage}: {e}"));
     let [(_, Outcome::Ran { claims, .. })] = outcomes.as_slice() else {
         panic!("{stage} did not run")
     };

@@ -1,6 +1,7 @@
 //! Fingerprints the workspace's source so that a manifest written by other
 //! code never looks current: `reproduce` skips a stage only when its params
-//! hash *and* this fingerprint match.
+//! hash *and* this fingerprint match. Every crate under `crates/` counts (the
+//! stages live in another crate than this one, and the math in three more).
 
 use std::path::{Path, PathBuf};
 
@@ -20,19 +21,13 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
 
 fn main() {
     let crates = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    println!("cargo:rerun-if-changed={}", crates.display());
+    let mut roots: Vec<PathBuf> = std::fs::read_dir(&crates)
+        .map(|d| d.flatten().map(|e| e.path()).filter(|p| p.is_dir()).collect())
+        .unwrap_or_default();
+    roots.sort();
     let mut files = Vec::new();
-    for name in [
-        "turret-theory",
-        "turret-shp",
-        "turret-sim",
-        "turret-pipeline",
-    ] {
-        let root = crates.join(name);
-        println!("cargo:rerun-if-changed={}", root.join("src").display());
-        println!(
-            "cargo:rerun-if-changed={}",
-            root.join("Cargo.toml").display()
-        );
+    for root in &roots {
         collect(&root.join("src"), &mut files);
         files.push(root.join("Cargo.toml"));
     }

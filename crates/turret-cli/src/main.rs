@@ -12,7 +12,9 @@ use clap::{Parser, Subcommand};
 use turret_pipeline::check;
 use turret_pipeline::config::StageConfig;
 use turret_pipeline::error::{InputError, PipelineError};
-use turret_pipeline::runner::{self, Options, Outcome, Paths};
+use turret_pipeline::paths::{self, Paths};
+use turret_pipeline::runner::{self, Options, Outcome};
+use turret_stages::registry;
 
 #[derive(Parser)]
 #[command(
@@ -62,7 +64,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let root = cli.root.clone().unwrap_or_else(runner::find_root);
+    let root = cli.root.clone().unwrap_or_else(paths::find_root);
     let out = cli.out.clone().unwrap_or_else(|| root.join("results"));
     let paths = Paths { root, out };
     match run(cli.command, &paths) {
@@ -99,7 +101,7 @@ fn run(command: Command, paths: &Paths) -> Result<ExitCode, PipelineError> {
         Command::List => list(paths),
         Command::Check => check_cmd(paths),
         Command::Report => {
-            runner::write_ledger_and_report(paths)?;
+            runner::write_ledger_and_report(paths, &registry())?;
             println!("wrote {}", paths.out.join("REPORT.md").display());
             Ok(ExitCode::SUCCESS)
         }
@@ -108,7 +110,7 @@ fn run(command: Command, paths: &Paths) -> Result<ExitCode, PipelineError> {
 }
 
 fn reproduce(paths: &Paths, opts: &Options) -> Result<ExitCode, PipelineError> {
-    let outcomes = runner::reproduce(paths, opts)?;
+    let outcomes = runner::reproduce(paths, &registry(), opts)?;
     let ran = outcomes
         .iter()
         .filter(|(_, o)| matches!(o, Outcome::Ran { .. }))
@@ -123,7 +125,7 @@ fn reproduce(paths: &Paths, opts: &Options) -> Result<ExitCode, PipelineError> {
 }
 
 fn list(paths: &Paths) -> Result<ExitCode, PipelineError> {
-    for s in runner::resolve(&[])? {
+    for s in runner::resolve(&registry(), &[])? {
         println!("{:<18} {}", s.name(), s.title());
         match StageConfig::load(&paths.stage_file(s.name())) {
             Ok(cfg) => cfg
@@ -171,7 +173,7 @@ fn check_cmd(paths: &Paths) -> Result<ExitCode, PipelineError> {
 }
 
 fn view(paths: &Paths, name: &str) -> Result<ExitCode, PipelineError> {
-    runner::resolve(&[name.to_string()])?;
+    runner::resolve(&registry(), &[name.to_string()])?;
     let rrd = paths.stage_dir(name).join(format!("{name}.rrd"));
     if !rrd.exists() {
         return Err(InputError::new(format!(

@@ -18,13 +18,12 @@ pub mod context;
 pub mod error;
 pub mod figure;
 pub mod manifest;
+pub mod paths;
 pub mod report;
 pub mod runner;
 pub mod stage;
-pub mod stages;
 pub mod tables;
-#[cfg(test)]
-pub(crate) mod testing;
+pub mod testing;
 pub mod validate;
 
 /// What a stage module needs, in one import.

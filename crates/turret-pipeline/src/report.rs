@@ -8,10 +8,15 @@ use std::path::{Path, PathBuf};
 
 use crate::claims::ClaimResult;
 use crate::manifest::Manifest;
-use crate::runner::Paths;
-use crate::stages;
+use crate::paths::Paths;
+use crate::stage::DynStage;
 
-pub fn render(paths: &Paths, manifests: &[(Manifest, PathBuf)]) -> anyhow::Result<String> {
+/// The report over `manifests`, one section per stage of `registry`, in its order.
+pub fn render(
+    paths: &Paths,
+    registry: &[&'static dyn DynStage],
+    manifests: &[(Manifest, PathBuf)],
+) -> anyhow::Result<String> {
     let claims: BTreeMap<&str, &ClaimResult> = manifests
         .iter()
         .flat_map(|(m, _)| m.claims.iter())
@@ -26,7 +31,7 @@ pub fn render(paths: &Paths, manifests: &[(Manifest, PathBuf)]) -> anyhow::Resul
          this run computed filled in. The full ledger is at the end.\n"
     )?;
     write_summary(&mut out, manifests)?;
-    for stage in stages::registry() {
+    for stage in registry {
         let name = stage.name();
         let md = paths.paper().join(format!("{name}.md"));
         let manifest = manifests.iter().find(|(m, _)| m.stage == name);

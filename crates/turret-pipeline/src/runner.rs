@@ -14,43 +14,8 @@ use crate::context::StageContext;
 use crate::error::{InputError, PipelineError};
 use crate::manifest::{self, Manifest};
 use crate::stage::{DynStage, PreparedStage};
-use crate::{report, stages};
-
-/// Where the project's inputs (`pipelines/`, `paper/`) live and results go.
-#[derive(Debug, Clone)]
-pub struct Paths {
-    pub root: PathBuf,
-    pub out: PathBuf,
-}
-
-impl Paths {
-    pub fn pipelines(&self) -> PathBuf {
-        self.root.join("pipelines")
-    }
-    pub fn paper(&self) -> PathBuf {
-        self.root.join("paper")
-    }
-    pub fn stage_file(&self, stage: &str) -> PathBuf {
-        self.pipelines().join(format!("{stage}.toml"))
-    }
-    pub fn stage_dir(&self, stage: &str) -> PathBuf {
-        self.out.join(stage)
-    }
-}
-
-/// Finds the repo root: `$TURRET_ROOT`, else the nearest ancestor of the
-/// current dir holding `pipelines/`, else the checkout this binary was built from.
-pub fn find_root() -> PathBuf {
-    if let Some(r) = std::env::var_os("TURRET_ROOT") {
-        return PathBuf::from(r);
-    }
-    if let Ok(cwd) = std::env::current_dir()
-        && let Some(found) = cwd.ancestors().find(|d| d.join("pipelines").is_dir())
-    {
-        return found.to_path_buf();
-    }
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use crate::paths::Paths;
+use crate::report;
 
 #[derive(Debug, Clone)]
 pub struct Options {
@@ -72,10 +37,13 @@ pub enum Outcome {
 }
 
 /// Looks up stage names; an unknown one is an input error listing the known.
-pub fn resolve(names: &[String]) -> Result<Vec<&'static dyn DynStage>, InputError> {
-    let all = stages::registry();
+pub fn resolve(
+    registry: &[&'static dyn DynStage],
+    names: &[String],
+) -> Result<Vec<&'static dyn DynStage>, InputError> {
+    let all = registry;
     if names.is_empty() {
-        return Ok(all);
+        return Ok(all.to_vec());
     }
     names
         .iter()
@@ -119,8 +87,12 @@ pub fn ensure_writable(out: &Path) -> Result<(), InputError> {
 }
 
 /// `turret reproduce`: run (or skip) the selected stages, then the ledger and report.
-pub fn reproduce(paths: &Paths, opts: &Options) -> Result<Vec<(String, Outcome)>, PipelineError> {
-    let selected = resolve(&opts.only)?;
+pub fn reproduce(
+    paths: &Paths,
+    registry: &[&'static dyn DynStage],
+    opts: &Options,
+) -> Result<Vec<(String, Outcome)>, PipelineError> {
+    let selected = resolve(registry, &opts.only)?;
     let prepared = prepare(paths, &selected, opts.profile)?;
     ensure_writable(&paths.out)?;
     let commit = manifest::git_commit(&paths.root);
@@ -175,7 +147,7 @@ pub fn reproduce(paths: &Paths, opts: &Options) -> Result<Vec<(String, Outcome)>
         overall.inc(1);
     }
     overall.finish_and_clear();
-    write_ledger_and_report(paths)?;
+    write_ledger_and_report(paths, registry)?;
     Ok(outcomes)
 }
 
@@ -227,10 +199,7 @@ fn run_into(
     commit: &str,
     multi: &MultiProgress,
 ) -> anyhow::Result<(Manifest, f64)> {
-    let title = stages::registry()
-        .into_iter()
-        .find(|s| s.name() == p.name)
-        .map_or("", |s| s.title());
+    let title = p.title;
     let mut ctx = StageContext::new(
         p.name,
         title,
@@ -303,9 +272,12 @@ fn install(tmp: &Path, dest: &Path) -> anyhow::Result<()> {
 }
 
 /// The ledger over every stage that has results in the out dir, in registry order.
-pub fn collect_ledger(paths: &Paths) -> Vec<(Manifest, PathBuf)> {
-    stages::registry()
-        .into_iter()
+pub fn collect_ledger(
+    paths: &Paths,
+    registry: &[&'static dyn DynStage],
+) -> Vec<(Manifest, PathBuf)> {
+    registry
+        .iter()
         .filter_map(|s| {
             let dir = paths.stage_dir(s.name());
             Manifest::read(&dir).ok().map(|m| (m, dir))
@@ -314,8 +286,11 @@ pub fn collect_ledger(paths: &Paths) -> Vec<(Manifest, PathBuf)> {
 }
 
 /// Writes `claims.parquet`, `claims.csv` and `REPORT.md` (each via temp + rename).
-pub fn write_ledger_and_report(paths: &Paths) -> Result<(), PipelineError> {
-    let manifests = collect_ledger(paths);
+pub fn write_ledger_and_report(
+    paths: &Paths,
+    registry: &[&'static dyn DynStage],
+) -> Result<(), PipelineError> {
+    let manifests = collect_ledger(paths, registry);
     let claims: Vec<ClaimResult> = manifests
         .iter()
         .flat_map(|(m, _)| m.claims.clone())
@@ -326,7 +301,7 @@ pub fn write_ledger_and_report(paths: &Paths) -> Result<(), PipelineError> {
     std::fs::create_dir_all(&tmp).map_err(|e| anyhow!("creating {}: {e}", tmp.display()))?;
     let mut df = crate::check::ledger_frame(&claims)?;
     crate::tables::write_table(&tmp, "claims", &mut df)?;
-    let text = report::render(paths, &manifests)?;
+    let text = report::render(paths, registry, &manifests)?;
     std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
     for f in ["claims.parquet", "claims.csv", "REPORT.md"] {
         std::fs::rename(tmp.join(f), paths.out.join(f))

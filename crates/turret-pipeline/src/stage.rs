@@ -28,6 +28,7 @@ type Runner = Box<dyn Fn(&mut StageContext) -> anyhow::Result<()> + Send + Sync>
 /// A stage with its params parsed, validated and hashed, ready to run.
 pub struct PreparedStage {
     pub name: &'static str,
+    pub title: &'static str,
     pub profile: Profile,
     pub config: StageConfig,
     /// The typed params as JSON (what the manifest records and the hash covers).
@@ -65,6 +66,7 @@ impl<S: Stage> DynStage for S {
         let runner: Runner = Box::new(move |ctx| S::default().run(&params, ctx));
         Ok(PreparedStage {
             name: S::NAME,
+            title: S::TITLE,
             profile,
             config,
             params_json,

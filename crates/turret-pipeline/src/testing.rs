@@ -10,6 +10,7 @@ use crate::claims::Reproduced;
 use crate::config::{Profile, StageConfig};
 use crate::context::StageContext;
 use crate::stage::{DynStage, Stage};
+use crate::validate::Validate;
 
 /// The repo's `pipelines/<stage>.toml`.
 pub fn stage_file<S: Stage>() -> PathBuf {
@@ -54,5 +55,19 @@ pub fn run_quick<S: Stage>() -> QuickRun {
         reports,
         files,
         dir,
+    }
+}
+
+/// A test case: the field a mutation breaks, and the mutation.
+pub type BrokenRule<P> = (&'static str, fn(&mut P));
+
+/// Test helper for stages: each case breaks one rule of the valid `base`,
+/// and validation must reject it naming exactly that field.
+pub fn assert_rejects_each<P: Validate + Clone>(base: &P, cases: &[BrokenRule<P>]) {
+    for (field, spoil) in cases {
+        let mut p = base.clone();
+        spoil(&mut p);
+        let err = p.validate().expect_err(field);
+        assert_eq!(err.field, *field, "{}", err.rule);
     }
 }

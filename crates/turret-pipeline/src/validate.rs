@@ -87,22 +87,6 @@ pub fn ensure_nonempty<T>(field: &str, xs: &[T]) -> Result<(), Invalid> {
     }
 }
 
-/// A test case: the field a mutation breaks, and the mutation.
-#[cfg(test)]
-pub(crate) type BrokenRule<P> = (&'static str, fn(&mut P));
-
-/// Test helper for stages: each case breaks one rule of the valid `base`,
-/// and validation must reject it naming exactly that field.
-#[cfg(test)]
-pub(crate) fn assert_rejects_each<P: Validate + Clone>(base: &P, cases: &[BrokenRule<P>]) {
-    for (field, spoil) in cases {
-        let mut p = base.clone();
-        spoil(&mut p);
-        let err = p.validate().expect_err(field);
-        assert_eq!(err.field, *field, "{}", err.rule);
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,68 @@
+//! Fig. 10 a/b analogues: max start distance against the repulsion weight xi.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
+
+pub struct SweepFigure {
+    pub title: String,
+    /// (formation name, (xi, max distance) points).
+    pub curves: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+fn style(name: &str) -> (RGBColor, bool) {
+    // The paper draws the cylinder solid black; the others get distinct colours.
+    match name {
+        "cylinder" => (BLACK, true),
+        "half-cylinder" => (RGBColor(31, 119, 180), false),
+        _ => (RGBColor(214, 39, 40), false),
+    }
+}
+
+impl Figure for SweepFigure {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let y_max = self
+            .curves
+            .iter()
+            .flat_map(|(_, c)| c.iter().map(|p| p.1))
+            .fold(1.0, f64::max)
+            * 1.3; // headroom for the legend
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, (FONT_FAMILY, 22).into_font())
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..1.0, 0.0..y_max)
+            .map_err(plot_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("repulsion weight xi")
+            .y_desc("max start distance d (m)")
+            .label_style((FONT_FAMILY, 15).into_font())
+            .draw()
+            .map_err(plot_err)?;
+        for (name, pts) in &self.curves {
+            let (color, solid) = style(name);
+            let width = if solid { 3 } else { 2 };
+            chart
+                .draw_series(LineSeries::new(
+                    pts.iter().copied(),
+                    color.stroke_width(width),
+                ))
+                .map_err(plot_err)?
+                .label(name.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
+                });
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled())))
+                .map_err(plot_err)?;
+        }
+        turret_pipeline::figure::draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 15)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,305 @@
+//! The stage's TOML params and their mapping onto [`turret_sim::SimConfig`].
+
+use turret_sim::config::{
+    DroneConfig, EngagementConfig, FormationConfig, IndirectConfig, RepulsionConfig, SearchConfig,
+    TurretConfig,
+};
+use turret_sim::turret::{KillRule, TargetRule};
+use turret_sim::{Formation, SimConfig};
+
+use turret_pipeline::prelude::*;
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    pub formations: Vec<String>,
+    pub xis: Vec<f64>,
+    pub n_drones: usize,
+    pub rows: usize,
+    pub height_ratio: f64,
+    pub plane_half_angle_deg: f64,
+    pub jitter_m: f64,
+    pub mass_kg: f64,
+    pub thrust_to_weight: f64,
+    pub max_tilt_deg: f64,
+    pub max_tilt_rate_deg_s: f64,
+    pub max_yaw_rate_deg_s: f64,
+    pub top_speed_m_s: f64,
+    pub drag_linear_share: f64,
+    pub separation_radius_m: f64,
+    pub separation_weight: f64,
+    pub pan_rate_deg_s: f64,
+    pub tilt_rate_deg_s: f64,
+    /// Empty for none, else [min, max] elevation in degrees.
+    pub tilt_limits_deg: Vec<f64>,
+    pub kill_rule: String,
+    pub kill_tolerance_deg: f64,
+    pub miss_radius_m: f64,
+    pub target_rule: String,
+    pub retarget_every_step: bool,
+    pub repulsion_cone_deg: f64,
+    pub full_effort: bool,
+    pub k1_m: f64,
+    pub k2_m: f64,
+    pub entry_fraction: f64,
+    pub dive_height_m: f64,
+    pub horizontal_unit_offset: bool,
+    pub dt_s: f64,
+    pub hit_radius_m: f64,
+    pub horizon_min_s: f64,
+    pub horizon_transits: f64,
+    pub d_start_m: f64,
+    pub step_start_m: f64,
+    pub step_min_m: f64,
+    pub d_min_m: f64,
+    pub d_max_m: f64,
+    pub max_trials: usize,
+    pub record_xi: f64,
+    pub record_stride: usize,
+    /// A second sweep with this repulsion cone (the text's pi/4), as a table
+    /// only; 0 turns it off.
+    pub alt_repulsion_cone_deg: f64,
+    pub claim_flat_xi: Vec<f64>,
+    pub claim_flat_max_spread: f64,
+    pub claim_low_xi: Vec<f64>,
+    pub claim_high_xi: Vec<f64>,
+    pub claim_hurt_max_ratio: f64,
+    pub claim_beats_xi_below: f64,
+    pub claim_gain_xi: Vec<f64>,
+    pub claim_gain_min_ratio: f64,
+}
+
+pub fn parse_formation(name: &str) -> Option<Formation> {
+    Formation::ALL.into_iter().find(|f| f.name() == name)
+}
+
+fn ensure_interval(field: &str, xs: &[f64]) -> Result<(), Invalid> {
+    if xs.len() != 2 || !(xs[0].is_finite() && xs[1].is_finite() && xs[0] <= xs[1]) {
+        return Err(Invalid::new(field, "must be [lo, hi] with finite lo <= hi"));
+    }
+    Ok(())
+}
+
+impl Validate for Params {
+    fn validate(&self) -> Result<(), Invalid> {
+        ensure_nonempty("formations", &self.formations)?;
+        if let Some(bad) = self
+            .formations
+            .iter()
+            .find(|f| parse_formation(f).is_none())
+        {
+            return Err(Invalid::new(
+                "formations",
+                format!("unknown formation {bad:?} (plane, half-cylinder, cylinder)"),
+            ));
+        }
+        ensure_nonempty("xis", &self.xis)?;
+        for &xi in &self.xis {
+            ensure_range("xis", xi, 0.0, 1.0)?;
+        }
+        if !self.xis.windows(2).all(|w| w[0] < w[1]) {
+            return Err(Invalid::new("xis", "must be strictly increasing"));
+        }
+        ensure_at_least("n_drones", self.n_drones, 1)?;
+        ensure_at_least("rows", self.rows, 1)?;
+        if self.rows > self.n_drones {
+            return Err(Invalid::new("rows", "must not exceed n_drones"));
+        }
+        ensure_positive("height_ratio", self.height_ratio)?;
+        ensure_range("plane_half_angle_deg", self.plane_half_angle_deg, 1.0, 80.0)?;
+        ensure_nonnegative("jitter_m", self.jitter_m)?;
+        ensure_positive("mass_kg", self.mass_kg)?;
+        ensure_range("thrust_to_weight", self.thrust_to_weight, 1.0001, 100.0)?;
+        ensure_range("max_tilt_deg", self.max_tilt_deg, 1.0, 89.0)?;
+        // The level attitude must be able to hold the weight at full tilt.
+        if self.thrust_to_weight * self.max_tilt_deg.to_radians().cos() < 1.0 {
+            return Err(Invalid::new(
+                "max_tilt_deg",
+                "thrust_to_weight * cos(max_tilt) must be >= 1 (hold height at full tilt)",
+            ));
+        }
+        ensure_positive("max_tilt_rate_deg_s", self.max_tilt_rate_deg_s)?;
+        ensure_positive("max_yaw_rate_deg_s", self.max_yaw_rate_deg_s)?;
+        ensure_positive("top_speed_m_s", self.top_speed_m_s)?;
+        ensure_range("drag_linear_share", self.drag_linear_share, 0.0, 1.0)?;
+        ensure_positive("separation_radius_m", self.separation_radius_m)?;
+        ensure_nonnegative("separation_weight", self.separation_weight)?;
+        ensure_positive("pan_rate_deg_s", self.pan_rate_deg_s)?;
+        ensure_positive("tilt_rate_deg_s", self.tilt_rate_deg_s)?;
+        if !self.tilt_limits_deg.is_empty() {
+            ensure_interval("tilt_limits_deg", &self.tilt_limits_deg)?;
+            ensure_range("tilt_limits_deg", self.tilt_limits_deg[0], -90.0, 90.0)?;
+            ensure_range("tilt_limits_deg", self.tilt_limits_deg[1], -90.0, 90.0)?;
+        }
+        if !matches!(self.kill_rule.as_str(), "angular" | "miss-distance") {
+            return Err(Invalid::new(
+                "kill_rule",
+                "must be \"angular\" or \"miss-distance\"",
+            ));
+        }
+        ensure_range("kill_tolerance_deg", self.kill_tolerance_deg, 1e-6, 45.0)?;
+        ensure_positive("miss_radius_m", self.miss_radius_m)?;
+        if !matches!(
+            self.target_rule.as_str(),
+            "pan-tilt-time" | "geodesic" | "range"
+        ) {
+            return Err(Invalid::new(
+                "target_rule",
+                "must be \"pan-tilt-time\", \"geodesic\" or \"range\"",
+            ));
+        }
+        ensure_range("repulsion_cone_deg", self.repulsion_cone_deg, 0.1, 180.0)?;
+        if self.alt_repulsion_cone_deg != 0.0 {
+            ensure_range(
+                "alt_repulsion_cone_deg",
+                self.alt_repulsion_cone_deg,
+                0.1,
+                180.0,
+            )?;
+        }
+        ensure_nonnegative("k1_m", self.k1_m)?;
+        ensure_nonnegative("k2_m", self.k2_m)?;
+        ensure_positive("entry_fraction", self.entry_fraction)?;
+        ensure_finite("dive_height_m", self.dive_height_m)?;
+        ensure_range("dt_s", self.dt_s, 1e-4, 0.1)?;
+        ensure_positive("hit_radius_m", self.hit_radius_m)?;
+        ensure_positive("horizon_min_s", self.horizon_min_s)?;
+        ensure_nonnegative("horizon_transits", self.horizon_transits)?;
+        ensure_positive("d_min_m", self.d_min_m)?;
+        ensure_positive("d_max_m", self.d_max_m)?;
+        if self.d_max_m <= self.d_min_m {
+            return Err(Invalid::new("d_max_m", "must exceed d_min_m"));
+        }
+        ensure_range("d_start_m", self.d_start_m, self.d_min_m, self.d_max_m)?;
+        ensure_positive("step_start_m", self.step_start_m)?;
+        ensure_positive("step_min_m", self.step_min_m)?;
+        ensure_at_least("max_trials", self.max_trials, 1)?;
+        if !self.xis.iter().any(|&x| (x - self.record_xi).abs() < 1e-9) {
+            return Err(Invalid::new("record_xi", "must be one of xis"));
+        }
+        ensure_at_least("record_stride", self.record_stride, 1)?;
+        for (field, xs) in [
+            ("claim_flat_xi", &self.claim_flat_xi),
+            ("claim_low_xi", &self.claim_low_xi),
+            ("claim_high_xi", &self.claim_high_xi),
+            ("claim_gain_xi", &self.claim_gain_xi),
+        ] {
+            ensure_interval(field, xs)?;
+            if !self
+                .xis
+                .iter()
+                .any(|&x| x >= xs[0] - 1e-9 && x <= xs[1] + 1e-9)
+            {
+                return Err(Invalid::new(field, "must contain at least one of xis"));
+            }
+        }
+        ensure_positive("claim_flat_max_spread", self.claim_flat_max_spread)?;
+        ensure_positive("claim_hurt_max_ratio", self.claim_hurt_max_ratio)?;
+        ensure_range("claim_beats_xi_below", self.claim_beats_xi_below, 0.0, 1.0)?;
+        ensure_positive("claim_gain_min_ratio", self.claim_gain_min_ratio)?;
+        if !self.xis.contains(&0.0) {
+            return Err(Invalid::new(
+                "xis",
+                "must contain 0 (the gain claim compares against xi = 0)",
+            ));
+        }
+        let needed = ["plane", "half-cylinder", "cylinder"];
+        if let Some(missing) = needed
+            .iter()
+            .find(|n| !self.formations.iter().any(|f| f == *n))
+        {
+            return Err(Invalid::new(
+                "formations",
+                format!("the claims need {missing:?}"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Params {
+    pub fn formation_list(&self) -> Vec<Formation> {
+        self.formations
+            .iter()
+            .filter_map(|f| parse_formation(f))
+            .collect()
+    }
+
+    /// The simulator config (degrees to radians; enums from their names).
+    pub fn sim_config(&self, seed: u64) -> SimConfig {
+        let kill_rule = match self.kill_rule.as_str() {
+            "miss-distance" => KillRule::MissDistance {
+                radius: self.miss_radius_m,
+            },
+            _ => KillRule::Angular {
+                tolerance: self.kill_tolerance_deg.to_radians(),
+            },
+        };
+        let target_rule = match self.target_rule.as_str() {
+            "geodesic" => TargetRule::Geodesic,
+            "range" => TargetRule::Range,
+            _ => TargetRule::PanTiltTime,
+        };
+        SimConfig {
+            drone: DroneConfig {
+                mass: self.mass_kg,
+                thrust_to_weight: self.thrust_to_weight,
+                max_tilt: self.max_tilt_deg.to_radians(),
+                max_tilt_rate: self.max_tilt_rate_deg_s.to_radians(),
+                max_yaw_rate: self.max_yaw_rate_deg_s.to_radians(),
+                top_speed: self.top_speed_m_s,
+                drag_linear_share: self.drag_linear_share,
+                separation_radius: self.separation_radius_m,
+                separation_weight: self.separation_weight,
+            },
+            turret: TurretConfig {
+                pan_rate: self.pan_rate_deg_s.to_radians(),
+                tilt_rate: self.tilt_rate_deg_s.to_radians(),
+                tilt_limits: (self.tilt_limits_deg.len() == 2).then(|| {
+                    (
+                        self.tilt_limits_deg[0].to_radians(),
+                        self.tilt_limits_deg[1].to_radians(),
+                    )
+                }),
+                initial_pan: 0.0,
+                initial_tilt: 0.0,
+                kill_rule,
+                target_rule,
+                retarget_every_step: self.retarget_every_step,
+            },
+            repulsion: RepulsionConfig {
+                cone: self.repulsion_cone_deg.to_radians(),
+                full_effort: self.full_effort,
+            },
+            indirect: IndirectConfig {
+                k1: self.k1_m,
+                k2: self.k2_m,
+                entry_fraction: self.entry_fraction,
+                dive_height: self.dive_height_m,
+                horizontal_unit_offset: self.horizontal_unit_offset,
+            },
+            formation: FormationConfig {
+                n: self.n_drones,
+                rows: self.rows,
+                height_ratio: self.height_ratio,
+                plane_half_angle: self.plane_half_angle_deg.to_radians(),
+                jitter: self.jitter_m,
+                seed,
+            },
+            engagement: EngagementConfig {
+                dt: self.dt_s,
+                hit_radius: self.hit_radius_m,
+                horizon_min: self.horizon_min_s,
+                horizon_transits: self.horizon_transits,
+            },
+            search: SearchConfig {
+                d_start: self.d_start_m,
+                step_start: self.step_start_m,
+                step_min: self.step_min_m,
+                d_min: self.d_min_m,
+                d_max: self.d_max_m,
+                max_trials: self.max_trials,
+            },
+        }
+    }
+}

@@ -1,0 +1,31 @@
+//! The stages of turret-repro, one module per group of the paper's claims,
+//! and the registry that lists them.
+//!
+//! Each stage is glue: params from `pipelines/<stage>.toml` into the math
+//! crates (`turret-theory`, `turret-shp`, `turret-sim`), and their results
+//! into claims, tables, figures and a recording through the framework in
+//! `turret-pipeline`. The registry below and the CLI are the only places that
+//! name the stages.
+
+use turret_pipeline::stage::DynStage;
+
+pub mod attack_sim;
+pub mod attack_sim_sensitivity;
+pub mod n_drones_radial;
+pub mod one_drone;
+pub mod safety_regions_3d;
+pub mod sphere_shp;
+pub mod two_drones;
+
+/// All stages, in paper order (the report follows this order).
+pub fn registry() -> Vec<&'static dyn DynStage> {
+    vec![
+        &one_drone::OneDrone,
+        &n_drones_radial::NDronesRadial,
+        &two_drones::TwoDrones,
+        &safety_regions_3d::SafetyRegions3d,
+        &sphere_shp::SphereShp,
+        &attack_sim::AttackSim,
+        &attack_sim_sensitivity::AttackSimSensitivity,
+    ]
+}

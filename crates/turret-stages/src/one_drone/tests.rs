@@ -1,0 +1,64 @@
+//! The stage end to end on the quick profile of the real TOML, and its
+//! parameter validation.
+
+use super::*;
+use turret_pipeline::testing::{quick_params as quick, run_quick};
+
+fn quick_params() -> Params {
+    quick::<OneDrone>()
+}
+
+#[test]
+fn one_drone_stage_runs_on_quick_profile() {
+    let run = run_quick::<OneDrone>();
+    let (reports, files, dir) = (&run.reports, &run.files, &run.dir);
+    let Some(Reproduced::Value(g)) = reports.get("gamma-max") else {
+        panic!("gamma-max not reported: {reports:?}")
+    };
+    assert!((g.tan() - g).abs() < 1e-8 * g.tan().abs());
+    for f in [
+        "boundaries.parquet",
+        "escapes.csv",
+        "summary.csv",
+        "fig-safety-regions.png",
+        "fig-safety-regions.svg",
+        "one-drone.rrd",
+    ] {
+        assert!(files.iter().any(|x| x == f), "{f} missing from {files:?}");
+        assert!(dir.path().join(f).exists(), "{f} not written");
+    }
+}
+
+#[test]
+fn one_drone_toml_params_validate() {
+    let p = quick_params();
+    p.validate().expect("quick profile is valid");
+}
+
+#[test]
+fn one_drone_rejects_bad_params_naming_the_field() {
+    let base = quick_params();
+    let cases: &[turret_pipeline::testing::BrokenRule<Params>] = &[
+        ("v", |p| p.v = -1.0),
+        ("v", |p| p.v = f64::NAN),
+        ("v", |p| p.v = f64::INFINITY),
+        ("n_starts", |p| p.n_starts = 0),
+        ("n_boundary", |p| p.n_boundary = 1),
+        ("dt", |p| p.dt = 0.0),
+        ("start_radius_max", |p| p.start_radius_max = 0.5),
+        ("record_every", |p| p.record_every = 0),
+        ("recorded_starts[0][1]", |p| p.recorded_starts[0][1] = 4.0),
+        ("figure_start[0]", |p| p.figure_start[0] = 0.9),
+    ];
+    turret_pipeline::testing::assert_rejects_each(&base, cases);
+}
+
+#[test]
+fn one_drone_rejects_unknown_fields() {
+    let mut t = turret_pipeline::config::StageConfig::load(&turret_pipeline::testing::stage_file::<OneDrone>())
+        .unwrap()
+        .params_for(turret_pipeline::config::Profile::Quick);
+    t.insert("speed".into(), toml::Value::Float(1.0));
+    let r: Result<Params, _> = toml::Value::Table(t).try_into();
+    assert!(r.unwrap_err().to_string().contains("speed"));
+}

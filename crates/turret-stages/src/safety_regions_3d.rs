@@ -1,0 +1,137 @@
+//! Stage `safety-regions-3d` (paper Sec. III, Fig. 6): the CIWS safety radius,
+//! the geodesic sphere, pan-tilt cylinder, tilt-limit cones and tilted mount,
+//! the spherical-robot Jacobian with its singular set, and the time-stepped
+//! evasion check. The math is `turret_theory::regions_3d`; this module turns
+//! params into it and its results into tables, a recording and the figure.
+
+mod analysis;
+mod figure;
+mod recording;
+#[cfg(test)]
+mod tests;
+
+use turret_pipeline::prelude::*;
+use turret_theory::regions_3d::{GeodesicSphere, PanTiltCylinder, TiltLimitCones, TiltedMount};
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    pub drone_speed_m_s: f64,
+    pub traverse_rate_deg_s: f64,
+    pub pan_rate_deg_s: f64,
+    pub tilt_rate_deg_s: f64,
+    pub tilt_min_deg: f64,
+    pub tilt_max_deg: f64,
+    pub mount_tilt_deg: f64,
+    pub display_half_length_m: f64,
+    pub n_pan: usize,
+    pub n_tilt: usize,
+    pub n_extension: usize,
+    pub max_extension_m: f64,
+    pub drone_height_m: f64,
+    pub inside_radius_m: f64,
+    pub outside_radius_m: f64,
+    pub lead_deg: f64,
+    pub catch_distance_m: f64,
+    pub dt_s: f64,
+    pub horizon_s: f64,
+    pub record_every: usize,
+    pub sweep_radius_factors: Vec<f64>,
+    pub sweep_heights_m: Vec<f64>,
+    pub sweep_horizon_s: f64,
+    pub section_half_width_m: f64,
+    pub section_pixels: usize,
+}
+
+impl Validate for Params {
+    fn validate(&self) -> Result<(), Invalid> {
+        ensure_positive("drone_speed_m_s", self.drone_speed_m_s)?;
+        ensure_positive("traverse_rate_deg_s", self.traverse_rate_deg_s)?;
+        ensure_positive("pan_rate_deg_s", self.pan_rate_deg_s)?;
+        ensure_positive("tilt_rate_deg_s", self.tilt_rate_deg_s)?;
+        ensure_range("tilt_min_deg", self.tilt_min_deg, -90.0, 90.0)?;
+        ensure_range("tilt_max_deg", self.tilt_max_deg, -90.0, 90.0)?;
+        if self.tilt_min_deg >= self.tilt_max_deg {
+            return Err(Invalid::new("tilt_min_deg", "must be below tilt_max_deg"));
+        }
+        ensure_range("mount_tilt_deg", self.mount_tilt_deg, -180.0, 180.0)?;
+        ensure_positive("display_half_length_m", self.display_half_length_m)?;
+        ensure_at_least("n_pan", self.n_pan, 1)?;
+        // the tilt grid is periodic: local minima need two neighbours
+        ensure_at_least("n_tilt", self.n_tilt, 4)?;
+        ensure_at_least("n_extension", self.n_extension, 2)?;
+        ensure_positive("max_extension_m", self.max_extension_m)?;
+        ensure_finite("drone_height_m", self.drone_height_m)?;
+        ensure_positive("inside_radius_m", self.inside_radius_m)?;
+        ensure_positive("outside_radius_m", self.outside_radius_m)?;
+        ensure_range("lead_deg", self.lead_deg, -180.0, 180.0)?;
+        ensure_positive("catch_distance_m", self.catch_distance_m)?;
+        ensure_positive("dt_s", self.dt_s)?;
+        ensure_positive("horizon_s", self.horizon_s)?;
+        if self.dt_s > self.horizon_s {
+            return Err(Invalid::new("dt_s", "must not exceed horizon_s"));
+        }
+        ensure_at_least("record_every", self.record_every, 1)?;
+        ensure_nonempty("sweep_radius_factors", &self.sweep_radius_factors)?;
+        for &f in &self.sweep_radius_factors {
+            ensure_positive("sweep_radius_factors", f)?;
+        }
+        ensure_nonempty("sweep_heights_m", &self.sweep_heights_m)?;
+        for &h in &self.sweep_heights_m {
+            ensure_finite("sweep_heights_m", h)?;
+        }
+        ensure_positive("sweep_horizon_s", self.sweep_horizon_s)?;
+        ensure_positive("section_half_width_m", self.section_half_width_m)?;
+        ensure_at_least("section_pixels", self.section_pixels, 8)?;
+        Ok(())
+    }
+}
+
+/// The four Fig. 6 regions built from the params.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Regions {
+    pub sphere: GeodesicSphere,
+    pub cylinder: PanTiltCylinder,
+    pub cones: TiltLimitCones,
+    pub mount: TiltedMount,
+}
+
+impl Regions {
+    fn from_params(p: &Params) -> Self {
+        let v = p.drone_speed_m_s;
+        Self {
+            sphere: GeodesicSphere::from_rates(v, p.traverse_rate_deg_s.to_radians()),
+            cylinder: PanTiltCylinder::from_rates(
+                v,
+                p.pan_rate_deg_s.to_radians(),
+                p.tilt_rate_deg_s.to_radians(),
+            ),
+            cones: TiltLimitCones::from_degrees(p.tilt_min_deg, p.tilt_max_deg),
+            mount: TiltedMount::tilted(&nalgebra::Vector3::y_axis(), p.mount_tilt_deg.to_radians()),
+        }
+    }
+}
+
+#[derive(Default)]
+pub struct SafetyRegions3d;
+
+impl Stage for SafetyRegions3d {
+    type Params = Params;
+    const NAME: &'static str = "safety-regions-3d";
+    const TITLE: &'static str = "3D safety regions (sphere, pan-tilt cylinder, tilt cones, tilted mount), Jacobian singularities, evasion";
+
+    fn run(&self, p: &Params, ctx: &mut StageContext) -> anyhow::Result<()> {
+        let regions = Regions::from_params(p);
+        analysis::regions_table(p, &regions, ctx)?;
+        analysis::jacobian_checks(p, ctx)?;
+        analysis::tilted_mount_check(p, &regions, ctx)?;
+        let runs = analysis::evasion(p, &regions, ctx)?;
+        recording::log_all(p, &regions, &runs, ctx)?;
+        ctx.figure(
+            "fig-safety-regions-3d",
+            (1200, 1000),
+            &figure::CrossSections::new(p, &regions, &runs),
+        )?;
+        Ok(())
+    }
+}

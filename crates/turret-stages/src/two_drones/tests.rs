@@ -1,0 +1,33 @@
+use super::*;
+
+fn quick_params() -> Params {
+    turret_pipeline::testing::quick_params::<TwoDrones>()
+}
+
+#[test]
+fn shipped_params_validate() {
+    quick_params().validate().unwrap();
+}
+
+#[test]
+fn bad_params_name_the_field() {
+    let mut p = quick_params();
+    p.r_hi = 1.5;
+    assert_eq!(p.validate().unwrap_err().field, "r_hi");
+    let mut p = quick_params();
+    p.refine = vec![[1.5, 1.4, 0.01]];
+    assert!(p.validate().unwrap_err().field.starts_with("refine[0]"));
+    let mut p = quick_params();
+    p.path_alphas.clear();
+    assert_eq!(p.validate().unwrap_err().field, "path_alphas");
+}
+
+#[test]
+fn alpha_samples_cover_the_range_and_the_refinement() {
+    let p = quick_params();
+    let s = alpha_samples(&p);
+    assert_eq!(s.first().unwrap().0, 0.0);
+    assert!((s.last().unwrap().0 - PI).abs() < 1e-12);
+    assert!(s.windows(2).all(|w| w[0].0 < w[1].0));
+    assert!(s.iter().any(|x| (x.0 - 1.445).abs() < 1e-9));
+}
