@@ -10,7 +10,8 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
 use crate::claims::{ClaimResult, judge};
 use crate::config::{Profile, StageConfig};
-use crate::context::StageContext;
+use crate::compute::ComputeContext;
+use crate::outputs::Outputs;
 use crate::error::{InputError, PipelineError};
 use crate::manifest::{self, Manifest};
 use crate::stage::{DynStage, PreparedStage};
@@ -200,17 +201,11 @@ fn run_into(
     multi: &MultiProgress,
 ) -> anyhow::Result<(Manifest, f64)> {
     let title = p.title;
-    let mut ctx = StageContext::new(
-        p.name,
-        title,
-        p.profile,
-        p.config.seed,
-        dir.to_path_buf(),
-        multi.clone(),
-    );
+    let ctx = ComputeContext::new(p.name, p.profile, p.config.seed, multi.clone());
+    let mut out = Outputs::new(p.name, title, p.profile, p.config.seed, dir.to_path_buf());
     let start = Instant::now();
-    p.run(&mut ctx)?;
-    let (reports, files) = ctx.finish()?;
+    let reports = p.run(&ctx, &mut out)?;
+    let files = out.finish()?;
     let wall_time_s = start.elapsed().as_secs_f64();
 
     for id in reports.keys() {
@@ -332,16 +327,21 @@ mod tests {
     struct Dummy;
     impl Stage for Dummy {
         type Params = P;
+        type Results = f64;
         const NAME: &'static str = "dummy";
         const TITLE: &'static str = "test stage";
-        fn run(&self, p: &P, ctx: &mut StageContext) -> anyhow::Result<()> {
-            let mut df = df!("v" => [p.v])?;
-            ctx.write_table("t", &mut df)?;
-            ctx.report("first", Reproduced::Value(2.0 * p.v));
+        fn compute(&self, p: &P, _ctx: &ComputeContext) -> anyhow::Result<f64> {
+            Ok(2.0 * p.v)
+        }
+        fn claims(p: &P, twice: &f64) -> Claims {
+            let mut c = claims_from([("first", Reproduced::Value(*twice))]);
             if p.report_second {
-                ctx.report("second", Reproduced::holds(true, "ok"));
+                c.insert("second".into(), Reproduced::holds(true, "ok"));
             }
-            Ok(())
+            c
+        }
+        fn outputs(&self, p: &P, _: &f64, out: &mut Outputs) -> anyhow::Result<()> {
+            out.write_table("t", &mut df!("v" => [p.v])?)
         }
     }
 

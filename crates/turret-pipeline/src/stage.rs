@@ -1,29 +1,58 @@
 //! The [`Stage`] trait and its type-erased form used by the registry.
 //!
-//! A stage is a unit struct with a params type; the framework turns the TOML
-//! into that type (rejecting unknown fields and broken rules) before any stage
-//! runs, so bad input never leaves half-written results.
+//! A stage has one shape: [`Stage::compute`] turns validated params into
+//! results (the only place that calls the math crates), [`Stage::claims`]
+//! reads the reproduced value of each claim off those results (pure, so other
+//! stages and tests can reuse it), and [`Stage::outputs`] writes tables,
+//! figures and the recording from the results alone. The runner calls them in
+//! that order. The framework turns the TOML into the params type (rejecting
+//! unknown fields and broken rules) before any stage runs, so bad input never
+//! leaves half-written results.
+
+use std::collections::BTreeMap;
 
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use sha2::{Digest, Sha256};
 
+use crate::claims::Reproduced;
+use crate::compute::ComputeContext;
 use crate::config::{Profile, StageConfig};
-use crate::context::StageContext;
 use crate::error::InputError;
+use crate::outputs::Outputs;
 use crate::validate::Validate;
+
+/// The reproduced value of each claim a stage checks, by the claim's short id
+/// (the `id` of its `[[claims]]` entry in the TOML).
+pub type Claims = BTreeMap<String, Reproduced>;
+
+/// Builds [`Claims`] from `(id, value)` pairs.
+pub fn claims_from<'a>(pairs: impl IntoIterator<Item = (&'a str, Reproduced)>) -> Claims {
+    pairs
+        .into_iter()
+        .map(|(id, v)| (id.to_string(), v))
+        .collect()
+}
 
 /// One group of paper claims, recomputed.
 pub trait Stage: Default + Send + Sync + 'static {
     type Params: DeserializeOwned + Serialize + Validate + Send + Sync + 'static;
+    type Results: Send + Sync;
     /// Fixed kebab-case name: `pipelines/<NAME>.toml`, `results/<NAME>/`.
     const NAME: &'static str;
     /// One line for `turret list` and the report.
     const TITLE: &'static str;
-    fn run(&self, params: &Self::Params, ctx: &mut StageContext) -> anyhow::Result<()>;
+    /// The only place that calls the math crates.
+    fn compute(&self, p: &Self::Params, ctx: &ComputeContext) -> anyhow::Result<Self::Results>;
+    /// Pure (no I/O): the reproduced value of each declared claim, by short id.
+    fn claims(p: &Self::Params, r: &Self::Results) -> Claims;
+    /// Tables, figures, recording (and other artifacts) from `r` alone; no recomputation.
+    fn outputs(&self, p: &Self::Params, r: &Self::Results, out: &mut Outputs)
+    -> anyhow::Result<()>;
 }
 
-type Runner = Box<dyn Fn(&mut StageContext) -> anyhow::Result<()> + Send + Sync>;
+/// Runs compute -> claims -> outputs for one stage (what [`PreparedStage`] holds).
+type Runner = Box<dyn Fn(&ComputeContext, &mut Outputs) -> anyhow::Result<Claims> + Send + Sync>;
 
 /// A stage with its params parsed, validated and hashed, ready to run.
 pub struct PreparedStage {
@@ -38,8 +67,9 @@ pub struct PreparedStage {
 }
 
 impl PreparedStage {
-    pub fn run(&self, ctx: &mut StageContext) -> anyhow::Result<()> {
-        (self.runner)(ctx)
+    /// Computes, reads off the claims, writes the outputs; returns the claims.
+    pub fn run(&self, ctx: &ComputeContext, out: &mut Outputs) -> anyhow::Result<Claims> {
+        (self.runner)(ctx, out)
     }
 }
 
@@ -63,7 +93,13 @@ impl<S: Stage> DynStage for S {
             InputError::in_file(&config.path, None, format!("params do not serialise: {e}"))
         })?;
         let params_hash = hash_inputs(S::NAME, profile, &config, &params_json);
-        let runner: Runner = Box::new(move |ctx| S::default().run(&params, ctx));
+        let runner: Runner = Box::new(move |ctx, out| {
+            let stage = S::default();
+            let results = stage.compute(&params, ctx)?;
+            let claims = S::claims(&params, &results);
+            stage.outputs(&params, &results, out)?;
+            Ok(claims)
+        });
         Ok(PreparedStage {
             name: S::NAME,
             title: S::TITLE,
@@ -77,7 +113,7 @@ impl<S: Stage> DynStage for S {
 }
 
 /// Deserialises the merged params into the stage's type and validates them.
-fn typed_params<P: DeserializeOwned + Validate>(
+pub fn typed_params<P: DeserializeOwned + Validate>(
     config: &StageConfig,
     profile: Profile,
 ) -> Result<P, InputError> {

@@ -1,15 +1,15 @@
-//! Test support for stage modules: the stage's own TOML, loaded and run on
-//! the quick profile, without going through the CLI.
+//! Test support for stages: the stage's own TOML, loaded and run on the
+//! quick profile, without going through the CLI; and a checker for params
+//! validation.
 
-use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use indicatif::{MultiProgress, ProgressDrawTarget};
 
-use crate::claims::Reproduced;
+use crate::compute::ComputeContext;
 use crate::config::{Profile, StageConfig};
-use crate::context::StageContext;
-use crate::stage::{DynStage, Stage};
+use crate::outputs::Outputs;
+use crate::stage::{Claims, DynStage, Stage};
 use crate::validate::Validate;
 
 /// The repo's `pipelines/<stage>.toml`.
@@ -25,14 +25,22 @@ pub fn quick_params<S: Stage>() -> S::Params {
         .expect("quick params deserialise")
 }
 
-/// What a quick run left behind: its reports, its files, and the dir holding them.
+/// A quiet compute context for the shipped TOML's seed and the quick profile.
+pub fn quick_context<S: Stage>() -> ComputeContext {
+    let cfg = StageConfig::load(&stage_file::<S>()).expect("stage TOML loads");
+    let multi = MultiProgress::with_draw_target(ProgressDrawTarget::hidden());
+    ComputeContext::new(S::NAME, Profile::Quick, cfg.seed, multi)
+}
+
+/// What a quick run left behind: its claims, its files, and the dir holding them.
 pub struct QuickRun {
-    pub reports: BTreeMap<String, Reproduced>,
+    pub claims: Claims,
     pub files: Vec<String>,
     pub dir: tempfile::TempDir,
 }
 
-/// Runs the stage on the quick profile of its shipped TOML into a temp dir.
+/// Runs the stage (compute, claims, outputs) on the quick profile of its
+/// shipped TOML into a temp dir.
 pub fn run_quick<S: Stage>() -> QuickRun {
     let cfg = StageConfig::load(&stage_file::<S>()).expect("stage TOML loads");
     let seed = cfg.seed;
@@ -40,22 +48,17 @@ pub fn run_quick<S: Stage>() -> QuickRun {
         .prepare(cfg, Profile::Quick)
         .expect("params validate");
     let dir = tempfile::tempdir().expect("temp dir");
-    let multi = MultiProgress::with_draw_target(ProgressDrawTarget::hidden());
-    let mut ctx = StageContext::new(
+    let ctx = quick_context::<S>();
+    let mut out = Outputs::new(
         S::NAME,
         S::TITLE,
         Profile::Quick,
         seed,
         dir.path().to_path_buf(),
-        multi,
     );
-    prepared.run(&mut ctx).expect("stage runs");
-    let (reports, files) = ctx.finish().expect("stage finishes");
-    QuickRun {
-        reports,
-        files,
-        dir,
-    }
+    let claims = prepared.run(&ctx, &mut out).expect("stage runs");
+    let files = out.finish().expect("stage finishes");
+    QuickRun { claims, files, dir }
 }
 
 /// A test case: the field a mutation breaks, and the mutation.

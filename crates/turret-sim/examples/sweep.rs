@@ -4,7 +4,8 @@
 
 use std::time::Instant;
 
-use turret_sim::{SimConfig, Strategy, grid, sweep};
+use turret_sim::search::Job;
+use turret_sim::{Formation, SimConfig, grid, sweep};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -25,8 +26,12 @@ fn main() {
     let xis: Vec<f64> = (0..=(1.0 / step).round() as usize)
         .map(|k| k as f64 * step)
         .collect();
+    let jobs: Vec<Job> = grid(&Formation::ALL, &xis)
+        .into_iter()
+        .map(|c| (&cfg, c))
+        .collect();
     let start = Instant::now();
-    let results = sweep(&cfg, &grid(&xis));
+    let results = sweep(&jobs, true, &|| ());
     let elapsed = start.elapsed().as_secs_f64();
     let trials: usize = results.iter().map(|r| r.trials.len()).sum();
     let drone_steps: u64 = results
@@ -48,6 +53,5 @@ fn main() {
             r.max_distance,
             r.trials.len()
         );
-        let _ = Strategy::Direct;
     }
 }

@@ -3,6 +3,8 @@
 //! the step at every reversal, until the step is below `step_min`. The answer
 //! is the largest distance at which an attack succeeded. Success need not be
 //! monotone in `d`; the search reports what it saw, as the paper's did.
+//! [`sweep`] runs many searches in parallel: the one sweep the pipeline's
+//! attack stages and the example share.
 
 use rayon::prelude::*;
 
@@ -67,20 +69,34 @@ pub fn max_start_distance(cfg: &SimConfig, case: Case) -> SearchResult {
     }
 }
 
-/// All cases of a sweep, in parallel; the result order (and every number)
-/// is the same for any thread count because each case is independent and
-/// `collect` keeps the input order.
-pub fn sweep(cfg: &SimConfig, cases: &[Case]) -> Vec<SearchResult> {
-    cases
-        .par_iter()
-        .map(|&case| max_start_distance(cfg, case))
+/// One search of a sweep: the config to simulate with and the cell.
+pub type Job<'a> = (&'a SimConfig, Case);
+
+/// Every search of `jobs`, in parallel; the result order (and every number)
+/// is the same for any thread count because each search is independent and
+/// `collect` keeps the input order. Jobs may use different configs (the
+/// sensitivity study runs one sweep per setting as one flat job list, which
+/// balances the load better than setting by setting). `done` is called once
+/// per finished search, from any thread (a progress tick). With
+/// `keep_events` false each trial's event list is dropped as soon as its
+/// search ends, for callers that use only outcomes and distances.
+pub fn sweep(jobs: &[Job<'_>], keep_events: bool, done: &(dyn Fn() + Sync)) -> Vec<SearchResult> {
+    jobs.par_iter()
+        .map(|&(cfg, case)| {
+            let mut r = max_start_distance(cfg, case);
+            if !keep_events {
+                r.trials.iter_mut().for_each(|t| t.events.clear());
+            }
+            done();
+            r
+        })
         .collect()
 }
 
-/// The full grid: every formation x strategy x xi.
-pub fn grid(xis: &[f64]) -> Vec<Case> {
+/// The grid of a sweep: every formation x strategy x xi, in that nesting.
+pub fn grid(formations: &[Formation], xis: &[f64]) -> Vec<Case> {
     let mut cases = Vec::new();
-    for formation in Formation::ALL {
+    for &formation in formations {
         for strategy in Strategy::ALL {
             for &xi in xis {
                 cases.push(Case {
@@ -120,17 +136,41 @@ mod tests {
     #[test]
     fn sweep_is_identical_for_one_and_two_threads() {
         let cfg = small();
-        let cases = grid(&[0.0, 0.5]);
+        let jobs: Vec<Job> = grid(&Formation::ALL, &[0.0, 0.5])
+            .into_iter()
+            .map(|c| (&cfg, c))
+            .collect();
         let run = |threads| {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            pool.install(|| sweep(&cfg, &cases))
+            pool.install(|| sweep(&jobs, true, &|| ()))
         };
         let one = run(1);
         assert_eq!(one.len(), 12);
         assert_eq!(one, run(2));
+    }
+
+    #[test]
+    fn sweep_ticks_once_per_search_and_can_drop_events() {
+        let cfg = small();
+        let jobs: Vec<Job> = grid(&[Formation::Plane], &[0.0])
+            .into_iter()
+            .map(|c| (&cfg, c))
+            .collect();
+        let ticks = std::sync::atomic::AtomicUsize::new(0);
+        let tick = || {
+            ticks.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        };
+        let kept = sweep(&jobs, true, &tick);
+        let dropped = sweep(&jobs, false, &tick);
+        assert_eq!(ticks.into_inner(), 2 * jobs.len());
+        assert!(kept.iter().flat_map(|r| &r.trials).any(|t| !t.events.is_empty()));
+        assert!(dropped.iter().flat_map(|r| &r.trials).all(|t| t.events.is_empty()));
+        for (k, d) in kept.iter().zip(&dropped) {
+            assert_eq!(k.max_distance, d.max_distance);
+        }
     }
 
     #[test]

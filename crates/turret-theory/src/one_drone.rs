@@ -25,7 +25,7 @@ pub mod sim;
 pub mod tangent;
 
 pub use area::{radial_region_area, region_area, tangent_region_area};
-pub use geometry::{bearing, relative_bearing, wrap_angle};
+pub use geometry::{bearing, relative_bearing};
 pub use involute::{
     gamma_max, involute_boundary, involute_parameter, involute_start, survives_tangent,
     tangent_behind_radius, tangent_boundary,

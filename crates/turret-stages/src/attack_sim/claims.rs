@@ -1,8 +1,12 @@
 //! The qualitative claims, judged on the sweep with the thresholds declared
-//! in the TOML (`claim_*` params) before any sweep was run.
+//! in the TOML (`claim_*` params) before any sweep was run. [`evaluate`] is
+//! pure and takes the sweep alone, so the sensitivity stage judges each of
+//! its settings with the same code.
 
+use turret_numeric::stats::{mean, median};
 use turret_sim::{Formation, SearchResult, Strategy};
 
+use super::compute::Results;
 use super::params::Params;
 use turret_pipeline::prelude::*;
 
@@ -28,23 +32,6 @@ fn values_in(c: &[(f64, f64)], range: &[f64]) -> Vec<f64> {
         .filter(|(xi, _)| within(*xi, range))
         .map(|&(_, d)| d)
         .collect()
-}
-
-fn mean(xs: &[f64]) -> f64 {
-    xs.iter().sum::<f64>() / xs.len().max(1) as f64
-}
-
-fn median(xs: &[f64]) -> f64 {
-    let mut v = xs.to_vec();
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n == 0 {
-        f64::NAN
-    } else if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
 }
 
 fn flat(p: &Params, r: &[SearchResult]) -> Reproduced {
@@ -132,7 +119,12 @@ fn gains(p: &Params, r: &[SearchResult]) -> Reproduced {
     )
 }
 
-/// Every claim of the TOML, by id.
+/// Every claim of the TOML, by id, on the stage's own sweep.
+pub fn claims(p: &Params, r: &Results) -> Claims {
+    claims_from(evaluate(p, &r.sweep))
+}
+
+/// Every claim of the TOML on `results`, by id, in the TOML's order.
 pub fn evaluate(p: &Params, results: &[SearchResult]) -> Vec<(&'static str, Reproduced)> {
     vec![
         ("direct-cylinder-flat", flat(p, results)),
@@ -146,75 +138,3 @@ pub fn evaluate(p: &Params, results: &[SearchResult]) -> Vec<(&'static str, Repr
     ]
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use turret_sim::Case;
-
-    fn params() -> Params {
-        let root = std::env::var("TURRET_ROOT")
-            .unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../..").to_string());
-        let text = std::fs::read_to_string(format!("{root}/pipelines/attack-sim.toml")).unwrap();
-        let doc: toml::Table = text.parse().unwrap();
-        doc["params"].clone().try_into().unwrap()
-    }
-
-    /// A synthetic sweep where `d(formation, strategy, xi)` is given.
-    fn sweep(d: impl Fn(Formation, Strategy, f64) -> f64) -> Vec<SearchResult> {
-        let xis: Vec<f64> = (0..=10).map(|k| k as f64 / 10.0).collect();
-        let mut out = Vec::new();
-        for f in Formation::ALL {
-            for s in Strategy::ALL {
-                for &xi in &xis {
-                    out.push(SearchResult {
-                        case: Case {
-                            formation: f,
-                            strategy: s,
-                            xi,
-                        },
-                        max_distance: d(f, s, xi),
-                        trials: vec![],
-                    });
-                }
-            }
-        }
-        out
-    }
-
-    fn verdicts(r: &[SearchResult]) -> Vec<bool> {
-        evaluate(&params(), r)
-            .into_iter()
-            .map(|(_, v)| matches!(v, Reproduced::Holds { holds: true, .. }))
-            .collect()
-    }
-
-    #[test]
-    fn the_papers_picture_passes_every_claim() {
-        // Direct: flat cylinder, plane and half-cylinder falling with xi;
-        // indirect: above direct, cylinder rising with xi.
-        let r = sweep(|f, s, xi| match (s, f) {
-            (Strategy::Direct, Formation::Cylinder) => 40.0 + if xi > 0.0 { 2.0 } else { 0.0 },
-            (Strategy::Direct, _) => 30.0 - 15.0 * xi,
-            (Strategy::Indirect, Formation::Cylinder) => 60.0 + 30.0 * xi,
-            (Strategy::Indirect, _) => 50.0 - 10.0 * xi,
-        });
-        assert_eq!(verdicts(&r), vec![true; 5]);
-    }
-
-    #[test]
-    fn a_flat_world_fails_the_sensitive_claims() {
-        let r = sweep(|_, _, _| 40.0);
-        assert_eq!(verdicts(&r), vec![true, false, false, false, false]);
-    }
-
-    #[test]
-    fn the_shipped_params_validate() {
-        assert!(params().validate().is_ok());
-        let mut p = params();
-        p.record_xi = 0.55;
-        assert_eq!(p.validate().unwrap_err().field, "record_xi");
-        let mut p = params();
-        p.formations.push("sphere".into());
-        assert_eq!(p.validate().unwrap_err().field, "formations");
-    }
-}

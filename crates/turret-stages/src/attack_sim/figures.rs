@@ -2,8 +2,44 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-
 use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
+use turret_pipeline::prelude::*;
+use turret_sim::Strategy;
+
+use super::claims::curve;
+use super::compute::Results;
+use super::params::Params;
+
+/// `fig-direct-attack` and `fig-indirect-attack`.
+pub fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    for (strategy, name, title) in [
+        (
+            Strategy::Direct,
+            "fig-direct-attack",
+            "Direct attack: max start distance vs repulsion",
+        ),
+        (
+            Strategy::Indirect,
+            "fig-indirect-attack",
+            "Indirect attack: max start distance vs repulsion",
+        ),
+    ] {
+        let curves = p
+            .formation_list()
+            .into_iter()
+            .map(|f| (f.name().to_string(), curve(&r.sweep, f, strategy)))
+            .collect();
+        out.figure(
+            name,
+            (900, 600),
+            &SweepFigure {
+                title: title.to_string(),
+                curves,
+            },
+        )?;
+    }
+    Ok(())
+}
 
 pub struct SweepFigure {
     pub title: String,

@@ -4,11 +4,60 @@
 
 use std::f64::consts::TAU;
 
+use rerun::blueprint::{Grid, Spatial3DView, Tabs, TimeSeriesView};
+use turret_pipeline::prelude::*;
 use turret_sim::engagement::{EngagementResult, EventKind};
 use turret_sim::strategy::Phase;
 use turret_sim::{SearchResult, Strategy};
 
-use super::mcap_log::BARREL;
+use super::compute::Results;
+use super::mcap_log::{self, BARREL};
+
+/// The MCAP log of each recorded engagement, and the rerun recording: the
+/// engagements in 3D and the sweep curves.
+pub fn record(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    for e in &r.recorded {
+        let stem = format!("{}-{}", e.setup.formation.name(), e.setup.strategy.name());
+        mcap_log::write(
+            &out.artifact_path(&format!("{stem}.mcap")),
+            e,
+            r.safety_radius,
+        )?;
+    }
+    let rec = out.recording()?;
+    let mut views = Vec::new();
+    for e in &r.recorded {
+        let root = format!(
+            "engagement_{}_{}",
+            e.setup.formation.name().replace('-', "_"),
+            e.setup.strategy.name()
+        );
+        log_engagement(rec, &root, e, r.safety_radius)?;
+        let title = format!(
+            "{} {} (d = {:.1} m, xi = {})",
+            e.setup.formation.name(),
+            e.setup.strategy.name(),
+            e.setup.distance,
+            e.setup.xi
+        );
+        views.push(Spatial3DView::new(title).with_origin(root).into());
+    }
+    log_sweep(rec, &r.sweep)?;
+    // One tab with the six engagements, one with the Fig. 10 a/b curves.
+    let engagements = Grid::new(views)
+        .with_grid_columns(2)
+        .with_name("Engagements at max distance");
+    let sweep = Grid::new([
+        TimeSeriesView::new("Fig. 10a: direct, max d vs xi (%)")
+            .with_origin("fig10a_direct")
+            .into(),
+        TimeSeriesView::new("Fig. 10b: indirect, max d vs xi (%)")
+            .with_origin("fig10b_indirect")
+            .into(),
+    ])
+    .with_name("Fig. 10 sweep");
+    out.blueprint(Tabs::new([engagements.into(), sweep.into()]))
+}
 
 const TRAIL: usize = 40;
 
@@ -37,7 +86,7 @@ fn cylinder_strips(r: f64, top: f64) -> Vec<Vec<[f32; 3]>> {
 
 /// Logs one engagement under `root` (its own top-level entity, so the viewer
 /// gives it its own 3D view).
-pub fn log_engagement(
+fn log_engagement(
     rec: &rerun::RecordingStream,
     root: &str,
     result: &EngagementResult,
@@ -116,7 +165,7 @@ pub fn log_engagement(
 }
 
 /// The sweep curves (Fig. 10 a/b) as scalar series over xi.
-pub fn log_sweep(rec: &rerun::RecordingStream, results: &[SearchResult]) -> anyhow::Result<()> {
+fn log_sweep(rec: &rerun::RecordingStream, results: &[SearchResult]) -> anyhow::Result<()> {
     for r in results {
         let sub = match r.case.strategy {
             Strategy::Direct => "fig10a_direct",

@@ -13,14 +13,11 @@
 //! judges the attack-sim claims on the grid xis under each definition, to show
 //! whether a verdict depends on which maximum is meant.
 
-use rayon::prelude::*;
-use turret_sim::{Case, Setup, simulate};
-
-use turret_sim::SearchResult;
-
-use super::SettingRun;
-use super::params::Params;
 use turret_pipeline::prelude::*;
+use turret_sim::{Case, SearchResult, Setup, simulate};
+
+use super::params::Params;
+use super::settings::SettingRun;
 use crate::attack_sim::claims;
 
 /// One cell's grid.
@@ -83,7 +80,7 @@ pub fn distances(p: &Params, search_max: f64) -> Vec<f64> {
     (0..=n).map(|k| d_min + k as f64 * m.step_m).collect()
 }
 
-pub fn check(p: &Params, runs: &[SettingRun], seed: u64, ctx: &StageContext) -> Vec<GridCell> {
+pub fn check(p: &Params, runs: &[SettingRun], seed: u64, ctx: &ComputeContext) -> Vec<GridCell> {
     let mut cells = Vec::new();
     for run in runs
         .iter()
@@ -107,23 +104,16 @@ pub fn check(p: &Params, runs: &[SettingRun], seed: u64, ctx: &StageContext) -> 
         .iter()
         .map(|c| c.0.setting.params.sim_config(seed))
         .collect();
-    let pb = ctx.progress(jobs.len() as u64, "monotonicity grid");
-    let outcomes: Vec<(usize, f64, bool)> = jobs
-        .par_iter()
-        .map(|&(i, d)| {
-            let c = cells[i].1;
-            let setup = Setup {
-                formation: c.formation,
-                strategy: c.strategy,
-                xi: c.xi,
-                distance: d,
-            };
-            let ok = simulate(&cfgs[i], setup).outcome.attack_succeeded();
-            pb.inc(1);
-            (i, d, ok)
-        })
-        .collect();
-    pb.finish_and_clear();
+    let outcomes: Vec<(usize, f64, bool)> = ctx.par_map(&jobs, "monotonicity grid", |&(i, d)| {
+        let c = cells[i].1;
+        let setup = Setup {
+            formation: c.formation,
+            strategy: c.strategy,
+            xi: c.xi,
+            distance: d,
+        };
+        (i, d, simulate(&cfgs[i], setup).outcome.attack_succeeded())
+    });
     cells
         .iter()
         .enumerate()
@@ -140,40 +130,6 @@ pub fn check(p: &Params, runs: &[SettingRun], seed: u64, ctx: &StageContext) -> 
         .collect()
 }
 
-pub fn summary_table(cells: &[GridCell]) -> anyhow::Result<DataFrame> {
-    let opt = |x: Option<f64>| x.unwrap_or(f64::NAN);
-    Ok(df!(
-        "setting" => cells.iter().map(|c| c.setting.clone()).collect::<Vec<_>>(),
-        "formation" => cells.iter().map(|c| c.case.formation.name()).collect::<Vec<_>>(),
-        "strategy" => cells.iter().map(|c| c.case.strategy.name()).collect::<Vec<_>>(),
-        "xi" => cells.iter().map(|c| c.case.xi).collect::<Vec<_>>(),
-        "grid_points" => cells.iter().map(|c| c.outcomes.len() as u32).collect::<Vec<_>>(),
-        "grid_end_m" => cells.iter().map(|c| c.outcomes.last().map_or(f64::NAN, |o| o.0)).collect::<Vec<_>>(),
-        "flips" => cells.iter().map(|c| c.flips() as u32).collect::<Vec<_>>(),
-        "monotone" => cells.iter().map(GridCell::monotone).collect::<Vec<_>>(),
-        "search_max_m" => cells.iter().map(|c| c.search_max).collect::<Vec<_>>(),
-        "first_failure_m" => cells.iter().map(|c| opt(c.first_failure())).collect::<Vec<_>>(),
-        "initial_run_end_m" => cells.iter().map(GridCell::initial_run_end).collect::<Vec<_>>(),
-        "last_success_m" => cells.iter().map(|c| opt(c.last_success())).collect::<Vec<_>>(),
-        "flip_points" => cells.iter().map(GridCell::flip_points).collect::<Vec<_>>(),
-    )?)
-}
-
-pub fn grid_table(cells: &[GridCell]) -> anyhow::Result<DataFrame> {
-    let rows: Vec<(&GridCell, &(f64, bool))> = cells
-        .iter()
-        .flat_map(|c| c.outcomes.iter().map(move |o| (c, o)))
-        .collect();
-    Ok(df!(
-        "setting" => rows.iter().map(|(c, _)| c.setting.clone()).collect::<Vec<_>>(),
-        "formation" => rows.iter().map(|(c, _)| c.case.formation.name()).collect::<Vec<_>>(),
-        "strategy" => rows.iter().map(|(c, _)| c.case.strategy.name()).collect::<Vec<_>>(),
-        "xi" => rows.iter().map(|(c, _)| c.case.xi).collect::<Vec<_>>(),
-        "d_m" => rows.iter().map(|(_, o)| o.0).collect::<Vec<_>>(),
-        "attack_succeeded" => rows.iter().map(|(_, o)| o.1).collect::<Vec<_>>(),
-    )?)
-}
-
 /// How the max distance of a cell is read off its trials.
 pub const DEFINITIONS: [&str; 3] = ["search", "grid-last-success", "grid-initial-run"];
 
@@ -185,12 +141,12 @@ fn max_by(c: &GridCell, definition: &str) -> f64 {
     }
 }
 
-/// (setting, definition, claim, holds, detail) for every grid setting, with
-/// the attack-sim claims judged on the grid xis only.
-pub fn definition_verdicts(
-    p: &Params,
-    cells: &[GridCell],
-) -> Vec<(String, &'static str, &'static str, bool, String)> {
+/// (setting, definition, claim, holds, detail).
+pub type DefinitionVerdict = (String, &'static str, &'static str, bool, String);
+
+/// The verdicts for every grid setting, with the attack-sim claims judged on
+/// the grid xis only.
+pub fn definition_verdicts(p: &Params, cells: &[GridCell]) -> Vec<DefinitionVerdict> {
     let mut out = Vec::new();
     for setting in &p.monotonicity.settings {
         let mine: Vec<&GridCell> = cells.iter().filter(|c| &c.setting == setting).collect();
@@ -211,16 +167,4 @@ pub fn definition_verdicts(
         }
     }
     out
-}
-
-pub fn definition_table(
-    rows: &[(String, &'static str, &'static str, bool, String)],
-) -> anyhow::Result<DataFrame> {
-    Ok(df!(
-        "setting" => rows.iter().map(|r| r.0.clone()).collect::<Vec<_>>(),
-        "definition" => rows.iter().map(|r| r.1).collect::<Vec<_>>(),
-        "claim" => rows.iter().map(|r| r.2).collect::<Vec<_>>(),
-        "holds" => rows.iter().map(|r| r.3).collect::<Vec<_>>(),
-        "detail" => rows.iter().map(|r| r.4.clone()).collect::<Vec<_>>(),
-    )?)
 }

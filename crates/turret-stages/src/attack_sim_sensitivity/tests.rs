@@ -1,7 +1,10 @@
 use turret_sim::{Case, Formation, Strategy};
 
+use super::claims::robustness_verdict;
+use super::compute::sweep_settings;
 use super::monotonicity::{GridCell, distances};
-use super::settings::{Choice, settings};
+use super::settings::{Setting, SettingRun};
+use super::tables::degenerate;
 use super::*;
 
 fn root() -> String {
@@ -34,60 +37,93 @@ fn the_base_is_the_attack_sim_default() {
     assert_eq!(ours, theirs);
 }
 
-#[test]
-fn every_setting_changes_exactly_one_choice() {
-    let p = params();
-    p.validate().unwrap();
-    let all = settings(&p);
+/// Each setting differs from the base in exactly its own choice.
+fn assert_one_change_each(p: &Params, all: &[Setting]) {
     let json = |x: &crate::attack_sim::Params| serde_json::to_value(x).unwrap();
     let base = json(&p.base);
     assert_eq!(all[0].label(), "default");
     assert_eq!(json(&all[0].params), base);
     for s in &all[1..] {
         let v = json(&s.params);
-        let changed: Vec<&String> = v
+        let changed: Vec<&str> = v
             .as_object()
             .unwrap()
             .iter()
             .filter(|(k, x)| base[k.as_str()] != **x)
-            .map(|(k, _)| k)
+            .map(|(k, _)| k.as_str())
             .collect();
-        assert_eq!(changed, vec![s.choice.unwrap().field()], "{}", s.label());
+        assert_eq!(changed, vec![s.choice.as_deref().unwrap()], "{}", s.label());
     }
-    // Each choice contributes (its values - 1) settings.
-    let c = &p.choices;
-    let n = 1 + [
-        c.top_speed_m_s.len(),
-        c.thrust_to_weight.len(),
-        c.max_tilt_deg.len(),
-        c.kill_tolerance_deg.len(),
-        c.target_rule.len(),
-        c.height_ratio.len(),
-        c.dive_height_m.len(),
-        c.repulsion_cone_deg.len(),
-    ]
-    .iter()
-    .map(|k| k - 1)
-    .sum::<usize>();
+}
+
+/// The values of one choice in the TOML.
+fn values_of(p: &Params, choice: &str) -> usize {
+    p.choices[choice].as_array().unwrap().len()
+}
+
+#[test]
+fn every_setting_changes_exactly_one_choice() {
+    let p = params();
+    p.validate().unwrap();
+    let all = p.settings().unwrap();
+    assert_one_change_each(&p, &all);
+    // Each choice contributes (its values - 1) settings, in the TOML's order.
+    let n = 1 + p.choices.keys().map(|k| values_of(&p, k) - 1).sum::<usize>();
     assert_eq!(all.len(), n);
-    assert_eq!(Choice::ALL.len(), 8);
+    assert_eq!(p.choices.len(), 8);
+    let order: Vec<&str> = all[1..].iter().map(Setting::choice_name).collect();
+    let mut firsts: Vec<&str> = order.clone();
+    firsts.dedup();
+    assert_eq!(firsts, p.choices.keys().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(all[1].label(), "top_speed_m_s=9");
+    assert!(all.iter().any(|s| s.label() == "target_rule=range"));
+}
+
+#[test]
+fn a_new_choice_is_one_line_of_toml() {
+    // Any attack-sim param can be varied: add it with its values, and the
+    // sweep gains one setting per non-base value.
+    let mut t = params_table("attack-sim-sensitivity");
+    let line: toml::Table = "separation_weight = [0.0, 1.0, 2.5]".parse().unwrap();
+    let choices = t["choices"].as_table_mut().unwrap();
+    for (k, v) in line {
+        choices.insert(k, v);
+    }
+    let p: Params = toml::Value::Table(t).try_into().unwrap();
+    p.validate().unwrap();
+    let all = p.settings().unwrap();
+    assert_eq!(all.len(), params().settings().unwrap().len() + 2);
+    let added: Vec<String> = all[all.len() - 2..].iter().map(Setting::label).collect();
+    assert_eq!(added, ["separation_weight=0", "separation_weight=2.5"]);
+    assert_one_change_each(&p, &all);
 }
 
 #[test]
 fn bad_choices_are_rejected_by_name() {
-    let mut p = params();
-    p.choices.kill_tolerance_deg = vec![1.0, 2.0];
-    assert_eq!(
-        p.validate().unwrap_err().field,
-        "choices.kill_tolerance_deg"
-    );
-    let mut p = params();
-    p.choices.height_ratio = vec![0.5, 1.5, 2.0];
-    assert_eq!(p.validate().unwrap_err().field, "choices.height_ratio");
+    let with = |choice: &str, values: &str| {
+        let mut p = params();
+        let v: toml::Table = format!("x = {values}").parse().unwrap();
+        p.choices.insert(choice.into(), v["x"].clone());
+        p.validate().unwrap_err()
+    };
+    let err = with("kill_tolerance_deg", "[1.0, 2.0]");
+    assert_eq!(err.field, "choices.kill_tolerance_deg");
+    assert!(err.rule.contains("at least 3"), "{}", err.rule);
+    let err = with("height_ratio", "[0.5, 1.5, 2.0]");
+    assert_eq!(err.field, "choices.height_ratio");
+    assert!(err.rule.contains("base value"), "{}", err.rule);
+    assert!(with("height_ratio", "[0.5, 1.0, 1.0]").rule.contains("duplicate"));
     // TWR 2 cannot hold the drone's height at 65 deg of tilt.
-    let mut p = params();
-    p.choices.thrust_to_weight = vec![2.0, 3.0, 4.0];
-    assert_eq!(p.validate().unwrap_err().field, "choices.thrust_to_weight");
+    assert_eq!(
+        with("thrust_to_weight", "[2.0, 3.0, 4.0]").field,
+        "choices.thrust_to_weight"
+    );
+    // Not an attack-sim param, and a value of the wrong type.
+    let err = with("warp_speed", "[1.0, 2.0, 3.0]");
+    assert_eq!(err.field, "choices.warp_speed");
+    assert!(err.rule.contains("not an attack-sim param"), "{}", err.rule);
+    let err = with("target_rule", "[\"pan-tilt-time\", 3, \"range\"]");
+    assert_eq!(err.field, "choices.target_rule");
     let mut p = params();
     p.monotonicity.settings = vec!["kill_tolerance_deg=3".into()];
     assert_eq!(p.validate().unwrap_err().field, "monotonicity.settings");
@@ -144,7 +180,8 @@ fn the_grid_covers_the_search_answer() {
 
 fn run_with(label_holds: &[bool]) -> Vec<SettingRun> {
     let p = params();
-    settings(&p)
+    p.settings()
+        .unwrap()
         .into_iter()
         .zip(label_holds)
         .map(|(setting, &h)| SettingRun {
@@ -187,7 +224,7 @@ fn the_sweep_is_identical_for_one_and_two_threads() {
     p.base.rows = 2;
     p.base.step_min_m = 8.0;
     p.base.max_trials = 4;
-    let all: Vec<Setting> = settings(&p).into_iter().take(3).collect();
+    let all: Vec<Setting> = p.settings().unwrap().into_iter().take(3).collect();
     let run = |threads| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)

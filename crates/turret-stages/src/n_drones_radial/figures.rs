@@ -2,25 +2,26 @@
 //! ellipses (like Fig. 3) and path length vs n on the paper's spacings (like
 //! Fig. 4), each with the printed formula beside the run turrets.
 
-use super::analysis::{LpRow, SpacingRow, Summary, Trial};
-use turret_pipeline::figure::plot_err;
-use turret_pipeline::prelude::*;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::f64::consts::{PI, TAU};
+use turret_pipeline::figure::plot_err;
+use turret_pipeline::prelude::*;
 
-pub fn draw(
-    ctx: &mut StageContext,
-    trials: &[Trial],
-    summary: &[Summary],
-    spacings: &[SpacingRow],
-    lp: &[LpRow],
-) -> anyhow::Result<()> {
-    let mc = MonteCarloFigure { trials, summary };
-    ctx.figure("fig-monte-carlo", (1000, 900), &mc)?;
-    let sp = SpacingFigure { rows: spacings, lp };
-    ctx.figure("fig-spacing-paths", (1100, 800), &sp)?;
-    Ok(())
+use super::compute::Results;
+use super::compute::{LpRow, SpacingRow, Summary, Trial};
+
+pub fn draw(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    let mc = MonteCarloFigure {
+        trials: &r.trials,
+        summary: &r.summary,
+    };
+    out.figure("fig-monte-carlo", (1000, 900), &mc)?;
+    let sp = SpacingFigure {
+        rows: &r.spacings,
+        lp: &r.lp,
+    };
+    out.figure("fig-spacing-paths", (1100, 800), &sp)
 }
 
 /// A colour per n along a hue ramp (blue for small n to red for large).

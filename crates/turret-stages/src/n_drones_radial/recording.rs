@@ -7,15 +7,13 @@
 //! lengths, on an `n` sequence timeline; `lp_spacing/*` the LP's placement
 //! beside the doubling spacing, and `lp_optimum/*` its value, also on `n`.
 
-use super::Params;
-use super::analysis::{LpRow, Summary, Trial, spacing_angles};
-use turret_pipeline::prelude::*;
 use rerun::blueprint::{Grid, Spatial2DView, Tabs, TimeSeriesView};
 use std::f64::consts::TAU;
-use turret_theory::n_drones::{TurretPath, greedy_path, optimal_plan};
+use turret_pipeline::prelude::*;
+use turret_theory::n_drones::TurretPath;
 
-const SPACINGS: [&str; 3] = ["greedy-exploit", "doubling", "lp"];
-const TURRETS: [&str; 2] = ["greedy", "optimal"];
+use super::compute::Results;
+use super::params::Params;
 
 /// A bearing on a circle of radius r, in the viewer's 2D frame. Rerun's 2D
 /// views draw y downward, so y is negated to keep CCW counter-clockwise on
@@ -94,35 +92,18 @@ fn record_case(
     Ok(())
 }
 
-pub fn record(
-    p: &Params,
-    ctx: &mut StageContext,
-    trials: &[Trial],
-    summary: &[Summary],
-    lp: &[LpRow],
-) -> anyhow::Result<()> {
-    let rule = p.greedy_tie_rule.rule();
+pub fn record(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    let (trials, summary, lp) = (&r.trials, &r.summary, &r.lp);
     let mut case_views = vec![];
     {
-        let rec = ctx.recording()?;
-        for &n in &p.record_n {
-            for spacing in SPACINGS {
-                let Some(angles) = spacing_angles(p, spacing, n, lp) else {
-                    continue;
-                };
-                for turret in TURRETS {
-                    let path = match turret {
-                        "greedy" => greedy_path(&angles, rule, p.tie_tolerance),
-                        _ => optimal_plan(&angles).path(&angles),
-                    };
-                    let base = format!("fig4_paths/n{n}_{spacing}_{turret}");
-                    record_case(rec, &base, &angles, &path, p.record_frames_per_rad)?;
-                    case_views.push(
-                        Spatial2DView::new(format!("n = {n}, {spacing}, {turret}"))
-                            .with_origin(base),
-                    );
-                }
-            }
+        let rec = out.recording()?;
+        for c in &r.recorded {
+            let (n, spacing, turret) = (c.n, c.spacing, c.turret);
+            let base = format!("fig4_paths/n{n}_{spacing}_{turret}");
+            record_case(rec, &base, &c.angles, &c.path, p.record_frames_per_rad)?;
+            case_views.push(
+                Spatial2DView::new(format!("n = {n}, {spacing}, {turret}")).with_origin(base),
+            );
         }
 
         rec.reset_time();
@@ -169,7 +150,7 @@ pub fn record(
             "lp_spacing/circle",
             &rerun::LineStrips2D::new([circle(1.0)]).with_colors([grey]),
         )?;
-        for r in lp {
+        for r in lp.iter() {
             rec.set_time_sequence("n", r.n as i64);
             let lp_pts: Vec<[f32; 2]> = r.angles.iter().map(|&a| on_circle(a, 1.0)).collect();
             let db_pts: Vec<[f32; 2]> = r
@@ -200,7 +181,7 @@ pub fn record(
     let n_cases = case_views.len() as u32;
     let grid =
         Grid::new(case_views.into_iter().map(Into::into)).with_grid_columns(n_cases.clamp(1, 6));
-    ctx.blueprint(Tabs::new([
+    out.blueprint(Tabs::new([
         grid.with_name("Fig. 4: turret paths").into(),
         Spatial2DView::new("Fig. 3: optimal vs greedy")
             .with_origin("fig3_monte_carlo")

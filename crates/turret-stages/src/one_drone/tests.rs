@@ -2,7 +2,7 @@
 //! parameter validation.
 
 use super::*;
-use turret_pipeline::testing::{quick_params as quick, run_quick};
+use turret_pipeline::testing::{quick_context, quick_params as quick, run_quick};
 
 fn quick_params() -> Params {
     quick::<OneDrone>()
@@ -11,7 +11,7 @@ fn quick_params() -> Params {
 #[test]
 fn one_drone_stage_runs_on_quick_profile() {
     let run = run_quick::<OneDrone>();
-    let (reports, files, dir) = (&run.reports, &run.files, &run.dir);
+    let (reports, files, dir) = (&run.claims, &run.files, &run.dir);
     let Some(Reproduced::Value(g)) = reports.get("gamma-max") else {
         panic!("gamma-max not reported: {reports:?}")
     };
@@ -61,4 +61,21 @@ fn one_drone_rejects_unknown_fields() {
     t.insert("speed".into(), toml::Value::Float(1.0));
     let r: Result<Params, _> = toml::Value::Table(t).try_into();
     assert!(r.unwrap_err().to_string().contains("speed"));
+}
+
+#[test]
+fn one_drone_curves_are_the_tabulated_boundaries() {
+    // The figure and the recording draw what the table holds, not a second
+    // sampling of the boundary.
+    let p = quick_params();
+    let r = OneDrone.compute(&p, &quick_context::<OneDrone>()).unwrap();
+    let b = &r.boundaries;
+    assert_eq!(r.curves.radial.len(), b.alpha.len());
+    for ((q, &a), &rho) in r.curves.radial.iter().zip(&b.alpha).zip(&b.rho_radial) {
+        assert!((rho - p.v * (1.0 + a.abs())).abs() < 1e-12, "rho(alpha) = v (1 + |alpha|)");
+        let on_ray = rho * nalgebra::Vector2::new(a.cos(), a.sin());
+        assert!((q - on_ray).norm() < 1e-12);
+    }
+    assert_eq!(r.engagements.len(), p.recorded_starts.len());
+    assert!(r.curves.circle.iter().all(|q| (q.norm() - p.v).abs() < 1e-12));
 }

@@ -1,8 +1,8 @@
 //! The rerun recording: one top-level entity per Fig. 6 panel (meshes and
 //! wireframes around a schematic turret) and the evasion runs on `time`.
 
-use super::analysis::NamedRun;
-use super::{Params, Regions};
+use super::compute::Results;
+use super::params::Params;
 use turret_pipeline::prelude::*;
 use nalgebra::{Rotation3, Vector3};
 use rerun::blueprint::{Grid, Spatial3DView, Tabs, TimeSeriesView};
@@ -65,13 +65,9 @@ fn log_turret(
     log_wire(rec, &format!("{panel}/turret"), &model, [30, 30, 30], 0.05)
 }
 
-pub(super) fn log_all(
-    p: &Params,
-    r: &Regions,
-    runs: &[NamedRun],
-    ctx: &mut StageContext,
-) -> anyhow::Result<()> {
-    let rec = ctx.recording()?;
+pub(super) fn log_all(p: &Params, res: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    let (r, runs) = (&res.regions, &res.runs);
+    let rec = out.recording()?;
     let len = p.display_half_length_m;
     let id = Rotation3::identity();
     let elevated = std::f64::consts::FRAC_PI_2 - 30f64.to_radians(); // barrel 30 deg above horizontal
@@ -228,6 +224,6 @@ pub(super) fn log_all(
             .into(),
     ])
     .with_name("Evasion");
-    ctx.blueprint(Tabs::new([fig6.into(), evasion.into()]))?;
+    out.blueprint(Tabs::new([fig6.into(), evasion.into()]))?;
     Ok(())
 }

@@ -11,7 +11,7 @@ fn quick_params() -> Params {
 #[test]
 fn safety_regions_3d_stage_runs_on_quick_profile() {
     let run = run_quick::<SafetyRegions3d>();
-    let (reports, files, dir) = (&run.reports, &run.files, &run.dir);
+    let (reports, files, dir) = (&run.claims, &run.files, &run.dir);
     let Some(Reproduced::Value(r)) = reports.get("safety-radius-ciws") else {
         panic!("radius not reported: {reports:?}")
     };

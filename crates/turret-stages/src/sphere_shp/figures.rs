@@ -1,45 +1,40 @@
 //! Figures: the two 200-point sets with their Voronoi cells (like Fig. 7) and
 //! path length vs n with the sqrt(n) fit (like Fig. 8).
 
-use super::sweep::{self, Fit, Row};
-use super::{Params, PointSet};
-use turret_pipeline::figure::plot_err;
-use turret_pipeline::prelude::*;
 use nalgebra::Vector3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use turret_shp::voronoi::spherical_voronoi;
+use turret_pipeline::figure::plot_err;
+use turret_pipeline::prelude::*;
 
-pub fn draw(p: &Params, ctx: &mut StageContext, rows: &[Row], fits: &[Fit]) -> anyhow::Result<()> {
-    let mut panels = vec![];
-    for &set in &p.point_sets {
-        let mut rng = ctx.rng(sweep::lloyd_stream(p.figure_n));
-        let (pts, _) = sweep::point_set(p, set, p.figure_n, &mut rng)?;
-        let cells = spherical_voronoi(&pts)?
-            .into_iter()
-            .map(|c| c.vertices)
-            .collect();
-        panels.push(SpherePanel {
-            title: format!("{} points, {}", p.figure_n, set_label(set)),
-            points: pts,
+use super::compute::{Fit, Row, hexagonal_constant};
+use super::compute::Results;
+use super::params::{Params, PointSet};
+
+pub fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    let panels: Vec<SpherePanel> = r
+        .figure_sets
+        .iter()
+        .map(|(set, points, cells)| SpherePanel {
+            title: format!("{} points, {}", p.figure_n, set_label(*set)),
+            points,
             cells,
-        });
-    }
-    ctx.figure(
+        })
+        .collect();
+    out.figure(
         "fig-point-sets",
         (700 * panels.len() as u32, 720),
         &PointSetsFigure { panels },
     )?;
-    ctx.figure(
+    out.figure(
         "fig-nn-vs-shp",
         (1000, 1000),
         &LengthsFigure {
-            rows: rows.to_vec(),
-            fits: fits.to_vec(),
-            p: p.clone(),
+            rows: &r.rows,
+            fits: &r.fits,
+            p,
         },
-    )?;
-    Ok(())
+    )
 }
 
 fn set_label(set: PointSet) -> &'static str {
@@ -63,14 +58,14 @@ pub fn arc(a: &Vector3<f64>, b: &Vector3<f64>, steps: usize) -> Vec<Vector3<f64>
         .collect()
 }
 
-struct SpherePanel {
+struct SpherePanel<'a> {
     title: String,
-    points: Vec<Vector3<f64>>,
-    cells: Vec<Vec<Vector3<f64>>>,
+    points: &'a [Vector3<f64>],
+    cells: &'a [Vec<Vector3<f64>>],
 }
 
-struct PointSetsFigure {
-    panels: Vec<SpherePanel>,
+struct PointSetsFigure<'a> {
+    panels: Vec<SpherePanel<'a>>,
 }
 
 /// Orthographic view from a direction above the equator, so both a pole
@@ -82,7 +77,7 @@ fn view_basis() -> [Vector3<f64>; 3] {
     [right, up, view]
 }
 
-impl Figure for PointSetsFigure {
+impl Figure for PointSetsFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
     where
         DB::ErrorType: 'static,
@@ -104,7 +99,7 @@ impl Figure for PointSetsFigure {
                 .draw_series(LineSeries::new(outline, BLACK.stroke_width(2)))
                 .map_err(plot_err)?;
             let cell_style = RGBColor(90, 120, 200).stroke_width(1);
-            for cell in &panel.cells {
+            for cell in panel.cells {
                 for k in 0..cell.len() {
                     let samples = arc(&cell[k], &cell[(k + 1) % cell.len()], 8);
                     // Draw only the visible (front) hemisphere, piece by piece.
@@ -129,10 +124,10 @@ impl Figure for PointSetsFigure {
     }
 }
 
-struct LengthsFigure {
-    rows: Vec<Row>,
-    fits: Vec<Fit>,
-    p: Params,
+struct LengthsFigure<'a> {
+    rows: &'a [Row],
+    fits: &'a [Fit],
+    p: &'a Params,
 }
 
 fn colour(set: PointSet, path: &str) -> RGBColor {
@@ -144,7 +139,7 @@ fn colour(set: PointSet, path: &str) -> RGBColor {
     }
 }
 
-impl Figure for LengthsFigure {
+impl Figure for LengthsFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
     where
         DB::ErrorType: 'static,
@@ -230,7 +225,7 @@ impl Figure for LengthsFigure {
                 .label(format!("fit {a:.3} sqrt(n) {b:+.3} (Fibonacci SHP)"))
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
         }
-        let hex = sweep::hexagonal_constant();
+        let hex = hexagonal_constant();
         let grey = RGBColor(130, 130, 130);
         chart
             .draw_series(DashedLineSeries::new(

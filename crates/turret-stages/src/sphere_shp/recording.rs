@@ -2,13 +2,13 @@
 //! the NN and SHP paths as 3D line strips, and the lengths as scalars, all on
 //! an `n` sequence timeline (scrub n to watch the paths densify).
 
-use super::figures::arc;
-use super::sweep::Row;
-use super::{Params, PointSet};
-use turret_pipeline::prelude::*;
 use nalgebra::Vector3;
 use rerun::blueprint::{Grid, Spatial3DView, Tabs, TimeSeriesView};
-use turret_shp::voronoi::spherical_voronoi;
+use turret_pipeline::prelude::*;
+
+use super::figures::arc;
+use super::compute::Results;
+use super::params::{Params, PointSet};
 
 fn f32s(v: &Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
@@ -58,8 +58,8 @@ fn graticule() -> Vec<Vec<[f32; 3]>> {
     strips
 }
 
-pub fn record(p: &Params, ctx: &mut StageContext, rows: &[Row]) -> anyhow::Result<()> {
-    let rec = ctx.recording()?;
+pub fn record(p: &Params, res: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    let rec = out.recording()?;
     let grey = rerun::Color::from_rgb(190, 190, 190);
     for &set in &p.point_sets {
         for root in ["fig7_point_sets", "fig8_paths"] {
@@ -71,7 +71,7 @@ pub fn record(p: &Params, ctx: &mut StageContext, rows: &[Row]) -> anyhow::Resul
             )?;
         }
     }
-    for r in rows {
+    for (r, cells) in res.rows.iter().zip(&res.cells) {
         let set = r.point_set.as_str();
         rec.set_time_sequence("n", r.n as i64);
         rec.log(
@@ -96,13 +96,13 @@ pub fn record(p: &Params, ctx: &mut StageContext, rows: &[Row]) -> anyhow::Resul
             .with_colors([red]);
         rec.log(format!("fig7_point_sets/{set}/points"), &points)?;
         rec.log(format!("fig8_paths/{set}/points"), &points)?;
-        if r.n >= 4 {
-            let cells: Vec<Vec<[f32; 3]>> = spherical_voronoi(&r.points)?
+        if let Some(cells) = cells {
+            let cells: Vec<Vec<[f32; 3]>> = cells
                 .iter()
                 .map(|c| {
-                    let m = c.vertices.len();
+                    let m = c.len();
                     (0..m)
-                        .flat_map(|k| arc(&c.vertices[k], &c.vertices[(k + 1) % m], 4))
+                        .flat_map(|k| arc(&c[k], &c[(k + 1) % m], 4))
                         .map(|v| f32s(&v))
                         .collect()
                 })
@@ -130,12 +130,12 @@ pub fn record(p: &Params, ctx: &mut StageContext, rows: &[Row]) -> anyhow::Resul
                 .with_radii([0.004f32]),
         )?;
     }
-    blueprint(p, ctx)
+    blueprint(p, out)
 }
 
 /// One 3D view per point set for Fig. 7 (cells) and Fig. 8 (paths), and the
 /// lengths against n.
-fn blueprint(p: &Params, ctx: &mut StageContext) -> anyhow::Result<()> {
+fn blueprint(p: &Params, out: &mut Outputs) -> anyhow::Result<()> {
     let label = |set: PointSet| match set {
         PointSet::Fibonacci => "Fibonacci",
         PointSet::Lloyd => "Lloyd",
@@ -158,5 +158,5 @@ fn blueprint(p: &Params, ctx: &mut StageContext) -> anyhow::Result<()> {
     let fig7 = Grid::new(sets).with_name("Fig. 7 point sets");
     let fig8 = Grid::new(paths).with_name("Fig. 8 paths");
     let lengths = TimeSeriesView::new("Fig. 8: path length vs n").with_origin("fig8_lengths");
-    ctx.blueprint(Tabs::new([fig7.into(), fig8.into(), lengths.into()]))
+    out.blueprint(Tabs::new([fig7.into(), fig8.into(), lengths.into()]))
 }

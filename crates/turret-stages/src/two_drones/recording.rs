@@ -6,10 +6,11 @@
 use std::f64::consts::PI;
 
 use rerun::{Color, LineStrips2D, Points2D, Scalars, TextLog};
-use turret_theory::two_drones::strategies::{Family, Readings};
+use turret_theory::two_drones::strategies::Family;
 
-use super::figure::family_color;
-use super::{Engagement, Params, RMaxRow};
+use super::params::Params;
+use super::compute::{Engagement, RMaxRow};
+use super::figures::family_color;
 use turret_pipeline::prelude::*;
 
 fn color(c: plotters::style::RGBColor) -> Color {
@@ -27,10 +28,9 @@ fn circle(cx: f64, cy: f64, r: f64) -> Vec<[f32; 2]> {
 
 pub(super) fn record(
     p: &Params,
-    _rd: &Readings,
     rows: &[RMaxRow],
     es: &[Engagement],
-    ctx: &mut StageContext,
+    out: &mut Outputs,
 ) -> anyhow::Result<()> {
     use rerun::blueprint::{Grid, Spatial2DView, Vertical};
     // Fig. 5: the r_max curves on top, the four optimal engagements below.
@@ -44,14 +44,14 @@ pub(super) fn record(
         .with_origin(format!("fig5_paths/p{k}_alpha1_{:.2}", e.alpha1))
         .into()
     });
-    ctx.blueprint(Vertical::new([
+    out.blueprint(Vertical::new([
         // (the same curves are also scalars on the `alpha1_mrad` timeline, under fig5_r_max/)
         Spatial2DView::new("Fig. 5 (top): r_max / v against alpha1 (up = larger r)")
             .with_origin("fig5_r_max_curves")
             .into(),
         Grid::new(panels).into(),
     ]))?;
-    let rec = ctx.recording()?;
+    let rec = out.recording()?;
     // The curves as 2D strips too, so they show whatever timeline is active;
     // rerun's 2D y axis points down, hence -r.
     for (k, f) in Family::ALL.iter().enumerate() {

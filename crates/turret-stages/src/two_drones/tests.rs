@@ -1,3 +1,6 @@
+use std::f64::consts::PI;
+
+use super::compute::alpha_samples;
 use super::*;
 
 fn quick_params() -> Params {

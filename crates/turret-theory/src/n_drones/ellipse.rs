@@ -7,6 +7,7 @@
 //! the eigenvectors of `S`. `S` is the unbiased sample covariance.
 
 use nalgebra::{Matrix2, SymmetricEigen, Vector2};
+use turret_numeric::stats;
 
 /// Quantile of the chi-square distribution with 2 degrees of freedom.
 pub fn chi_square_2dof_quantile(p: f64) -> f64 {
@@ -35,7 +36,7 @@ impl ConfidenceEllipse {
             return None;
         }
         let n = xs.len() as f64;
-        let mean = Vector2::new(xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+        let mean = Vector2::new(stats::mean(xs), stats::mean(ys));
         let mut s = Matrix2::zeros();
         for (&x, &y) in xs.iter().zip(ys) {
             let d = Vector2::new(x, y) - mean;

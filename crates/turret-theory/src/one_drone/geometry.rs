@@ -1,14 +1,7 @@
 //! Angles and bearings in the plane of the turret.
 
 use nalgebra::Vector2;
-use std::f64::consts::PI;
-
-/// Angle folded into (-pi, pi], the paper's `arctan(cos x, sin x)`.
-pub fn wrap_angle(x: f64) -> f64 {
-    let w = x.sin().atan2(x.cos());
-    // atan2 returns -pi only for a negative-zero sine; report it as +pi.
-    if w == -PI { PI } else { w }
-}
+use turret_numeric::angle::wrap_angle_atan2;
 
 /// Bearing theta of a point seen from the turret at the origin.
 pub fn bearing(p: Vector2<f64>) -> f64 {
@@ -17,7 +10,7 @@ pub fn bearing(p: Vector2<f64>) -> f64 {
 
 /// Relative bearing alpha of a drone at `p` from a turret aimed at `aim`.
 pub fn relative_bearing(p: Vector2<f64>, aim: f64) -> f64 {
-    wrap_angle(bearing(p) - aim)
+    wrap_angle_atan2(bearing(p) - aim)
 }
 
 /// Unit vector at angle `a`.
@@ -34,18 +27,7 @@ pub fn side(x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn one_drone_wrap_angle_range_and_identity() {
-        for k in -20..=20 {
-            let x = 0.37 * k as f64;
-            let w = wrap_angle(x);
-            assert!(w > -PI && w <= PI);
-            assert!(((x - w) / (2.0 * PI) - ((x - w) / (2.0 * PI)).round()).abs() < 1e-12);
-        }
-        assert_eq!(wrap_angle(PI), PI);
-        assert_eq!(wrap_angle(-PI), PI);
-    }
+    use std::f64::consts::PI;
 
     #[test]
     fn one_drone_relative_bearing_quadrants() {

@@ -137,7 +137,7 @@ mod tests {
     }
 
     fn wrap(x: f64) -> f64 {
-        super::super::geometry::wrap_angle(x)
+        turret_numeric::angle::wrap_angle_atan2(x)
     }
 
     #[test]

@@ -22,11 +22,7 @@ use crate::regions_3d::kinematics::{JointState, forward};
 use nalgebra::{Rotation3, Unit, Vector3};
 use std::f64::consts::PI;
 
-/// Wraps an angle to `(-pi, pi]`.
-pub fn wrap_angle(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
-    if w <= -PI { w + 2.0 * PI } else { w }
-}
+pub use turret_numeric::angle::wrap_angle;
 
 /// Per-axis rate-limited pan-tilt turret. Tilt is the polar angle of the
 /// barrel and is not joint-limited (the paper's assumption), so every direction
@@ -302,13 +298,6 @@ mod tests {
             catch_distance: 0.2,
             record_every: 100,
         }
-    }
-
-    #[test]
-    fn regions_3d_wrap_angle() {
-        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
-        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
-        assert!((wrap_angle(0.25) - 0.25).abs() < 1e-15);
     }
 
     #[test]

@@ -20,7 +20,8 @@
 //! `gamma_max` for a turret that keeps turning the same way after its first
 //! kill: the gap is then measured in that direction only, up to 2 pi.
 
-pub use crate::one_drone::{gamma_max, involute_parameter, wrap_angle as wrap};
+pub use crate::one_drone::{gamma_max, involute_parameter};
+pub use turret_numeric::angle::wrap_angle_atan2 as wrap;
 use std::f64::consts::PI;
 
 /// How the survivor of the first kill is judged.

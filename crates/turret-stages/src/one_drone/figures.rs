@@ -7,8 +7,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use turret_theory::one_drone as od;
 
-use super::recording::{BROWN, PURPLE, polar_curve};
-use super::{Params, start_point};
+use super::recording::{BROWN, PURPLE};
+use super::compute::Results;
+use super::params::Params;
 use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
 
 pub(super) struct SafetyRegions {
@@ -26,18 +27,17 @@ fn xy(p: Vector2<f64>) -> (f64, f64) {
 }
 
 impl SafetyRegions {
-    pub(super) fn new(p: &Params) -> Self {
-        let v = p.v;
-        let p0 = start_point(v, p.figure_start);
-        let to_xy = |pts: Vec<Vector2<f64>>| pts.into_iter().map(xy).collect::<Vec<_>>();
+    pub(super) fn new(p: &Params, r: &Results) -> Self {
+        let to_xy = |pts: &[Vector2<f64>]| pts.iter().copied().map(xy).collect::<Vec<_>>();
+        let start = &r.figure_escape;
         SafetyRegions {
-            v,
-            circle: to_xy(polar_curve(361, |_| od::safety_radius(v))),
-            radial: to_xy(polar_curve(p.n_boundary, |a| od::radial_boundary(v, a))),
-            involute: to_xy(od::involute_boundary(v, 0.0, p.n_involute)),
-            p0,
-            escape: od::tangent_escape(v, p0, 0.0),
-            extent: 1.1 * od::tangent_behind_radius(v).max(p0.norm()),
+            v: p.v,
+            circle: to_xy(&r.curves.circle),
+            radial: to_xy(&r.curves.radial),
+            involute: to_xy(&r.curves.involute),
+            p0: start.p0,
+            escape: start.escape,
+            extent: 1.1 * r.summary.behind_radius_tangent.max(start.p0.norm()),
         }
     }
 }

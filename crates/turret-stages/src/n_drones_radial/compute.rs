@@ -1,16 +1,43 @@
-//! The computations behind the stage: Monte Carlo trials and their ellipses,
-//! both turrets on each spacing, and the best-spacing LP, with their tables.
+//! Everything `n-drones-radial` computes: Monte Carlo trials and their
+//! ellipses, both turrets on each spacing, the best-spacing LP, and the
+//! turret paths the recording animates.
 
-use super::Params;
-use turret_pipeline::prelude::*;
 use rand::RngExt;
 use std::f64::consts::TAU;
+use turret_numeric::stats;
+use turret_pipeline::prelude::*;
 use turret_theory::n_drones::{
-    ConfidenceEllipse, alpha_opt, best_spacing_lp, doubling_length_formula, doubling_spacing,
-    greedy_exploit_greedy_length_formula, greedy_exploit_optimal_length_derived,
+    ConfidenceEllipse, TurretPath, alpha_opt, best_spacing_lp, doubling_length_formula,
+    doubling_spacing, greedy_exploit_greedy_length_formula, greedy_exploit_optimal_length_derived,
     greedy_exploit_optimal_length_formula, greedy_exploit_spacing, greedy_path, optimal_length,
-    sorted_offsets,
+    optimal_plan, sorted_offsets,
 };
+
+use super::params::Params;
+
+pub struct Results {
+    pub trials: Vec<Trial>,
+    pub summary: Vec<Summary>,
+    pub lp: Vec<LpRow>,
+    pub spacings: Vec<SpacingRow>,
+    /// The turret paths of the recording, for every `record_n`.
+    pub recorded: Vec<RecordedCase>,
+}
+
+pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
+    let trials = monte_carlo(p, ctx);
+    let summary = summarise(p, &trials);
+    let lp = lp_spacings(p)?;
+    let spacings = spacing_runs(p, &lp);
+    let recorded = recorded_cases(p, &lp);
+    Ok(Results {
+        trials,
+        summary,
+        lp,
+        spacings,
+        recorded,
+    })
+}
 
 /// One random placement and both turrets' lengths.
 #[derive(Debug, Clone)]
@@ -22,28 +49,25 @@ pub struct Trial {
 }
 
 /// Uniform random bearings; the generator stream is n, so each n's trials
-/// are the same whichever other n are run.
-pub fn monte_carlo(p: &Params, ctx: &StageContext) -> Vec<Trial> {
-    let pb = ctx.progress((p.mc_n_max * p.mc_trials) as u64, "random trials");
+/// are the same whichever other n are run (and whichever thread runs them).
+pub fn monte_carlo(p: &Params, ctx: &ComputeContext) -> Vec<Trial> {
     let rule = p.greedy_tie_rule.rule();
-    let mut trials = Vec::with_capacity(p.mc_n_max * p.mc_trials);
-    for n in 1..=p.mc_n_max {
+    let ns: Vec<usize> = (1..=p.mc_n_max).collect();
+    let per_n = ctx.par_map(&ns, "random trials (per n)", |&n| {
         let mut rng = ctx.rng(n as u64);
-        for trial in 0..p.mc_trials {
-            let angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..TAU)).collect();
-            let optimal = optimal_length(&angles);
-            let greedy = greedy_path(&angles, rule, p.tie_tolerance).length();
-            trials.push(Trial {
-                n,
-                trial,
-                optimal,
-                greedy,
-            });
-            pb.inc(1);
-        }
-    }
-    pb.finish_and_clear();
-    trials
+        (0..p.mc_trials)
+            .map(|trial| {
+                let angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..TAU)).collect();
+                Trial {
+                    n,
+                    trial,
+                    optimal: optimal_length(&angles),
+                    greedy: greedy_path(&angles, rule, p.tie_tolerance).length(),
+                }
+            })
+            .collect::<Vec<_>>()
+    });
+    per_n.into_iter().flatten().collect()
 }
 
 /// Per-n statistics of the (optimal, greedy) pairs.
@@ -61,13 +85,6 @@ pub struct Summary {
     pub ellipse: ConfidenceEllipse,
 }
 
-fn mean_std(x: &[f64]) -> (f64, f64) {
-    let n = x.len() as f64;
-    let m = x.iter().sum::<f64>() / n;
-    let v = x.iter().map(|y| (y - m).powi(2)).sum::<f64>() / (n - 1.0);
-    (m, v.sqrt())
-}
-
 pub fn summarise(p: &Params, trials: &[Trial]) -> Vec<Summary> {
     (1..=p.mc_n_max)
         .map(|n| {
@@ -76,8 +93,8 @@ pub fn summarise(p: &Params, trials: &[Trial]) -> Vec<Summary> {
                 .filter(|t| t.n == n)
                 .map(|t| (t.optimal, t.greedy))
                 .unzip();
-            let (mean_optimal, std_optimal) = mean_std(&xs);
-            let (mean_greedy, std_greedy) = mean_std(&ys);
+            let (mean_optimal, std_optimal) = stats::mean_std(&xs);
+            let (mean_greedy, std_greedy) = stats::mean_std(&ys);
             let worse = xs
                 .iter()
                 .zip(&ys)
@@ -232,73 +249,41 @@ pub fn spacing_runs(p: &Params, lp: &[LpRow]) -> Vec<SpacingRow> {
     rows
 }
 
-fn join(angles: &[f64]) -> String {
-    angles
-        .iter()
-        .map(|a| format!("{a:.12}"))
-        .collect::<Vec<_>>()
-        .join(" ")
+/// The spacings and turrets the recording animates.
+pub const RECORDED_SPACINGS: [&str; 3] = ["greedy-exploit", "doubling", "lp"];
+pub const RECORDED_TURRETS: [&str; 2] = ["greedy", "optimal"];
+
+/// One animated case: a placement and the path one turret takes through it.
+pub struct RecordedCase {
+    pub n: usize,
+    pub spacing: &'static str,
+    pub turret: &'static str,
+    pub angles: Vec<f64>,
+    pub path: TurretPath,
 }
 
-pub fn trials_table(t: &[Trial]) -> anyhow::Result<DataFrame> {
-    Ok(df!(
-        "n" => t.iter().map(|r| r.n as u32).collect::<Vec<_>>(),
-        "trial" => t.iter().map(|r| r.trial as u32).collect::<Vec<_>>(),
-        "optimal" => t.iter().map(|r| r.optimal).collect::<Vec<_>>(),
-        "greedy" => t.iter().map(|r| r.greedy).collect::<Vec<_>>(),
-    )?)
-}
-
-pub fn summary_table(s: &[Summary]) -> anyhow::Result<DataFrame> {
-    let col = |f: &dyn Fn(&Summary) -> f64| s.iter().map(f).collect::<Vec<f64>>();
-    Ok(df!(
-        "n" => s.iter().map(|r| r.n as u32).collect::<Vec<_>>(),
-        "trials" => s.iter().map(|r| r.trials as u32).collect::<Vec<_>>(),
-        "mean_optimal" => col(&|r| r.mean_optimal),
-        "std_optimal" => col(&|r| r.std_optimal),
-        "mean_greedy" => col(&|r| r.mean_greedy),
-        "std_greedy" => col(&|r| r.std_greedy),
-        "max_optimal" => col(&|r| r.max_optimal),
-        "max_greedy" => col(&|r| r.max_greedy),
-        "greedy_worse_fraction" => col(&|r| r.greedy_worse_fraction),
-        "ellipse_center_optimal" => col(&|r| r.ellipse.center[0]),
-        "ellipse_center_greedy" => col(&|r| r.ellipse.center[1]),
-        "ellipse_semi_major" => col(&|r| r.ellipse.semi_major),
-        "ellipse_semi_minor" => col(&|r| r.ellipse.semi_minor),
-        "ellipse_orientation" => col(&|r| r.ellipse.orientation),
-        "cov_optimal_optimal" => col(&|r| r.ellipse.covariance[0][0]),
-        "cov_optimal_greedy" => col(&|r| r.ellipse.covariance[0][1]),
-        "cov_greedy_greedy" => col(&|r| r.ellipse.covariance[1][1]),
-        "chi2_scale" => col(&|r| r.ellipse.scale),
-    )?)
-}
-
-pub fn spacings_table(rows: &[SpacingRow]) -> anyhow::Result<DataFrame> {
-    Ok(df!(
-        "n" => rows.iter().map(|r| r.n as u32).collect::<Vec<_>>(),
-        "spacing" => rows.iter().map(|r| r.spacing).collect::<Vec<_>>(),
-        "turret" => rows.iter().map(|r| r.turret).collect::<Vec<_>>(),
-        "formula" => rows.iter().map(|r| r.formula).collect::<Vec<_>>(),
-        "formula_length" => rows.iter().map(|r| r.formula_length).collect::<Vec<_>>(),
-        "derived_length" => rows.iter().map(|r| r.derived_length).collect::<Vec<_>>(),
-        "simulated_length" => rows.iter().map(|r| r.simulated_length).collect::<Vec<_>>(),
-        "abs_error" => rows.iter().map(|r| (r.formula_length - r.simulated_length).abs()).collect::<Vec<_>>(),
-    )?)
-}
-
-pub fn lp_table(rows: &[LpRow]) -> anyhow::Result<DataFrame> {
-    Ok(df!(
-        "n" => rows.iter().map(|r| r.n as u32).collect::<Vec<_>>(),
-        "lp_optimum" => rows.iter().map(|r| r.lp_optimum).collect::<Vec<_>>(),
-        "dual_bound" => rows.iter().map(|r| r.dual_bound).collect::<Vec<_>>(),
-        "exact_at_lp_angles" => rows.iter().map(|r| r.exact_at_lp_angles).collect::<Vec<_>>(),
-        "two_pi_minus_alpha_opt" => rows.iter().map(|r| r.doubling_length).collect::<Vec<_>>(),
-        "difference" => rows.iter().map(|r| r.lp_optimum - r.doubling_length).collect::<Vec<_>>(),
-        "alpha_opt" => rows.iter().map(|r| r.alpha_opt).collect::<Vec<_>>(),
-        "angles" => rows.iter().map(|r| join(&r.angles)).collect::<Vec<_>>(),
-        "doubling_angles" => rows.iter().map(|r| join(&r.doubling_angles)).collect::<Vec<_>>(),
-        "max_angle_deviation" => rows.iter().map(|r| r.max_angle_deviation).collect::<Vec<_>>(),
-        "face_width" => rows.iter().map(|r| r.face_width).collect::<Vec<_>>(),
-        "face_width_tenth_slack" => rows.iter().map(|r| r.face_width_tenth_slack).collect::<Vec<_>>(),
-    )?)
+fn recorded_cases(p: &Params, lp: &[LpRow]) -> Vec<RecordedCase> {
+    let rule = p.greedy_tie_rule.rule();
+    let mut out = vec![];
+    for &n in &p.record_n {
+        for spacing in RECORDED_SPACINGS {
+            let Some(angles) = spacing_angles(p, spacing, n, lp) else {
+                continue;
+            };
+            for turret in RECORDED_TURRETS {
+                let path = match turret {
+                    "greedy" => greedy_path(&angles, rule, p.tie_tolerance),
+                    _ => optimal_plan(&angles).path(&angles),
+                };
+                out.push(RecordedCase {
+                    n,
+                    spacing,
+                    turret,
+                    angles: angles.clone(),
+                    path,
+                });
+            }
+        }
+    }
+    out
 }

@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::SettingRun;
+use super::settings::SettingRun;
 use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
 
 pub struct RobustnessMap {

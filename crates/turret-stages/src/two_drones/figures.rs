@@ -6,9 +6,10 @@ use std::f64::consts::PI;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use turret_theory::two_drones::strategies::{Family, Optimum, Readings};
+use turret_theory::two_drones::strategies::{Family, Optimum};
 
-use super::{Engagement, Params, RMaxRow};
+use super::params::Params;
+use super::compute::{Engagement, RMaxRow};
 use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
 
 /// Colours per family (hybrid, transition and tangent as in the paper).
@@ -135,7 +136,7 @@ struct Panel {
 }
 
 impl PathsFigure {
-    pub(super) fn new(p: &Params, _rd: &Readings, es: &[Engagement]) -> Self {
+    pub(super) fn new(p: &Params, es: &[Engagement]) -> Self {
         let panels = es
             .iter()
             .map(|e| {

@@ -1,19 +1,15 @@
-//! [`StageContext`]: what a running stage writes to and reports into.
+//! [`Outputs`]: where a stage's `outputs` writes its tables, figures,
+//! recording and other artifacts.
 //!
 //! Everything lands in the stage's temporary directory; the runner renames it
 //! into `results/<stage>/` only after the stage succeeded and every declared
 //! claim was reported.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use polars::prelude::DataFrame;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
-use crate::claims::Reproduced;
 use crate::config::Profile;
 use crate::figure::{self, Figure};
 use crate::tables;
@@ -21,26 +17,23 @@ use crate::tables;
 /// The application id of every recording this project writes.
 pub const APPLICATION_ID: &str = "turret-repro";
 
-pub struct StageContext {
+pub struct Outputs {
     stage: &'static str,
     title: &'static str,
     profile: Profile,
     seed: u64,
     dir: PathBuf,
-    progress: MultiProgress,
     recording: Option<rerun::RecordingStream>,
-    reports: BTreeMap<String, Reproduced>,
     files: Vec<String>,
 }
 
-impl StageContext {
+impl Outputs {
     pub fn new(
         stage: &'static str,
         title: &'static str,
         profile: Profile,
         seed: u64,
         dir: PathBuf,
-        progress: MultiProgress,
     ) -> Self {
         Self {
             stage,
@@ -48,46 +41,14 @@ impl StageContext {
             profile,
             seed,
             dir,
-            progress,
             recording: None,
-            reports: BTreeMap::new(),
             files: Vec::new(),
         }
     }
 
-    pub fn stage(&self) -> &'static str {
-        self.stage
-    }
-    pub fn profile(&self) -> Profile {
-        self.profile
-    }
-    pub fn seed(&self) -> u64 {
-        self.seed
-    }
     /// The temporary output directory (becomes `results/<stage>/`).
-    pub fn out_dir(&self) -> &Path {
+    pub fn dir(&self) -> &Path {
         &self.dir
-    }
-
-    /// A deterministic generator for one named use (`stream`) of the stage seed,
-    /// so adding a new random use never shifts the numbers of an existing one.
-    pub fn rng(&self, stream: u64) -> ChaCha8Rng {
-        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
-        rng.set_stream(stream);
-        rng
-    }
-
-    /// A progress bar for a long inner loop, shown under the stage's bar.
-    pub fn progress(&self, len: u64, what: &str) -> ProgressBar {
-        let pb = self.progress.add(ProgressBar::new(len));
-        pb.set_style(
-            ProgressStyle::with_template("  {prefix:>16} {msg:<20} [{bar:30}] {pos}/{len} {eta}")
-                .expect("static template")
-                .progress_chars("=> "),
-        );
-        pb.set_prefix(self.stage);
-        pb.set_message(what.to_string());
-        pb
     }
 
     /// Writes `<name>.parquet` and `<name>.csv`.
@@ -158,13 +119,8 @@ impl StageContext {
         self.dir.join(file_name)
     }
 
-    /// Reports the reproduced value of claim `id` (the short id of the TOML).
-    pub fn report(&mut self, id: &str, value: Reproduced) {
-        self.reports.insert(id.to_string(), value);
-    }
-
-    /// Flushes the recording and hands back what the stage reported and wrote.
-    pub fn finish(mut self) -> anyhow::Result<(BTreeMap<String, Reproduced>, Vec<String>)> {
+    /// Flushes the recording and hands back the files written, sorted.
+    pub fn finish(mut self) -> anyhow::Result<Vec<String>> {
         if self.recording.is_none() {
             self.recording()?; // every stage leaves a recording, if only its description
         }
@@ -173,6 +129,6 @@ impl StageContext {
         }
         self.files.sort();
         self.files.dedup();
-        Ok((self.reports, self.files))
+        Ok(self.files)
     }
 }

@@ -1,18 +1,8 @@
-//! Stage `safety-regions-3d` (paper Sec. III, Fig. 6): the CIWS safety radius,
-//! the geodesic sphere, pan-tilt cylinder, tilt-limit cones and tilted mount,
-//! the spherical-robot Jacobian with its singular set, and the time-stepped
-//! evasion check. The math is `turret_theory::regions_3d`; this module turns
-//! params into it and its results into tables, a recording and the figure.
-
-mod analysis;
-mod figure;
-mod recording;
-#[cfg(test)]
-mod tests;
+//! Params of `pipelines/safety-regions-3d.toml` and the rules they must satisfy.
 
 use turret_pipeline::prelude::*;
-use turret_theory::regions_3d::{GeodesicSphere, PanTiltCylinder, TiltLimitCones, TiltedMount};
 
+/// Parameters of `pipelines/safety-regions-3d.toml` (see the comments there).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
@@ -83,55 +73,6 @@ impl Validate for Params {
         ensure_positive("sweep_horizon_s", self.sweep_horizon_s)?;
         ensure_positive("section_half_width_m", self.section_half_width_m)?;
         ensure_at_least("section_pixels", self.section_pixels, 8)?;
-        Ok(())
-    }
-}
-
-/// The four Fig. 6 regions built from the params.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Regions {
-    pub sphere: GeodesicSphere,
-    pub cylinder: PanTiltCylinder,
-    pub cones: TiltLimitCones,
-    pub mount: TiltedMount,
-}
-
-impl Regions {
-    fn from_params(p: &Params) -> Self {
-        let v = p.drone_speed_m_s;
-        Self {
-            sphere: GeodesicSphere::from_rates(v, p.traverse_rate_deg_s.to_radians()),
-            cylinder: PanTiltCylinder::from_rates(
-                v,
-                p.pan_rate_deg_s.to_radians(),
-                p.tilt_rate_deg_s.to_radians(),
-            ),
-            cones: TiltLimitCones::from_degrees(p.tilt_min_deg, p.tilt_max_deg),
-            mount: TiltedMount::tilted(&nalgebra::Vector3::y_axis(), p.mount_tilt_deg.to_radians()),
-        }
-    }
-}
-
-#[derive(Default)]
-pub struct SafetyRegions3d;
-
-impl Stage for SafetyRegions3d {
-    type Params = Params;
-    const NAME: &'static str = "safety-regions-3d";
-    const TITLE: &'static str = "3D safety regions (sphere, pan-tilt cylinder, tilt cones, tilted mount), Jacobian singularities, evasion";
-
-    fn run(&self, p: &Params, ctx: &mut StageContext) -> anyhow::Result<()> {
-        let regions = Regions::from_params(p);
-        analysis::regions_table(p, &regions, ctx)?;
-        analysis::jacobian_checks(p, ctx)?;
-        analysis::tilted_mount_check(p, &regions, ctx)?;
-        let runs = analysis::evasion(p, &regions, ctx)?;
-        recording::log_all(p, &regions, &runs, ctx)?;
-        ctx.figure(
-            "fig-safety-regions-3d",
-            (1200, 1000),
-            &figure::CrossSections::new(p, &regions, &runs),
-        )?;
         Ok(())
     }
 }

@@ -2,8 +2,9 @@
 //! through the pan axis) of the four Fig. 6 regions, coloured pixel by pixel
 //! from the membership tests themselves.
 
-use super::analysis::NamedRun;
-use super::{Params, Regions};
+use super::compute::Regions;
+use super::compute::Results;
+use super::params::Params;
 use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
 use nalgebra::Vector3;
 use plotters::coord::Shift;
@@ -38,7 +39,8 @@ pub(super) struct CrossSections {
 }
 
 impl CrossSections {
-    pub(super) fn new(p: &Params, r: &Regions, runs: &[NamedRun]) -> Self {
+    pub(super) fn new(p: &Params, res: &Results) -> Self {
+        let (r, runs) = (&res.regions, &res.runs);
         let axis = r.mount.pan_axis();
         let panels = vec![
             Panel {

@@ -1,0 +1,54 @@
+//! Stage `attack-sim-sensitivity` (issue 8): how the `attack-sim` findings
+//! depend on the modelling choices the paper leaves unstated. Each choice
+//! (any attack-sim param listed in `[params.choices]`: drone top speed,
+//! thrust-to-weight, tilt, kill tolerance, target rule, formation height,
+//! indirect end phase, repulsion cone) is varied one at a time around the
+//! `attack-sim` defaults; the whole max-start-distance sweep is rerun per
+//! setting and every `attack-sim` claim is judged again with the same code and
+//! thresholds (`attack_sim::claims::evaluate`). A grid of start distances
+//! checks whether success is monotone in d. See
+//! `paper/attack-sim-sensitivity.md`.
+
+mod claims;
+mod compute;
+mod figures;
+mod monotonicity;
+mod params;
+mod recording;
+mod settings;
+mod tables;
+#[cfg(test)]
+mod tests;
+
+use turret_pipeline::prelude::*;
+
+pub use compute::Results;
+pub use params::Params;
+
+#[derive(Default)]
+pub struct AttackSimSensitivity;
+
+impl Stage for AttackSimSensitivity {
+    type Params = Params;
+    type Results = Results;
+    const NAME: &'static str = "attack-sim-sensitivity";
+    const TITLE: &'static str = "Attack-sim robustness: one-at-a-time sweep of the unstated modelling choices, monotonicity in d";
+
+    fn compute(&self, p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
+        compute::compute(p, ctx)
+    }
+
+    fn claims(_p: &Params, r: &Results) -> Claims {
+        claims::claims(r)
+    }
+
+    fn outputs(&self, _p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+        tables::write(r, out)?;
+        out.figure(
+            "fig-claim-robustness",
+            (1400, 520),
+            &figures::RobustnessMap::new(&r.runs),
+        )?;
+        recording::record(r, out)
+    }
+}

@@ -1,0 +1,48 @@
+//! Stage `sphere-shp` (paper Sec. III-A, Figs. 7-8): drones flying radially
+//! at the turret are fixed points on its sphere of directions, so the time to
+//! defeat them is a shortest Hamiltonian path (SHP) with a fixed start (point
+//! 0, the first target) and a free end. Sweeps n on Fibonacci and Lloyd point
+//! sets, compares the nearest-neighbour (NN) path with the SHP (exact DP for
+//! small n, iterated local search with a certified Held-Karp gap above),
+//! fits L = a sqrt(n) + b and the log-log slope, and checks the paper's
+//! sqrt(n) law and its "NN is 7-10 % longer" finding. The math lives in
+//! `turret-shp`.
+
+mod claims;
+mod compute;
+mod figures;
+mod params;
+mod recording;
+mod tables;
+#[cfg(test)]
+mod tests;
+
+use turret_pipeline::prelude::*;
+
+pub use compute::Results;
+pub use params::{MetricName, Params, PointSet};
+
+#[derive(Default)]
+pub struct SphereShp;
+
+impl Stage for SphereShp {
+    type Params = Params;
+    type Results = Results;
+    const NAME: &'static str = "sphere-shp";
+    const TITLE: &'static str =
+        "Drones on the sphere: nearest neighbour vs shortest Hamiltonian path, the sqrt(n) law";
+
+    fn compute(&self, p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
+        compute::compute(p, ctx)
+    }
+
+    fn claims(p: &Params, r: &Results) -> Claims {
+        claims::claims(p, r)
+    }
+
+    fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+        tables::write(r, out)?;
+        figures::draw(p, r, out)?;
+        recording::record(p, r, out)
+    }
+}

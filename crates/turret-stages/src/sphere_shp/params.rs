@@ -1,0 +1,150 @@
+//! Params of `pipelines/sphere-shp.toml` and the rules they must satisfy.
+
+use turret_pipeline::prelude::*;
+
+/// Which point construction (paper Fig. 7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PointSet {
+    /// Golden-angle spiral.
+    Fibonacci,
+    /// Uniform random, relaxed by Lloyd's algorithm with exact spherical Voronoi cells.
+    Lloyd,
+}
+
+impl PointSet {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PointSet::Fibonacci => "fibonacci",
+            PointSet::Lloyd => "lloyd",
+        }
+    }
+}
+
+/// Turret metric (the paper's is geodesic).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MetricName {
+    Geodesic,
+    PanTilt,
+}
+
+impl MetricName {
+    pub fn metric(self) -> turret_shp::Metric {
+        match self {
+            MetricName::Geodesic => turret_shp::Metric::Geodesic,
+            MetricName::PanTilt => turret_shp::Metric::PanTilt,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    pub point_sets: Vec<PointSet>,
+    pub metric: MetricName,
+    pub n_min: usize,
+    pub n_dense_max: usize,
+    pub n_max: usize,
+    pub n_log_count: usize,
+    pub lloyd_tolerance: f64,
+    pub lloyd_max_iterations: usize,
+    pub exact_max_n: usize,
+    pub heuristic_neighbours: usize,
+    pub heuristic_kicks_per_point: usize,
+    pub heuristic_min_kicks: usize,
+    pub kick_window: usize,
+    pub bound_neighbours: usize,
+    pub bound_max_iterations: usize,
+    pub bound_patience: usize,
+    pub fit_min_n: usize,
+    pub nn_excess_min_n: usize,
+    pub nn_excess_band: [f64; 2],
+    pub figure_n: usize,
+    pub record_max_n: usize,
+    /// Fibonacci sizes at which NN excess is re-measured from several starts.
+    pub start_sensitivity_n: Vec<usize>,
+    /// Number of evenly spread start points per size.
+    pub start_sensitivity_count: usize,
+}
+
+impl Validate for Params {
+    fn validate(&self) -> Result<(), Invalid> {
+        ensure_nonempty("point_sets", &self.point_sets)?;
+        if !self.point_sets.contains(&PointSet::Fibonacci) {
+            return Err(Invalid::new(
+                "point_sets",
+                "must include \"fibonacci\" (the claims are about Fig. 8's Fibonacci sets)",
+            ));
+        }
+        ensure_at_least("n_min", self.n_min, 2)?;
+        ensure_at_least("n_dense_max", self.n_dense_max, self.n_min)?;
+        ensure_at_least("n_max", self.n_max, self.n_dense_max)?;
+        ensure_positive("lloyd_tolerance", self.lloyd_tolerance)?;
+        ensure_at_least("lloyd_max_iterations", self.lloyd_max_iterations, 1)?;
+        if self.exact_max_n > turret_shp::exact::MAX_EXACT {
+            return Err(Invalid::new(
+                "exact_max_n",
+                format!("must be at most {}", turret_shp::exact::MAX_EXACT),
+            ));
+        }
+        ensure_at_least("heuristic_neighbours", self.heuristic_neighbours, 3)?;
+        ensure_at_least("kick_window", self.kick_window, 3)?;
+        ensure_at_least("bound_neighbours", self.bound_neighbours, 3)?;
+        ensure_at_least("bound_max_iterations", self.bound_max_iterations, 1)?;
+        ensure_at_least("bound_patience", self.bound_patience, 1)?;
+        ensure_at_least("fit_min_n", self.fit_min_n, self.n_min.max(3))?;
+        let fit_points = self.n_grid()
+            .iter()
+            .filter(|&&n| n >= self.fit_min_n)
+            .count();
+        if fit_points < 3 {
+            return Err(Invalid::new(
+                "fit_min_n",
+                format!("leaves {fit_points} n values to fit; need at least 3"),
+            ));
+        }
+        let excess_points = self.n_grid()
+            .iter()
+            .filter(|&&n| n >= self.nn_excess_min_n)
+            .count();
+        if excess_points < 4 {
+            return Err(Invalid::new(
+                "nn_excess_min_n",
+                format!("leaves {excess_points} n values; need at least 4"),
+            ));
+        }
+        let [lo, hi] = self.nn_excess_band;
+        ensure_finite("nn_excess_band", lo)?;
+        ensure_finite("nn_excess_band", hi)?;
+        if lo >= hi {
+            return Err(Invalid::new(
+                "nn_excess_band",
+                format!("must be [low, high] with low < high, got [{lo}, {hi}]"),
+            ));
+        }
+        ensure_at_least("figure_n", self.figure_n, 4)?;
+        for &n in &self.start_sensitivity_n {
+            ensure_at_least("start_sensitivity_n", n, 2)?;
+        }
+        if !self.start_sensitivity_n.is_empty() {
+            ensure_at_least("start_sensitivity_count", self.start_sensitivity_count, 1)?;
+        }
+        Ok(())
+    }
+}
+
+impl Params {
+    /// The n values: every n up to `n_dense_max`, then log-spaced to `n_max`.
+    pub fn n_grid(&self) -> Vec<usize> {
+        let mut ns: Vec<usize> = (self.n_min..=self.n_dense_max).collect();
+        let (lo, hi) = (self.n_dense_max as f64, self.n_max as f64);
+        for k in 1..=self.n_log_count {
+            let n = (lo * (hi / lo).powf(k as f64 / self.n_log_count as f64)).round() as usize;
+            ns.push(n.min(self.n_max));
+        }
+        ns.sort_unstable();
+        ns.dedup();
+        ns
+    }
+}

@@ -1,0 +1,201 @@
+//! Everything `two-drones` computes: r_max(alpha1) for every strategy family
+//! and the general optimiser, the published constants (radial and tangent
+//! r_max at pi/2, the hybrid limit, the transition maximum), the stay-alive
+//! switch points, and the optimal engagements of Fig. 5 (bottom) replayed on
+//! both sides of r_max.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use turret_pipeline::prelude::*;
+use turret_theory::two_drones::{
+    engagement::Leg,
+    escape::SurvivorTest,
+    optimiser::general_optimum,
+    replay::{Replay, replay},
+    strategies::{Family, Optimum, Readings, behind_radius, hybrid_limit, transition_peak},
+};
+
+use super::params::Params;
+
+pub struct Results {
+    pub rows: Vec<RMaxRow>,
+    pub stay_alive: Vec<StayAliveRow>,
+    /// r_max / v of the radial strategy at alpha1 = pi/2.
+    pub radial_r_max: f64,
+    /// r_max / v of the tangent strategy (free leg) at alpha1 = pi/2.
+    pub r_perp: f64,
+    pub hybrid_limit: f64,
+    pub transition_peak: Optimum,
+    /// r_max / v at the transition maximum.
+    pub transition_r_max: f64,
+    pub engagements: Vec<Engagement>,
+}
+
+pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
+    let rd = p.readings();
+    let rows = r_max_rows(p, &rd, ctx);
+    let limit = hybrid_limit(p.v, behind_radius(p.v, rd.survivor));
+    let peak = transition_peak(&rd, limit - 0.05, FRAC_PI_2);
+    let engagements = optimal_engagements(p, &rd, ctx);
+    if let Some(bad) = engagements.iter().find(|e| !e.flips()) {
+        anyhow::bail!(
+            "replay of the {} engagement at alpha1 = {} does not flip at r_max = {}",
+            bad.family.name(),
+            bad.alpha1,
+            bad.r_max
+        );
+    }
+    Ok(Results {
+        rows,
+        stay_alive: stay_alive_rows(p, &rd),
+        radial_r_max: Family::Radial.optimum(&rd, FRAC_PI_2).r_max / p.v,
+        r_perp: Family::TangentFreeLeg.optimum(&rd, FRAC_PI_2).r_max / p.v,
+        hybrid_limit: limit,
+        transition_r_max: peak.r_max / p.v,
+        transition_peak: peak,
+        engagements,
+    })
+}
+
+/// One alpha1 sample of the `r_max` table.
+pub struct RMaxRow {
+    pub alpha1: f64,
+    /// r_max / v per family, in `Family::ALL` order.
+    pub family: Vec<f64>,
+    pub transition_heading: f64,
+    pub general: Option<(f64, Vec<f64>)>,
+}
+
+pub(super) fn alpha_samples(p: &Params) -> Vec<(f64, bool)> {
+    let n = (PI / p.alpha_step).floor() as usize;
+    let mut out: Vec<(f64, bool)> = (0..=n)
+        .map(|i| (i as f64 * p.alpha_step, i % p.general_every == 0))
+        .collect();
+    if (out[n].0 - PI).abs() > 1e-12 {
+        out.push((PI, false));
+    }
+    for w in &p.refine {
+        let m = ((w[1] - w[0]) / w[2]).floor() as usize;
+        out.extend((0..=m).map(|i| (w[0] + i as f64 * w[2], false)));
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-12);
+    out
+}
+
+fn r_max_rows(p: &Params, rd: &Readings, ctx: &ComputeContext) -> Vec<RMaxRow> {
+    let samples = alpha_samples(p);
+    ctx.par_map(&samples, "alpha1 samples", |&(a, with_general)| {
+            let opts: Vec<_> = Family::ALL.iter().map(|f| f.optimum(rd, a)).collect();
+            let tr = &opts[Family::ALL
+                .iter()
+                .position(|f| *f == Family::Transition)
+                .unwrap()];
+            let general = with_general.then(|| {
+                let (r, x) = general_optimum(rd, a, p.reaction());
+                (r / p.v, x)
+            });
+            RMaxRow {
+                alpha1: a,
+                family: opts.iter().map(|o| o.r_max / p.v).collect(),
+                transition_heading: tr.drone1_heading,
+                general,
+            }
+    })
+}
+
+/// A candidate radius in the stay-alive equation and its switch point.
+pub struct StayAliveRow {
+    pub candidate: &'static str,
+    /// In units of v.
+    pub radius: f64,
+    pub hybrid_limit: f64,
+}
+
+/// The switch point for each candidate radius in the stay-alive equation.
+fn stay_alive_rows(p: &Params, rd: &Readings) -> Vec<StayAliveRow> {
+    let v = p.v;
+    let r_perp = Family::TangentFreeLeg.optimum(rd, FRAC_PI_2).r_max;
+    let cands = [
+        (
+            "R_behind = sqrt(1 + gamma_max^2) v",
+            behind_radius(v, SurvivorTest::Involute),
+        ),
+        (
+            "radial behind (1 + pi) v",
+            behind_radius(v, SurvivorTest::Radial),
+        ),
+        ("r_perp (tangent r_max(pi/2))", r_perp),
+    ];
+    cands
+        .iter()
+        .map(|&(candidate, r)| StayAliveRow {
+            candidate,
+            radius: r / v,
+            hybrid_limit: hybrid_limit(v, r),
+        })
+        .collect()
+}
+
+/// An optimal engagement of Fig. 5 (bottom), replayed on both sides of r_max.
+pub struct Engagement {
+    pub alpha1: f64,
+    pub family: Family,
+    pub r_max: f64,
+    pub legs: [Leg; 2],
+    pub at: Replay,
+    pub below: bool,
+    pub above: bool,
+}
+
+impl Engagement {
+    pub fn flips(&self) -> bool {
+        self.below && !self.above
+    }
+}
+
+fn optimal_engagements(p: &Params, rd: &Readings, ctx: &ComputeContext) -> Vec<Engagement> {
+    ctx.par_map(&p.path_alphas, "replayed engagements", |&a| {
+            // The family the paper draws: the best one at this alpha1 (ties to
+            // the earlier in this preference list).
+            let prefs = [
+                Family::Hybrid,
+                Family::TangentFreeLeg,
+                Family::Transition,
+                Family::Tangent,
+                Family::Radial,
+            ];
+            let (family, o) = prefs
+                .iter()
+                .map(|f| (*f, f.optimum(rd, a)))
+                .reduce(|b, c| if c.1.r_max > b.1.r_max + 1e-9 { c } else { b })
+                .unwrap();
+            let test = if family == Family::Radial {
+                SurvivorTest::Radial
+            } else {
+                rd.survivor
+            };
+            let play = |r: f64, every: usize| {
+                replay(
+                    &family.legs(rd, a, r, &o.x),
+                    rd.v,
+                    rd.first_target,
+                    test,
+                    p.replay_dt,
+                    every,
+                )
+            };
+            let at = play(o.r_max * (1.0 - p.replay_rel), p.record_every);
+            let above = play(o.r_max * (1.0 + p.replay_rel), usize::MAX).drones_win;
+            Engagement {
+                alpha1: a,
+                family,
+                r_max: o.r_max,
+                legs: family.legs(rd, a, o.r_max, &o.x),
+                below: at.drones_win,
+                at,
+                above,
+            }
+    })
+}
+

@@ -1,0 +1,58 @@
+//! Stage `two-drones`: two mobile drones against the turret (paper Sec. II-C,
+//! Fig. 5).
+//!
+//! Glue only: the math is `turret_theory::two_drones`. The stage tabulates
+//! r_max(alpha1) for every strategy family and the general optimiser, solves
+//! the hybrid's switch point and the transition maximum, replays the optimal
+//! engagements of Fig. 5 (bottom) in the time-stepped simulation and checks
+//! that their outcome flips at r_max. Outputs: tables `r_max`, `paths`,
+//! `replays`, `stay_alive`; figures `fig-r-max`, `fig-optimal-paths`; the
+//! recording under `fig5_r_max/` and `fig5_paths/`.
+
+mod claims;
+mod compute;
+mod figures;
+mod params;
+mod recording;
+mod tables;
+#[cfg(test)]
+mod tests;
+
+use turret_pipeline::prelude::*;
+
+pub use compute::Results;
+pub use params::Params;
+
+#[derive(Default)]
+pub struct TwoDrones;
+
+impl Stage for TwoDrones {
+    type Params = Params;
+    type Results = Results;
+    const NAME: &'static str = "two-drones";
+    const TITLE: &'static str =
+        "Two drones: radial, tangent, hybrid and transition strategies, r_max(alpha1)";
+
+    fn compute(&self, p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
+        compute::compute(p, ctx)
+    }
+
+    fn claims(_p: &Params, r: &Results) -> Claims {
+        claims::claims(r)
+    }
+
+    fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+        tables::write(r, out)?;
+        out.figure(
+            "fig-r-max",
+            (1000, 650),
+            &figures::RMaxFigure::new(p, &r.rows, r.hybrid_limit, &r.transition_peak),
+        )?;
+        out.figure(
+            "fig-optimal-paths",
+            (1000, 1000),
+            &figures::PathsFigure::new(p, &r.engagements),
+        )?;
+        recording::record(p, &r.rows, &r.engagements, out)
+    }
+}

@@ -1,0 +1,109 @@
+//! Params of `pipelines/two-drones.toml`, the rules they must satisfy, and
+//! their mapping onto the strategy readings of `turret_theory::two_drones`.
+
+use std::f64::consts::PI;
+
+use turret_pipeline::prelude::*;
+use turret_theory::two_drones::{
+    engagement::FirstTarget, escape::SurvivorTest, optimiser::Reaction, strategies::Readings,
+};
+
+/// The turret's rule for its first turn (see paper/two-drones.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FirstTargetParam {
+    Nearest,
+    Drone1,
+    BestResponse,
+}
+
+/// The test for the survivor of the first kill.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SurvivorParam {
+    Involute,
+    InvoluteOneWay,
+}
+
+/// Whether the general optimiser's drones pick their legs after the first turn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReactionParam {
+    Fixed,
+    SeeTurn,
+}
+
+/// Parameters of `pipelines/two-drones.toml` (see the comments there).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    pub v: f64,
+    pub first_target: FirstTargetParam,
+    pub survivor: SurvivorParam,
+    pub general_reaction: ReactionParam,
+    /// Upper end of the bracket for r, in units of v.
+    pub r_hi: f64,
+    /// alpha1 grid step on [0, pi].
+    pub alpha_step: f64,
+    /// Extra `[from, to, step]` alpha1 samples.
+    pub refine: Vec<[f64; 3]>,
+    /// General optimiser on every k-th grid point.
+    pub general_every: usize,
+    /// alpha1 of the replayed engagements (Fig. 5 bottom).
+    pub path_alphas: Vec<f64>,
+    pub replay_dt: f64,
+    pub replay_rel: f64,
+    pub record_every: usize,
+}
+
+impl Validate for Params {
+    fn validate(&self) -> Result<(), Invalid> {
+        ensure_positive("v", self.v)?;
+        ensure_positive("r_hi", self.r_hi)?;
+        if self.r_hi <= 2.0 {
+            return Err(Invalid::new(
+                "r_hi",
+                format!("must exceed 2 (in units of v), got {}", self.r_hi),
+            ));
+        }
+        ensure_range("alpha_step", self.alpha_step, 1e-6, PI)?;
+        for (i, w) in self.refine.iter().enumerate() {
+            ensure_range(&format!("refine[{i}][0]"), w[0], 0.0, PI)?;
+            ensure_range(&format!("refine[{i}][1]"), w[1], w[0], PI)?;
+            ensure_range(&format!("refine[{i}][2]"), w[2], 1e-6, PI)?;
+        }
+        ensure_at_least("general_every", self.general_every, 1)?;
+        ensure_nonempty("path_alphas", &self.path_alphas)?;
+        for (i, a) in self.path_alphas.iter().enumerate() {
+            ensure_range(&format!("path_alphas[{i}]"), *a, -PI, PI)?;
+        }
+        ensure_range("replay_dt", self.replay_dt, 1e-6, 0.01)?;
+        ensure_range("replay_rel", self.replay_rel, 1e-5, 0.1)?;
+        ensure_at_least("record_every", self.record_every, 1)?;
+        Ok(())
+    }
+}
+
+impl Params {
+    pub fn readings(&self) -> Readings {
+        Readings {
+            v: self.v,
+            first_target: match self.first_target {
+                FirstTargetParam::Nearest => FirstTarget::Nearest,
+                FirstTargetParam::Drone1 => FirstTarget::Drone1,
+                FirstTargetParam::BestResponse => FirstTarget::BestResponse,
+            },
+            survivor: match self.survivor {
+                SurvivorParam::Involute => SurvivorTest::Involute,
+                SurvivorParam::InvoluteOneWay => SurvivorTest::InvoluteOneWay,
+            },
+            r_hi: self.r_hi * self.v,
+        }
+    }
+    pub fn reaction(&self) -> Reaction {
+        match self.general_reaction {
+            ReactionParam::Fixed => Reaction::Fixed,
+            ReactionParam::SeeTurn => Reaction::SeeTurn,
+        }
+    }
+}

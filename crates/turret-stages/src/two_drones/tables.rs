@@ -1,0 +1,100 @@
+//! Tables `r_max`, `stay_alive`, `paths` and `replays`.
+
+use turret_numeric::angle::wrap_angle_atan2 as wrap;
+use turret_pipeline::prelude::*;
+use turret_theory::two_drones::strategies::Family;
+
+use super::compute::Results;
+use super::compute::{Engagement, RMaxRow, StayAliveRow};
+
+pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    out.write_table("r_max", &mut r_max_table(&r.rows)?)?;
+    out.write_table("stay_alive", &mut stay_alive_table(&r.stay_alive)?)?;
+    out.write_table("paths", &mut paths_table(&r.engagements)?)?;
+    out.write_table("replays", &mut replays_table(&r.engagements)?)
+}
+
+fn r_max_table(rows: &[RMaxRow]) -> anyhow::Result<DataFrame> {
+    let mut cols = vec![Column::new(
+        "alpha1".into(),
+        rows.iter().map(|r| r.alpha1).collect::<Vec<_>>(),
+    )];
+    for (k, f) in Family::ALL.iter().enumerate() {
+        cols.push(Column::new(
+            f.name().into(),
+            rows.iter().map(|r| r.family[k]).collect::<Vec<_>>(),
+        ));
+    }
+    let best: Vec<f64> = rows
+        .iter()
+        .map(|r| r.family.iter().copied().fold(f64::MIN, f64::max))
+        .collect();
+    cols.push(Column::new("best_family".into(), best));
+    cols.push(Column::new(
+        "transition_drone1_heading".into(),
+        rows.iter()
+            .map(|r| r.transition_heading)
+            .collect::<Vec<_>>(),
+    ));
+    let g = |k: Option<usize>| -> Vec<Option<f64>> {
+        rows.iter()
+            .map(|r| r.general.as_ref().map(|(v, x)| k.map_or(*v, |i| x[i])))
+            .collect()
+    };
+    cols.push(Column::new("general".into(), g(None)));
+    cols.push(Column::new(
+        "general_drone1_heading_offset".into(),
+        g(Some(0)),
+    ));
+    cols.push(Column::new("general_drone2_start".into(), g(Some(1))));
+    cols.push(Column::new(
+        "general_drone2_heading_offset".into(),
+        g(Some(2)),
+    ));
+    Ok(DataFrame::new_infer_height(cols)?)
+}
+
+fn stay_alive_table(rows: &[StayAliveRow]) -> anyhow::Result<DataFrame> {
+    Ok(df!(
+        "radius_candidate" => rows.iter().map(|r| r.candidate).collect::<Vec<_>>(),
+        "radius" => rows.iter().map(|r| r.radius).collect::<Vec<_>>(),
+        "hybrid_limit" => rows.iter().map(|r| r.hybrid_limit).collect::<Vec<_>>(),
+    )?)
+}
+
+fn paths_table(es: &[Engagement]) -> anyhow::Result<DataFrame> {
+    let (mut a, mut fam, mut t, mut aim, mut drone, mut x, mut y) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    for e in es {
+        for f in &e.at.frames {
+            for (i, d) in f.drones.iter().enumerate() {
+                if let Some(q) = d {
+                    a.push(e.alpha1);
+                    fam.push(e.family.name());
+                    t.push(f.t);
+                    aim.push(f.aim);
+                    drone.push(i as u32 + 1);
+                    x.push(q.x);
+                    y.push(q.y);
+                }
+            }
+        }
+    }
+    Ok(
+        df!("alpha1" => a, "strategy" => fam, "t" => t, "aim" => aim, "drone" => drone, "x" => x, "y" => y)?,
+    )
+}
+
+fn replays_table(es: &[Engagement]) -> anyhow::Result<DataFrame> {
+    Ok(df!(
+        "alpha1" => es.iter().map(|e| e.alpha1).collect::<Vec<_>>(),
+        "strategy" => es.iter().map(|e| e.family.name()).collect::<Vec<_>>(),
+        "r_max" => es.iter().map(|e| e.r_max).collect::<Vec<_>>(),
+        "drone1_heading" => es.iter().map(|e| wrap(e.legs[0].heading)).collect::<Vec<_>>(),
+        "drone2_start" => es.iter().map(|e| e.legs[1].start.y.atan2(e.legs[1].start.x)).collect::<Vec<_>>(),
+        "drone2_heading" => es.iter().map(|e| wrap(e.legs[1].heading)).collect::<Vec<_>>(),
+        "win_below" => es.iter().map(|e| e.below).collect::<Vec<_>>(),
+        "win_above" => es.iter().map(|e| e.above).collect::<Vec<_>>(),
+        "flips" => es.iter().map(|e| e.flips()).collect::<Vec<_>>()
+    )?)
+}
