@@ -21,8 +21,8 @@ fn ledger_of(stage: &str) -> String {
         only: vec![stage.to_string()],
         force: true,
     };
-    let outcomes =
-        runner::reproduce(&paths, &turret_stages::registry(), &opts).unwrap_or_else(|e| panic!("stage {stage}: {e}"));
+    let outcomes = runner::reproduce(&paths, &turret_stages::registry(), &opts)
+        .unwrap_or_else(|e| panic!("stage {stage}: {e}"));
     let [(_, Outcome::Ran { claims, .. })] = outcomes.as_slice() else {
         panic!("{stage} did not run")
     };

@@ -14,8 +14,8 @@
 
 pub mod check;
 pub mod claims;
-pub mod config;
 pub mod compute;
+pub mod config;
 pub mod error;
 pub mod figure;
 pub mod manifest;

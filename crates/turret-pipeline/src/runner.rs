@@ -9,14 +9,14 @@ use anyhow::{Context, anyhow};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
 use crate::claims::{ClaimResult, judge};
-use crate::config::{Profile, StageConfig};
 use crate::compute::ComputeContext;
-use crate::outputs::Outputs;
+use crate::config::{Profile, StageConfig};
 use crate::error::{InputError, PipelineError};
 use crate::manifest::{self, Manifest};
-use crate::stage::{DynStage, PreparedStage};
+use crate::outputs::Outputs;
 use crate::paths::Paths;
 use crate::report;
+use crate::stage::{DynStage, PreparedStage};
 
 #[derive(Debug, Clone)]
 pub struct Options {

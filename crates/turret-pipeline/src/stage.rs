@@ -113,7 +113,7 @@ impl<S: Stage> DynStage for S {
 }
 
 /// Deserialises the merged params into the stage's type and validates them.
-pub fn typed_params<P: DeserializeOwned + Validate>(
+fn typed_params<P: DeserializeOwned + Validate>(
     config: &StageConfig,
     profile: Profile,
 ) -> Result<P, InputError> {

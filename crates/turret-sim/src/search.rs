@@ -166,8 +166,17 @@ mod tests {
         let kept = sweep(&jobs, true, &tick);
         let dropped = sweep(&jobs, false, &tick);
         assert_eq!(ticks.into_inner(), 2 * jobs.len());
-        assert!(kept.iter().flat_map(|r| &r.trials).any(|t| !t.events.is_empty()));
-        assert!(dropped.iter().flat_map(|r| &r.trials).all(|t| t.events.is_empty()));
+        assert!(
+            kept.iter()
+                .flat_map(|r| &r.trials)
+                .any(|t| !t.events.is_empty())
+        );
+        assert!(
+            dropped
+                .iter()
+                .flat_map(|r| &r.trials)
+                .all(|t| t.events.is_empty())
+        );
         for (k, d) in kept.iter().zip(&dropped) {
             assert_eq!(k.max_distance, d.max_distance);
         }

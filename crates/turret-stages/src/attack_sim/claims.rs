@@ -137,4 +137,3 @@ pub fn evaluate(p: &Params, results: &[SearchResult]) -> Vec<(&'static str, Repr
         ("indirect-cylinder-gains", gains(p, results)),
     ]
 }
-

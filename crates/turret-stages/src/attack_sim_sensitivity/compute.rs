@@ -6,8 +6,8 @@ use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
 use turret_sim::search::Job;
 
-use super::params::Params;
 use super::monotonicity::{self, DefinitionVerdict, GridCell};
+use super::params::Params;
 use super::settings::{Setting, SettingRun};
 use crate::attack_sim::{cases, claims::evaluate};
 
@@ -21,7 +21,9 @@ pub struct Results {
 }
 
 pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
-    let all = p.settings().map_err(|e| anyhow::anyhow!("{}: {}", e.field, e.rule))?;
+    let all = p
+        .settings()
+        .map_err(|e| anyhow::anyhow!("{}: {}", e.field, e.rule))?;
     let searches: usize = all.iter().map(|s| cases(&s.params).len()).sum();
     let runs = ctx.with_progress(searches, "settings x cells", |tick| {
         sweep_settings(all, ctx.seed(), tick)

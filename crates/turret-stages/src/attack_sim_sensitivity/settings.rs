@@ -69,7 +69,9 @@ fn with(
 ) -> Result<(BaseParams, toml::Value), String> {
     let mut t = base.clone();
     t.insert(param.to_string(), value.clone());
-    let params: BaseParams = toml::Value::Table(t).try_into().map_err(|e| e.to_string())?;
+    let params: BaseParams = toml::Value::Table(t)
+        .try_into()
+        .map_err(|e| e.to_string())?;
     let typed = base_table(&params)
         .map_err(|e| e.rule)?
         .remove(param)

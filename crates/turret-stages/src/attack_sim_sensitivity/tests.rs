@@ -68,13 +68,20 @@ fn every_setting_changes_exactly_one_choice() {
     let all = p.settings().unwrap();
     assert_one_change_each(&p, &all);
     // Each choice contributes (its values - 1) settings, in the TOML's order.
-    let n = 1 + p.choices.keys().map(|k| values_of(&p, k) - 1).sum::<usize>();
+    let n = 1 + p
+        .choices
+        .keys()
+        .map(|k| values_of(&p, k) - 1)
+        .sum::<usize>();
     assert_eq!(all.len(), n);
     assert_eq!(p.choices.len(), 8);
     let order: Vec<&str> = all[1..].iter().map(Setting::choice_name).collect();
     let mut firsts: Vec<&str> = order.clone();
     firsts.dedup();
-    assert_eq!(firsts, p.choices.keys().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(
+        firsts,
+        p.choices.keys().map(String::as_str).collect::<Vec<_>>()
+    );
     assert_eq!(all[1].label(), "top_speed_m_s=9");
     assert!(all.iter().any(|s| s.label() == "target_rule=range"));
 }
@@ -112,7 +119,11 @@ fn bad_choices_are_rejected_by_name() {
     let err = with("height_ratio", "[0.5, 1.5, 2.0]");
     assert_eq!(err.field, "choices.height_ratio");
     assert!(err.rule.contains("base value"), "{}", err.rule);
-    assert!(with("height_ratio", "[0.5, 1.0, 1.0]").rule.contains("duplicate"));
+    assert!(
+        with("height_ratio", "[0.5, 1.0, 1.0]")
+            .rule
+            .contains("duplicate")
+    );
     // TWR 2 cannot hold the drone's height at 65 deg of tilt.
     assert_eq!(
         with("thrust_to_weight", "[2.0, 3.0, 4.0]").field,

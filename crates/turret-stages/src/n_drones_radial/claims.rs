@@ -5,8 +5,8 @@ use std::f64::consts::TAU;
 
 use turret_pipeline::prelude::*;
 
-use super::compute::{LpRow, SpacingRow};
 use super::compute::Results;
+use super::compute::{LpRow, SpacingRow};
 use super::params::Params;
 
 /// The smallest power of ten at or above `x` (for x > 0).

@@ -7,9 +7,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use turret_theory::one_drone as od;
 
-use super::recording::{BROWN, PURPLE};
 use super::compute::Results;
 use super::params::Params;
+use super::recording::{BROWN, PURPLE};
 use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
 
 pub(super) struct SafetyRegions {

@@ -55,9 +55,11 @@ fn one_drone_rejects_bad_params_naming_the_field() {
 
 #[test]
 fn one_drone_rejects_unknown_fields() {
-    let mut t = turret_pipeline::config::StageConfig::load(&turret_pipeline::testing::stage_file::<OneDrone>())
-        .unwrap()
-        .params_for(turret_pipeline::config::Profile::Quick);
+    let mut t = turret_pipeline::config::StageConfig::load(
+        &turret_pipeline::testing::stage_file::<OneDrone>(),
+    )
+    .unwrap()
+    .params_for(turret_pipeline::config::Profile::Quick);
     t.insert("speed".into(), toml::Value::Float(1.0));
     let r: Result<Params, _> = toml::Value::Table(t).try_into();
     assert!(r.unwrap_err().to_string().contains("speed"));
@@ -72,10 +74,18 @@ fn one_drone_curves_are_the_tabulated_boundaries() {
     let b = &r.boundaries;
     assert_eq!(r.curves.radial.len(), b.alpha.len());
     for ((q, &a), &rho) in r.curves.radial.iter().zip(&b.alpha).zip(&b.rho_radial) {
-        assert!((rho - p.v * (1.0 + a.abs())).abs() < 1e-12, "rho(alpha) = v (1 + |alpha|)");
+        assert!(
+            (rho - p.v * (1.0 + a.abs())).abs() < 1e-12,
+            "rho(alpha) = v (1 + |alpha|)"
+        );
         let on_ray = rho * nalgebra::Vector2::new(a.cos(), a.sin());
         assert!((q - on_ray).norm() < 1e-12);
     }
     assert_eq!(r.engagements.len(), p.recorded_starts.len());
-    assert!(r.curves.circle.iter().all(|q| (q.norm() - p.v).abs() < 1e-12));
+    assert!(
+        r.curves
+            .circle
+            .iter()
+            .all(|q| (q.norm() - p.v).abs() < 1e-12)
+    );
 }

@@ -31,8 +31,13 @@ fn jacobian(r: &Results) -> Reproduced {
 
 fn singularities(r: &Results) -> Reproduced {
     let j = &r.jacobian;
-    let (mismatches, n_at_zero, n_at_pi, worst_tilt, worst_d) =
-        (j.mismatches, j.n_at_zero, j.n_at_pi, j.worst_tilt, j.worst_d);
+    let (mismatches, n_at_zero, n_at_pi, worst_tilt, worst_d) = (
+        j.mismatches,
+        j.n_at_zero,
+        j.n_at_pi,
+        j.worst_tilt,
+        j.worst_d,
+    );
     let ok = mismatches == 0
         && j.sigma_gap < 1e-9
         && j.minima.len() == j.expected_minima
@@ -53,11 +58,8 @@ fn singularities(r: &Results) -> Reproduced {
 fn tilted_mount(r: &Results) -> Reproduced {
     let m = &r.mount;
     let (worst_sigma, worst_dir, min_regular) = (m.worst_sigma, m.worst_dir, m.min_regular);
-    let ok = worst_sigma < 1e-9
-        && worst_dir < 1e-9
-        && min_regular > 1e-3
-        && m.moved > 1e-9
-        && m.follows;
+    let ok =
+        worst_sigma < 1e-9 && worst_dir < 1e-9 && min_regular > 1e-3 && m.moved > 1e-9 && m.follows;
     Reproduced::holds(
         ok,
         format!(

@@ -5,10 +5,10 @@
 use super::compute::Regions;
 use super::compute::Results;
 use super::params::Params;
-use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
 use nalgebra::Vector3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
 
 const RED: RGBColor = RGBColor(235, 120, 110);
 const BLUE: RGBColor = RGBColor(120, 150, 235);

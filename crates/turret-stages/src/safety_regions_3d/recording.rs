@@ -3,9 +3,9 @@
 
 use super::compute::Results;
 use super::params::Params;
-use turret_pipeline::prelude::*;
 use nalgebra::{Rotation3, Vector3};
 use rerun::blueprint::{Grid, Spatial3DView, Tabs, TimeSeriesView};
+use turret_pipeline::prelude::*;
 use turret_theory::regions_3d::mesh::{
     TriMesh, Wireframe, cone_mesh, cone_wireframe, cylinder_mesh, cylinder_wireframe,
     rotate_wireframe, sphere_mesh, sphere_wireframe, turret_model,

@@ -5,8 +5,8 @@ use nalgebra::Vector3;
 use turret_pipeline::prelude::*;
 use turret_theory::regions_3d::kinematics::distance_to_singular_tilt;
 
-use super::compute::{JacobianCheck, NamedRun, SweepRow};
 use super::compute::Results;
+use super::compute::{JacobianCheck, NamedRun, SweepRow};
 use super::params::Params;
 
 pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {

@@ -4,8 +4,8 @@
 use turret_numeric::stats::Quartiles;
 use turret_pipeline::prelude::*;
 
-use super::compute::Row;
 use super::compute::Results;
+use super::compute::Row;
 use super::params::{Params, PointSet};
 
 pub fn claims(p: &Params, r: &Results) -> Claims {

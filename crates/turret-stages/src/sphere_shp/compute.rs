@@ -256,20 +256,20 @@ fn start_sensitivity(p: &Params, ctx: &ComputeContext) -> Vec<StartRow> {
         })
         .collect();
     ctx.par_map(&jobs, "start sensitivity", |&(n, start)| {
-            let inst = Instance::new(fibonacci_sphere(n), p.metric.metric());
-            let nn = nearest_neighbour(&inst, start).length;
-            let shp = if n <= p.exact_max_n {
-                exact_shp(&inst, start).length
-            } else {
-                let opts = HeuristicOptions {
-                    neighbours: p.heuristic_neighbours,
-                    kicks: p.heuristic_min_kicks.max(p.heuristic_kicks_per_point * n),
-                    kick_window: p.kick_window,
-                    seed: start as u64,
-                };
-                heuristic_shp(&inst, start, &opts).length
+        let inst = Instance::new(fibonacci_sphere(n), p.metric.metric());
+        let nn = nearest_neighbour(&inst, start).length;
+        let shp = if n <= p.exact_max_n {
+            exact_shp(&inst, start).length
+        } else {
+            let opts = HeuristicOptions {
+                neighbours: p.heuristic_neighbours,
+                kicks: p.heuristic_min_kicks.max(p.heuristic_kicks_per_point * n),
+                kick_window: p.kick_window,
+                seed: start as u64,
             };
-            StartRow { n, start, nn, shp }
+            heuristic_shp(&inst, start, &opts).length
+        };
+        StartRow { n, start, nn, shp }
     })
 }
 

@@ -7,8 +7,8 @@ use plotters::prelude::*;
 use turret_pipeline::figure::plot_err;
 use turret_pipeline::prelude::*;
 
-use super::compute::{Fit, Row, hexagonal_constant};
 use super::compute::Results;
+use super::compute::{Fit, Row, hexagonal_constant};
 use super::params::{Params, PointSet};
 
 pub fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {

@@ -94,7 +94,8 @@ impl Validate for Params {
         ensure_at_least("bound_max_iterations", self.bound_max_iterations, 1)?;
         ensure_at_least("bound_patience", self.bound_patience, 1)?;
         ensure_at_least("fit_min_n", self.fit_min_n, self.n_min.max(3))?;
-        let fit_points = self.n_grid()
+        let fit_points = self
+            .n_grid()
             .iter()
             .filter(|&&n| n >= self.fit_min_n)
             .count();
@@ -104,7 +105,8 @@ impl Validate for Params {
                 format!("leaves {fit_points} n values to fit; need at least 3"),
             ));
         }
-        let excess_points = self.n_grid()
+        let excess_points = self
+            .n_grid()
             .iter()
             .filter(|&&n| n >= self.nn_excess_min_n)
             .count();

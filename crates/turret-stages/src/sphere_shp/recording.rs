@@ -6,8 +6,8 @@ use nalgebra::Vector3;
 use rerun::blueprint::{Grid, Spatial3DView, Tabs, TimeSeriesView};
 use turret_pipeline::prelude::*;
 
-use super::figures::arc;
 use super::compute::Results;
+use super::figures::arc;
 use super::params::{Params, PointSet};
 
 fn f32s(v: &Vector3<f64>) -> [f32; 3] {

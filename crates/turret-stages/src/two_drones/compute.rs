@@ -86,21 +86,21 @@ pub(super) fn alpha_samples(p: &Params) -> Vec<(f64, bool)> {
 fn r_max_rows(p: &Params, rd: &Readings, ctx: &ComputeContext) -> Vec<RMaxRow> {
     let samples = alpha_samples(p);
     ctx.par_map(&samples, "alpha1 samples", |&(a, with_general)| {
-            let opts: Vec<_> = Family::ALL.iter().map(|f| f.optimum(rd, a)).collect();
-            let tr = &opts[Family::ALL
-                .iter()
-                .position(|f| *f == Family::Transition)
-                .unwrap()];
-            let general = with_general.then(|| {
-                let (r, x) = general_optimum(rd, a, p.reaction());
-                (r / p.v, x)
-            });
-            RMaxRow {
-                alpha1: a,
-                family: opts.iter().map(|o| o.r_max / p.v).collect(),
-                transition_heading: tr.drone1_heading,
-                general,
-            }
+        let opts: Vec<_> = Family::ALL.iter().map(|f| f.optimum(rd, a)).collect();
+        let tr = &opts[Family::ALL
+            .iter()
+            .position(|f| *f == Family::Transition)
+            .unwrap()];
+        let general = with_general.then(|| {
+            let (r, x) = general_optimum(rd, a, p.reaction());
+            (r / p.v, x)
+        });
+        RMaxRow {
+            alpha1: a,
+            family: opts.iter().map(|o| o.r_max / p.v).collect(),
+            transition_heading: tr.drone1_heading,
+            general,
+        }
     })
 }
 
@@ -156,46 +156,45 @@ impl Engagement {
 
 fn optimal_engagements(p: &Params, rd: &Readings, ctx: &ComputeContext) -> Vec<Engagement> {
     ctx.par_map(&p.path_alphas, "replayed engagements", |&a| {
-            // The family the paper draws: the best one at this alpha1 (ties to
-            // the earlier in this preference list).
-            let prefs = [
-                Family::Hybrid,
-                Family::TangentFreeLeg,
-                Family::Transition,
-                Family::Tangent,
-                Family::Radial,
-            ];
-            let (family, o) = prefs
-                .iter()
-                .map(|f| (*f, f.optimum(rd, a)))
-                .reduce(|b, c| if c.1.r_max > b.1.r_max + 1e-9 { c } else { b })
-                .unwrap();
-            let test = if family == Family::Radial {
-                SurvivorTest::Radial
-            } else {
-                rd.survivor
-            };
-            let play = |r: f64, every: usize| {
-                replay(
-                    &family.legs(rd, a, r, &o.x),
-                    rd.v,
-                    rd.first_target,
-                    test,
-                    p.replay_dt,
-                    every,
-                )
-            };
-            let at = play(o.r_max * (1.0 - p.replay_rel), p.record_every);
-            let above = play(o.r_max * (1.0 + p.replay_rel), usize::MAX).drones_win;
-            Engagement {
-                alpha1: a,
-                family,
-                r_max: o.r_max,
-                legs: family.legs(rd, a, o.r_max, &o.x),
-                below: at.drones_win,
-                at,
-                above,
-            }
+        // The family the paper draws: the best one at this alpha1 (ties to
+        // the earlier in this preference list).
+        let prefs = [
+            Family::Hybrid,
+            Family::TangentFreeLeg,
+            Family::Transition,
+            Family::Tangent,
+            Family::Radial,
+        ];
+        let (family, o) = prefs
+            .iter()
+            .map(|f| (*f, f.optimum(rd, a)))
+            .reduce(|b, c| if c.1.r_max > b.1.r_max + 1e-9 { c } else { b })
+            .unwrap();
+        let test = if family == Family::Radial {
+            SurvivorTest::Radial
+        } else {
+            rd.survivor
+        };
+        let play = |r: f64, every: usize| {
+            replay(
+                &family.legs(rd, a, r, &o.x),
+                rd.v,
+                rd.first_target,
+                test,
+                p.replay_dt,
+                every,
+            )
+        };
+        let at = play(o.r_max * (1.0 - p.replay_rel), p.record_every);
+        let above = play(o.r_max * (1.0 + p.replay_rel), usize::MAX).drones_win;
+        Engagement {
+            alpha1: a,
+            family,
+            r_max: o.r_max,
+            legs: family.legs(rd, a, o.r_max, &o.x),
+            below: at.drones_win,
+            at,
+            above,
+        }
     })
 }
-

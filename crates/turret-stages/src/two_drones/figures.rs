@@ -8,8 +8,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use turret_theory::two_drones::strategies::{Family, Optimum};
 
-use super::params::Params;
 use super::compute::{Engagement, RMaxRow};
+use super::params::Params;
 use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
 
 /// Colours per family (hybrid, transition and tangent as in the paper).

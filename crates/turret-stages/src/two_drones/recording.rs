@@ -8,9 +8,9 @@ use std::f64::consts::PI;
 use rerun::{Color, LineStrips2D, Points2D, Scalars, TextLog};
 use turret_theory::two_drones::strategies::Family;
 
-use super::params::Params;
 use super::compute::{Engagement, RMaxRow};
 use super::figures::family_color;
+use super::params::Params;
 use turret_pipeline::prelude::*;
 
 fn color(c: plotters::style::RGBColor) -> Color {

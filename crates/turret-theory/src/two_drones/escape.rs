@@ -21,8 +21,8 @@
 //! kill: the gap is then measured in that direction only, up to 2 pi.
 
 pub use crate::one_drone::{gamma_max, involute_parameter};
-pub use turret_numeric::angle::wrap_angle_atan2 as wrap;
 use std::f64::consts::PI;
+pub use turret_numeric::angle::wrap_angle_atan2 as wrap;
 
 /// How the survivor of the first kill is judged.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
