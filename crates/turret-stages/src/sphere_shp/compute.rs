@@ -28,7 +28,14 @@ pub struct Results {
     /// The Voronoi cells of each row the recording shows (n <= record_max_n), by row.
     pub cells: Vec<Option<Cells>>,
     /// The `figure_n`-point sets of Fig. 7 with their cells, in params order.
-    pub figure_sets: Vec<(PointSet, Vec<Vector3<f64>>, Cells)>,
+    pub figure_sets: Vec<FigureSet>,
+}
+
+/// One point set of Fig. 7: `figure_n` points and their Voronoi cells.
+pub struct FigureSet {
+    pub set: PointSet,
+    pub points: Vec<Vector3<f64>>,
+    pub cells: Cells,
 }
 
 /// The vertices of each Voronoi cell, one cell per point.
@@ -69,7 +76,7 @@ fn figure_sets(
     ctx: &ComputeContext,
     rows: &[Row],
     cells: &[Option<Cells>],
-) -> anyhow::Result<Vec<(PointSet, Vec<Vector3<f64>>, Cells)>> {
+) -> anyhow::Result<Vec<FigureSet>> {
     p.point_sets
         .iter()
         .map(|&set| {
@@ -78,12 +85,20 @@ fn figure_sets(
                 .zip(cells)
                 .find(|(r, _)| r.point_set == set && r.n == p.figure_n);
             if let Some((r, Some(c))) = swept {
-                return Ok((set, r.points.clone(), c.clone()));
+                return Ok(FigureSet {
+                    set,
+                    points: r.points.clone(),
+                    cells: c.clone(),
+                });
             }
             let mut rng = ctx.rng(lloyd_stream(p.figure_n));
             let (pts, _) = point_set(p, set, p.figure_n, &mut rng)?;
-            let c = voronoi_cells(&pts)?;
-            Ok((set, pts, c))
+            let cells = voronoi_cells(&pts)?;
+            Ok(FigureSet {
+                set,
+                points: pts,
+                cells,
+            })
         })
         .collect()
 }

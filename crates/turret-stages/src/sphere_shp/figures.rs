@@ -15,10 +15,10 @@ pub fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     let panels: Vec<SpherePanel> = r
         .figure_sets
         .iter()
-        .map(|(set, points, cells)| SpherePanel {
-            title: format!("{} points, {}", p.figure_n, set_label(*set)),
-            points,
-            cells,
+        .map(|f| SpherePanel {
+            title: format!("{} points, {}", p.figure_n, set_label(f.set)),
+            points: &f.points,
+            cells: &f.cells,
         })
         .collect();
     out.figure(
