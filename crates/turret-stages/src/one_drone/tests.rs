@@ -22,11 +22,12 @@ fn one_drone_stage_runs_on_quick_profile() {
         "summary.csv",
         "fig-safety-regions.png",
         "fig-safety-regions.svg",
-        "one-drone.rrd",
     ] {
         assert!(files.iter().any(|x| x == f), "{f} missing from {files:?}");
         assert!(dir.path().join(f).exists(), "{f} not written");
     }
+    let rrd = format!("{}.rrd", OneDrone::NAME);
+    assert!(files.contains(&rrd) && dir.path().join(&rrd).exists(), "{rrd}");
 }
 
 #[test]

@@ -37,11 +37,12 @@ fn safety_regions_3d_stage_runs_on_quick_profile() {
         "evasion_sweep.csv",
         "fig-safety-regions-3d.png",
         "fig-safety-regions-3d.svg",
-        "safety-regions-3d.rrd",
     ] {
         assert!(files.iter().any(|x| x == f), "{f} missing from {files:?}");
         assert!(dir.path().join(f).exists(), "{f} not written");
     }
+    let rrd = format!("{}.rrd", SafetyRegions3d::NAME);
+    assert!(files.contains(&rrd) && dir.path().join(&rrd).exists(), "{rrd}");
 }
 
 #[test]
