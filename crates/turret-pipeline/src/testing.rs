@@ -34,9 +34,25 @@ pub fn quick_context<S: Stage>() -> ComputeContext {
 
 /// What a quick run left behind: its claims, its files, and the dir holding them.
 pub struct QuickRun {
+    pub stage: &'static str,
     pub claims: Claims,
     pub files: Vec<String>,
     pub dir: tempfile::TempDir,
+}
+
+impl QuickRun {
+    /// Every file of `expected`, and the stage's recording, was written and listed.
+    pub fn assert_wrote(&self, expected: &[&str]) {
+        let rrd = format!("{}.rrd", self.stage);
+        for f in expected.iter().copied().chain([rrd.as_str()]) {
+            assert!(
+                self.files.iter().any(|x| x == f),
+                "{f} missing from {:?}",
+                self.files
+            );
+            assert!(self.dir.path().join(f).exists(), "{f} not written");
+        }
+    }
 }
 
 /// Runs the stage (compute, claims, outputs) on the quick profile of its
@@ -58,7 +74,12 @@ pub fn run_quick<S: Stage>() -> QuickRun {
     );
     let claims = prepared.run(&ctx, &mut out).expect("stage runs");
     let files = out.finish().expect("stage finishes");
-    QuickRun { claims, files, dir }
+    QuickRun {
+        stage: S::NAME,
+        claims,
+        files,
+        dir,
+    }
 }
 
 /// A test case: the field a mutation breaks, and the mutation.

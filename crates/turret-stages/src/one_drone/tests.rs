@@ -11,23 +11,18 @@ fn quick_params() -> Params {
 #[test]
 fn one_drone_stage_runs_on_quick_profile() {
     let run = run_quick::<OneDrone>();
-    let (reports, files, dir) = (&run.claims, &run.files, &run.dir);
+    let reports = &run.claims;
     let Some(Reproduced::Value(g)) = reports.get("gamma-max") else {
         panic!("gamma-max not reported: {reports:?}")
     };
     assert!((g.tan() - g).abs() < 1e-8 * g.tan().abs());
-    for f in [
+    run.assert_wrote(&[
         "boundaries.parquet",
         "escapes.csv",
         "summary.csv",
         "fig-safety-regions.png",
         "fig-safety-regions.svg",
-    ] {
-        assert!(files.iter().any(|x| x == f), "{f} missing from {files:?}");
-        assert!(dir.path().join(f).exists(), "{f} not written");
-    }
-    let rrd = format!("{}.rrd", OneDrone::NAME);
-    assert!(files.contains(&rrd) && dir.path().join(&rrd).exists(), "{rrd}");
+    ]);
 }
 
 #[test]

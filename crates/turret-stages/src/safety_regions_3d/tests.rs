@@ -11,7 +11,7 @@ fn quick_params() -> Params {
 #[test]
 fn safety_regions_3d_stage_runs_on_quick_profile() {
     let run = run_quick::<SafetyRegions3d>();
-    let (reports, files, dir) = (&run.claims, &run.files, &run.dir);
+    let reports = &run.claims;
     let Some(Reproduced::Value(r)) = reports.get("safety-radius-ciws") else {
         panic!("radius not reported: {reports:?}")
     };
@@ -29,7 +29,7 @@ fn safety_regions_3d_stage_runs_on_quick_profile() {
             "{id}: {reports:?}"
         );
     }
-    for f in [
+    run.assert_wrote(&[
         "regions.parquet",
         "jacobian.csv",
         "singular_minima.csv",
@@ -37,12 +37,7 @@ fn safety_regions_3d_stage_runs_on_quick_profile() {
         "evasion_sweep.csv",
         "fig-safety-regions-3d.png",
         "fig-safety-regions-3d.svg",
-    ] {
-        assert!(files.iter().any(|x| x == f), "{f} missing from {files:?}");
-        assert!(dir.path().join(f).exists(), "{f} not written");
-    }
-    let rrd = format!("{}.rrd", SafetyRegions3d::NAME);
-    assert!(files.contains(&rrd) && dir.path().join(&rrd).exists(), "{rrd}");
+    ]);
 }
 
 #[test]
