@@ -173,7 +173,9 @@ impl StageConfig {
     }
 }
 
-fn merge(base: &mut toml::Table, overrides: &toml::Table) {
+/// Merges `overrides` into `base` as a profile does: nested tables merge key
+/// by key, any other value replaces the base's.
+pub fn merge(base: &mut toml::Table, overrides: &toml::Table) {
     for (k, v) in overrides {
         match (base.get_mut(k), v) {
             (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),

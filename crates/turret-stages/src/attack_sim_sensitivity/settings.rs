@@ -4,6 +4,7 @@
 //! override of the base, merged the way a profile is, so adding a choice is
 //! one line of TOML.
 
+use turret_pipeline::config::merge;
 use turret_pipeline::validate::Invalid;
 use turret_sim::SearchResult;
 
@@ -68,7 +69,10 @@ fn with(
     value: &toml::Value,
 ) -> Result<(BaseParams, toml::Value), String> {
     let mut t = base.clone();
-    t.insert(param.to_string(), value.clone());
+    merge(
+        &mut t,
+        &toml::Table::from_iter([(param.to_string(), value.clone())]),
+    );
     let params: BaseParams = toml::Value::Table(t)
         .try_into()
         .map_err(|e| e.to_string())?;
