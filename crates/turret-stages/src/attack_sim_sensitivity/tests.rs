@@ -1,0 +1,256 @@
+use turret_sim::{Case, Formation, Strategy};
+
+use super::claims::robustness_verdict;
+use super::compute::sweep_settings;
+use super::monotonicity::{GridCell, distances};
+use super::settings::{Setting, SettingRun};
+use super::tables::degenerate;
+use super::*;
+
+fn root() -> String {
+    std::env::var("TURRET_ROOT")
+        .unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../..").to_string())
+}
+
+fn params_table(stage: &str) -> toml::Table {
+    let text = std::fs::read_to_string(format!("{}/pipelines/{stage}.toml", root())).unwrap();
+    let doc: toml::Table = text.parse().unwrap();
+    doc["params"].as_table().unwrap().clone()
+}
+
+fn params() -> Params {
+    toml::Value::Table(params_table("attack-sim-sensitivity"))
+        .try_into()
+        .unwrap()
+}
+
+#[test]
+fn the_base_is_the_attack_sim_default() {
+    let mut ours = params_table("attack-sim-sensitivity")["base"]
+        .as_table()
+        .unwrap()
+        .clone();
+    let mut theirs = params_table("attack-sim");
+    // The alternative-cone table of attack-sim is replaced by the cone choice.
+    ours.remove("alt_repulsion_cone_deg");
+    theirs.remove("alt_repulsion_cone_deg");
+    assert_eq!(ours, theirs);
+}
+
+/// Each setting differs from the base in exactly its own choice.
+fn assert_one_change_each(p: &Params, all: &[Setting]) {
+    let json = |x: &crate::attack_sim::Params| serde_json::to_value(x).unwrap();
+    let base = json(&p.base);
+    assert_eq!(all[0].label(), "default");
+    assert_eq!(json(&all[0].params), base);
+    for s in &all[1..] {
+        let v = json(&s.params);
+        let changed: Vec<&str> = v
+            .as_object()
+            .unwrap()
+            .iter()
+            .filter(|(k, x)| base[k.as_str()] != **x)
+            .map(|(k, _)| k.as_str())
+            .collect();
+        assert_eq!(changed, vec![s.choice.as_deref().unwrap()], "{}", s.label());
+    }
+}
+
+/// The values of one choice in the TOML.
+fn values_of(p: &Params, choice: &str) -> usize {
+    p.choices[choice].as_array().unwrap().len()
+}
+
+#[test]
+fn every_setting_changes_exactly_one_choice() {
+    let p = params();
+    p.validate().unwrap();
+    let all = p.settings().unwrap();
+    assert_one_change_each(&p, &all);
+    // Each choice contributes (its values - 1) settings, in the TOML's order.
+    let n = 1 + p
+        .choices
+        .keys()
+        .map(|k| values_of(&p, k) - 1)
+        .sum::<usize>();
+    assert_eq!(all.len(), n);
+    assert_eq!(p.choices.len(), 8);
+    let order: Vec<&str> = all[1..].iter().map(Setting::choice_name).collect();
+    let mut firsts: Vec<&str> = order.clone();
+    firsts.dedup();
+    assert_eq!(
+        firsts,
+        p.choices.keys().map(String::as_str).collect::<Vec<_>>()
+    );
+    assert_eq!(all[1].label(), "top_speed_m_s=9");
+    assert!(all.iter().any(|s| s.label() == "target_rule=range"));
+}
+
+#[test]
+fn a_new_choice_is_one_line_of_toml() {
+    // Any attack-sim param can be varied: add it with its values, and the
+    // sweep gains one setting per non-base value.
+    let mut t = params_table("attack-sim-sensitivity");
+    let line: toml::Table = "separation_weight = [0.0, 1.0, 2.5]".parse().unwrap();
+    let choices = t["choices"].as_table_mut().unwrap();
+    for (k, v) in line {
+        choices.insert(k, v);
+    }
+    let p: Params = toml::Value::Table(t).try_into().unwrap();
+    p.validate().unwrap();
+    let all = p.settings().unwrap();
+    assert_eq!(all.len(), params().settings().unwrap().len() + 2);
+    let added: Vec<String> = all[all.len() - 2..].iter().map(Setting::label).collect();
+    assert_eq!(added, ["separation_weight=0", "separation_weight=2.5"]);
+    assert_one_change_each(&p, &all);
+}
+
+#[test]
+fn bad_choices_are_rejected_by_name() {
+    let with = |choice: &str, values: &str| {
+        let mut p = params();
+        let v: toml::Table = format!("x = {values}").parse().unwrap();
+        p.choices.insert(choice.into(), v["x"].clone());
+        p.validate().unwrap_err()
+    };
+    let err = with("kill_tolerance_deg", "[1.0, 2.0]");
+    assert_eq!(err.field, "choices.kill_tolerance_deg");
+    assert!(err.rule.contains("at least 3"), "{}", err.rule);
+    let err = with("height_ratio", "[0.5, 1.5, 2.0]");
+    assert_eq!(err.field, "choices.height_ratio");
+    assert!(err.rule.contains("base value"), "{}", err.rule);
+    assert!(
+        with("height_ratio", "[0.5, 1.0, 1.0]")
+            .rule
+            .contains("duplicate")
+    );
+    // TWR 2 cannot hold the drone's height at 65 deg of tilt.
+    assert_eq!(
+        with("thrust_to_weight", "[2.0, 3.0, 4.0]").field,
+        "choices.thrust_to_weight"
+    );
+    // Not an attack-sim param, and a value of the wrong type.
+    let err = with("warp_speed", "[1.0, 2.0, 3.0]");
+    assert_eq!(err.field, "choices.warp_speed");
+    assert!(err.rule.contains("not an attack-sim param"), "{}", err.rule);
+    let err = with("target_rule", "[\"pan-tilt-time\", 3, \"range\"]");
+    assert_eq!(err.field, "choices.target_rule");
+    let mut p = params();
+    p.monotonicity.settings = vec!["kill_tolerance_deg=3".into()];
+    assert_eq!(p.validate().unwrap_err().field, "monotonicity.settings");
+    let mut p = params();
+    p.base.dt_s = 0.0;
+    assert_eq!(p.validate().unwrap_err().field, "base.dt_s");
+}
+
+fn cell(outcomes: &[bool]) -> GridCell {
+    GridCell {
+        setting: "default".into(),
+        case: Case {
+            formation: Formation::Plane,
+            strategy: Strategy::Direct,
+            xi: 0.0,
+        },
+        search_max: 0.0,
+        outcomes: outcomes
+            .iter()
+            .enumerate()
+            .map(|(k, &s)| (5.0 + k as f64, s))
+            .collect(),
+    }
+}
+
+#[test]
+fn flips_and_the_two_maxima() {
+    let c = cell(&[true, true, false, true, false, false]);
+    assert_eq!(c.flips(), 3);
+    assert!(!c.monotone());
+    assert_eq!(c.first_failure(), Some(7.0));
+    assert_eq!(c.last_success(), Some(8.0));
+    assert_eq!(c.initial_run_end(), 6.0);
+    assert_eq!(cell(&[false, true]).initial_run_end(), 0.0);
+    let m = cell(&[true, true, false, false]);
+    assert!(m.monotone() && m.flips() == 1);
+    assert_eq!(m.last_success().map(|d| d + 1.0), m.first_failure());
+    assert!(!cell(&[false, true]).monotone());
+    assert!(cell(&[false, false]).monotone());
+}
+
+#[test]
+fn the_grid_covers_the_search_answer() {
+    let p = params();
+    let g = distances(&p, 60.0);
+    assert_eq!(g[0], p.base.d_min_m);
+    assert!(*g.last().unwrap() >= 60.0 * p.monotonicity.extent - p.monotonicity.step_m);
+    let short = distances(&p, 0.0);
+    assert!(
+        *short.last().unwrap()
+            >= p.base.d_min_m + p.monotonicity.min_span_m - p.monotonicity.step_m
+    );
+}
+
+fn run_with(label_holds: &[bool]) -> Vec<SettingRun> {
+    let p = params();
+    p.settings()
+        .unwrap()
+        .into_iter()
+        .zip(label_holds)
+        .map(|(setting, &h)| SettingRun {
+            setting,
+            results: vec![],
+            verdicts: vec![("c", h, String::new())],
+        })
+        .collect()
+}
+
+#[test]
+fn robustness_classification() {
+    let verdict = |hs: &[bool]| match robustness_verdict(&run_with(hs), "c") {
+        Reproduced::Holds { holds, detail } => (holds, detail),
+        Reproduced::Value(_) => unreachable!(),
+    };
+    let (ok, d) = verdict(&[true, true, true]);
+    assert!(ok && d.starts_with("robust"), "{d}");
+    let (ok, d) = verdict(&[false, false, false]);
+    assert!(!ok && d.starts_with("not reproduced"), "{d}");
+    let (ok, d) = verdict(&[true, false, true]);
+    assert!(
+        !ok && d.starts_with("conditional") && d.contains("fails under top_speed_m_s=9"),
+        "{d}"
+    );
+    let (ok, d) = verdict(&[false, true, false, false]);
+    assert!(
+        !ok && d.contains("default fails") && d.contains("only under top_speed_m_s=9"),
+        "{d}"
+    );
+    assert!(degenerate(1.0) && !degenerate(0.9));
+}
+
+#[test]
+fn the_sweep_is_identical_for_one_and_two_threads() {
+    let mut p = params();
+    p.base.formations = vec!["plane".into()];
+    p.base.xis = vec![0.0, 0.8];
+    p.base.n_drones = 4;
+    p.base.rows = 2;
+    p.base.step_min_m = 8.0;
+    p.base.max_trials = 4;
+    let all: Vec<Setting> = p.settings().unwrap().into_iter().take(3).collect();
+    let run = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| sweep_settings(all.clone(), 1, &|| ()))
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.len(), 3);
+    for (a, b) in one.iter().zip(&two) {
+        assert_eq!(a.setting.label(), b.setting.label());
+        assert_eq!(a.results, b.results);
+        assert_eq!(a.verdicts, b.verdicts);
+        assert_eq!(a.results.len(), 4);
+    }
+    // The settings really differ (top speed 9 vs 12 m/s changes the engagements).
+    assert_ne!(one[0].results, one[1].results);
+}
