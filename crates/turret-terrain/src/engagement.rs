@@ -25,7 +25,8 @@
 
 use crate::geodesy::Earth;
 use crate::ranges::{DetectionRanges, flat_first_detection_m};
-use turret_theory::one_drone::{radial_boundary, tangent_boundary, wrap_angle};
+use turret_numeric::angle::wrap_angle_atan2 as wrap_angle;
+use turret_theory::one_drone::{radial_boundary, tangent_boundary};
 
 /// Turret traverse rate and drone speed.
 #[derive(Debug, Clone, Copy, PartialEq)]

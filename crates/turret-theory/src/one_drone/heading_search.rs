@@ -25,12 +25,13 @@
 //! * [`simulated_boundary`]: the tangent-region boundary located by bisection
 //!   on the time-stepped simulation of [`super::sim`].
 
-use super::geometry::{side, unit, wrap_angle};
+use super::geometry::{side, unit};
 use super::sim::simulate_tangent_escape;
 use crate::numeric::{find_root, minimise_1d};
 use crate::two_drones::engagement::Leg;
 use nalgebra::Vector2;
 use std::f64::consts::{PI, TAU};
+use turret_numeric::angle::wrap_angle_atan2 as wrap_angle;
 
 /// Headings on the coarse grid of [`best_heading`].
 pub const HEADING_GRID: usize = 1440;
