@@ -34,7 +34,10 @@ impl Sandbox {
         self.root().join("pipelines").join(format!("{STAGE}.toml"))
     }
     fn edit(&self, f: impl FnOnce(String) -> String) {
-        let p = self.stage_file();
+        self.edit_stage(STAGE, f)
+    }
+    fn edit_stage(&self, stage: &str, f: impl FnOnce(String) -> String) {
+        let p = self.root().join("pipelines").join(format!("{stage}.toml"));
         let text = std::fs::read_to_string(&p).unwrap();
         std::fs::write(&p, f(text)).unwrap();
     }
@@ -120,6 +123,26 @@ fn empty_grid_is_rejected() {
         &sb.reproduce(),
         &["one-drone.toml", "params.recorded_starts", "empty"],
     );
+}
+
+#[test]
+fn absurdly_large_count_is_rejected_before_allocating() {
+    let sb = Sandbox::new();
+    sb.edit_stage("n-drones-radial", |t| {
+        set_param(t, "mc_trials", "1000000000000")
+    });
+    let out = sb.turret(&[
+        "reproduce",
+        "--profile",
+        "full", // full keeps the [params] value (quick overrides mc_trials)
+        "--only",
+        "n-drones-radial",
+    ]);
+    assert_input_error(
+        &out,
+        &["n-drones-radial.toml", "params.mc_trials", "at most"],
+    );
+    assert!(!sb.root().join("results/n-drones-radial").exists());
 }
 
 #[test]

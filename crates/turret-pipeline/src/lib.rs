@@ -24,6 +24,7 @@ pub mod paths;
 pub mod report;
 pub mod runner;
 pub mod stage;
+pub mod staging;
 pub mod tables;
 pub mod testing;
 pub mod validate;
@@ -36,8 +37,8 @@ pub mod prelude {
     pub use crate::outputs::Outputs;
     pub use crate::stage::{Claims, Stage, claims_from};
     pub use crate::validate::{
-        Invalid, Validate, ensure_at_least, ensure_finite, ensure_nonempty, ensure_nonnegative,
-        ensure_positive, ensure_range,
+        Invalid, Validate, ensure_at_least, ensure_count, ensure_finite, ensure_len,
+        ensure_nonempty, ensure_nonnegative, ensure_positive, ensure_range,
     };
     pub use anyhow::Context as _;
     pub use polars::prelude::{Column, DataFrame, NamedFrom, Series, df};

@@ -17,6 +17,7 @@ use crate::outputs::Outputs;
 use crate::paths::Paths;
 use crate::report;
 use crate::stage::{DynStage, PreparedStage};
+use crate::staging;
 
 #[derive(Debug, Clone)]
 pub struct Options {
@@ -97,6 +98,9 @@ pub fn reproduce(
     let prepared = prepare(paths, &selected, opts.profile)?;
     ensure_writable(&paths.out)?;
     let commit = manifest::git_commit(&paths.root);
+    for line in staging::sweep_stale(&paths.out).map_err(PipelineError::Failed)? {
+        eprintln!("{line}");
+    }
 
     let multi = MultiProgress::new();
     let overall = multi.add(ProgressBar::new(prepared.len() as u64));
@@ -169,28 +173,21 @@ pub fn run_prepared(
     commit: &str,
     multi: &MultiProgress,
 ) -> Result<Outcome, PipelineError> {
-    let tmp = paths
-        .out
-        .join(format!(".tmp-{}-{}", p.name, std::process::id()));
-    let _ = std::fs::remove_dir_all(&tmp);
-    std::fs::create_dir_all(&tmp)
-        .map_err(|e| InputError::new(format!("cannot create {}: {e}", tmp.display())))?;
-    let result = run_into(p, &tmp, commit, multi);
-    match result {
+    let tmp =
+        staging::tmp_dir(&paths.out, p.name).map_err(|e| InputError::new(format!("{e:#}")))?;
+    match run_into(p, tmp.path(), commit, multi) {
         Ok((manifest, wall_time_s)) => {
-            install(&tmp, &paths.stage_dir(p.name)).map_err(PipelineError::Failed)?;
+            install(&tmp.keep(), &paths.stage_dir(p.name)).map_err(PipelineError::Failed)?;
             Ok(Outcome::Ran {
                 wall_time_s,
                 claims: manifest.claims,
             })
         }
-        Err(e) => {
-            let _ = std::fs::remove_dir_all(&tmp);
-            Err(PipelineError::Failed(e.context(format!(
-                "stage `{}` failed; previous results left untouched",
-                p.name
-            ))))
-        }
+        // Dropping `tmp` removes the partial output.
+        Err(e) => Err(PipelineError::Failed(e.context(format!(
+            "stage `{}` failed; previous results left untouched",
+            p.name
+        )))),
     }
 }
 
@@ -251,11 +248,7 @@ fn run_into(
 
 /// Swaps `tmp` into `dest`, moving any previous results aside first.
 fn install(tmp: &Path, dest: &Path) -> anyhow::Result<()> {
-    let old = dest.with_file_name(format!(
-        ".old-{}-{}",
-        dest.file_name().and_then(|s| s.to_str()).unwrap_or("stage"),
-        std::process::id()
-    ));
+    let old = staging::old_dir(dest);
     if dest.exists() {
         std::fs::rename(dest, &old).with_context(|| format!("moving aside {}", dest.display()))?;
     }
@@ -290,20 +283,17 @@ pub fn write_ledger_and_report(
         .iter()
         .flat_map(|(m, _)| m.claims.clone())
         .collect();
-    let tmp = paths
-        .out
-        .join(format!(".tmp-ledger-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).map_err(|e| anyhow!("creating {}: {e}", tmp.display()))?;
+    let staged = staging::tmp_dir(&paths.out, "ledger")?;
+    let tmp = staged.path();
     let mut df = crate::check::ledger_frame(&claims)?;
-    crate::tables::write_table(&tmp, "claims", &mut df)?;
+    crate::tables::write_table(tmp, "claims", &mut df)?;
     let text = report::render(paths, registry, &manifests)?;
     std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
     for f in ["claims.parquet", "claims.csv", "REPORT.md"] {
         std::fs::rename(tmp.join(f), paths.out.join(f))
             .map_err(|e| anyhow!("installing {f}: {e}"))?;
     }
-    let _ = std::fs::remove_dir_all(&tmp);
-    Ok(())
+    Ok(()) // dropping `staged` removes the emptied dir
 }
 
 #[cfg(test)]

@@ -79,6 +79,34 @@ pub fn ensure_at_least(field: &str, n: usize, min: usize) -> Result<(), Invalid>
     }
 }
 
+/// A count, grid size or iteration limit in `[min, max]`. The upper bound is
+/// part of the rule: a value valid in type but absurd in size (a trillion
+/// trials) must fail here, with its field named, and not abort the process
+/// with an allocation failure half-way through a run.
+pub fn ensure_count(field: &str, n: usize, min: usize, max: usize) -> Result<(), Invalid> {
+    ensure_at_least(field, n, min)?;
+    if n <= max {
+        Ok(())
+    } else {
+        Err(Invalid::new(
+            field,
+            format!(
+                "must be at most {max} (the bound that keeps one run within this machine's memory and hours), got {n}"
+            ),
+        ))
+    }
+}
+
+/// A list of at most `max` entries (each entry is work to do).
+pub fn ensure_len<T>(field: &str, xs: &[T], max: usize) -> Result<(), Invalid> {
+    ensure_count(field, xs.len(), 0, max).map_err(|_| {
+        Invalid::new(
+            field,
+            format!("must have at most {max} entries, got {}", xs.len()),
+        )
+    })
+}
+
 pub fn ensure_nonempty<T>(field: &str, xs: &[T]) -> Result<(), Invalid> {
     if xs.is_empty() {
         Err(Invalid::new(field, "must not be empty"))
@@ -106,5 +134,10 @@ mod tests {
         assert!(ensure_range("xi", 1.5, 0.0, 1.0).is_err());
         assert!(ensure_at_least("n", 0, 1).is_err());
         assert!(ensure_nonempty::<f64>("grid", &[]).is_err());
+        assert!(ensure_count("n", 5, 1, 10).is_ok());
+        let huge = ensure_count("mc_trials", 1_000_000_000_000, 2, 1_000_000).unwrap_err();
+        assert_eq!(huge.field, "mc_trials");
+        assert!(huge.rule.contains("at most 1000000"), "{}", huge.rule);
+        assert!(ensure_len("xis", &[0.0; 3], 2).is_err());
     }
 }

@@ -94,14 +94,15 @@ impl Validate for Params {
             ));
         }
         ensure_nonempty("xis", &self.xis)?;
+        ensure_len("xis", &self.xis, 1000)?;
         for &xi in &self.xis {
             ensure_range("xis", xi, 0.0, 1.0)?;
         }
         if !self.xis.windows(2).all(|w| w[0] < w[1]) {
             return Err(Invalid::new("xis", "must be strictly increasing"));
         }
-        ensure_at_least("n_drones", self.n_drones, 1)?;
-        ensure_at_least("rows", self.rows, 1)?;
+        ensure_count("n_drones", self.n_drones, 1, 1_000)?;
+        ensure_count("rows", self.rows, 1, 1_000)?;
         if self.rows > self.n_drones {
             return Err(Invalid::new("rows", "must not exceed n_drones"));
         }
@@ -173,11 +174,11 @@ impl Validate for Params {
         ensure_range("d_start_m", self.d_start_m, self.d_min_m, self.d_max_m)?;
         ensure_positive("step_start_m", self.step_start_m)?;
         ensure_positive("step_min_m", self.step_min_m)?;
-        ensure_at_least("max_trials", self.max_trials, 1)?;
+        ensure_count("max_trials", self.max_trials, 1, 10_000)?;
         if !self.xis.iter().any(|&x| (x - self.record_xi).abs() < 1e-9) {
             return Err(Invalid::new("record_xi", "must be one of xis"));
         }
-        ensure_at_least("record_stride", self.record_stride, 1)?;
+        ensure_count("record_stride", self.record_stride, 1, 1_000_000)?;
         for (field, xs) in [
             ("claim_flat_xi", &self.claim_flat_xi),
             ("claim_low_xi", &self.claim_low_xi),

@@ -46,6 +46,7 @@ impl Validate for Params {
             .validate()
             .map_err(|e| Invalid::new(format!("base.{}", e.field), e.rule))?;
         let all = self.settings()?;
+        ensure_len("choices", &all, 1000)?;
         // Every setting must itself be a valid attack-sim run (e.g. the drone
         // must hold its height at full tilt).
         for s in &all {
@@ -68,6 +69,8 @@ impl Validate for Params {
             ));
         }
         ensure_nonempty("monotonicity.xis", &m.xis)?;
+        ensure_len("monotonicity.xis", &m.xis, 1000)?;
+        ensure_len("monotonicity.settings", &m.settings, 1000)?;
         for &xi in &m.xis {
             ensure_range("monotonicity.xis", xi, 0.0, 1.0)?;
         }

@@ -52,8 +52,25 @@ pub struct Params {
 
 impl Validate for Params {
     fn validate(&self) -> Result<(), Invalid> {
-        ensure_at_least("mc_n_max", self.mc_n_max, 1)?;
-        ensure_at_least("mc_trials", self.mc_trials, 2)?;
+        ensure_count("mc_n_max", self.mc_n_max, 1, 1_000)?;
+        ensure_count("mc_trials", self.mc_trials, 2, 1_000_000)?;
+        // Every trial of every n is kept for the Fig. 3 ellipses.
+        if self.mc_n_max * self.mc_trials > 50_000_000 {
+            return Err(Invalid::new(
+                "mc_trials",
+                format!(
+                    "mc_n_max * mc_trials must be at most 50000000 (every trial is kept in memory), got {} * {}",
+                    self.mc_n_max, self.mc_trials
+                ),
+            ));
+        }
+        ensure_len("record_n", &self.record_n, 100)?;
+        ensure_range(
+            "record_frames_per_rad",
+            self.record_frames_per_rad,
+            1e-3,
+            10_000.0,
+        )?;
         ensure_positive("confidence_level", self.confidence_level)?;
         if self.confidence_level >= 1.0 {
             return Err(Invalid::new(
@@ -101,7 +118,6 @@ impl Validate for Params {
                 ));
             }
         }
-        ensure_positive("record_frames_per_rad", self.record_frames_per_rad)?;
         Ok(())
     }
 }

@@ -42,10 +42,10 @@ fn ensure_start(field: &str, s: [f64; 2]) -> Result<(), Invalid> {
 impl Validate for Params {
     fn validate(&self) -> Result<(), Invalid> {
         ensure_positive("v", self.v)?;
-        ensure_at_least("n_boundary", self.n_boundary, 2)?;
-        ensure_at_least("n_involute", self.n_involute, 2)?;
-        ensure_at_least("area_panels", self.area_panels, 2)?;
-        ensure_at_least("n_starts", self.n_starts, 1)?;
+        ensure_count("n_boundary", self.n_boundary, 2, 1_000_000)?;
+        ensure_count("n_involute", self.n_involute, 2, 1_000_000)?;
+        ensure_count("area_panels", self.area_panels, 2, 1_000_000)?;
+        ensure_count("n_starts", self.n_starts, 1, 1_000_000)?;
         ensure_positive("start_radius_max", self.start_radius_max)?;
         if self.start_radius_max <= 1.0 {
             return Err(Invalid::new(
@@ -62,7 +62,7 @@ impl Validate for Params {
         for (i, s) in self.recorded_starts.iter().enumerate() {
             ensure_start(&format!("recorded_starts[{i}]"), *s)?;
         }
-        ensure_at_least("record_every", self.record_every, 1)?;
+        ensure_count("record_every", self.record_every, 1, 1_000_000)?;
         ensure_start("figure_start", self.figure_start)?;
         if self.figure_start[0] <= 1.0 {
             return Err(Invalid::new(

@@ -46,10 +46,10 @@ impl Validate for Params {
         }
         ensure_range("mount_tilt_deg", self.mount_tilt_deg, -180.0, 180.0)?;
         ensure_positive("display_half_length_m", self.display_half_length_m)?;
-        ensure_at_least("n_pan", self.n_pan, 1)?;
+        ensure_count("n_pan", self.n_pan, 1, 3_600)?;
         // the tilt grid is periodic: local minima need two neighbours
-        ensure_at_least("n_tilt", self.n_tilt, 4)?;
-        ensure_at_least("n_extension", self.n_extension, 2)?;
+        ensure_count("n_tilt", self.n_tilt, 4, 3_600)?;
+        ensure_count("n_extension", self.n_extension, 2, 1_000)?;
         ensure_positive("max_extension_m", self.max_extension_m)?;
         ensure_finite("drone_height_m", self.drone_height_m)?;
         ensure_positive("inside_radius_m", self.inside_radius_m)?;
@@ -61,7 +61,7 @@ impl Validate for Params {
         if self.dt_s > self.horizon_s {
             return Err(Invalid::new("dt_s", "must not exceed horizon_s"));
         }
-        ensure_at_least("record_every", self.record_every, 1)?;
+        ensure_count("record_every", self.record_every, 1, 1_000_000)?;
         ensure_nonempty("sweep_radius_factors", &self.sweep_radius_factors)?;
         for &f in &self.sweep_radius_factors {
             ensure_positive("sweep_radius_factors", f)?;
@@ -72,7 +72,7 @@ impl Validate for Params {
         }
         ensure_positive("sweep_horizon_s", self.sweep_horizon_s)?;
         ensure_positive("section_half_width_m", self.section_half_width_m)?;
-        ensure_at_least("section_pixels", self.section_pixels, 8)?;
+        ensure_count("section_pixels", self.section_pixels, 8, 4_096)?;
         Ok(())
     }
 }

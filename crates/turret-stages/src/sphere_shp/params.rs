@@ -77,23 +77,47 @@ impl Validate for Params {
                 "must include \"fibonacci\" (the claims are about Fig. 8's Fibonacci sets)",
             ));
         }
-        ensure_at_least("n_min", self.n_min, 2)?;
-        ensure_at_least("n_dense_max", self.n_dense_max, self.n_min)?;
-        ensure_at_least("n_max", self.n_max, self.n_dense_max)?;
+        ensure_count("n_min", self.n_min, 2, 1_000)?;
+        ensure_count("n_dense_max", self.n_dense_max, self.n_min, 10_000)?;
+        ensure_count("n_max", self.n_max, self.n_dense_max, 100_000)?;
+        ensure_count("n_log_count", self.n_log_count, 0, 10_000)?;
+        ensure_count(
+            "heuristic_kicks_per_point",
+            self.heuristic_kicks_per_point,
+            0,
+            10_000,
+        )?;
+        ensure_count(
+            "heuristic_min_kicks",
+            self.heuristic_min_kicks,
+            0,
+            10_000_000,
+        )?;
+        ensure_count("record_max_n", self.record_max_n, 0, 100_000)?;
         ensure_positive("lloyd_tolerance", self.lloyd_tolerance)?;
-        ensure_at_least("lloyd_max_iterations", self.lloyd_max_iterations, 1)?;
+        ensure_count(
+            "lloyd_max_iterations",
+            self.lloyd_max_iterations,
+            1,
+            1_000_000,
+        )?;
         if self.exact_max_n > turret_shp::exact::MAX_EXACT {
             return Err(Invalid::new(
                 "exact_max_n",
                 format!("must be at most {}", turret_shp::exact::MAX_EXACT),
             ));
         }
-        ensure_at_least("heuristic_neighbours", self.heuristic_neighbours, 3)?;
-        ensure_at_least("kick_window", self.kick_window, 3)?;
-        ensure_at_least("bound_neighbours", self.bound_neighbours, 3)?;
-        ensure_at_least("bound_max_iterations", self.bound_max_iterations, 1)?;
-        ensure_at_least("bound_patience", self.bound_patience, 1)?;
-        ensure_at_least("fit_min_n", self.fit_min_n, self.n_min.max(3))?;
+        ensure_count("heuristic_neighbours", self.heuristic_neighbours, 3, 100)?;
+        ensure_count("kick_window", self.kick_window, 3, 10_000)?;
+        ensure_count("bound_neighbours", self.bound_neighbours, 3, 100)?;
+        ensure_count(
+            "bound_max_iterations",
+            self.bound_max_iterations,
+            1,
+            1_000_000,
+        )?;
+        ensure_count("bound_patience", self.bound_patience, 1, 1_000_000)?;
+        ensure_count("fit_min_n", self.fit_min_n, self.n_min.max(3), 100_000)?;
         let fit_points = self
             .n_grid()
             .iter()
@@ -125,12 +149,17 @@ impl Validate for Params {
                 format!("must be [low, high] with low < high, got [{lo}, {hi}]"),
             ));
         }
-        ensure_at_least("figure_n", self.figure_n, 4)?;
+        ensure_count("figure_n", self.figure_n, 4, 100_000)?;
         for &n in &self.start_sensitivity_n {
-            ensure_at_least("start_sensitivity_n", n, 2)?;
+            ensure_count("start_sensitivity_n", n, 2, 100_000)?;
         }
         if !self.start_sensitivity_n.is_empty() {
-            ensure_at_least("start_sensitivity_count", self.start_sensitivity_count, 1)?;
+            ensure_count(
+                "start_sensitivity_count",
+                self.start_sensitivity_count,
+                1,
+                10_000,
+            )?;
         }
         Ok(())
     }

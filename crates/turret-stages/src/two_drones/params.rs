@@ -72,14 +72,14 @@ impl Validate for Params {
             ensure_range(&format!("refine[{i}][1]"), w[1], w[0], PI)?;
             ensure_range(&format!("refine[{i}][2]"), w[2], 1e-6, PI)?;
         }
-        ensure_at_least("general_every", self.general_every, 1)?;
+        ensure_count("general_every", self.general_every, 1, 1_000_000)?;
         ensure_nonempty("path_alphas", &self.path_alphas)?;
         for (i, a) in self.path_alphas.iter().enumerate() {
             ensure_range(&format!("path_alphas[{i}]"), *a, -PI, PI)?;
         }
         ensure_range("replay_dt", self.replay_dt, 1e-6, 0.01)?;
         ensure_range("replay_rel", self.replay_rel, 1e-5, 0.1)?;
-        ensure_at_least("record_every", self.record_every, 1)?;
+        ensure_count("record_every", self.record_every, 1, 1_000_000)?;
         Ok(())
     }
 }
