@@ -21,6 +21,7 @@ pub mod figure;
 pub mod manifest;
 pub mod outputs;
 pub mod paths;
+pub mod recording_content;
 pub mod report;
 pub mod runner;
 pub mod stage;

@@ -24,6 +24,7 @@ pub struct Outputs {
     seed: u64,
     dir: PathBuf,
     recording: Option<rerun::RecordingStream>,
+    recording_id: Option<String>,
     files: Vec<String>,
 }
 
@@ -42,8 +43,17 @@ impl Outputs {
             seed,
             dir,
             recording: None,
+            recording_id: None,
             files: Vec::new(),
         }
+    }
+
+    /// Names the recording after the stage and its params hash, so two runs
+    /// of the same inputs write a recording with the same id (the SDK would
+    /// otherwise draw a random one); call before the first [`Self::recording`].
+    pub fn identify(&mut self, params_hash: &str) {
+        let short = &params_hash[..params_hash.len().min(16)];
+        self.recording_id = Some(format!("{}-{short}", self.stage));
     }
 
     /// The temporary output directory (becomes `results/<stage>/`).
@@ -76,8 +86,13 @@ impl Outputs {
     pub fn recording(&mut self) -> anyhow::Result<&rerun::RecordingStream> {
         if self.recording.is_none() {
             let path = self.dir.join(format!("{}.rrd", self.stage));
-            let rec = rerun::RecordingStreamBuilder::new(APPLICATION_ID)
-                .recording_name(self.stage)
+            let mut builder =
+                rerun::RecordingStreamBuilder::new(APPLICATION_ID).recording_name(self.stage);
+            if let Some(id) = &self.recording_id {
+                // An explicit id turns the properties (name, start time) off; keep them.
+                builder = builder.recording_id(id.clone()).send_properties(true);
+            }
+            let rec = builder
                 .save(&path)
                 .with_context(|| format!("creating recording {}", path.display()))?;
             rec.log_static(

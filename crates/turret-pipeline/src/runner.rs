@@ -200,6 +200,7 @@ fn run_into(
     let title = p.title;
     let ctx = ComputeContext::new(p.name, p.profile, p.config.seed, multi.clone());
     let mut out = Outputs::new(p.name, title, p.profile, p.config.seed, dir.to_path_buf());
+    out.identify(&p.params_hash);
     let start = Instant::now();
     let reports = p.run(&ctx, &mut out)?;
     let files = out.finish()?;
