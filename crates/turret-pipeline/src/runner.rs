@@ -9,48 +9,15 @@ use anyhow::{Context, anyhow};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
 use crate::claims::{ClaimResult, judge};
+use crate::compute::ComputeContext;
 use crate::config::{Profile, StageConfig};
-use crate::context::StageContext;
 use crate::error::{InputError, PipelineError};
 use crate::manifest::{self, Manifest};
+use crate::outputs::Outputs;
+use crate::paths::Paths;
+use crate::report;
 use crate::stage::{DynStage, PreparedStage};
-use crate::{report, stages};
-
-/// Where the project's inputs (`pipelines/`, `paper/`) live and results go.
-#[derive(Debug, Clone)]
-pub struct Paths {
-    pub root: PathBuf,
-    pub out: PathBuf,
-}
-
-impl Paths {
-    pub fn pipelines(&self) -> PathBuf {
-        self.root.join("pipelines")
-    }
-    pub fn paper(&self) -> PathBuf {
-        self.root.join("paper")
-    }
-    pub fn stage_file(&self, stage: &str) -> PathBuf {
-        self.pipelines().join(format!("{stage}.toml"))
-    }
-    pub fn stage_dir(&self, stage: &str) -> PathBuf {
-        self.out.join(stage)
-    }
-}
-
-/// Finds the repo root: `$TURRET_ROOT`, else the nearest ancestor of the
-/// current dir holding `pipelines/`, else the checkout this binary was built from.
-pub fn find_root() -> PathBuf {
-    if let Some(r) = std::env::var_os("TURRET_ROOT") {
-        return PathBuf::from(r);
-    }
-    if let Ok(cwd) = std::env::current_dir()
-        && let Some(found) = cwd.ancestors().find(|d| d.join("pipelines").is_dir())
-    {
-        return found.to_path_buf();
-    }
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use crate::staging;
 
 #[derive(Debug, Clone)]
 pub struct Options {
@@ -72,10 +39,13 @@ pub enum Outcome {
 }
 
 /// Looks up stage names; an unknown one is an input error listing the known.
-pub fn resolve(names: &[String]) -> Result<Vec<&'static dyn DynStage>, InputError> {
-    let all = stages::registry();
+pub fn resolve(
+    registry: &[&'static dyn DynStage],
+    names: &[String],
+) -> Result<Vec<&'static dyn DynStage>, InputError> {
+    let all = registry;
     if names.is_empty() {
-        return Ok(all);
+        return Ok(all.to_vec());
     }
     names
         .iter()
@@ -119,11 +89,18 @@ pub fn ensure_writable(out: &Path) -> Result<(), InputError> {
 }
 
 /// `turret reproduce`: run (or skip) the selected stages, then the ledger and report.
-pub fn reproduce(paths: &Paths, opts: &Options) -> Result<Vec<(String, Outcome)>, PipelineError> {
-    let selected = resolve(&opts.only)?;
+pub fn reproduce(
+    paths: &Paths,
+    registry: &[&'static dyn DynStage],
+    opts: &Options,
+) -> Result<Vec<(String, Outcome)>, PipelineError> {
+    let selected = resolve(registry, &opts.only)?;
     let prepared = prepare(paths, &selected, opts.profile)?;
     ensure_writable(&paths.out)?;
     let commit = manifest::git_commit(&paths.root);
+    for line in staging::sweep_stale(&paths.out).map_err(PipelineError::Failed)? {
+        eprintln!("{line}");
+    }
 
     let multi = MultiProgress::new();
     let overall = multi.add(ProgressBar::new(prepared.len() as u64));
@@ -175,7 +152,7 @@ pub fn reproduce(paths: &Paths, opts: &Options) -> Result<Vec<(String, Outcome)>
         overall.inc(1);
     }
     overall.finish_and_clear();
-    write_ledger_and_report(paths)?;
+    write_ledger_and_report(paths, registry)?;
     Ok(outcomes)
 }
 
@@ -196,28 +173,21 @@ pub fn run_prepared(
     commit: &str,
     multi: &MultiProgress,
 ) -> Result<Outcome, PipelineError> {
-    let tmp = paths
-        .out
-        .join(format!(".tmp-{}-{}", p.name, std::process::id()));
-    let _ = std::fs::remove_dir_all(&tmp);
-    std::fs::create_dir_all(&tmp)
-        .map_err(|e| InputError::new(format!("cannot create {}: {e}", tmp.display())))?;
-    let result = run_into(p, &tmp, commit, multi);
-    match result {
+    let tmp =
+        staging::tmp_dir(&paths.out, p.name).map_err(|e| InputError::new(format!("{e:#}")))?;
+    match run_into(p, tmp.path(), commit, multi) {
         Ok((manifest, wall_time_s)) => {
-            install(&tmp, &paths.stage_dir(p.name)).map_err(PipelineError::Failed)?;
+            install(&tmp.keep(), &paths.stage_dir(p.name)).map_err(PipelineError::Failed)?;
             Ok(Outcome::Ran {
                 wall_time_s,
                 claims: manifest.claims,
             })
         }
-        Err(e) => {
-            let _ = std::fs::remove_dir_all(&tmp);
-            Err(PipelineError::Failed(e.context(format!(
-                "stage `{}` failed; previous results left untouched",
-                p.name
-            ))))
-        }
+        // Dropping `tmp` removes the partial output.
+        Err(e) => Err(PipelineError::Failed(e.context(format!(
+            "stage `{}` failed; previous results left untouched",
+            p.name
+        )))),
     }
 }
 
@@ -227,21 +197,13 @@ fn run_into(
     commit: &str,
     multi: &MultiProgress,
 ) -> anyhow::Result<(Manifest, f64)> {
-    let title = stages::registry()
-        .into_iter()
-        .find(|s| s.name() == p.name)
-        .map_or("", |s| s.title());
-    let mut ctx = StageContext::new(
-        p.name,
-        title,
-        p.profile,
-        p.config.seed,
-        dir.to_path_buf(),
-        multi.clone(),
-    );
+    let title = p.title;
+    let ctx = ComputeContext::new(p.name, p.profile, p.config.seed, multi.clone());
+    let mut out = Outputs::new(p.name, title, p.profile, p.config.seed, dir.to_path_buf());
+    out.identify(&p.params_hash);
     let start = Instant::now();
-    p.run(&mut ctx)?;
-    let (reports, files) = ctx.finish()?;
+    let reports = p.run(&ctx, &mut out)?;
+    let files = out.finish()?;
     let wall_time_s = start.elapsed().as_secs_f64();
 
     for id in reports.keys() {
@@ -287,11 +249,7 @@ fn run_into(
 
 /// Swaps `tmp` into `dest`, moving any previous results aside first.
 fn install(tmp: &Path, dest: &Path) -> anyhow::Result<()> {
-    let old = dest.with_file_name(format!(
-        ".old-{}-{}",
-        dest.file_name().and_then(|s| s.to_str()).unwrap_or("stage"),
-        std::process::id()
-    ));
+    let old = staging::old_dir(dest);
     if dest.exists() {
         std::fs::rename(dest, &old).with_context(|| format!("moving aside {}", dest.display()))?;
     }
@@ -303,9 +261,12 @@ fn install(tmp: &Path, dest: &Path) -> anyhow::Result<()> {
 }
 
 /// The ledger over every stage that has results in the out dir, in registry order.
-pub fn collect_ledger(paths: &Paths) -> Vec<(Manifest, PathBuf)> {
-    stages::registry()
-        .into_iter()
+pub fn collect_ledger(
+    paths: &Paths,
+    registry: &[&'static dyn DynStage],
+) -> Vec<(Manifest, PathBuf)> {
+    registry
+        .iter()
         .filter_map(|s| {
             let dir = paths.stage_dir(s.name());
             Manifest::read(&dir).ok().map(|m| (m, dir))
@@ -314,26 +275,26 @@ pub fn collect_ledger(paths: &Paths) -> Vec<(Manifest, PathBuf)> {
 }
 
 /// Writes `claims.parquet`, `claims.csv` and `REPORT.md` (each via temp + rename).
-pub fn write_ledger_and_report(paths: &Paths) -> Result<(), PipelineError> {
-    let manifests = collect_ledger(paths);
+pub fn write_ledger_and_report(
+    paths: &Paths,
+    registry: &[&'static dyn DynStage],
+) -> Result<(), PipelineError> {
+    let manifests = collect_ledger(paths, registry);
     let claims: Vec<ClaimResult> = manifests
         .iter()
         .flat_map(|(m, _)| m.claims.clone())
         .collect();
-    let tmp = paths
-        .out
-        .join(format!(".tmp-ledger-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).map_err(|e| anyhow!("creating {}: {e}", tmp.display()))?;
+    let staged = staging::tmp_dir(&paths.out, "ledger")?;
+    let tmp = staged.path();
     let mut df = crate::check::ledger_frame(&claims)?;
-    crate::tables::write_table(&tmp, "claims", &mut df)?;
-    let text = report::render(paths, &manifests)?;
+    crate::tables::write_table(tmp, "claims", &mut df)?;
+    let text = report::render(paths, registry, &manifests)?;
     std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
     for f in ["claims.parquet", "claims.csv", "REPORT.md"] {
         std::fs::rename(tmp.join(f), paths.out.join(f))
             .map_err(|e| anyhow!("installing {f}: {e}"))?;
     }
-    let _ = std::fs::remove_dir_all(&tmp);
-    Ok(())
+    Ok(()) // dropping `staged` removes the emptied dir
 }
 
 #[cfg(test)]
@@ -357,16 +318,21 @@ mod tests {
     struct Dummy;
     impl Stage for Dummy {
         type Params = P;
+        type Results = f64;
         const NAME: &'static str = "dummy";
         const TITLE: &'static str = "test stage";
-        fn run(&self, p: &P, ctx: &mut StageContext) -> anyhow::Result<()> {
-            let mut df = df!("v" => [p.v])?;
-            ctx.write_table("t", &mut df)?;
-            ctx.report("first", Reproduced::Value(2.0 * p.v));
+        fn compute(&self, p: &P, _ctx: &ComputeContext) -> anyhow::Result<f64> {
+            Ok(2.0 * p.v)
+        }
+        fn claims(p: &P, twice: &f64) -> Claims {
+            let mut c = claims_from([("first", Reproduced::Value(*twice))]);
             if p.report_second {
-                ctx.report("second", Reproduced::holds(true, "ok"));
+                c.insert("second".into(), Reproduced::holds(true, "ok"));
             }
-            Ok(())
+            c
+        }
+        fn outputs(&self, p: &P, _: &f64, out: &mut Outputs) -> anyhow::Result<()> {
+            out.write_table("t", &mut df!("v" => [p.v])?)
         }
     }
 

@@ -16,16 +16,19 @@
 //! * [`area`]: areas of both survivable regions by quadrature.
 //! * [`sim`]: a time-stepped kinematic engagement, the independent check of
 //!   the closed forms.
+//! * [`heading_search`]: direct searches over straight headings, radii and
+//!   time steps that recompute the closed forms without them (the ledger's checks).
 
 pub mod area;
 pub mod geometry;
+pub mod heading_search;
 pub mod involute;
 pub mod regions;
 pub mod sim;
 pub mod tangent;
 
 pub use area::{radial_region_area, region_area, tangent_region_area};
-pub use geometry::{bearing, relative_bearing, wrap_angle};
+pub use geometry::{bearing, relative_bearing};
 pub use involute::{
     gamma_max, involute_boundary, involute_parameter, involute_start, survives_tangent,
     tangent_behind_radius, tangent_boundary,

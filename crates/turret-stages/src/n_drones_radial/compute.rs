@@ -1,0 +1,289 @@
+//! Everything `n-drones-radial` computes: Monte Carlo trials and their
+//! ellipses, both turrets on each spacing, the best-spacing LP, and the
+//! turret paths the recording animates.
+
+use rand::RngExt;
+use std::f64::consts::TAU;
+use turret_numeric::stats;
+use turret_pipeline::prelude::*;
+use turret_theory::n_drones::{
+    ConfidenceEllipse, TurretPath, alpha_opt, best_spacing_lp, doubling_length_formula,
+    doubling_spacing, greedy_exploit_greedy_length_formula, greedy_exploit_optimal_length_derived,
+    greedy_exploit_optimal_length_formula, greedy_exploit_spacing, greedy_path, optimal_length,
+    optimal_plan, sorted_offsets,
+};
+
+use super::params::Params;
+
+pub struct Results {
+    pub trials: Vec<Trial>,
+    pub summary: Vec<Summary>,
+    pub lp: Vec<LpRow>,
+    pub spacings: Vec<SpacingRow>,
+    /// The turret paths of the recording, for every `record_n`.
+    pub recorded: Vec<RecordedCase>,
+}
+
+pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
+    let trials = monte_carlo(p, ctx);
+    let summary = summarise(p, &trials);
+    let lp = lp_spacings(p)?;
+    let spacings = spacing_runs(p, &lp);
+    let recorded = recorded_cases(p, &lp);
+    Ok(Results {
+        trials,
+        summary,
+        lp,
+        spacings,
+        recorded,
+    })
+}
+
+/// One random placement and both turrets' lengths.
+#[derive(Debug, Clone)]
+pub struct Trial {
+    pub n: usize,
+    pub trial: usize,
+    pub optimal: f64,
+    pub greedy: f64,
+}
+
+/// Uniform random bearings; the generator stream is n, so each n's trials
+/// are the same whichever other n are run (and whichever thread runs them).
+pub fn monte_carlo(p: &Params, ctx: &ComputeContext) -> Vec<Trial> {
+    let rule = p.greedy_tie_rule.rule();
+    let ns: Vec<usize> = (1..=p.mc_n_max).collect();
+    let per_n = ctx.par_map(&ns, "random trials (per n)", |&n| {
+        let mut rng = ctx.rng(n as u64);
+        (0..p.mc_trials)
+            .map(|trial| {
+                let angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..TAU)).collect();
+                Trial {
+                    n,
+                    trial,
+                    optimal: optimal_length(&angles),
+                    greedy: greedy_path(&angles, rule, p.tie_tolerance).length(),
+                }
+            })
+            .collect::<Vec<_>>()
+    });
+    per_n.into_iter().flatten().collect()
+}
+
+/// Per-n statistics of the (optimal, greedy) pairs.
+#[derive(Debug, Clone)]
+pub struct Summary {
+    pub n: usize,
+    pub trials: usize,
+    pub mean_optimal: f64,
+    pub std_optimal: f64,
+    pub mean_greedy: f64,
+    pub std_greedy: f64,
+    pub max_optimal: f64,
+    pub max_greedy: f64,
+    pub greedy_worse_fraction: f64,
+    pub ellipse: ConfidenceEllipse,
+}
+
+pub fn summarise(p: &Params, trials: &[Trial]) -> Vec<Summary> {
+    (1..=p.mc_n_max)
+        .map(|n| {
+            let (xs, ys): (Vec<f64>, Vec<f64>) = trials
+                .iter()
+                .filter(|t| t.n == n)
+                .map(|t| (t.optimal, t.greedy))
+                .unzip();
+            let (mean_optimal, std_optimal) = stats::mean_std(&xs);
+            let (mean_greedy, std_greedy) = stats::mean_std(&ys);
+            let worse = xs
+                .iter()
+                .zip(&ys)
+                .filter(|(o, g)| **g > **o + 1e-12)
+                .count();
+            Summary {
+                n,
+                trials: xs.len(),
+                mean_optimal,
+                std_optimal,
+                mean_greedy,
+                std_greedy,
+                max_optimal: xs.iter().copied().fold(0.0, f64::max),
+                max_greedy: ys.iter().copied().fold(0.0, f64::max),
+                greedy_worse_fraction: worse as f64 / xs.len() as f64,
+                ellipse: ConfidenceEllipse::from_sample(&xs, &ys, p.confidence_level)
+                    .expect("validated: at least two trials per n"),
+            }
+        })
+        .collect()
+}
+
+/// The LP's best spacing for one n, beside the paper's doubling spacing.
+#[derive(Debug, Clone)]
+pub struct LpRow {
+    pub n: usize,
+    pub lp_optimum: f64,
+    pub dual_bound: f64,
+    pub exact_at_lp_angles: f64,
+    pub doubling_length: f64,
+    pub alpha_opt: f64,
+    pub angles: Vec<f64>,
+    pub doubling_angles: Vec<f64>,
+    pub max_angle_deviation: f64,
+    pub face_width: f64,
+    /// The same at a tenth of the slack: a single optimal vertex shrinks
+    /// its near-optimal set in proportion, a flat optimal face does not.
+    pub face_width_tenth_slack: f64,
+}
+
+pub fn lp_spacings(p: &Params) -> anyhow::Result<Vec<LpRow>> {
+    (1..=p.lp_n_max)
+        .map(|n| {
+            let lp = best_spacing_lp(n, p.lp_face_slack)
+                .with_context(|| format!("best-spacing LP for n = {n}"))?;
+            let tenth = best_spacing_lp(n, p.lp_face_slack / 10.0)
+                .with_context(|| format!("best-spacing LP for n = {n}"))?;
+            let doubling_angles = sorted_offsets(&doubling_spacing(n));
+            let max_angle_deviation = lp
+                .angles
+                .iter()
+                .zip(&doubling_angles)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            Ok(LpRow {
+                n,
+                lp_optimum: lp.value,
+                dual_bound: lp.dual_value,
+                exact_at_lp_angles: lp.exact_value,
+                doubling_length: doubling_length_formula(n),
+                alpha_opt: alpha_opt(n),
+                angles: lp.angles,
+                doubling_angles,
+                max_angle_deviation,
+                face_width: lp.face_width,
+                face_width_tenth_slack: tenth.face_width,
+            })
+        })
+        .collect()
+}
+
+/// One turret run on one spacing, beside the formula it should match.
+#[derive(Debug, Clone)]
+pub struct SpacingRow {
+    pub n: usize,
+    pub spacing: &'static str,
+    pub turret: &'static str,
+    pub formula: &'static str,
+    pub formula_length: f64,
+    /// Our own closed form where it differs from the printed one.
+    pub derived_length: Option<f64>,
+    pub simulated_length: f64,
+}
+
+/// The placements the stage studies, by name.
+pub fn spacing_angles(p: &Params, spacing: &str, n: usize, lp: &[LpRow]) -> Option<Vec<f64>> {
+    match spacing {
+        "greedy-exploit" => Some(greedy_exploit_spacing(n, p.epsilon)),
+        "doubling" => Some(doubling_spacing(n)),
+        "lp" => lp.iter().find(|r| r.n == n).map(|r| r.angles.clone()),
+        _ => None,
+    }
+}
+
+pub fn spacing_runs(p: &Params, lp: &[LpRow]) -> Vec<SpacingRow> {
+    let rule = p.greedy_tie_rule.rule();
+    let mut rows = vec![];
+    let n_max = p.spacing_n_max.max(p.lp_n_max);
+    for n in 1..=n_max {
+        let eps = p.epsilon;
+        let greedy = |a: &[f64]| greedy_path(a, rule, p.tie_tolerance).length();
+        if n <= p.spacing_n_max {
+            let s = greedy_exploit_spacing(n, eps);
+            rows.push(SpacingRow {
+                n,
+                spacing: "greedy-exploit",
+                turret: "greedy",
+                formula: "2pi(1-2^-n)-eps",
+                formula_length: greedy_exploit_greedy_length_formula(n, eps),
+                derived_length: None,
+                simulated_length: greedy(&s),
+            });
+            rows.push(SpacingRow {
+                n,
+                spacing: "greedy-exploit",
+                turret: "optimal",
+                formula: "pi(1+2^(1-n))-eps",
+                formula_length: greedy_exploit_optimal_length_formula(n, eps),
+                derived_length: Some(greedy_exploit_optimal_length_derived(n, eps)),
+                simulated_length: optimal_length(&s),
+            });
+            let d = doubling_spacing(n);
+            for (turret, len) in [("greedy", greedy(&d)), ("optimal", optimal_length(&d))] {
+                rows.push(SpacingRow {
+                    n,
+                    spacing: "doubling",
+                    turret,
+                    formula: "2pi-alpha_opt",
+                    formula_length: doubling_length_formula(n),
+                    derived_length: None,
+                    simulated_length: len,
+                });
+            }
+        }
+        if let Some(r) = lp.iter().find(|r| r.n == n) {
+            for (turret, len) in [
+                ("greedy", greedy(&r.angles)),
+                ("optimal", optimal_length(&r.angles)),
+            ] {
+                rows.push(SpacingRow {
+                    n,
+                    spacing: "lp",
+                    turret,
+                    formula: "LP optimum",
+                    formula_length: r.lp_optimum,
+                    derived_length: None,
+                    simulated_length: len,
+                });
+            }
+        }
+    }
+    rows
+}
+
+/// The spacings and turrets the recording animates.
+pub const RECORDED_SPACINGS: [&str; 3] = ["greedy-exploit", "doubling", "lp"];
+pub const RECORDED_TURRETS: [&str; 2] = ["greedy", "optimal"];
+
+/// One animated case: a placement and the path one turret takes through it.
+pub struct RecordedCase {
+    pub n: usize,
+    pub spacing: &'static str,
+    pub turret: &'static str,
+    pub angles: Vec<f64>,
+    pub path: TurretPath,
+}
+
+fn recorded_cases(p: &Params, lp: &[LpRow]) -> Vec<RecordedCase> {
+    let rule = p.greedy_tie_rule.rule();
+    let mut out = vec![];
+    for &n in &p.record_n {
+        for spacing in RECORDED_SPACINGS {
+            let Some(angles) = spacing_angles(p, spacing, n, lp) else {
+                continue;
+            };
+            for turret in RECORDED_TURRETS {
+                let path = match turret {
+                    "greedy" => greedy_path(&angles, rule, p.tie_tolerance),
+                    _ => optimal_plan(&angles).path(&angles),
+                };
+                out.push(RecordedCase {
+                    n,
+                    spacing,
+                    turret,
+                    angles: angles.clone(),
+                    path,
+                });
+            }
+        }
+    }
+    out
+}

@@ -1,0 +1,356 @@
+//! Everything `sphere-shp` computes: for each point set and n, the points
+//! (Lloyd-relaxed where asked), the NN path, the SHP (exact DP for small n,
+//! iterated local search with a Held-Karp lower bound above), the growth-law
+//! fits, the NN excess from several start points, and the Voronoi cells the
+//! figure and the recording draw.
+
+use nalgebra::Vector3;
+use rand::RngExt;
+use std::time::Instant;
+use turret_numeric::stats;
+use turret_pipeline::prelude::*;
+use turret_shp::bound::{BoundOptions, held_karp_bound};
+use turret_shp::exact::exact_shp;
+use turret_shp::heuristic::{HeuristicOptions, heuristic_shp};
+use turret_shp::lloyd::{LloydOptions, lloyd_relax};
+use turret_shp::nn::nearest_neighbour;
+use turret_shp::points::{fibonacci_sphere, uniform_sphere};
+use turret_shp::voronoi::spherical_voronoi;
+use turret_shp::{Instance, ShpPath};
+
+use super::params::{Params, PointSet};
+
+pub struct Results {
+    /// One solved instance per (point set, n), point sets in params order.
+    pub rows: Vec<Row>,
+    pub fits: Vec<Fit>,
+    pub start_sensitivity: Vec<StartRow>,
+    /// The Voronoi cells of each row the recording shows (n <= record_max_n), by row.
+    pub cells: Vec<Option<Cells>>,
+    /// The `figure_n`-point sets of Fig. 7 with their cells, in params order.
+    pub figure_sets: Vec<FigureSet>,
+}
+
+/// One point set of Fig. 7: `figure_n` points and their Voronoi cells.
+pub struct FigureSet {
+    pub set: PointSet,
+    pub points: Vec<Vector3<f64>>,
+    pub cells: Cells,
+}
+
+/// The vertices of each Voronoi cell, one cell per point.
+pub type Cells = Vec<Vec<Vector3<f64>>>;
+
+pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
+    let rows = run_sweep(p, ctx)?;
+    let fits = fits(p, &rows);
+    let cells = rows
+        .iter()
+        .map(|r| {
+            (r.n <= p.record_max_n && r.n >= LLOYD_MIN_N)
+                .then(|| voronoi_cells(&r.points))
+                .transpose()
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let figure_sets = figure_sets(p, ctx, &rows, &cells)?;
+    Ok(Results {
+        start_sensitivity: start_sensitivity(p, ctx),
+        rows,
+        fits,
+        cells,
+        figure_sets,
+    })
+}
+
+fn voronoi_cells(points: &[Vector3<f64>]) -> anyhow::Result<Cells> {
+    Ok(spherical_voronoi(points)?
+        .into_iter()
+        .map(|c| c.vertices)
+        .collect())
+}
+
+/// The Fig. 7 sets: the sweep's own instance when `figure_n` was swept, else
+/// the same construction (same random stream) built here.
+fn figure_sets(
+    p: &Params,
+    ctx: &ComputeContext,
+    rows: &[Row],
+    cells: &[Option<Cells>],
+) -> anyhow::Result<Vec<FigureSet>> {
+    p.point_sets
+        .iter()
+        .map(|&set| {
+            let swept = rows
+                .iter()
+                .zip(cells)
+                .find(|(r, _)| r.point_set == set && r.n == p.figure_n);
+            if let Some((r, Some(c))) = swept {
+                return Ok(FigureSet {
+                    set,
+                    points: r.points.clone(),
+                    cells: c.clone(),
+                });
+            }
+            let mut rng = ctx.rng(lloyd_stream(p.figure_n));
+            let (pts, _) = point_set(p, set, p.figure_n, &mut rng)?;
+            let cells = voronoi_cells(&pts)?;
+            Ok(FigureSet {
+                set,
+                points: pts,
+                cells,
+            })
+        })
+        .collect()
+}
+
+/// Smallest n for a Lloyd set: the hull (Voronoi) needs 4 points.
+pub const LLOYD_MIN_N: usize = 4;
+/// Every path starts at point 0 of its set (the turret is already on it).
+pub const START: usize = 0;
+
+/// Convergence history of one Lloyd relaxation.
+#[derive(Debug, Clone, Default)]
+pub struct LloydTrace {
+    pub energy: Vec<f64>,
+    pub max_move: Vec<f64>,
+    pub converged: bool,
+}
+
+/// One solved instance.
+#[derive(Debug, Clone)]
+pub struct Row {
+    pub point_set: PointSet,
+    pub n: usize,
+    pub points: Vec<Vector3<f64>>,
+    pub nn: ShpPath,
+    pub shp: ShpPath,
+    pub heuristic_length: f64,
+    pub lower_bound: f64,
+    pub exact: bool,
+    pub lloyd: Option<LloydTrace>,
+    pub seconds: [f64; 3],
+}
+
+impl Row {
+    pub fn gap(&self) -> f64 {
+        (self.shp.length - self.lower_bound) / self.lower_bound
+    }
+    pub fn nn_excess_percent(&self) -> f64 {
+        100.0 * (self.nn.length / self.shp.length - 1.0)
+    }
+}
+
+/// The points of set `set` with `n` points, and Lloyd's trace when relaxed.
+/// `rng` must be the stage stream for this n, so the figure and the sweep agree.
+fn point_set(
+    p: &Params,
+    set: PointSet,
+    n: usize,
+    rng: &mut rand_chacha::ChaCha8Rng,
+) -> anyhow::Result<(Vec<Vector3<f64>>, Option<LloydTrace>)> {
+    Ok(match set {
+        PointSet::Fibonacci => (fibonacci_sphere(n), None),
+        PointSet::Lloyd => {
+            let start = uniform_sphere(n, rng);
+            let opts = LloydOptions {
+                tolerance: p.lloyd_tolerance,
+                max_iterations: p.lloyd_max_iterations,
+            };
+            let r =
+                lloyd_relax(start, opts).with_context(|| format!("Lloyd relaxation, n = {n}"))?;
+            (
+                r.points,
+                Some(LloydTrace {
+                    energy: r.energy,
+                    max_move: r.max_move,
+                    converged: r.converged,
+                }),
+            )
+        }
+    })
+}
+
+/// RNG stream of the random start for `n` points (stream ids are per n).
+fn lloyd_stream(n: usize) -> u64 {
+    n as u64
+}
+
+fn solve(
+    p: &Params,
+    set: PointSet,
+    n: usize,
+    mut rng: rand_chacha::ChaCha8Rng,
+) -> anyhow::Result<Row> {
+    let (points, lloyd) = point_set(p, set, n, &mut rng)?;
+    let heuristic_seed: u64 = rng.random();
+    let inst = Instance::new(points, p.metric.metric());
+    let t = Instant::now();
+    let nn = nearest_neighbour(&inst, START);
+    let t_nn = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let opts = HeuristicOptions {
+        neighbours: p.heuristic_neighbours,
+        kicks: p.heuristic_min_kicks.max(p.heuristic_kicks_per_point * n),
+        kick_window: p.kick_window,
+        seed: heuristic_seed,
+    };
+    let heuristic = heuristic_shp(&inst, START, &opts);
+    let t_shp = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let (shp, lower_bound, exact) = if n <= p.exact_max_n {
+        let x = exact_shp(&inst, START);
+        let len = x.length;
+        (x, len, true)
+    } else {
+        let b = BoundOptions {
+            neighbours: p.bound_neighbours,
+            max_iterations: p.bound_max_iterations,
+            patience: p.bound_patience,
+        };
+        let lb = held_karp_bound(&inst, START, heuristic.length, &b).value;
+        (heuristic.clone(), lb.min(heuristic.length), false)
+    };
+    let t_lb = t.elapsed().as_secs_f64();
+    Ok(Row {
+        point_set: set,
+        n,
+        points: inst.points.clone(),
+        nn,
+        heuristic_length: heuristic.length,
+        shp,
+        lower_bound,
+        exact,
+        lloyd,
+        seconds: [t_nn, t_shp, t_lb],
+    })
+}
+
+/// Solves every (point set, n) in parallel; the order of the result (and
+/// every number in it) does not depend on the thread count.
+fn run_sweep(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Vec<Row>> {
+    let mut jobs = vec![];
+    for &set in &p.point_sets {
+        for n in p.n_grid() {
+            if set == PointSet::Lloyd && n < LLOYD_MIN_N {
+                continue;
+            }
+            jobs.push((set, n, ctx.rng(lloyd_stream(n))));
+        }
+    }
+    // Largest first keeps the two cores busy to the end.
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(jobs[i].1));
+    let mut solved: Vec<(usize, Row)> = ctx
+        .par_map(&order, "instances", |&i| {
+            let (set, n, rng) = jobs[i].clone();
+            solve(p, set, n, rng).map(|r| (i, r))
+        })
+        .into_iter()
+        .collect::<anyhow::Result<_>>()?;
+    solved.sort_by_key(|(i, _)| *i);
+    Ok(solved.into_iter().map(|(_, r)| r).collect())
+}
+
+/// NN and SHP from one start point of a Fibonacci set.
+pub struct StartRow {
+    pub n: usize,
+    pub start: usize,
+    pub nn: f64,
+    pub shp: f64,
+}
+
+/// For each size, NN and heuristic SHP from evenly spread start points of the
+/// Fibonacci set (index k n / count); the heuristic seed is fixed per job.
+fn start_sensitivity(p: &Params, ctx: &ComputeContext) -> Vec<StartRow> {
+    let jobs: Vec<(usize, usize)> = p
+        .start_sensitivity_n
+        .iter()
+        .flat_map(|&n| {
+            let count = p.start_sensitivity_count.min(n);
+            (0..count).map(move |k| (n, k * n / count))
+        })
+        .collect();
+    ctx.par_map(&jobs, "start sensitivity", |&(n, start)| {
+        let inst = Instance::new(fibonacci_sphere(n), p.metric.metric());
+        let nn = nearest_neighbour(&inst, start).length;
+        let shp = if n <= p.exact_max_n {
+            exact_shp(&inst, start).length
+        } else {
+            let opts = HeuristicOptions {
+                neighbours: p.heuristic_neighbours,
+                kicks: p.heuristic_min_kicks.max(p.heuristic_kicks_per_point * n),
+                kick_window: p.kick_window,
+                seed: start as u64,
+            };
+            heuristic_shp(&inst, start, &opts).length
+        };
+        StartRow { n, start, nn, shp }
+    })
+}
+
+/// Least-squares fits of one path family.
+#[derive(Debug, Clone)]
+pub struct Fit {
+    pub point_set: PointSet,
+    pub path: &'static str,
+    pub n_from: usize,
+    pub n_to: usize,
+    pub count: usize,
+    /// L = a sqrt(n) + b.
+    pub a: f64,
+    pub b: f64,
+    pub r2: f64,
+    /// ln L = slope ln n + c.
+    pub loglog_slope: f64,
+    pub loglog_intercept: f64,
+    pub loglog_r2: f64,
+}
+
+fn fits(p: &Params, rows: &[Row]) -> Vec<Fit> {
+    let mut out = vec![];
+    for &set in &p.point_sets {
+        for path in ["nn", "shp"] {
+            let sel: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.point_set == set && r.n >= p.fit_min_n)
+                .collect();
+            if sel.len() < 3 {
+                continue;
+            }
+            let len = |r: &Row| {
+                if path == "nn" {
+                    r.nn.length
+                } else {
+                    r.shp.length
+                }
+            };
+            let sqrt_n: Vec<f64> = sel.iter().map(|r| (r.n as f64).sqrt()).collect();
+            let ln_n: Vec<f64> = sel.iter().map(|r| (r.n as f64).ln()).collect();
+            let l: Vec<f64> = sel.iter().map(|r| len(r)).collect();
+            let ln_l: Vec<f64> = l.iter().map(|x| x.ln()).collect();
+            let (a, b, r2) = stats::least_squares(&sqrt_n, &l);
+            let (s, c, r2_log) = stats::least_squares(&ln_n, &ln_l);
+            out.push(Fit {
+                point_set: set,
+                path,
+                n_from: sel.first().unwrap().n,
+                n_to: sel.last().unwrap().n,
+                count: sel.len(),
+                a,
+                b,
+                r2,
+                loglog_slope: s,
+                loglog_intercept: c,
+                loglog_r2: r2_log,
+            });
+        }
+    }
+    out
+}
+
+/// Path-length constant of an ideal hexagonal lattice on the unit sphere:
+/// n cells of area (sqrt 3 / 2) s^2 tile 4 pi, a path steps s per point, so
+/// L ~ n s = sqrt(8 pi / sqrt 3) sqrt(n) (derived in paper/sphere-shp.md).
+pub fn hexagonal_constant() -> f64 {
+    (8.0 * std::f64::consts::PI / 3f64.sqrt()).sqrt()
+}
