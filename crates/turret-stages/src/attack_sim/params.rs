@@ -266,6 +266,7 @@ impl Params {
                 initial_tilt: 0.0,
                 kill_rule,
                 target_rule,
+                slew_acceleration: None,
                 retarget_every_step: self.retarget_every_step,
             },
             repulsion: RepulsionConfig {
