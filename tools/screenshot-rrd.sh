@@ -4,8 +4,9 @@
 #   tools/screenshot-rrd.sh STAGE [OUT.png]   one stage's results/<stage>/<stage>.rrd
 #   tools/screenshot-rrd.sh --all [RESULTS]   every stage's recording, to
 #                                             RESULTS/<stage>/screenshot.png
-# Exit 1 when a recording is missing or the viewer logged an error about it
-# (see OUT.log beside each screenshot). Setup once: tools/screenshot-setup.sh.
+# Exit non-zero when a recording is missing, the viewer logged an error about
+# it (see OUT.log beside each screenshot) or the server could not decode it
+# (OUT.serve.log). Setup once: tools/screenshot-setup.sh.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 results=${RESULTS:-results}
@@ -33,6 +34,10 @@ shot() {
     "$out" "${WAIT_MS:-15000}" || rc=$?
   kill -- -"$pid" 2>/dev/null || true
   wait "$pid" 2>/dev/null || true
+  # The server decodes the file: a recording it cannot read shows up there.
+  local serve_errors
+  serve_errors=$(grep -a "ERROR" "${out%.png}.serve.log" | sed 's/\x1b\[[0-9;]*m//g' || true)
+  if [ -n "$serve_errors" ]; then echo "$serve_errors" >&2; rc=3; fi
   return $rc
 }
 
