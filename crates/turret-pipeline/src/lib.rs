@@ -12,6 +12,7 @@
 //! registry the CLI hands to [`runner`] and [`report`]. The math lives in
 //! `turret-theory`, `turret-shp` and `turret-sim`.
 
+pub mod cells;
 pub mod check;
 pub mod claims;
 pub mod compute;
@@ -23,6 +24,7 @@ pub mod outputs;
 pub mod paths;
 pub mod report;
 pub mod runner;
+pub mod sharded;
 pub mod stage;
 pub mod tables;
 pub mod testing;
@@ -30,6 +32,7 @@ pub mod validate;
 
 /// What a stage module needs, in one import.
 pub mod prelude {
+    pub use crate::cells::{Cells, Sharding, compute_all};
     pub use crate::claims::Reproduced;
     pub use crate::compute::ComputeContext;
     pub use crate::figure::Figure;

@@ -20,6 +20,9 @@ pub struct Manifest {
     pub wall_time_s: f64,
     pub files: Vec<String>,
     pub claims: Vec<ClaimResult>,
+    /// N when these results were merged from N shards (absent for a run in one go).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub merged_from_shards: Option<u32>,
 }
 
 pub const FILE_NAME: &str = "manifest.json";

@@ -125,7 +125,7 @@ pub fn reproduce(
                     &multi,
                     &format!("{:<18} running ({} profile)", p.name, p.profile.as_str()),
                 );
-                let o = run_prepared(paths, p, &commit, &multi)?;
+                let o = crate::sharded::run_or_merge(paths, p, &commit, &multi)?;
                 if let Outcome::Ran {
                     wall_time_s,
                     claims,
@@ -169,13 +169,61 @@ pub fn run_prepared(
     commit: &str,
     multi: &MultiProgress,
 ) -> Result<Outcome, PipelineError> {
+    run_prepared_with(paths, p, commit, multi, Work::Compute)
+}
+
+/// What fills a stage's temp dir: its own compute, or the reduction of
+/// cells merged from shards.
+pub enum Work {
+    Compute,
+    Merge {
+        count: u32,
+        cells: Vec<crate::cells::EncodedCell>,
+    },
+}
+
+impl Work {
+    fn run(
+        self,
+        p: &PreparedStage,
+        ctx: &ComputeContext,
+        out: &mut Outputs,
+    ) -> anyhow::Result<crate::stage::Claims> {
+        match self {
+            Work::Compute => p.run(ctx, out),
+            Work::Merge { cells, .. } => {
+                let sharding = p
+                    .sharding
+                    .as_ref()
+                    .ok_or_else(|| anyhow!("stage `{}` has no cells to merge", p.name))?;
+                sharding.reduce(cells, ctx, out)
+            }
+        }
+    }
+
+    fn merged_from(&self) -> Option<u32> {
+        match self {
+            Work::Compute => None,
+            Work::Merge { count, .. } => Some(*count),
+        }
+    }
+}
+
+/// [`run_prepared`] with the temp dir filled by `work`.
+pub fn run_prepared_with(
+    paths: &Paths,
+    p: &PreparedStage,
+    commit: &str,
+    multi: &MultiProgress,
+    work: Work,
+) -> Result<Outcome, PipelineError> {
     let tmp = paths
         .out
         .join(format!(".tmp-{}-{}", p.name, std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir_all(&tmp)
         .map_err(|e| InputError::new(format!("cannot create {}: {e}", tmp.display())))?;
-    let result = run_into(p, &tmp, commit, multi);
+    let result = run_into(p, &tmp, commit, multi, work);
     match result {
         Ok((manifest, wall_time_s)) => {
             install(&tmp, &paths.stage_dir(p.name)).map_err(PipelineError::Failed)?;
@@ -199,12 +247,14 @@ fn run_into(
     dir: &Path,
     commit: &str,
     multi: &MultiProgress,
+    work: Work,
 ) -> anyhow::Result<(Manifest, f64)> {
     let title = p.title;
     let ctx = ComputeContext::new(p.name, p.profile, p.config.seed, multi.clone());
     let mut out = Outputs::new(p.name, title, p.profile, p.config.seed, dir.to_path_buf());
     let start = Instant::now();
-    let reports = p.run(&ctx, &mut out)?;
+    let merged_from_shards = work.merged_from();
+    let reports = work.run(p, &ctx, &mut out)?;
     let files = out.finish()?;
     let wall_time_s = start.elapsed().as_secs_f64();
 
@@ -243,6 +293,7 @@ fn run_into(
         wall_time_s,
         files,
         claims,
+        merged_from_shards,
     };
     // Written last: a stage dir with a manifest is a complete one.
     manifest.write(dir)?;
@@ -260,6 +311,7 @@ fn install(tmp: &Path, dest: &Path) -> anyhow::Result<()> {
         std::fs::rename(dest, &old).with_context(|| format!("moving aside {}", dest.display()))?;
     }
     std::fs::rename(tmp, dest).with_context(|| format!("installing {}", dest.display()))?;
+    crate::sharded::carry_over(&old, dest)?;
     if old.exists() {
         std::fs::remove_dir_all(&old).with_context(|| format!("removing {}", old.display()))?;
     }

@@ -10,11 +10,13 @@
 //! leaves half-written results.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use sha2::{Digest, Sha256};
 
+use crate::cells::Sharding;
 use crate::claims::Reproduced;
 use crate::compute::ComputeContext;
 use crate::config::{Profile, StageConfig};
@@ -49,6 +51,11 @@ pub trait Stage: Default + Send + Sync + 'static {
     /// Tables, figures, recording (and other artifacts) from `r` alone; no recomputation.
     fn outputs(&self, p: &Self::Params, r: &Self::Results, out: &mut Outputs)
     -> anyhow::Result<()>;
+    /// A stage split into cells ([`crate::cells::Cells`]) returns
+    /// `Some(Sharding::of::<Self>(params))`, which makes it shardable.
+    fn sharding(_params: Arc<Self::Params>) -> Option<Sharding> {
+        None
+    }
 }
 
 /// Runs compute -> claims -> outputs for one stage (what [`PreparedStage`] holds).
@@ -63,6 +70,8 @@ pub struct PreparedStage {
     /// The typed params as JSON (what the manifest records and the hash covers).
     pub params_json: serde_json::Value,
     pub params_hash: String,
+    /// The stage's cells, if it can be split into shards.
+    pub sharding: Option<Sharding>,
     runner: Runner,
 }
 
@@ -93,6 +102,8 @@ impl<S: Stage> DynStage for S {
             InputError::in_file(&config.path, None, format!("params do not serialise: {e}"))
         })?;
         let params_hash = hash_inputs(S::NAME, profile, &config, &params_json);
+        let params = Arc::new(params);
+        let sharding = S::sharding(params.clone());
         let runner: Runner = Box::new(move |ctx, out| {
             let stage = S::default();
             let results = stage.compute(&params, ctx)?;
@@ -107,6 +118,7 @@ impl<S: Stage> DynStage for S {
             config,
             params_json,
             params_hash,
+            sharding,
             runner,
         })
     }

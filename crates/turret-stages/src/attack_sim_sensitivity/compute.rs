@@ -1,14 +1,19 @@
 //! Everything `attack-sim-sensitivity` computes: the attack-sim sweep of every
 //! setting, judged with attack-sim's own claims, and the distance grid of the
 //! monotonicity check with the claims under each reading of "max distance".
+//!
+//! The stage's cells are its settings: cell `i` is the whole sweep of setting
+//! `i` (and its monotonicity grids, if it has any), so a shard runs whole
+//! settings and the reduction only relabels and judges.
 
+use anyhow::{anyhow, ensure};
 use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
 use turret_sim::search::Job;
 
 use super::monotonicity::{self, DefinitionVerdict, GridCell};
 use super::params::Params;
-use super::settings::{Setting, SettingRun};
+use super::settings::{Search, Setting, SettingRun};
 use crate::attack_sim::{cases, claims::evaluate};
 
 pub struct Results {
@@ -20,59 +25,125 @@ pub struct Results {
     pub by_definition: Vec<DefinitionVerdict>,
 }
 
-pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
-    let all = p
-        .settings()
-        .map_err(|e| anyhow::anyhow!("{}: {}", e.field, e.rule))?;
-    let searches: usize = all.iter().map(|s| cases(&s.params).len()).sum();
-    let runs = ctx.with_progress(searches, "settings x cells", |tick| {
-        sweep_settings(all, ctx.seed(), tick)
-    });
-    let cells = monotonicity::check(p, &runs, ctx.seed(), ctx);
-    let by_definition = monotonicity::definition_verdicts(p, &cells);
+/// One cell: one setting's sweep and grids, as plain numbers.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct SettingCell {
+    /// (max distance, trials) of each search, in the order of `cases`.
+    pub searches: Vec<(f64, usize)>,
+    /// The grid outcomes of each grid search (see `monotonicity::grid_outcomes`).
+    pub grids: Vec<Vec<(f64, bool)>>,
+}
+
+/// The settings of `p` (already validated, so an error here is a bug upstream).
+pub fn settings(p: &Params) -> anyhow::Result<Vec<Setting>> {
+    p.settings().map_err(|e| anyhow!("{}: {}", e.field, e.rule))
+}
+
+/// Cell `index`: setting `index`'s sweep and, for a grid setting, its grids.
+pub fn setting_cell(p: &Params, index: usize, seed: u64) -> anyhow::Result<SettingCell> {
+    let setting = settings(p)?
+        .into_iter()
+        .nth(index)
+        .ok_or_else(|| anyhow!("no setting {index}"))?;
+    let results = sweep_setting(&setting, seed);
+    let searches = summarise(&results);
+    let grids = monotonicity::grid_outcomes(p, &setting, &searches, seed);
+    Ok(SettingCell {
+        searches: searches
+            .iter()
+            .map(|s| (s.max_distance, s.trials))
+            .collect(),
+        grids,
+    })
+}
+
+/// Every setting's cell, in setting order, into the results.
+pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
+    let all = settings(p)?;
+    ensure!(
+        all.len() == cells.len(),
+        "{} cells for {} settings",
+        cells.len(),
+        all.len()
+    );
+    let mut runs = Vec::with_capacity(all.len());
+    let mut grid = Vec::new();
+    for (setting, cell) in all.into_iter().zip(cells) {
+        let cases = cases(&setting.params);
+        ensure!(
+            cases.len() == cell.searches.len(),
+            "setting {}: {} searches for {} cases",
+            setting.label(),
+            cell.searches.len(),
+            cases.len()
+        );
+        let results: Vec<Search> = cases
+            .into_iter()
+            .zip(cell.searches)
+            .map(|(case, (max_distance, trials))| Search {
+                case,
+                max_distance,
+                trials,
+            })
+            .collect();
+        let run = judge(setting, results);
+        let expected = if monotonicity::has_grid(p, &run.setting.label()) {
+            monotonicity::grid_searches(p, &run.results).len()
+        } else {
+            0
+        };
+        ensure!(
+            cell.grids.len() == expected,
+            "setting {}: {} grids for {expected} grid searches",
+            run.setting.label(),
+            cell.grids.len()
+        );
+        grid.extend(monotonicity::grid_cells(p, &run, cell.grids));
+        runs.push(run);
+    }
+    let by_definition = monotonicity::definition_verdicts(p, &grid);
     Ok(Results {
         runs,
-        cells,
+        cells: grid,
         by_definition,
     })
 }
 
-/// Every setting's sweep as one flat job list (better load balance than
-/// setting by setting), each judged with attack-sim's claims. `tick` is
-/// called once per finished search.
-pub fn sweep_settings(all: Vec<Setting>, seed: u64, tick: &(dyn Fn() + Sync)) -> Vec<SettingRun> {
-    let cfgs: Vec<_> = all.iter().map(|s| s.params.sim_config(seed)).collect();
-    let owners: Vec<usize> = all
-        .iter()
-        .enumerate()
-        .flat_map(|(i, s)| std::iter::repeat_n(i, cases(&s.params).len()))
-        .collect();
-    let jobs: Vec<Job> = all
-        .iter()
-        .zip(&cfgs)
-        .flat_map(|(s, cfg)| cases(&s.params).into_iter().map(move |c| (cfg, c)))
+/// One setting's attack-sim sweep (searches in parallel, in case order).
+pub fn sweep_setting(setting: &Setting, seed: u64) -> Vec<SearchResult> {
+    let cfg = setting.params.sim_config(seed);
+    let jobs: Vec<Job> = cases(&setting.params)
+        .into_iter()
+        .map(|c| (&cfg, c))
         .collect();
     // Only outcomes and distances are used; the event lists are dropped.
-    let flat = turret_sim::sweep(&jobs, false, tick);
-    let mut per: Vec<Vec<SearchResult>> = vec![Vec::new(); all.len()];
-    for (i, r) in owners.into_iter().zip(flat) {
-        per[i].push(r);
-    }
-    all.into_iter()
-        .zip(per)
-        .map(|(setting, results)| {
-            let verdicts = evaluate(&setting.params, &results)
-                .into_iter()
-                .map(|(id, v)| match v {
-                    Reproduced::Holds { holds, detail } => (id, holds, detail),
-                    Reproduced::Value(x) => (id, false, format!("unexpected value {x}")),
-                })
-                .collect();
-            SettingRun {
-                setting,
-                results,
-                verdicts,
-            }
+    turret_sim::sweep(&jobs, false, &|| ())
+}
+
+fn summarise(results: &[SearchResult]) -> Vec<Search> {
+    results
+        .iter()
+        .map(|r| Search {
+            case: r.case,
+            max_distance: r.max_distance,
+            trials: r.trials.len(),
         })
         .collect()
+}
+
+/// A setting's searches judged with attack-sim's claims.
+fn judge(setting: Setting, results: Vec<Search>) -> SettingRun {
+    let for_claims: Vec<SearchResult> = results.iter().map(Search::for_claims).collect();
+    let verdicts = evaluate(&setting.params, &for_claims)
+        .into_iter()
+        .map(|(id, v)| match v {
+            Reproduced::Holds { holds, detail } => (id, holds, detail),
+            Reproduced::Value(x) => (id, false, format!("unexpected value {x}")),
+        })
+        .collect();
+    SettingRun {
+        setting,
+        results,
+        verdicts,
+    }
 }

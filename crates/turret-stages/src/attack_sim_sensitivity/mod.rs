@@ -20,6 +20,8 @@ mod tables;
 #[cfg(test)]
 mod tests;
 
+use std::sync::Arc;
+
 use turret_pipeline::prelude::*;
 
 pub use compute::Results;
@@ -35,7 +37,7 @@ impl Stage for AttackSimSensitivity {
     const TITLE: &'static str = "Attack-sim robustness: one-at-a-time sweep of the unstated modelling choices, monotonicity in d";
 
     fn compute(&self, p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
-        compute::compute(p, ctx)
+        compute_all(self, p, ctx)
     }
 
     fn claims(_p: &Params, r: &Results) -> Claims {
@@ -50,5 +52,36 @@ impl Stage for AttackSimSensitivity {
             &figures::RobustnessMap::new(&r.runs),
         )?;
         recording::record(r, out)
+    }
+
+    fn sharding(params: Arc<Params>) -> Option<Sharding> {
+        Some(Sharding::of::<Self>(params))
+    }
+}
+
+/// The cells are the settings (see [`compute`]).
+impl Cells for AttackSimSensitivity {
+    type Cell = compute::SettingCell;
+
+    fn n_cells(&self, p: &Params) -> usize {
+        p.settings().map_or(0, |s| s.len())
+    }
+
+    fn compute_cell(
+        &self,
+        p: &Params,
+        index: usize,
+        ctx: &ComputeContext,
+    ) -> anyhow::Result<Self::Cell> {
+        compute::setting_cell(p, index, ctx.seed())
+    }
+
+    fn reduce(
+        &self,
+        p: &Params,
+        cells: Vec<Self::Cell>,
+        _ctx: &ComputeContext,
+    ) -> anyhow::Result<Results> {
+        compute::reduce(p, cells)
     }
 }

@@ -13,11 +13,12 @@
 //! judges the attack-sim claims on the grid xis under each definition, to show
 //! whether a verdict depends on which maximum is meant.
 
+use rayon::prelude::*;
 use turret_pipeline::prelude::*;
 use turret_sim::{Case, SearchResult, Setup, simulate};
 
 use super::params::Params;
-use super::settings::SettingRun;
+use super::settings::{Search, Setting, SettingRun};
 use crate::attack_sim::claims;
 
 /// One cell's grid.
@@ -80,52 +81,67 @@ pub fn distances(p: &Params, search_max: f64) -> Vec<f64> {
     (0..=n).map(|k| d_min + k as f64 * m.step_m).collect()
 }
 
-pub fn check(p: &Params, runs: &[SettingRun], seed: u64, ctx: &ComputeContext) -> Vec<GridCell> {
-    let mut cells = Vec::new();
-    for run in runs
+/// Whether the setting labelled `label` has a monotonicity grid.
+pub fn has_grid(p: &Params, label: &str) -> bool {
+    p.monotonicity.settings.iter().any(|s| s == label)
+}
+
+/// The searches of a grid setting that get a grid: those at a grid xi, in
+/// sweep order.
+pub fn grid_searches<'a>(p: &Params, searches: &'a [Search]) -> Vec<&'a Search> {
+    searches
         .iter()
-        .filter(|r| p.monotonicity.settings.contains(&r.setting.label()))
-    {
-        for r in run.results.iter().filter(|r| {
+        .filter(|r| {
             p.monotonicity
                 .xis
                 .iter()
                 .any(|&x| (x - r.case.xi).abs() < 1e-9)
-        }) {
-            cells.push((run, r.case, r.max_distance));
-        }
+        })
+        .collect()
+}
+
+/// The grid outcomes of each of `setting`'s grid searches: (d, attack
+/// succeeded) at every distance of [`distances`], increasing d.
+pub fn grid_outcomes(
+    p: &Params,
+    setting: &Setting,
+    searches: &[Search],
+    seed: u64,
+) -> Vec<Vec<(f64, bool)>> {
+    if !has_grid(p, &setting.label()) {
+        return Vec::new();
     }
-    let jobs: Vec<(usize, f64)> = cells
-        .iter()
-        .enumerate()
-        .flat_map(|(i, c)| distances(p, c.2).into_iter().map(move |d| (i, d)))
-        .collect();
-    let cfgs: Vec<_> = cells
-        .iter()
-        .map(|c| c.0.setting.params.sim_config(seed))
-        .collect();
-    let outcomes: Vec<(usize, f64, bool)> = ctx.par_map(&jobs, "monotonicity grid", |&(i, d)| {
-        let c = cells[i].1;
-        let setup = Setup {
-            formation: c.formation,
-            strategy: c.strategy,
-            xi: c.xi,
-            distance: d,
-        };
-        (i, d, simulate(&cfgs[i], setup).outcome.attack_succeeded())
-    });
-    cells
-        .iter()
-        .enumerate()
-        .map(|(i, (run, case, search_max))| GridCell {
+    let cfg = setting.params.sim_config(seed);
+    grid_searches(p, searches)
+        .into_iter()
+        .map(|s| {
+            distances(p, s.max_distance)
+                .into_par_iter()
+                .map(|d| {
+                    let setup = Setup {
+                        formation: s.case.formation,
+                        strategy: s.case.strategy,
+                        xi: s.case.xi,
+                        distance: d,
+                    };
+                    (d, simulate(&cfg, setup).outcome.attack_succeeded())
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The grid cells of one setting's run from its grid outcomes (in
+/// [`grid_searches`] order).
+pub fn grid_cells(p: &Params, run: &SettingRun, outcomes: Vec<Vec<(f64, bool)>>) -> Vec<GridCell> {
+    grid_searches(p, &run.results)
+        .into_iter()
+        .zip(outcomes)
+        .map(|(s, outcomes)| GridCell {
             setting: run.setting.label(),
-            case: *case,
-            search_max: *search_max,
-            outcomes: outcomes
-                .iter()
-                .filter(|o| o.0 == i)
-                .map(|o| (o.1, o.2))
-                .collect(),
+            case: s.case,
+            search_max: s.max_distance,
+            outcomes,
         })
         .collect()
 }

@@ -6,7 +6,7 @@
 
 use turret_pipeline::config::merge;
 use turret_pipeline::validate::Invalid;
-use turret_sim::SearchResult;
+use turret_sim::{Case, SearchResult};
 
 use crate::attack_sim::Params as BaseParams;
 
@@ -46,10 +46,32 @@ impl Setting {
     }
 }
 
+/// One max-start-distance search of a setting's sweep: what the tables and
+/// claims read of it (the engagements themselves are not kept).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Search {
+    pub case: Case,
+    pub max_distance: f64,
+    /// How many engagements the search ran.
+    pub trials: usize,
+}
+
+impl Search {
+    /// The search as attack-sim's claims take it; they read only the case
+    /// and the max distance, so the engagement list stays empty.
+    pub fn for_claims(&self) -> SearchResult {
+        SearchResult {
+            case: self.case,
+            max_distance: self.max_distance,
+            trials: Vec::new(),
+        }
+    }
+}
+
 /// The attack-sim sweep of one setting, with its claim verdicts.
 pub struct SettingRun {
     pub setting: Setting,
-    pub results: Vec<SearchResult>,
+    pub results: Vec<Search>,
     /// (claim id, holds, detail), in attack-sim's order.
     pub verdicts: Vec<(&'static str, bool, String)>,
 }

@@ -2,11 +2,10 @@
 //! `monotonicity_grid` and `monotonicity_claims`.
 
 use turret_pipeline::prelude::*;
-use turret_sim::SearchResult;
 
 use super::compute::Results;
 use super::monotonicity::{DefinitionVerdict, GridCell};
-use super::settings::SettingRun;
+use super::settings::{Search, SettingRun};
 
 pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("sensitivity", &mut sensitivity_table(&r.runs)?)?;
@@ -25,7 +24,7 @@ pub fn degenerate(xi: f64) -> bool {
 }
 
 fn sensitivity_table(runs: &[SettingRun]) -> anyhow::Result<DataFrame> {
-    let rows: Vec<(&SettingRun, &SearchResult)> = runs
+    let rows: Vec<(&SettingRun, &Search)> = runs
         .iter()
         .flat_map(|r| r.results.iter().map(move |x| (r, x)))
         .collect();
@@ -37,7 +36,7 @@ fn sensitivity_table(runs: &[SettingRun]) -> anyhow::Result<DataFrame> {
         "strategy" => rows.iter().map(|(_, x)| x.case.strategy.name()).collect::<Vec<_>>(),
         "xi" => rows.iter().map(|(_, x)| x.case.xi).collect::<Vec<_>>(),
         "max_distance_m" => rows.iter().map(|(_, x)| x.max_distance).collect::<Vec<_>>(),
-        "trials" => rows.iter().map(|(_, x)| x.trials.len() as u32).collect::<Vec<_>>(),
+        "trials" => rows.iter().map(|(_, x)| x.trials as u32).collect::<Vec<_>>(),
         "degenerate" => rows.iter().map(|(_, x)| if degenerate(x.case.xi) { "xi = 1: no goal force" } else { "" }).collect::<Vec<_>>(),
     )?)
 }

@@ -1,7 +1,7 @@
 use turret_sim::{Case, Formation, Strategy};
 
 use super::claims::robustness_verdict;
-use super::compute::sweep_settings;
+use super::compute::sweep_setting;
 use super::monotonicity::{GridCell, distances};
 use super::settings::{Setting, SettingRun};
 use super::tables::degenerate;
@@ -241,16 +241,14 @@ fn the_sweep_is_identical_for_one_and_two_threads() {
             .num_threads(threads)
             .build()
             .unwrap();
-        pool.install(|| sweep_settings(all.clone(), 1, &|| ()))
+        pool.install(|| all.iter().map(|s| sweep_setting(s, 1)).collect::<Vec<_>>())
     };
     let (one, two) = (run(1), run(2));
     assert_eq!(one.len(), 3);
     for (a, b) in one.iter().zip(&two) {
-        assert_eq!(a.setting.label(), b.setting.label());
-        assert_eq!(a.results, b.results);
-        assert_eq!(a.verdicts, b.verdicts);
-        assert_eq!(a.results.len(), 4);
+        assert_eq!(a, b);
+        assert_eq!(a.len(), 4);
     }
     // The settings really differ (top speed 9 vs 12 m/s changes the engagements).
-    assert_ne!(one[0].results, one[1].results);
+    assert_ne!(one[0], one[1]);
 }
