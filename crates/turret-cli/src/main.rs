@@ -2,19 +2,23 @@
 //!
 //! `reproduce` runs stages and writes the ledger and report; `check` re-reads
 //! the ledger and fails on an undocumented deviation; `list`, `stage`,
-//! `report` and `view` are the small conveniences around them. Exit codes:
+//! `report` and `view` are the small conveniences around them; `merge` and
+//! `slurm` (module [`cluster`]) run a stage split into shards. Exit codes:
 //! 0 success, 1 a failed stage or check, 2 bad input.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use turret_cluster::ShardSpec;
 use turret_pipeline::check;
 use turret_pipeline::config::StageConfig;
 use turret_pipeline::error::{InputError, PipelineError};
 use turret_pipeline::paths::{self, Paths};
 use turret_pipeline::runner::{self, Options, Outcome};
 use turret_stages::registry;
+
+mod cluster;
 
 #[derive(Parser)]
 #[command(
@@ -45,6 +49,39 @@ enum Command {
         /// Rerun stages even when their results are current.
         #[arg(long)]
         force: bool,
+        /// Compute only shard K of N of the one `--only` stage, into
+        /// results/<stage>/shards/ (merge them with `turret merge`).
+        #[arg(long, value_name = "K/N", value_parser = clap::value_parser!(ShardSpec))]
+        shard: Option<ShardSpec>,
+    },
+    /// Merge a shardable stage's N shards into its results, ledger and report.
+    Merge {
+        stage: String,
+        #[arg(long, default_value = "full")]
+        profile: String,
+    },
+    /// Submit a shardable stage to Slurm: an N-task job array of shards and a merge job.
+    Slurm {
+        stage: String,
+        /// N, the number of shards (array tasks).
+        #[arg(long)]
+        tasks: u32,
+        #[arg(long, default_value = "full")]
+        profile: String,
+        #[arg(long)]
+        partition: Option<String>,
+        /// Time limit per job, in Slurm's format (e.g. 1:00:00).
+        #[arg(long)]
+        time: Option<String>,
+        /// CPUs per array task.
+        #[arg(long)]
+        cpus: Option<u32>,
+        /// Print the two sbatch scripts instead of submitting them.
+        #[arg(long)]
+        dry_run: bool,
+        /// Submit only the shards that are missing or stale.
+        #[arg(long)]
+        resubmit_failed: bool,
     },
     /// Run one stage, always (same as `reproduce --only NAME --force`).
     Stage {
@@ -82,14 +119,42 @@ fn run(command: Command, paths: &Paths) -> Result<ExitCode, PipelineError> {
             profile,
             only,
             force,
+            shard,
         } => {
+            let profile = profile.parse()?;
+            if let Some(spec) = shard {
+                return cluster::shard(paths, &only, profile, spec);
+            }
             let opts = Options {
-                profile: profile.parse()?,
+                profile,
                 only,
                 force,
             };
             reproduce(paths, &opts)
         }
+        Command::Merge { stage, profile } => cluster::merge(paths, &stage, profile.parse()?),
+        Command::Slurm {
+            stage,
+            tasks,
+            profile,
+            partition,
+            time,
+            cpus,
+            dry_run,
+            resubmit_failed,
+        } => cluster::slurm(
+            paths,
+            cluster::SlurmArgs {
+                stage,
+                tasks,
+                profile: profile.parse()?,
+                partition,
+                time,
+                cpus,
+                dry_run,
+                resubmit_failed,
+            },
+        ),
         Command::Stage { name, profile } => {
             let opts = Options {
                 profile: profile.parse()?,
