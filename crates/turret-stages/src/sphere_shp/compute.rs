@@ -41,8 +41,32 @@ pub struct FigureSet {
 /// The vertices of each Voronoi cell, one cell per point.
 pub type Cells = Vec<Vec<Vector3<f64>>>;
 
-pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
-    let rows = run_sweep(p, ctx)?;
+/// The stage's cells: every (point set, n) of the sweep, point sets in
+/// params order, n ascending. Cell `i` is instance `i`, seeded by its n.
+pub fn instances(p: &Params) -> Vec<(PointSet, usize)> {
+    let mut jobs = vec![];
+    for &set in &p.point_sets {
+        for n in p.n_grid() {
+            if set == PointSet::Lloyd && n < LLOYD_MIN_N {
+                continue;
+            }
+            jobs.push((set, n));
+        }
+    }
+    jobs
+}
+
+/// Cell `index`: its instance solved.
+pub fn solve_instance(p: &Params, index: usize, ctx: &ComputeContext) -> anyhow::Result<Row> {
+    let (set, n) = *instances(p)
+        .get(index)
+        .ok_or_else(|| anyhow::anyhow!("no instance {index}"))?;
+    solve(p, set, n, ctx.rng(lloyd_stream(n)))
+}
+
+/// The solved instances, in cell order, into the results (fits, the Voronoi
+/// cells, the Fig. 7 sets and the start sensitivity are computed here).
+pub fn reduce(p: &Params, rows: Vec<Row>, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let fits = fits(p, &rows);
     let cells = rows
         .iter()
@@ -223,32 +247,6 @@ fn solve(
         lloyd,
         seconds: [t_nn, t_shp, t_lb],
     })
-}
-
-/// Solves every (point set, n) in parallel; the order of the result (and
-/// every number in it) does not depend on the thread count.
-fn run_sweep(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Vec<Row>> {
-    let mut jobs = vec![];
-    for &set in &p.point_sets {
-        for n in p.n_grid() {
-            if set == PointSet::Lloyd && n < LLOYD_MIN_N {
-                continue;
-            }
-            jobs.push((set, n, ctx.rng(lloyd_stream(n))));
-        }
-    }
-    // Largest first keeps the two cores busy to the end.
-    let mut order: Vec<usize> = (0..jobs.len()).collect();
-    order.sort_by_key(|&i| std::cmp::Reverse(jobs[i].1));
-    let mut solved: Vec<(usize, Row)> = ctx
-        .par_map(&order, "instances", |&i| {
-            let (set, n, rng) = jobs[i].clone();
-            solve(p, set, n, rng).map(|r| (i, r))
-        })
-        .into_iter()
-        .collect::<anyhow::Result<_>>()?;
-    solved.sort_by_key(|(i, _)| *i);
-    Ok(solved.into_iter().map(|(_, r)| r).collect())
 }
 
 /// NN and SHP from one start point of a Fibonacci set.

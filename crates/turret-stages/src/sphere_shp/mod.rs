@@ -8,6 +8,7 @@
 //! sqrt(n) law and its "NN is 7-10 % longer" finding. The math lives in
 //! `turret-shp`.
 
+mod cell;
 mod claims;
 mod compute;
 mod figures;
@@ -16,6 +17,8 @@ mod recording;
 mod tables;
 #[cfg(test)]
 mod tests;
+
+use std::sync::Arc;
 
 use turret_pipeline::prelude::*;
 
@@ -33,7 +36,7 @@ impl Stage for SphereShp {
         "Drones on the sphere: nearest neighbour vs shortest Hamiltonian path, the sqrt(n) law";
 
     fn compute(&self, p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
-        compute::compute(p, ctx)
+        compute_all(self, p, ctx)
     }
 
     fn claims(p: &Params, r: &Results) -> Claims {
@@ -44,5 +47,48 @@ impl Stage for SphereShp {
         tables::write(r, out)?;
         figures::draw(p, r, out)?;
         recording::record(p, r, out)
+    }
+
+    fn sharding(params: Arc<Params>) -> Option<Sharding> {
+        Some(Sharding::of::<Self>(params))
+    }
+}
+
+/// The cells are the sweep's instances, one (point set, n) each.
+impl Cells for SphereShp {
+    type Cell = cell::RowCell;
+
+    fn n_cells(&self, p: &Params) -> usize {
+        compute::instances(p).len()
+    }
+
+    fn compute_cell(
+        &self,
+        p: &Params,
+        index: usize,
+        ctx: &ComputeContext,
+    ) -> anyhow::Result<Self::Cell> {
+        compute::solve_instance(p, index, ctx).map(cell::RowCell::from)
+    }
+
+    fn reduce(
+        &self,
+        p: &Params,
+        cells: Vec<Self::Cell>,
+        ctx: &ComputeContext,
+    ) -> anyhow::Result<Results> {
+        let jobs = compute::instances(p);
+        anyhow::ensure!(
+            jobs.len() == cells.len(),
+            "{} cells for {} instances",
+            cells.len(),
+            jobs.len()
+        );
+        let rows = jobs
+            .into_iter()
+            .zip(cells)
+            .map(|(job, c)| c.into_row(job))
+            .collect();
+        compute::reduce(p, rows, ctx)
     }
 }
