@@ -7,11 +7,14 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// The shardable stages, each tested with the quick profile.
-pub const SHARDABLE: [&str; 1] = ["attack-sim-sensitivity"];
+pub const SHARDABLE: [&str; 3] = ["attack-sim-sensitivity", "sphere-shp", "two-drones"];
 
-/// Columns of a stage's CSVs that hold wall-clock times and so may differ
-/// between two runs. None today: the stages keep timings in manifest.json.
-pub const TIMING_COLUMNS: [&str; 0] = [];
+/// The columns of a stage's CSVs that hold wall-clock times and so differ
+/// between any two runs, by file: compared by shape only (same rows).
+pub const TIMING_COLUMNS: [(&str, &[&str]); 1] = [(
+    "sphere-shp/timings.csv",
+    &["nn_seconds", "heuristic_seconds", "exact_or_bound_seconds"],
+)];
 
 pub fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -75,10 +78,10 @@ pub fn assert_same_outputs(expected: &Path, got: &Path, stage: &str) {
             std::fs::read(expected.join(f)).unwrap(),
             std::fs::read(got.join(f)).unwrap(),
         );
-        assert!(
-            TIMING_COLUMNS.is_empty(),
-            "timing columns need a column-wise comparison"
-        );
+        let (a, b) = match TIMING_COLUMNS.iter().find(|(file, _)| Path::new(file) == f) {
+            Some((_, timing)) => (without(&a, timing), without(&b, timing)),
+            None => (a, b),
+        };
         assert!(
             a == b,
             "{stage}: {} differs from the unsharded run",
@@ -91,6 +94,33 @@ pub fn assert_same_outputs(expected: &Path, got: &Path, stage: &str) {
         v["claims"].clone()
     };
     assert_eq!(manifest(expected), manifest(got), "{stage}: claims differ");
+}
+
+/// `csv` without the columns `drop` (a plain CSV: no quoted fields).
+fn without(csv: &[u8], drop: &[&str]) -> Vec<u8> {
+    let text = std::str::from_utf8(csv).unwrap();
+    assert!(!text.contains('"'), "a timing table with quoted fields");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert!(
+        drop.iter().all(|d| header.contains(d)),
+        "timing columns {drop:?} not in {header:?}"
+    );
+    let keep: Vec<bool> = header.iter().map(|h| !drop.contains(h)).collect();
+    let row = |l: &str| {
+        l.split(',')
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(v, _)| v)
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let mut out = row(&header.join(","));
+    for l in lines {
+        out.push('\n');
+        out += &row(l);
+    }
+    out.into_bytes()
 }
 
 /// How many cells `stage` has: read from the manifest of a 1-shard run.

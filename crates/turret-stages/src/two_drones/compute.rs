@@ -31,9 +31,24 @@ pub struct Results {
     pub engagements: Vec<Engagement>,
 }
 
-pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
+/// Cell `index` of the stage: the `r_max` row of alpha1 sample `index`.
+pub fn r_max_cell(p: &Params, index: usize) -> anyhow::Result<RMaxRow> {
+    let &(a, with_general) = alpha_samples(p)
+        .get(index)
+        .ok_or_else(|| anyhow::anyhow!("no alpha1 sample {index}"))?;
+    Ok(r_max_row(p, &p.readings(), a, with_general))
+}
+
+/// The `r_max` rows of every alpha1 sample, in sample order, into the
+/// results (the constants and the replayed engagements are computed here).
+pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::Result<Results> {
+    let samples = alpha_samples(p).len();
+    anyhow::ensure!(
+        rows.len() == samples,
+        "{} cells for {samples} alpha1 samples",
+        rows.len()
+    );
     let rd = p.readings();
-    let rows = r_max_rows(p, &rd, ctx);
     let limit = hybrid_limit(p.v, behind_radius(p.v, rd.survivor));
     let peak = transition_peak(&rd, limit - 0.05, FRAC_PI_2);
     let engagements = optimal_engagements(p, &rd, ctx);
@@ -57,7 +72,8 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     })
 }
 
-/// One alpha1 sample of the `r_max` table.
+/// One alpha1 sample of the `r_max` table (the stage's cell).
+#[derive(Debug, Serialize, Deserialize)]
 pub struct RMaxRow {
     pub alpha1: f64,
     /// r_max / v per family, in `Family::ALL` order.
@@ -83,25 +99,22 @@ pub(super) fn alpha_samples(p: &Params) -> Vec<(f64, bool)> {
     out
 }
 
-fn r_max_rows(p: &Params, rd: &Readings, ctx: &ComputeContext) -> Vec<RMaxRow> {
-    let samples = alpha_samples(p);
-    ctx.par_map(&samples, "alpha1 samples", |&(a, with_general)| {
-        let opts: Vec<_> = Family::ALL.iter().map(|f| f.optimum(rd, a)).collect();
-        let tr = &opts[Family::ALL
-            .iter()
-            .position(|f| *f == Family::Transition)
-            .unwrap()];
-        let general = with_general.then(|| {
-            let (r, x) = general_optimum(rd, a, p.reaction());
-            (r / p.v, x)
-        });
-        RMaxRow {
-            alpha1: a,
-            family: opts.iter().map(|o| o.r_max / p.v).collect(),
-            transition_heading: tr.drone1_heading,
-            general,
-        }
-    })
+fn r_max_row(p: &Params, rd: &Readings, a: f64, with_general: bool) -> RMaxRow {
+    let opts: Vec<_> = Family::ALL.iter().map(|f| f.optimum(rd, a)).collect();
+    let tr = &opts[Family::ALL
+        .iter()
+        .position(|f| *f == Family::Transition)
+        .unwrap()];
+    let general = with_general.then(|| {
+        let (r, x) = general_optimum(rd, a, p.reaction());
+        (r / p.v, x)
+    });
+    RMaxRow {
+        alpha1: a,
+        family: opts.iter().map(|o| o.r_max / p.v).collect(),
+        transition_heading: tr.drone1_heading,
+        general,
+    }
 }
 
 /// A candidate radius in the stay-alive equation and its switch point.

@@ -18,6 +18,8 @@ mod tables;
 #[cfg(test)]
 mod tests;
 
+use std::sync::Arc;
+
 use turret_pipeline::prelude::*;
 
 pub use compute::Results;
@@ -34,7 +36,7 @@ impl Stage for TwoDrones {
         "Two drones: radial, tangent, hybrid and transition strategies, r_max(alpha1)";
 
     fn compute(&self, p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
-        compute::compute(p, ctx)
+        compute_all(self, p, ctx)
     }
 
     fn claims(_p: &Params, r: &Results) -> Claims {
@@ -54,5 +56,36 @@ impl Stage for TwoDrones {
             &figures::PathsFigure::new(p, &r.engagements),
         )?;
         recording::record(p, &r.rows, &r.engagements, out)
+    }
+
+    fn sharding(params: Arc<Params>) -> Option<Sharding> {
+        Some(Sharding::of::<Self>(params))
+    }
+}
+
+/// The cells are the alpha1 samples of the `r_max` table.
+impl Cells for TwoDrones {
+    type Cell = compute::RMaxRow;
+
+    fn n_cells(&self, p: &Params) -> usize {
+        compute::alpha_samples(p).len()
+    }
+
+    fn compute_cell(
+        &self,
+        p: &Params,
+        index: usize,
+        _ctx: &ComputeContext,
+    ) -> anyhow::Result<Self::Cell> {
+        compute::r_max_cell(p, index)
+    }
+
+    fn reduce(
+        &self,
+        p: &Params,
+        cells: Vec<Self::Cell>,
+        ctx: &ComputeContext,
+    ) -> anyhow::Result<Results> {
+        compute::reduce(p, cells, ctx)
     }
 }
