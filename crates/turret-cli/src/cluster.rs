@@ -132,8 +132,10 @@ fn slurm_error(e: SlurmError) -> PipelineError {
     }
 }
 
+/// `p` absolute and without `..` (the scripts name it on other nodes).
 fn absolute(p: &Path) -> Result<PathBuf, PipelineError> {
-    std::path::absolute(p)
+    std::fs::canonicalize(p)
+        .or_else(|_| std::path::absolute(p))
         .map_err(|e| InputError::new(format!("cannot make {} absolute: {e}", p.display())).into())
 }
 

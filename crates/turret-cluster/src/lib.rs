@@ -15,6 +15,7 @@
 //! values to it, which is what lets the unsharded run and the merged shards
 //! go through the same per-cell code.
 
+pub mod local;
 pub mod shard;
 pub mod shard_dir;
 pub mod shard_set;

@@ -9,15 +9,15 @@
 //! shards the verdict names completes the set.
 //!
 //! Without root the tests say why they skip; with `CI` or
-//! `TURRET_REQUIRE_SLURM` set, skipping is a failure.
+//! `TURRET_REQUIRE_SLURM` set, skipping is a failure (see `turret_cluster::local`).
 
 use std::fs;
 use std::os::unix::fs::PermissionsExt;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+use turret_cluster::local::{self, LocalSlurm, job_fields, job_state};
 use turret_cluster::shard_set::{Expected, verdict};
 use turret_cluster::slurm::{Sbatch, Submission, SweepRequest, slurm_dir};
 use turret_cluster::{ShardSpec, shard, shard_dir};
@@ -30,69 +30,6 @@ const WAIT: Duration = Duration::from_secs(90);
 
 /// One cluster for both tests, used one test at a time.
 static CLUSTER: Mutex<()> = Mutex::new(());
-
-fn slurm_local() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tools/slurm-local.sh")
-}
-
-fn is_root() -> bool {
-    fs::read_to_string("/proc/self/status").is_ok_and(|s| {
-        s.lines()
-            .find(|l| l.starts_with("Uid:"))
-            .and_then(|l| l.split_whitespace().nth(2))
-            == Some("0")
-    })
-}
-
-/// The local cluster, started for the test (and stopped after it) unless it
-/// already ran; `None` when the test must skip.
-struct LocalSlurm {
-    started_here: bool,
-}
-
-impl LocalSlurm {
-    fn up() -> Option<Self> {
-        if !is_root() {
-            let why = "skipped: starting the local Slurm (tools/slurm-local.sh) needs root";
-            if std::env::var_os("CI").is_some()
-                || std::env::var_os("TURRET_REQUIRE_SLURM").is_some()
-            {
-                panic!("{why}, and CI / TURRET_REQUIRE_SLURM requires this test to run");
-            }
-            eprintln!("{why}");
-            return None;
-        }
-        let running = Command::new(slurm_local())
-            .arg("status")
-            .output()
-            .expect("run tools/slurm-local.sh status")
-            .status
-            .success();
-        if !running {
-            let out = Command::new(slurm_local())
-                .arg("start")
-                .output()
-                .expect("run tools/slurm-local.sh start");
-            assert!(
-                out.status.success(),
-                "tools/slurm-local.sh start failed:\n{}{}",
-                String::from_utf8_lossy(&out.stdout),
-                String::from_utf8_lossy(&out.stderr)
-            );
-        }
-        Some(Self {
-            started_here: !running,
-        })
-    }
-}
-
-impl Drop for LocalSlurm {
-    fn drop(&mut self) {
-        if self.started_here {
-            let _ = Command::new(slurm_local()).arg("stop").status();
-        }
-    }
-}
 
 /// A stand-in for the `turret` CLI. `reproduce --only S --shard K/N ... --out
 /// O` writes shard K's cells, one line `cell i` each (the cells computed here
@@ -192,40 +129,8 @@ impl Sweep {
     }
 }
 
-/// `scontrol show job` of `job` as `Key=Value` words.
-fn job_fields(job: &str) -> Vec<String> {
-    let out = Command::new("scontrol")
-        .args(["show", "job", "--oneliner", job])
-        .output()
-        .expect("run scontrol");
-    String::from_utf8_lossy(&out.stdout)
-        .split_whitespace()
-        .map(str::to_string)
-        .collect()
-}
-
-fn job_state(job: &str) -> Option<String> {
-    job_fields(job)
-        .into_iter()
-        .find_map(|w| w.strip_prefix("JobState=").map(str::to_string))
-}
-
-/// Waits (bounded) until `job` (an id, or `array_task`) has ended, and
-/// returns its final state.
 fn wait_for_end(job: &str) -> String {
-    let start = Instant::now();
-    loop {
-        let state = job_state(job).unwrap_or_default();
-        if !["", "PENDING", "CONFIGURING", "RUNNING", "COMPLETING"].contains(&state.as_str()) {
-            return state;
-        }
-        assert!(
-            start.elapsed() < WAIT,
-            "job {job} still {state:?} after {WAIT:?}: {:?}",
-            job_fields(job)
-        );
-        std::thread::sleep(Duration::from_millis(250));
-    }
+    local::wait_for_end(job, WAIT)
 }
 
 fn all_cells_in_order() -> String {
