@@ -25,6 +25,14 @@ fn job_after(text: &str, marker: &str) -> String {
     rest.chars().take_while(char::is_ascii_digit).collect()
 }
 
+/// `turret slurm STAGE --tasks 4 --profile quick OPTION` into `out`.
+fn slurm(out: &std::path::Path, option: &str) -> std::process::Output {
+    turret_ok(
+        out,
+        &["slurm", STAGE, "--tasks", "4", "--profile", "quick", option],
+    )
+}
+
 #[test]
 fn four_slurm_tasks_and_the_merge_equal_the_unsharded_run() {
     let Some(_cluster) = LocalSlurm::up() else {
@@ -38,19 +46,7 @@ fn four_slurm_tasks_and_the_merge_equal_the_unsharded_run() {
     let swept = tempfile::tempdir().unwrap();
     let out = swept.path().canonicalize().unwrap();
     let t = Instant::now();
-    let o = turret_ok(
-        &out,
-        &[
-            "slurm",
-            STAGE,
-            "--tasks",
-            "4",
-            "--profile",
-            "quick",
-            "--cpus",
-            "1",
-        ],
-    );
+    let o = slurm(&out, "--cpus=1");
     let text = String::from_utf8_lossy(&o.stdout).into_owned();
     let (array, merge) = (
         job_after(&text, "array job "),
@@ -81,17 +77,6 @@ fn four_slurm_tasks_and_the_merge_equal_the_unsharded_run() {
     );
 
     // Nothing left to run: a resubmission says so and submits nothing.
-    let o = turret_ok(
-        &out,
-        &[
-            "slurm",
-            STAGE,
-            "--tasks",
-            "4",
-            "--profile",
-            "quick",
-            "--resubmit-failed",
-        ],
-    );
+    let o = slurm(&out, "--resubmit-failed");
     assert!(String::from_utf8_lossy(&o.stdout).contains("nothing to resubmit"));
 }

@@ -34,6 +34,12 @@ pub trait Cells: Stage {
         index: usize,
         ctx: &ComputeContext,
     ) -> anyhow::Result<Self::Cell>;
+    /// A rough cost of cell `index`; cells run heaviest first, so the last
+    /// big cell does not start when the others are done (results stay in
+    /// index order, so the weights never change a number).
+    fn weight(&self, _p: &Self::Params, _index: usize) -> usize {
+        0
+    }
     /// Every cell, in global order, into the stage's results.
     fn reduce(
         &self,
@@ -62,16 +68,20 @@ fn compute_some<S: Cells>(
     indices: &[usize],
     ctx: &ComputeContext,
 ) -> anyhow::Result<Vec<S::Cell>> {
-    ctx.with_progress(indices.len(), "cells", |tick| {
-        indices
+    let mut order: Vec<usize> = (0..indices.len()).collect();
+    order.sort_by_key(|&k| std::cmp::Reverse(stage.weight(p, indices[k])));
+    let mut done: Vec<(usize, S::Cell)> = ctx.with_progress(indices.len(), "cells", |tick| {
+        order
             .par_iter()
-            .map(|&i| {
-                let c = stage.compute_cell(p, i, ctx);
+            .map(|&k| {
+                let c = stage.compute_cell(p, indices[k], ctx);
                 tick();
-                c
+                c.map(|c| (k, c))
             })
-            .collect()
-    })
+            .collect::<anyhow::Result<_>>()
+    })?;
+    done.sort_by_key(|(k, _)| *k);
+    Ok(done.into_iter().map(|(_, c)| c).collect())
 }
 
 /// One cell as it is stored in a shard.

@@ -71,6 +71,11 @@ impl Cells for SphereShp {
         compute::solve_instance(p, index, ctx).map(cell::RowCell::from)
     }
 
+    /// Larger instances take longer (the sweep ran largest first before it had cells).
+    fn weight(&self, p: &Params, index: usize) -> usize {
+        compute::instances(p).get(index).map_or(0, |&(_, n)| n)
+    }
+
     fn reduce(
         &self,
         p: &Params,
