@@ -129,7 +129,7 @@ pub fn reproduce(
                     &multi,
                     &format!("{:<18} running ({} profile)", p.name, p.profile.as_str()),
                 );
-                let o = run_prepared(paths, p, &commit, &multi)?;
+                let o = crate::sharded::run_or_merge(paths, p, &commit, &multi)?;
                 if let Outcome::Ran {
                     wall_time_s,
                     claims,
@@ -173,9 +173,57 @@ pub fn run_prepared(
     commit: &str,
     multi: &MultiProgress,
 ) -> Result<Outcome, PipelineError> {
+    run_prepared_with(paths, p, commit, multi, Work::Compute)
+}
+
+/// What fills a stage's temp dir: its own compute, or the reduction of
+/// cells merged from shards.
+pub enum Work {
+    Compute,
+    Merge {
+        count: u32,
+        cells: Vec<crate::cells::EncodedCell>,
+    },
+}
+
+impl Work {
+    fn run(
+        self,
+        p: &PreparedStage,
+        ctx: &ComputeContext,
+        out: &mut Outputs,
+    ) -> anyhow::Result<crate::stage::Claims> {
+        match self {
+            Work::Compute => p.run(ctx, out),
+            Work::Merge { cells, .. } => {
+                let sharding = p
+                    .sharding
+                    .as_ref()
+                    .ok_or_else(|| anyhow!("stage `{}` has no cells to merge", p.name))?;
+                sharding.reduce(cells, ctx, out)
+            }
+        }
+    }
+
+    fn merged_from(&self) -> Option<u32> {
+        match self {
+            Work::Compute => None,
+            Work::Merge { count, .. } => Some(*count),
+        }
+    }
+}
+
+/// [`run_prepared`] with the temp dir filled by `work`.
+pub fn run_prepared_with(
+    paths: &Paths,
+    p: &PreparedStage,
+    commit: &str,
+    multi: &MultiProgress,
+    work: Work,
+) -> Result<Outcome, PipelineError> {
     let tmp =
         staging::tmp_dir(&paths.out, p.name).map_err(|e| InputError::new(format!("{e:#}")))?;
-    match run_into(p, tmp.path(), commit, multi) {
+    match run_into(p, tmp.path(), commit, multi, work) {
         Ok((manifest, wall_time_s)) => {
             install(&tmp.keep(), &paths.stage_dir(p.name)).map_err(PipelineError::Failed)?;
             Ok(Outcome::Ran {
@@ -196,13 +244,15 @@ fn run_into(
     dir: &Path,
     commit: &str,
     multi: &MultiProgress,
+    work: Work,
 ) -> anyhow::Result<(Manifest, f64)> {
     let title = p.title;
     let ctx = ComputeContext::new(p.name, p.profile, p.config.seed, multi.clone());
     let mut out = Outputs::new(p.name, title, p.profile, p.config.seed, dir.to_path_buf());
     out.identify(&p.params_hash);
     let start = Instant::now();
-    let reports = p.run(&ctx, &mut out)?;
+    let merged_from_shards = work.merged_from();
+    let reports = work.run(p, &ctx, &mut out)?;
     let files = out.finish()?;
     let wall_time_s = start.elapsed().as_secs_f64();
 
@@ -241,6 +291,7 @@ fn run_into(
         wall_time_s,
         files,
         claims,
+        merged_from_shards,
     };
     // Written last: a stage dir with a manifest is a complete one.
     manifest.write(dir)?;
@@ -254,6 +305,7 @@ fn install(tmp: &Path, dest: &Path) -> anyhow::Result<()> {
         std::fs::rename(dest, &old).with_context(|| format!("moving aside {}", dest.display()))?;
     }
     std::fs::rename(tmp, dest).with_context(|| format!("installing {}", dest.display()))?;
+    crate::sharded::carry_over(&old, dest)?;
     if old.exists() {
         std::fs::remove_dir_all(&old).with_context(|| format!("removing {}", old.display()))?;
     }
