@@ -1,7 +1,10 @@
 //! Claim snapshots: each stage runs in the quick profile and its ledger is
 //! pinned by insta (in `snapshots/`), so CI fails when a reproduced value or a
-//! status drifts. Values are the ledger's own strings: quantitative ones are
-//! rounded to one decimal place finer than the claim's tolerance.
+//! status drifts. Each row shows the ledger's display strings (quantitative
+//! ones rounded to one decimal place finer than the claim's tolerance) and the
+//! typed values at 12 significant digits: far below any tolerance, so a drift
+//! shows, yet above the last-ulp differences a libm or a thread count can make.
+//! A claim with readings lists each reading under it.
 
 use std::path::Path;
 
@@ -26,19 +29,34 @@ fn ledger_of(stage: &str) -> String {
     let [(_, Outcome::Ran { claims, .. })] = outcomes.as_slice() else {
         panic!("{stage} did not run")
     };
-    claims
-        .iter()
-        .map(|c| {
-            format!(
-                "{} | published {} | reproduced {} | {}",
-                c.claim_id,
-                c.published,
-                c.reproduced,
-                c.status.as_str()
-            )
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
+    claims.iter().map(row).collect::<Vec<_>>().join("\n")
+}
+
+fn typed(v: Option<f64>) -> String {
+    v.map_or_else(|| "null".to_string(), |x| format!("{x:.11e}"))
+}
+
+fn row(c: &turret_pipeline::claims::ClaimResult) -> String {
+    let mut s = format!(
+        "{} | published {} | reproduced {} | {} | typed {} -> {}",
+        c.claim_id,
+        c.published,
+        c.reproduced,
+        c.status.as_str(),
+        typed(c.published_value),
+        typed(c.reproduced_value)
+    );
+    for r in &c.readings {
+        s.push_str(&format!(
+            "\n    reading{} {} | {} | {} | {}",
+            if r.chosen { " (chosen)" } else { "" },
+            r.reading,
+            r.reproduced,
+            typed(r.reproduced_value),
+            r.status.as_str()
+        ));
+    }
+    s
 }
 
 fn snapshot(stage: &str) {

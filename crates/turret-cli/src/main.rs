@@ -147,16 +147,28 @@ fn check_cmd(paths: &Paths) -> Result<ExitCode, PipelineError> {
         .into());
     }
     let claims = check::read_ledger(&paths.out)?;
+    let declared = check::Declared::load(paths, &registry())?;
     println!("{}", check::format_table(&claims));
-    let problems = check::problems(&claims);
+    let problems = check::problems(&claims, &declared);
     let known = claims
         .iter()
         .filter(|c| !c.status.is_success() && c.known_deviation.is_some())
         .count();
+    let under = check::under_reading_notes(&claims);
+    if !under.is_empty() {
+        println!(
+            "\n{} claim(s) pass only under a chosen reading (counted as passing):",
+            under.len()
+        );
+        for n in &under {
+            println!("  {n}");
+        }
+    }
     if problems.is_empty() {
         println!(
-            "\n{} claims: all reproduce or hold, or deviate with a documented reason ({known} known deviation(s)).",
-            claims.len()
+            "\n{} claims: all reproduce or hold ({} of them only under a chosen reading), or deviate with a documented reason ({known} known deviation(s)).",
+            claims.len(),
+            under.len()
         );
         Ok(ExitCode::SUCCESS)
     } else {

@@ -161,11 +161,15 @@ impl StageConfig {
                 }
                 (Published::Text(_), None) => {}
             }
-            if matches!(&c.known_deviation, Some(r) if r.trim().is_empty()) {
+            let empty = c.known_deviation.as_ref().is_some_and(|k| {
+                let texts = k.texts();
+                texts.is_empty() || texts.iter().any(|t| t.trim().is_empty())
+            });
+            if empty {
                 return Err(InputError::in_file(
                     &self.path,
                     field("known_deviation"),
-                    "must give a reason",
+                    "must give a reason (a text, or `{ quick = \"...\", full = \"...\" }` naming at least one profile)",
                 ));
             }
         }
@@ -243,6 +247,24 @@ paper_ref = "II-A"
             StageConfig::parse(Path::new("x.toml"), &format!("{GOOD}\nbogus = 1\n")).unwrap_err();
         assert!(err.to_string().contains("x.toml"), "{err}");
         assert!(err.to_string().contains("bogus"), "{err}");
+    }
+
+    #[test]
+    fn known_deviation_per_profile_parses_and_needs_a_reason() {
+        let scoped = GOOD.replace(
+            "paper_ref = \"II-A\"",
+            "paper_ref = \"II-A\"\nknown_deviation = { quick = \"short sample\" }",
+        );
+        let cfg = StageConfig::parse(Path::new("x.toml"), &scoped).unwrap();
+        let k = cfg.claims[0].known_deviation.as_ref().unwrap();
+        assert_eq!(k.for_profile(Profile::Quick), Some("short sample"));
+        assert_eq!(k.for_profile(Profile::Full), None);
+        let empty = GOOD.replace(
+            "paper_ref = \"II-A\"",
+            "paper_ref = \"II-A\"\nknown_deviation = {}",
+        );
+        let err = StageConfig::parse(Path::new("x.toml"), &empty).unwrap_err();
+        assert_eq!(err.field.as_deref(), Some("claims[0].known_deviation"));
     }
 
     #[test]

@@ -70,3 +70,77 @@ pub fn git_commit(root: &Path) -> String {
         None => "unknown".to_string(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::claims::{ClaimSpec, Published, Reproduced, judge};
+    use crate::config::Profile;
+
+    /// A skipped stage's claims come from manifest.json: they must equal the
+    /// freshly computed ones bit for bit (serde_json's float_roundtrip).
+    #[test]
+    fn claims_read_back_from_the_manifest_are_bit_identical() {
+        let spec = ClaimSpec {
+            id: "x".into(),
+            statement: "s".into(),
+            published: Published::Number(5.712388980384690),
+            unit: "v".into(),
+            tolerance: Some(1e-6),
+            paper_ref: "II-C".into(),
+            known_deviation: None,
+        };
+        // Values whose shortest decimal form is long, where a float parser
+        // without exact rounding is off by an ulp.
+        let values = [
+            0.1 + 0.2,
+            1.0 + 3.0 * std::f64::consts::FRAC_PI_2,
+            6.202_362_188_429_877,
+            2.225_073_858_507_201e-308,
+            1.0 / 3.0,
+            9.999_999_999_999_999e22,
+        ];
+        let claims: Vec<_> = values
+            .iter()
+            .map(|&x| {
+                judge(
+                    "st",
+                    &spec,
+                    Profile::Quick,
+                    &Reproduced::Value(x).under_reading("a", [("b", Reproduced::Value(x * 0.7))]),
+                )
+                .unwrap()
+            })
+            .collect();
+        let m = Manifest {
+            stage: "st".into(),
+            title: "t".into(),
+            profile: "quick".into(),
+            params_hash: "h".into(),
+            params: serde_json::json!({ "v": 0.1 + 0.2 }),
+            git_commit: "c".into(),
+            tool_version: tool_version(),
+            seed: 1,
+            wall_time_s: 0.123_456_789_012_345_67,
+            files: vec![],
+            claims: claims.clone(),
+        };
+        let dir = tempfile::tempdir().unwrap();
+        m.write(dir.path()).unwrap();
+        let back = Manifest::read(dir.path()).unwrap();
+        for (fresh, read) in claims.iter().zip(&back.claims) {
+            let bits = |c: &ClaimResult| {
+                (
+                    c.reproduced_value.map(f64::to_bits),
+                    c.published_value.map(f64::to_bits),
+                    c.readings
+                        .iter()
+                        .map(|r| r.reproduced_value.map(f64::to_bits))
+                        .collect::<Vec<_>>(),
+                )
+            };
+            assert_eq!(bits(fresh), bits(read));
+            assert_eq!(fresh, read);
+        }
+    }
+}

@@ -80,6 +80,24 @@ fn write_summary(out: &mut String, manifests: &[(Manifest, PathBuf)]) -> std::fm
 
 /// Replaces `{{stage/id}}` with the reproduced value and its status.
 pub fn fill_placeholders(text: &str, claims: &BTreeMap<&str, &ClaimResult>) -> String {
+    scan_placeholders(text, |id| match claims.get(id) {
+        Some(c) => describe(c),
+        None => format!("*(claim `{id}` has no result in this run)*"),
+    })
+}
+
+/// The ids of every `{{...}}` placeholder in `text`, in order.
+pub fn placeholder_ids(text: &str) -> Vec<String> {
+    let mut ids = Vec::new();
+    scan_placeholders(text, |id| {
+        ids.push(id.to_string());
+        String::new()
+    });
+    ids
+}
+
+/// Copies `text`, replacing each `{{id}}` by `fill(id)`.
+fn scan_placeholders(text: &str, mut fill: impl FnMut(&str) -> String) -> String {
     let mut out = String::with_capacity(text.len());
     let mut rest = text;
     while let Some(start) = rest.find("{{") {
@@ -89,11 +107,7 @@ pub fn fill_placeholders(text: &str, claims: &BTreeMap<&str, &ClaimResult>) -> S
             out.push_str(&rest[start..]);
             return out;
         };
-        let id = after[..end].trim();
-        out.push_str(&match claims.get(id) {
-            Some(c) => describe(c),
-            None => format!("*(claim `{id}` has no result in this run)*"),
-        });
+        out.push_str(&fill(after[..end].trim()));
         rest = &after[end + 2..];
     }
     out.push_str(rest);
@@ -106,17 +120,54 @@ fn describe(c: &ClaimResult) -> String {
     } else {
         ""
     };
+    let readings = readings_note(c);
     match c.tolerance {
         Some(t) => format!(
-            "**{} {}** ({}: published {} ± {t}{note})",
+            "**{} {}** ({}: published {} ± {t}{note}{readings})",
             c.reproduced,
             c.unit,
             c.status.as_str(),
             c.published
         )
         .replace("  ", " "),
-        None => format!("**{}** ({}{note})", c.status.as_str(), c.reproduced),
+        None => format!(
+            "**{}** ({}{note}{readings})",
+            c.status.as_str(),
+            c.reproduced
+        ),
     }
+}
+
+/// "; reproduced under reading X; under the literal reading Y: ..." for a
+/// claim with readings (the first other reading is the paper-literal one).
+fn readings_note(c: &ClaimResult) -> String {
+    if c.readings.is_empty() {
+        return String::new();
+    }
+    let verb = if c.tolerance.is_some() {
+        "reproduced"
+    } else {
+        "judged"
+    };
+    let mut s = format!("; {verb} under reading *{}*", c.reading);
+    for (i, r) in c.other_readings().enumerate() {
+        let label = if i == 0 {
+            "under the literal reading"
+        } else {
+            "under"
+        };
+        let shown = if c.tolerance.is_some() {
+            format!("{} {}", r.reproduced, c.unit).trim().to_string()
+        } else {
+            r.reproduced.clone()
+        };
+        s.push_str(&format!(
+            "; {label} *{}*: {shown} ({})",
+            r.reading,
+            r.status.as_str()
+        ));
+    }
+    s
 }
 
 fn write_outputs(out: &mut String, m: &Manifest, dir: &Path, results: &Path) -> std::fmt::Result {
@@ -177,7 +228,7 @@ fn write_ledger(out: &mut String, claims: &[&ClaimResult]) -> std::fmt::Result {
         let status = match &c.known_deviation {
             Some(r) if !c.status.is_success() => format!("{} (known: {})", c.status.as_str(), r),
             _ => c.status.as_str().to_string(),
-        };
+        } + readings_note(c).as_str();
         writeln!(
             out,
             "| `{}` | {} | {}{} {} | {} | {} | {} |",
@@ -211,10 +262,13 @@ mod tests {
             statement: "s".into(),
             published: "4.49".into(),
             reproduced: "4.4934".into(),
+            published_value: Some(4.49),
             reproduced_value: Some(4.4934),
             unit: "rad".into(),
             tolerance: Some(0.005),
             status: Status::Reproduced,
+            reading: String::new(),
+            readings: Vec::new(),
             paper_ref: "II-A".into(),
             known_deviation: None,
         };
@@ -222,5 +276,37 @@ mod tests {
         let s = fill_placeholders("g = {{one-drone/gamma-max}}; x = {{nope/x}}.", &map);
         assert!(s.contains("**4.4934 rad** (reproduced"), "{s}");
         assert!(s.contains("`nope/x` has no result"), "{s}");
+        assert_eq!(
+            placeholder_ids("a {{ one-drone/gamma-max }} b {{nope/x}} {{open"),
+            ["one-drone/gamma-max", "nope/x"]
+        );
+    }
+
+    #[test]
+    fn a_reading_dependent_claim_names_its_reading_and_the_literal_result() {
+        use crate::claims::{ClaimSpec, Published, Reproduced, judge};
+        use crate::config::Profile;
+        let spec = ClaimSpec {
+            id: "r-perp".into(),
+            statement: "s".into(),
+            published: Published::Number(6.202),
+            unit: "v".into(),
+            tolerance: Some(0.0005),
+            paper_ref: "II-C".into(),
+            known_deviation: None,
+        };
+        let got = Reproduced::Value(6.20236).under_reading(
+            "free leg",
+            [("tangent from the start", Reproduced::Value(6.0810))],
+        );
+        let c = judge("two-drones", &spec, Profile::Quick, &got).unwrap();
+        let map = BTreeMap::from([(c.claim_id.as_str(), &c)]);
+        let s = fill_placeholders("{{two-drones/r-perp}}", &map);
+        assert!(s.contains("reproduced-under-reading"), "{s}");
+        assert!(s.contains("reproduced under reading *free leg*"), "{s}");
+        assert!(
+            s.contains("under the literal reading *tangent from the start*: 6.08100 v (deviates)"),
+            "{s}"
+        );
     }
 }

@@ -228,7 +228,7 @@ fn run_into(
                     p.config.path.display()
                 )
             })?;
-            judge(p.name, spec, got).map_err(|e| anyhow!(e))
+            judge(p.name, spec, p.profile, got).map_err(|e| anyhow!(e))
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     let manifest = Manifest {
@@ -280,7 +280,8 @@ pub fn collect_ledger(
         .collect()
 }
 
-/// Writes `claims.parquet`, `claims.csv` and `REPORT.md` (each via temp + rename).
+/// Writes `claims.parquet`/`.csv`, `readings.parquet`/`.csv` and `REPORT.md`
+/// (each via temp + rename).
 pub fn write_ledger_and_report(
     paths: &Paths,
     registry: &[&'static dyn DynStage],
@@ -296,9 +297,17 @@ pub fn write_ledger_and_report(
     std::fs::create_dir_all(&tmp).map_err(|e| anyhow!("creating {}: {e}", tmp.display()))?;
     let mut df = crate::check::ledger_frame(&claims)?;
     crate::tables::write_table(&tmp, "claims", &mut df)?;
+    let mut readings = crate::check::readings_frame(&claims)?;
+    crate::tables::write_table(&tmp, "readings", &mut readings)?;
     let text = report::render(paths, registry, &manifests)?;
     std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
-    for f in ["claims.parquet", "claims.csv", "REPORT.md"] {
+    for f in [
+        "claims.parquet",
+        "claims.csv",
+        "readings.parquet",
+        "readings.csv",
+        "REPORT.md",
+    ] {
         std::fs::rename(tmp.join(f), paths.out.join(f))
             .map_err(|e| anyhow!("installing {f}: {e}"))?;
     }
@@ -436,6 +445,65 @@ paper_ref = "none"
         let cfg = StageConfig::parse(Path::new("dummy.toml"), &wrong).unwrap();
         let err = Dummy.prepare(cfg, Profile::Full).err().unwrap();
         assert_eq!(err.field.as_deref(), Some("params.v"), "{err}");
+    }
+
+    static DUMMY: Dummy = Dummy;
+
+    #[test]
+    fn check_fails_on_an_unknown_placeholder_and_an_unreported_claim() {
+        use crate::check::{Declared, problems, read_ledger};
+        let (_d, paths, p) = setup(Profile::Full);
+        std::fs::create_dir_all(paths.pipelines()).unwrap();
+        std::fs::create_dir_all(paths.paper()).unwrap();
+        std::fs::write(paths.stage_file("dummy"), TOML).unwrap();
+        std::fs::write(paths.paper().join("dummy.md"), "v = {{dummy/first}}").unwrap();
+        run_prepared(&paths, &p, "abc", &MultiProgress::new()).unwrap();
+        let registry: [&'static dyn DynStage; 1] = [&DUMMY];
+        write_ledger_and_report(&paths, &registry).unwrap();
+        let ledger = read_ledger(&paths.out).unwrap();
+        let clean = Declared::load(&paths, &registry).unwrap();
+        assert_eq!(problems(&ledger, &clean), Vec::<String>::new());
+
+        std::fs::write(
+            paths.paper().join("dummy.md"),
+            "v = {{dummy/first}}, {{dummy/no-such-claim}}",
+        )
+        .unwrap();
+        let typo = Declared::load(&paths, &registry).unwrap();
+        let found = problems(&ledger, &typo);
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert!(
+            found[0].contains("{{dummy/no-such-claim}} names no declared claim"),
+            "{found:?}"
+        );
+
+        std::fs::write(paths.paper().join("dummy.md"), "v = {{dummy/first}}").unwrap();
+        let third = format!(
+            "{TOML}[[claims]]\nid = \"third\"\nstatement = \"s\"\npublished = \"x\"\npaper_ref = \"none\"\n"
+        );
+        std::fs::write(paths.stage_file("dummy"), third).unwrap();
+        let unreported = Declared::load(&paths, &registry).unwrap();
+        let found = problems(&ledger, &unreported);
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert!(
+            found[0].contains("dummy/third is declared")
+                && found[0].contains("no stage reported it"),
+            "{found:?}"
+        );
+    }
+
+    #[test]
+    fn ledger_keeps_full_precision_and_readings_table_is_written() {
+        let (_d, paths, p) = setup(Profile::Full);
+        run_prepared(&paths, &p, "abc", &MultiProgress::new()).unwrap();
+        let registry: [&'static dyn DynStage; 1] = [&DUMMY];
+        write_ledger_and_report(&paths, &registry).unwrap();
+        let ledger = crate::check::read_ledger(&paths.out).unwrap();
+        assert_eq!(ledger[0].published_value, Some(2.0));
+        assert_eq!(ledger[0].reproduced_value, Some(2.0));
+        assert_eq!(ledger[1].reproduced_value, None);
+        assert!(paths.out.join("readings.parquet").exists());
+        assert!(paths.out.join("readings.csv").exists());
     }
 
     #[test]

@@ -65,7 +65,7 @@ pub fn sweep_settings(all: Vec<Setting>, seed: u64, tick: &(dyn Fn() + Sync)) ->
                 .into_iter()
                 .map(|(id, v)| match v {
                     Reproduced::Holds { holds, detail } => (id, holds, detail),
-                    Reproduced::Value(x) => (id, false, format!("unexpected value {x}")),
+                    other => (id, false, format!("unexpected {other:?}")),
                 })
                 .collect();
             SettingRun {

@@ -207,7 +207,7 @@ fn run_with(label_holds: &[bool]) -> Vec<SettingRun> {
 fn robustness_classification() {
     let verdict = |hs: &[bool]| match robustness_verdict(&run_with(hs), "c") {
         Reproduced::Holds { holds, detail } => (holds, detail),
-        Reproduced::Value(_) => unreachable!(),
+        other => unreachable!("{other:?}"),
     };
     let (ok, d) = verdict(&[true, true, true]);
     assert!(ok && d.starts_with("robust"), "{d}");
