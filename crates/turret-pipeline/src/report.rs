@@ -138,8 +138,8 @@ fn describe(c: &ClaimResult) -> String {
     }
 }
 
-/// "; reproduced under reading X; under the literal reading Y: ..." for a
-/// claim with readings (the first other reading is the paper-literal one).
+/// "; reproduced under reading X; under the literal reading (Y): ..." for a
+/// claim with readings. A reading named `literal: ...` is the paper-literal one.
 fn readings_note(c: &ClaimResult) -> String {
     if c.readings.is_empty() {
         return String::new();
@@ -150,22 +150,17 @@ fn readings_note(c: &ClaimResult) -> String {
         "judged"
     };
     let mut s = format!("; {verb} under reading *{}*", c.reading);
-    for (i, r) in c.other_readings().enumerate() {
-        let label = if i == 0 {
-            "under the literal reading"
-        } else {
-            "under"
+    for r in c.other_readings() {
+        let label = match r.reading.strip_prefix("literal: ") {
+            Some(what) => format!("under the literal reading ({what})"),
+            None => format!("under reading *{}*", r.reading),
         };
         let shown = if c.tolerance.is_some() {
             format!("{} {}", r.reproduced, c.unit).trim().to_string()
         } else {
             r.reproduced.clone()
         };
-        s.push_str(&format!(
-            "; {label} *{}*: {shown} ({})",
-            r.reading,
-            r.status.as_str()
-        ));
+        s.push_str(&format!("; {label}: {shown} ({})", r.status.as_str()));
     }
     s
 }
@@ -297,7 +292,7 @@ mod tests {
         };
         let got = Reproduced::Value(6.20236).under_reading(
             "free leg",
-            [("tangent from the start", Reproduced::Value(6.0810))],
+            [("literal: tangent from the start", Reproduced::Value(6.0810))],
         );
         let c = judge("two-drones", &spec, Profile::Quick, &got).unwrap();
         let map = BTreeMap::from([(c.claim_id.as_str(), &c)]);
@@ -305,7 +300,7 @@ mod tests {
         assert!(s.contains("reproduced-under-reading"), "{s}");
         assert!(s.contains("reproduced under reading *free leg*"), "{s}");
         assert!(
-            s.contains("under the literal reading *tangent from the start*: 6.08100 v (deviates)"),
+            s.contains("under the literal reading (tangent from the start): 6.08100 v (deviates)"),
             "{s}"
         );
     }

@@ -31,7 +31,7 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
     claims_from([
         (
             "greedy-exploit-greedy-length",
-            Reproduced::Value(max_error(spacings, "greedy-exploit", Some("greedy"))),
+            by_tie_rule(p, r, max_error(spacings, "greedy-exploit", Some("greedy"))),
         ),
         (
             "greedy-exploit-optimal-length",
@@ -45,6 +45,19 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
         ("lp-optimum", lp_optimum(&r.lp)),
         ("doubling-is-best", doubling_is_best(p, &r.lp)),
     ])
+}
+
+/// The greedy length under the TOML's tie rule, with the other rules as
+/// readings: eq. (8)'s spacing is built from exact ties after the first move
+/// (the paper names no rule for them), so the verdict rests on one.
+fn by_tie_rule(p: &Params, r: &Results, chosen: f64) -> Reproduced {
+    let others = r
+        .greedy_exploit_by_rule
+        .iter()
+        .filter(|(t, _)| *t != p.greedy_tie_rule)
+        .map(|(t, e)| (format!("tie rule {}", t.name()), Reproduced::Value(*e)));
+    Reproduced::Value(chosen)
+        .under_reading(format!("tie rule {}", p.greedy_tie_rule.name()), others)
 }
 
 /// No random trial and no spacing run turns the turret more than 2 pi.

@@ -7,13 +7,13 @@ use std::f64::consts::TAU;
 use turret_numeric::stats;
 use turret_pipeline::prelude::*;
 use turret_theory::n_drones::{
-    ConfidenceEllipse, TurretPath, alpha_opt, best_spacing_lp, doubling_length_formula,
+    ConfidenceEllipse, TieRule, TurretPath, alpha_opt, best_spacing_lp, doubling_length_formula,
     doubling_spacing, greedy_exploit_greedy_length_formula, greedy_exploit_optimal_length_derived,
     greedy_exploit_optimal_length_formula, greedy_exploit_spacing, greedy_path, optimal_length,
     optimal_plan, sorted_offsets,
 };
 
-use super::params::Params;
+use super::params::{Params, TieRuleName};
 
 pub struct Results {
     pub trials: Vec<Trial>,
@@ -22,6 +22,9 @@ pub struct Results {
     pub spacings: Vec<SpacingRow>,
     /// The turret paths of the recording, for every `record_n`.
     pub recorded: Vec<RecordedCase>,
+    /// Per tie rule: the largest |eq. (9) - greedy run| on eq. (8)'s
+    /// spacing, n = 1..spacing_n_max (the readings of the greedy claims).
+    pub greedy_exploit_by_rule: Vec<(TieRuleName, f64)>,
 }
 
 pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
@@ -30,13 +33,29 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let lp = lp_spacings(p)?;
     let spacings = spacing_runs(p, &lp);
     let recorded = recorded_cases(p, &lp);
+    let greedy_exploit_by_rule = TieRuleName::ALL
+        .iter()
+        .map(|&t| (t, greedy_exploit_error(p, t.rule())))
+        .collect();
     Ok(Results {
+        greedy_exploit_by_rule,
         trials,
         summary,
         lp,
         spacings,
         recorded,
     })
+}
+
+/// Largest |eq. (9) - greedy run| on eq. (8)'s spacing under tie rule `rule`.
+pub fn greedy_exploit_error(p: &Params, rule: TieRule) -> f64 {
+    (1..=p.spacing_n_max)
+        .map(|n| {
+            let s = greedy_exploit_spacing(n, p.epsilon);
+            let run = greedy_path(&s, rule, p.tie_tolerance).length();
+            (greedy_exploit_greedy_length_formula(n, p.epsilon) - run).abs()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// One random placement and both turrets' lengths.

@@ -15,6 +15,19 @@ pub enum TieRuleName {
 }
 
 impl TieRuleName {
+    pub const ALL: [TieRuleName; 3] = [
+        TieRuleName::KeepDirection,
+        TieRuleName::PreferCcw,
+        TieRuleName::PreferCw,
+    ];
+    /// The TOML spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            TieRuleName::KeepDirection => "keep-direction",
+            TieRuleName::PreferCcw => "prefer-ccw",
+            TieRuleName::PreferCw => "prefer-cw",
+        }
+    }
     pub fn rule(self) -> TieRule {
         match self {
             TieRuleName::KeepDirection => TieRule::KeepDirection,

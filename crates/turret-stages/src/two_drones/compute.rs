@@ -15,7 +15,7 @@ use turret_theory::two_drones::{
     strategies::{Family, Optimum, Readings, behind_radius, hybrid_limit, transition_peak},
 };
 
-use super::params::Params;
+use super::params::{FirstTargetParam, Params};
 
 pub struct Results {
     pub rows: Vec<RMaxRow>,
@@ -29,6 +29,48 @@ pub struct Results {
     /// r_max / v at the transition maximum.
     pub transition_r_max: f64,
     pub engagements: Vec<Engagement>,
+    /// The published constants under the other readings of the strategies.
+    pub readings: OtherReadings,
+}
+
+/// The published constants recomputed under readings other than the TOML's.
+pub struct OtherReadings {
+    /// r_max / v at pi/2 when drone 2 flies to its own tangent point from
+    /// the start (the paper's tangent strategy taken literally).
+    pub r_perp_tangent_from_start: f64,
+    /// Per other first-target rule (`reading_first_targets`).
+    pub by_first_target: Vec<FirstTargetReading>,
+}
+
+/// The claims' values under another first-target rule.
+pub struct FirstTargetReading {
+    pub first_target: FirstTargetParam,
+    pub radial_r_max: f64,
+    pub r_perp: f64,
+    pub transition_r_max: f64,
+    pub transition_peak: Optimum,
+}
+
+/// The other readings: the literal tangent strategy, and every other
+/// first-target rule (parallel over the rules; each costs a transition peak).
+pub fn other_readings(p: &Params, ctx: &ComputeContext) -> OtherReadings {
+    let rd = p.readings();
+    let by_first_target = ctx.par_map(&p.reading_first_targets, "first-target readings", |&t| {
+        let rd = p.readings_with(t);
+        let limit = hybrid_limit(p.v, behind_radius(p.v, rd.survivor));
+        let peak = transition_peak(&rd, limit - 0.05, FRAC_PI_2);
+        FirstTargetReading {
+            first_target: t,
+            radial_r_max: Family::Radial.optimum(&rd, FRAC_PI_2).r_max / p.v,
+            r_perp: Family::TangentFreeLeg.optimum(&rd, FRAC_PI_2).r_max / p.v,
+            transition_r_max: peak.r_max / p.v,
+            transition_peak: peak,
+        }
+    });
+    OtherReadings {
+        r_perp_tangent_from_start: Family::Tangent.optimum(&rd, FRAC_PI_2).r_max / p.v,
+        by_first_target,
+    }
 }
 
 pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
@@ -54,6 +96,7 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         transition_r_max: peak.r_max / p.v,
         transition_peak: peak,
         engagements,
+        readings: other_readings(p, ctx),
     })
 }
 

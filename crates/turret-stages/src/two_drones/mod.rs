@@ -37,8 +37,8 @@ impl Stage for TwoDrones {
         compute::compute(p, ctx)
     }
 
-    fn claims(_p: &Params, r: &Results) -> Claims {
-        claims::claims(r)
+    fn claims(p: &Params, r: &Results) -> Claims {
+        claims::claims(p, r)
     }
 
     fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {

@@ -17,6 +17,24 @@ pub enum FirstTargetParam {
     BestResponse,
 }
 
+impl FirstTargetParam {
+    /// The TOML spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            FirstTargetParam::Nearest => "nearest",
+            FirstTargetParam::Drone1 => "drone1",
+            FirstTargetParam::BestResponse => "best-response",
+        }
+    }
+    fn rule(self) -> FirstTarget {
+        match self {
+            FirstTargetParam::Nearest => FirstTarget::Nearest,
+            FirstTargetParam::Drone1 => FirstTarget::Drone1,
+            FirstTargetParam::BestResponse => FirstTarget::BestResponse,
+        }
+    }
+}
+
 /// The test for the survivor of the first kill.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -54,6 +72,8 @@ pub struct Params {
     pub replay_dt: f64,
     pub replay_rel: f64,
     pub record_every: usize,
+    /// The other first-target rules whose claims are computed as readings.
+    pub reading_first_targets: Vec<FirstTargetParam>,
 }
 
 impl Validate for Params {
@@ -80,19 +100,33 @@ impl Validate for Params {
         ensure_range("replay_dt", self.replay_dt, 1e-6, 0.01)?;
         ensure_range("replay_rel", self.replay_rel, 1e-5, 0.1)?;
         ensure_at_least("record_every", self.record_every, 1)?;
+        for (i, t) in self.reading_first_targets.iter().enumerate() {
+            if *t == self.first_target || self.reading_first_targets[..i].contains(t) {
+                return Err(Invalid::new(
+                    &format!("reading_first_targets[{i}]"),
+                    format!(
+                        "`{}` repeats first_target or an earlier entry: list each other rule once",
+                        t.name()
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 }
 
 impl Params {
+    /// The strategy readings with another first-target rule.
+    pub fn readings_with(&self, first_target: FirstTargetParam) -> Readings {
+        Readings {
+            first_target: first_target.rule(),
+            ..self.readings()
+        }
+    }
     pub fn readings(&self) -> Readings {
         Readings {
             v: self.v,
-            first_target: match self.first_target {
-                FirstTargetParam::Nearest => FirstTarget::Nearest,
-                FirstTargetParam::Drone1 => FirstTarget::Drone1,
-                FirstTargetParam::BestResponse => FirstTarget::BestResponse,
-            },
+            first_target: self.first_target.rule(),
             survivor: match self.survivor {
                 SurvivorParam::Involute => SurvivorTest::Involute,
                 SurvivorParam::InvoluteOneWay => SurvivorTest::InvoluteOneWay,
