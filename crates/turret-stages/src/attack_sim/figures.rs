@@ -1,4 +1,4 @@
-//! Fig. 10 a/b analogues: max start distance against the repulsion weight xi.
+//! Fig. 9 a/b analogues: max start distance against the repulsion weight xi.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;

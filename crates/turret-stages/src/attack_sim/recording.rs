@@ -43,19 +43,19 @@ pub fn record(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
         views.push(Spatial3DView::new(title).with_origin(root).into());
     }
     log_sweep(rec, &r.sweep)?;
-    // One tab with the six engagements, one with the Fig. 10 a/b curves.
+    // One tab with the six engagements, one with the Fig. 9 a/b curves.
     let engagements = Grid::new(views)
         .with_grid_columns(2)
         .with_name("Engagements at max distance");
     let sweep = Grid::new([
-        TimeSeriesView::new("Fig. 10a: direct, max d vs xi (%)")
-            .with_origin("fig10a_direct")
+        TimeSeriesView::new("Fig. 9a: direct, max d vs xi (%)")
+            .with_origin("fig9a_direct")
             .into(),
-        TimeSeriesView::new("Fig. 10b: indirect, max d vs xi (%)")
-            .with_origin("fig10b_indirect")
+        TimeSeriesView::new("Fig. 9b: indirect, max d vs xi (%)")
+            .with_origin("fig9b_indirect")
             .into(),
     ])
-    .with_name("Fig. 10 sweep");
+    .with_name("Fig. 9 sweep");
     out.blueprint(Tabs::new([engagements.into(), sweep.into()]))
 }
 
@@ -164,12 +164,12 @@ fn log_engagement(
     Ok(())
 }
 
-/// The sweep curves (Fig. 10 a/b) as scalar series over xi.
+/// The sweep curves (Fig. 9 a/b) as scalar series over xi.
 fn log_sweep(rec: &rerun::RecordingStream, results: &[SearchResult]) -> anyhow::Result<()> {
     for r in results {
         let sub = match r.case.strategy {
-            Strategy::Direct => "fig10a_direct",
-            Strategy::Indirect => "fig10b_indirect",
+            Strategy::Direct => "fig9a_direct",
+            Strategy::Indirect => "fig9b_indirect",
         };
         rec.set_time_sequence("xi_percent", (r.case.xi * 100.0).round() as i64);
         rec.log(
