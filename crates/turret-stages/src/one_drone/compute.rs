@@ -23,6 +23,99 @@ pub struct Results {
     pub figure_escape: RecordedStart,
     /// The animated engagements of the recording, in `recorded_starts` order.
     pub engagements: Vec<Engagement>,
+    /// The direct searches behind the Sec. II-A rows (no closed form inside).
+    pub search: Search,
+}
+
+/// Sec. II-A recomputed by direct search and simulation, beside the closed forms.
+pub struct Search {
+    /// Safety radius where the fastest bearing rate equals the turret's.
+    pub safety_radius: f64,
+    /// One row per searched bearing (+-k pi / n_heading_search).
+    pub headings: Vec<HeadingRow>,
+    /// `(alpha, simulated boundary, involute)` at bearings k pi / 24.
+    pub sim_boundary: Vec<(f64, f64, f64)>,
+    /// Largest distance (in v) between the radial dive's kill root and
+    /// `(|p0| - v |alpha|)` on its bearing, over the escapes outside rho.
+    pub max_radial_kill_point_error: f64,
+}
+
+/// One searched bearing: closed forms and searches side by side.
+pub struct HeadingRow {
+    pub alpha: f64,
+    pub rho_radial: f64,
+    pub rho_radial_search: Option<f64>,
+    pub rho_involute: f64,
+    pub r_search: Option<f64>,
+    pub heading_search: Option<f64>,
+    /// Heading towards the tangent point from the searched r_max.
+    pub heading_tangent: Option<f64>,
+    pub meet_search: Option<f64>,
+    /// eq. (3) at the searched r_max.
+    pub beta_formula: Option<f64>,
+}
+
+/// The searches (parallel over bearings; each is a few ms).
+pub fn search(p: &Params, escapes: &[EscapeRow], ctx: &ComputeContext) -> Search {
+    let v = p.v;
+    let n = p.n_heading_search;
+    let alphas: Vec<f64> = (1..=n)
+        .flat_map(|k| {
+            let a = k as f64 * PI / n as f64;
+            [a, -a]
+        })
+        .collect();
+    let headings = ctx.par_map(&alphas, "heading searches", |&a| heading_row(v, a));
+    let sim_alphas: Vec<f64> = (1..=24).map(|k| k as f64 * PI / 24.0).collect();
+    let sim_boundary = ctx.par_map(&sim_alphas, "simulated boundaries", |&a| {
+        let r = od::heading_search::simulated_boundary(v, a, p.dt, p.boundary_sim_tolerance);
+        (a, r, od::tangent_boundary(v, a))
+    });
+    Search {
+        safety_radius: od::heading_search::safety_radius_by_search(v),
+        headings,
+        sim_boundary,
+        max_radial_kill_point_error: radial_kill_point_error(v, escapes),
+    }
+}
+
+fn heading_row(v: f64, a: f64) -> HeadingRow {
+    let hs = od::heading_search::search_boundary(v, a);
+    let tangent_heading = |r: f64| {
+        let p0 = r * Vector2::new(a.cos(), a.sin());
+        let d = od::tangent_point(v, p0, 0.0) - p0;
+        d.y.atan2(d.x)
+    };
+    HeadingRow {
+        alpha: a,
+        rho_radial: od::radial_boundary(v, a),
+        rho_radial_search: od::heading_search::radial_search_boundary(v, a),
+        rho_involute: od::tangent_boundary(v, a),
+        r_search: hs.as_ref().map(|h| h.r_max),
+        heading_search: hs.as_ref().map(|h| h.heading),
+        heading_tangent: hs.as_ref().map(|h| tangent_heading(h.r_max)),
+        meet_search: hs.as_ref().map(|h| h.meet_angle),
+        beta_formula: hs.as_ref().map(|h| od::tangent_meet_angle(v, h.r_max, a)),
+    }
+}
+
+/// The radial dive's own kill root against the closed form, for the random
+/// starts outside rho(alpha) (a missing root counts as infinitely wrong).
+fn radial_kill_point_error(v: f64, escapes: &[EscapeRow]) -> f64 {
+    escapes
+        .iter()
+        .filter(|e| e.r0 > od::radial_boundary(v, e.alpha))
+        .map(|e| {
+            let p0 = e.r0 * Vector2::new(e.alpha.cos(), e.alpha.sin());
+            match (
+                od::heading_search::radial_kill_point_by_flight(v, e.r0, e.alpha),
+                od::radial_kill_point(v, p0, 0.0),
+            ) {
+                (Some(a), Some(b)) => (a - b).norm() / v,
+                _ => f64::INFINITY,
+            }
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Both boundaries sampled at `n_boundary` bearings on [-pi, pi].
@@ -104,7 +197,9 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         radial: polar_curve(&boundaries.alpha, &boundaries.rho_radial),
         involute: od::involute_boundary(p.v, 0.0, p.n_involute),
     };
+    let search = search(p, &escapes, ctx);
     Ok(Results {
+        search,
         gamma_max: od::gamma_max(),
         boundaries,
         escapes,

@@ -36,8 +36,8 @@ impl Stage for OneDrone {
         compute::compute(p, ctx)
     }
 
-    fn claims(_p: &Params, r: &Results) -> Claims {
-        claims::claims(r)
+    fn claims(p: &Params, r: &Results) -> Claims {
+        claims::claims(p, r)
     }
 
     fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {

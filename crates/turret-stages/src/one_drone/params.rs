@@ -30,6 +30,10 @@ pub struct Params {
     pub record_every: usize,
     /// The example escape of the figure, `[|p0| / v, alpha]`.
     pub figure_start: [f64; 2],
+    /// Bearings +-k pi / n_heading_search (k = 1..n) of the direct searches.
+    pub n_heading_search: usize,
+    /// Bisection width on r0 (in v) of the simulated boundary.
+    pub boundary_sim_tolerance: f64,
 }
 
 /// `[|p0| / v, alpha]` must be a real start: a positive radius and a bearing
@@ -64,6 +68,14 @@ impl Validate for Params {
         }
         ensure_at_least("record_every", self.record_every, 1)?;
         ensure_start("figure_start", self.figure_start)?;
+        // Each bearing costs two root searches over a 1440-heading grid.
+        ensure_range("n_heading_search", self.n_heading_search as f64, 1.0, 720.0)?;
+        ensure_range(
+            "boundary_sim_tolerance",
+            self.boundary_sim_tolerance,
+            1e-9,
+            0.01,
+        )?;
         if self.figure_start[0] <= 1.0 {
             return Err(Invalid::new(
                 "figure_start[0]",

@@ -1,4 +1,5 @@
-//! Tables `boundaries`, `escapes` and `summary`.
+//! Tables `boundaries`, `escapes`, `summary`, `heading_search` (closed forms
+//! against the direct searches) and `simulated_boundary`.
 
 use std::f64::consts::PI;
 
@@ -15,7 +16,34 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
         &mut df!("alpha" => &b.alpha, "rho_radial" => &b.rho_radial, "rho_involute" => &b.rho_involute)?,
     )?;
     out.write_table("escapes", &mut escapes_table(&r.escapes)?)?;
-    out.write_table("summary", &mut summary_table(p, r)?)
+    out.write_table("summary", &mut summary_table(p, r)?)?;
+    out.write_table("heading_search", &mut heading_search_table(r)?)?;
+    let sb = &r.search.sim_boundary;
+    out.write_table(
+        "simulated_boundary",
+        &mut df!(
+            "alpha" => sb.iter().map(|x| x.0).collect::<Vec<_>>(),
+            "r_simulated" => sb.iter().map(|x| x.1).collect::<Vec<_>>(),
+            "rho_involute" => sb.iter().map(|x| x.2).collect::<Vec<_>>(),
+        )?,
+    )
+}
+
+fn heading_search_table(r: &Results) -> anyhow::Result<DataFrame> {
+    let h = &r.search.headings;
+    let col =
+        |f: fn(&super::compute::HeadingRow) -> Option<f64>| h.iter().map(f).collect::<Vec<_>>();
+    Ok(df!(
+        "alpha" => h.iter().map(|x| x.alpha).collect::<Vec<_>>(),
+        "rho_radial" => h.iter().map(|x| x.rho_radial).collect::<Vec<_>>(),
+        "rho_radial_search" => col(|x| x.rho_radial_search),
+        "rho_involute" => h.iter().map(|x| x.rho_involute).collect::<Vec<_>>(),
+        "r_search" => col(|x| x.r_search),
+        "heading_search" => col(|x| x.heading_search),
+        "heading_tangent" => col(|x| x.heading_tangent),
+        "meet_search" => col(|x| x.meet_search),
+        "beta_formula" => col(|x| x.beta_formula),
+    )?)
 }
 
 fn escapes_table(rows: &[EscapeRow]) -> anyhow::Result<DataFrame> {

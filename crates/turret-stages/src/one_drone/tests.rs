@@ -20,6 +20,8 @@ fn one_drone_stage_runs_on_quick_profile() {
         "boundaries.parquet",
         "escapes.csv",
         "summary.csv",
+        "heading_search.parquet",
+        "simulated_boundary.csv",
         "fig-safety-regions.png",
         "fig-safety-regions.svg",
     ]);
@@ -45,6 +47,10 @@ fn one_drone_rejects_bad_params_naming_the_field() {
         ("record_every", |p| p.record_every = 0),
         ("recorded_starts[0][1]", |p| p.recorded_starts[0][1] = 4.0),
         ("figure_start[0]", |p| p.figure_start[0] = 0.9),
+        ("n_heading_search", |p| p.n_heading_search = 0),
+        ("n_heading_search", |p| p.n_heading_search = 100_000),
+        ("boundary_sim_tolerance", |p| p.boundary_sim_tolerance = 0.0),
+        ("boundary_sim_tolerance", |p| p.boundary_sim_tolerance = 0.5),
     ];
     turret_pipeline::testing::assert_rejects_each(&base, cases);
 }
@@ -84,4 +90,25 @@ fn one_drone_curves_are_the_tabulated_boundaries() {
             .iter()
             .all(|q| (q.norm() - p.v).abs() < 1e-12)
     );
+}
+
+/// The search rows can fail: a boundary moved by 0.1 v (a wrong formula's
+/// smallest error) breaks `tangent-maximises-region` and `radial-region`.
+#[test]
+fn one_drone_search_claims_catch_a_wrong_boundary() {
+    use turret_pipeline::prelude::Stage;
+    let p = quick_params();
+    let ctx = turret_pipeline::testing::quick_context::<OneDrone>();
+    let mut r = OneDrone.compute(&p, &ctx).unwrap();
+    for h in &mut r.search.headings {
+        h.rho_involute += 0.1 * p.v;
+        h.rho_radial *= 1.0 + 0.1 / (1.0 + h.alpha.abs());
+    }
+    let c = OneDrone::claims(&p, &r);
+    for id in ["tangent-maximises-region", "radial-region"] {
+        let Some(Reproduced::Value(x)) = c.get(id) else {
+            panic!("{id} missing")
+        };
+        assert!(*x >= 0.09, "{id}: {x}");
+    }
 }
