@@ -6,8 +6,9 @@ use std::f64::consts::TAU;
 use turret_pipeline::prelude::*;
 
 use super::compute::Results;
-use super::compute::{LpRow, SpacingRow};
-use super::params::Params;
+use super::compute::{LpRow, SpacingRow, Summary};
+use super::params::{Params, TieRuleName};
+use turret_theory::n_drones::coverage::coverage_standard_error;
 
 /// The smallest power of ten at or above `x` (for x > 0).
 fn decade_bound(x: f64) -> f64 {
@@ -44,7 +45,145 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
         ("bounded-by-two-pi", bounded_by_two_pi(p, r)),
         ("lp-optimum", lp_optimum(&r.lp)),
         ("doubling-is-best", doubling_is_best(p, &r.lp)),
+        ("fig3-ellipse-coverage", ellipse_coverage(p, &r.summary)),
+        ("greedy-exploit-never-cw", never_cw(p, r)),
+        ("doubling-slightly-less", doubling_less(p, spacings)),
     ])
+}
+
+/// Fig. 3: every n >= 2 ellipse's in-sample coverage within the binomial
+/// band around the level, under the data-ellipse reading (what is drawn);
+/// the confidence region of the mean (the caption's literal words) too.
+fn ellipse_coverage(p: &Params, summary: &[Summary]) -> Reproduced {
+    let judged = |cov: fn(&Summary) -> f64| {
+        let rows: Vec<&Summary> = summary.iter().filter(|s| s.n >= 2).collect();
+        let band = |s: &Summary| {
+            p.ellipse_coverage_sigmas * coverage_standard_error(p.confidence_level, s.trials)
+        };
+        let worst = rows
+            .iter()
+            .max_by(|a, b| {
+                let d = |s: &Summary| (cov(s) - p.confidence_level).abs() / band(s);
+                d(a).total_cmp(&d(b))
+            })
+            .copied();
+        let max_dev = rows
+            .iter()
+            .map(|s| (cov(s) - p.confidence_level).abs())
+            .fold(0.0, f64::max);
+        let outside: Vec<String> = rows
+            .iter()
+            .filter(|s| (cov(s) - p.confidence_level).abs() > band(s))
+            .map(|s| format!("{} ({:.3})", s.n, cov(s)))
+            .collect();
+        let n1 = summary.iter().find(|s| s.n == 1).map(cov);
+        let mut detail = format!(
+            "coverage over n = 2..{}: {:.3}-{:.3}, max |coverage - {}| = {max_dev:.3} (band +-{:.3} = {} SE)",
+            p.mc_n_max,
+            rows.iter().map(|s| cov(s)).fold(f64::INFINITY, f64::min),
+            rows.iter().map(|s| cov(s)).fold(0.0, f64::max),
+            p.confidence_level,
+            worst.map_or(0.0, band),
+            p.ellipse_coverage_sigmas
+        );
+        if !outside.is_empty() {
+            detail += &format!("; outside the band at n = {}", outside.join(", "));
+        }
+        if let Some(c) = n1 {
+            detail += &format!("; n = 1 (degenerate, not judged): {c:.3}");
+        }
+        Reproduced::holds_at(outside.is_empty(), max_dev, detail)
+    };
+    judged(|s| s.coverage).under_reading(
+        "the data ellipse (sample covariance, drawn in Fig. 3)",
+        [(
+            "literal: confidence region of the mean (covariance / trials)",
+            judged(|s| s.mean_coverage),
+        )],
+    )
+}
+
+/// eq. (8): no clockwise leg under the TOML's tie rule; the literal
+/// "strictly closer" (every decision after the first with a positive
+/// margin) and the other tie rules as readings.
+fn never_cw(p: &Params, r: &Results) -> Reproduced {
+    let under = |rule: TieRuleName| {
+        let rows: Vec<_> = r.exploit_steps.iter().filter(|e| e.rule == rule).collect();
+        let cw: Vec<String> = rows
+            .iter()
+            .filter(|e| e.cw_legs > 0)
+            .map(|e| format!("{} ({})", e.n, e.cw_legs))
+            .collect();
+        let total: usize = rows.iter().map(|e| e.cw_legs).sum();
+        let detail = if cw.is_empty() {
+            format!("0 clockwise legs for n = 1..{}", p.spacing_n_max)
+        } else {
+            format!("clockwise legs at n (count) = {}", cw.join(", "))
+        };
+        Reproduced::holds_at(cw.is_empty(), total as f64, detail)
+    };
+    let chosen = p.greedy_tie_rule;
+    let min_margin = r
+        .exploit_steps
+        .iter()
+        .filter(|e| e.rule == chosen)
+        .map(|e| e.min_margin_after_first)
+        .fold(f64::INFINITY, f64::min);
+    let strict = Reproduced::holds_at(
+        min_margin > 0.0,
+        min_margin,
+        format!(
+            "smallest (CW - CCW distance) over the decisions after the first move: {min_margin:e} rad (0 = an exact tie)"
+        ),
+    );
+    let mut others = vec![(
+        "literal: the CCW drone is strictly closer at every decision".to_string(),
+        strict,
+    )];
+    others.extend(
+        TieRuleName::ALL
+            .into_iter()
+            .filter(|t| *t != chosen)
+            .map(|t| (format!("tie rule {}", t.name()), under(t))),
+    );
+    under(chosen).under_reading(format!("tie rule {}", chosen.name()), others)
+}
+
+/// The doubling spacing's forced length (optimal turret) below the greedy
+/// run on eq. (8)'s spacing for n >= 3; the shortfall is reported.
+fn doubling_less(p: &Params, rows: &[SpacingRow]) -> Reproduced {
+    let run = |spacing: &str, turret: &str, n: usize| {
+        rows.iter()
+            .find(|r| r.spacing == spacing && r.turret == turret && r.n == n)
+            .map(|r| r.simulated_length)
+    };
+    let mut worst = (0.0_f64, 0_usize);
+    let mut not_less = Vec::new();
+    for n in 3..=p.spacing_n_max {
+        let (Some(d), Some(g)) = (
+            run("doubling", "optimal", n),
+            run("greedy-exploit", "greedy", n),
+        ) else {
+            continue;
+        };
+        if d >= g {
+            not_less.push(n.to_string());
+        }
+        let shortfall = (g - d) / g;
+        if shortfall > worst.0 {
+            worst = (shortfall, n);
+        }
+    }
+    let mut detail = format!(
+        "n = 3..{}: largest relative shortfall {:.2} % at n = {} ('slightly' not judged)",
+        p.spacing_n_max,
+        100.0 * worst.0,
+        worst.1
+    );
+    if !not_less.is_empty() {
+        detail += &format!("; not less at n = {}", not_less.join(", "));
+    }
+    Reproduced::holds_at(not_less.is_empty() && p.spacing_n_max >= 3, worst.0, detail)
 }
 
 /// The greedy length under the TOML's tie rule, with the other rules as

@@ -6,6 +6,8 @@ use rand::RngExt;
 use std::f64::consts::TAU;
 use turret_numeric::stats;
 use turret_pipeline::prelude::*;
+use turret_theory::n_drones::coverage::{coverage, mean_ellipse};
+use turret_theory::n_drones::exploit_steps::{cw_legs, greedy_decisions};
 use turret_theory::n_drones::{
     ConfidenceEllipse, TieRule, TurretPath, alpha_opt, best_spacing_lp, doubling_length_formula,
     doubling_spacing, greedy_exploit_greedy_length_formula, greedy_exploit_optimal_length_derived,
@@ -22,6 +24,8 @@ pub struct Results {
     pub spacings: Vec<SpacingRow>,
     /// The turret paths of the recording, for every `record_n`.
     pub recorded: Vec<RecordedCase>,
+    /// The greedy turret's decisions on eq. (8)'s spacing, per n and tie rule.
+    pub exploit_steps: Vec<ExploitSteps>,
     /// Per tie rule: the largest |eq. (9) - greedy run| on eq. (8)'s
     /// spacing, n = 1..spacing_n_max (the readings of the greedy claims).
     pub greedy_exploit_by_rule: Vec<(TieRuleName, f64)>,
@@ -38,6 +42,7 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         .map(|&t| (t, greedy_exploit_error(p, t.rule())))
         .collect();
     Ok(Results {
+        exploit_steps: exploit_steps(p),
         greedy_exploit_by_rule,
         trials,
         summary,
@@ -45,6 +50,40 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         spacings,
         recorded,
     })
+}
+
+/// The greedy turret on eq. (8)'s spacing for one n and tie rule.
+pub struct ExploitSteps {
+    pub n: usize,
+    pub rule: TieRuleName,
+    /// Clockwise legs of the greedy path.
+    pub cw_legs: usize,
+    /// Smallest (CW distance - CCW distance) over the decisions after the
+    /// first move (infinite when there is none): 0 means an exact tie.
+    pub min_margin_after_first: f64,
+}
+
+/// Clockwise legs and decision margins, n = 1..spacing_n_max, every tie rule.
+pub fn exploit_steps(p: &Params) -> Vec<ExploitSteps> {
+    let mut out = Vec::new();
+    for n in 1..=p.spacing_n_max {
+        let s = greedy_exploit_spacing(n, p.epsilon);
+        for rule in TieRuleName::ALL {
+            let path = greedy_path(&s, rule.rule(), p.tie_tolerance);
+            let decisions = greedy_decisions(&s, rule.rule(), p.tie_tolerance);
+            out.push(ExploitSteps {
+                n,
+                rule,
+                cw_legs: cw_legs(&path),
+                min_margin_after_first: decisions
+                    .iter()
+                    .skip(1)
+                    .map(|d| d.margin())
+                    .fold(f64::INFINITY, f64::min),
+            });
+        }
+    }
+    out
 }
 
 /// Largest |eq. (9) - greedy run| on eq. (8)'s spacing under tie rule `rule`.
@@ -102,6 +141,10 @@ pub struct Summary {
     pub max_greedy: f64,
     pub greedy_worse_fraction: f64,
     pub ellipse: ConfidenceEllipse,
+    /// Share of this n's trials inside its data ellipse (drawn in Fig. 3).
+    pub coverage: f64,
+    /// Share inside the confidence region of the mean (covariance / trials).
+    pub mean_coverage: f64,
 }
 
 pub fn summarise(p: &Params, trials: &[Trial]) -> Vec<Summary> {
@@ -119,7 +162,14 @@ pub fn summarise(p: &Params, trials: &[Trial]) -> Vec<Summary> {
                 .zip(&ys)
                 .filter(|(o, g)| **g > **o + 1e-12)
                 .count();
+            let ellipse = ConfidenceEllipse::from_sample(&xs, &ys, p.confidence_level)
+                .expect("validated: at least two trials per n");
+            let mean = mean_ellipse(&xs, &ys, p.confidence_level)
+                .expect("validated: at least two trials per n");
             Summary {
+                coverage: coverage(&ellipse, &xs, &ys).expect("non-empty sample"),
+                mean_coverage: coverage(&mean, &xs, &ys).expect("non-empty sample"),
+                ellipse,
                 n,
                 trials: xs.len(),
                 mean_optimal,
@@ -129,8 +179,6 @@ pub fn summarise(p: &Params, trials: &[Trial]) -> Vec<Summary> {
                 max_optimal: xs.iter().copied().fold(0.0, f64::max),
                 max_greedy: ys.iter().copied().fold(0.0, f64::max),
                 greedy_worse_fraction: worse as f64 / xs.len() as f64,
-                ellipse: ConfidenceEllipse::from_sample(&xs, &ys, p.confidence_level)
-                    .expect("validated: at least two trials per n"),
             }
         })
         .collect()

@@ -46,6 +46,9 @@ pub struct Params {
     pub mc_trials: usize,
     /// Confidence level of the (optimal, greedy) ellipses.
     pub confidence_level: f64,
+    /// Fig. 3 coverage band: |coverage - confidence_level| within this many
+    /// binomial standard errors.
+    pub ellipse_coverage_sigmas: f64,
     /// Spacings are run for n = 1..=spacing_n_max.
     pub spacing_n_max: usize,
     /// eq. (8)'s offset.
@@ -74,6 +77,12 @@ impl Validate for Params {
                 format!("must lie in (0, 1), got {}", self.confidence_level),
             ));
         }
+        ensure_range(
+            "ellipse_coverage_sigmas",
+            self.ellipse_coverage_sigmas,
+            0.5,
+            10.0,
+        )?;
         ensure_at_least("spacing_n_max", self.spacing_n_max, 1)?;
         if self.spacing_n_max > 40 {
             return Err(Invalid::new(

@@ -1,4 +1,5 @@
-//! Tables `trials`, `summary`, `spacings` and `lp_spacing`.
+//! Tables `trials`, `summary` (ellipse parameters and coverage), `spacings`,
+//! `exploit_steps` and `lp_spacing`.
 
 use turret_pipeline::prelude::*;
 
@@ -9,6 +10,16 @@ pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("trials", &mut trials_table(&r.trials)?)?;
     out.write_table("summary", &mut summary_table(&r.summary)?)?;
     out.write_table("spacings", &mut spacings_table(&r.spacings)?)?;
+    let e = &r.exploit_steps;
+    out.write_table(
+        "exploit_steps",
+        &mut df!(
+            "n" => e.iter().map(|x| x.n as u32).collect::<Vec<_>>(),
+            "tie_rule" => e.iter().map(|x| x.rule.name()).collect::<Vec<_>>(),
+            "cw_legs" => e.iter().map(|x| x.cw_legs as u32).collect::<Vec<_>>(),
+            "min_margin_after_first" => e.iter().map(|x| x.min_margin_after_first).collect::<Vec<_>>(),
+        )?,
+    )?;
     out.write_table("lp_spacing", &mut lp_table(&r.lp)?)
 }
 
@@ -50,6 +61,8 @@ fn summary_table(s: &[Summary]) -> anyhow::Result<DataFrame> {
         "cov_optimal_greedy" => col(&|r| r.ellipse.covariance[0][1]),
         "cov_greedy_greedy" => col(&|r| r.ellipse.covariance[1][1]),
         "chi2_scale" => col(&|r| r.ellipse.scale),
+        "coverage" => col(&|r| r.coverage),
+        "mean_ellipse_coverage" => col(&|r| r.mean_coverage),
     )?)
 }
 
