@@ -2,7 +2,7 @@
 //! pinned by insta (in `snapshots/`), so CI fails when a reproduced value or a
 //! status drifts. Each row shows the ledger's display strings (quantitative
 //! ones rounded to one decimal place finer than the claim's tolerance) and the
-//! typed values at 12 significant digits: far below any tolerance, so a drift
+//! typed values at 12 significant digits (below 1e-12, as that bound): far below any tolerance, so a drift
 //! shows, yet above the last-ulp differences a libm or a thread count can make.
 //! A claim with readings lists each reading under it.
 
@@ -32,8 +32,14 @@ fn ledger_of(stage: &str) -> String {
     claims.iter().map(row).collect::<Vec<_>>().join("\n")
 }
 
+/// A typed value at 12 significant digits; below 1e-12 in magnitude a value
+/// is floating-point noise around zero and is pinned as that bound.
 fn typed(v: Option<f64>) -> String {
-    v.map_or_else(|| "null".to_string(), |x| format!("{x:.11e}"))
+    match v {
+        None => "null".to_string(),
+        Some(x) if x.abs() < 1e-12 => "|x| < 1e-12".to_string(),
+        Some(x) => format!("{x:.11e}"),
+    }
 }
 
 fn row(c: &turret_pipeline::claims::ClaimResult) -> String {

@@ -133,7 +133,7 @@ fn never_cw(p: &Params, r: &Results) -> Reproduced {
         min_margin > 0.0,
         min_margin,
         format!(
-            "smallest (CW - CCW distance) over the decisions after the first move: {min_margin:e} rad (0 = an exact tie)"
+            "smallest (CW - CCW distance) over the decisions after the first move: {min_margin:.1e} rad (0 = an exact tie)"
         ),
     );
     let mut others = vec![(

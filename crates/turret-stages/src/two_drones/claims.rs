@@ -5,7 +5,11 @@
 
 use turret_pipeline::prelude::*;
 
-use super::compute::{FirstTargetReading, Results};
+use std::f64::consts::FRAC_PI_2;
+
+use turret_theory::two_drones::strategies::Family;
+
+use super::compute::{FirstTargetReading, RMaxRow, Results};
 use super::params::Params;
 
 pub fn claims(p: &Params, r: &Results) -> Claims {
@@ -18,11 +22,27 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
         Reproduced::Value(r.readings.r_perp_tangent_from_start),
     )];
     r_perp_others.extend(by_target(|t| t.r_perp));
+    let cmp = &r.comparisons;
     claims_from([
         (
             "radial-r-max",
-            Reproduced::Value(r.radial_r_max).under_reading(&chosen, by_target(|t| t.radial_r_max)),
+            Reproduced::Value(cmp.radial_peak.r_max / p.v)
+                .under_reading(&chosen, by_target(|t| t.radial_r_max)),
         ),
+        ("radial-alpha1", Reproduced::Value(cmp.radial_peak.alpha1)),
+        (
+            "tangent-alpha1",
+            Reproduced::Value(cmp.tangent_free_leg_peak.alpha1).under_reading(
+                "drone 2's first leg free",
+                [(
+                    "literal: drone 2 flies to its own tangent point from the start",
+                    Reproduced::Value(cmp.tangent_peak.alpha1),
+                )],
+            ),
+        ),
+        ("tangent-above-pi-2", tangent_above_pi_2(r)),
+        ("hybrid-beats-radial-tangent", hybrid_beats(r)),
+        ("fig5-panels", fig5_panels(p, r)),
         (
             "r-perp",
             Reproduced::Value(r.r_perp).under_reading(free_leg, r_perp_others),
@@ -76,5 +96,140 @@ fn hybrid_limit(r: &Results) -> Reproduced {
                 Reproduced::Value(row(1)),
             ),
         ],
+    )
+}
+
+/// Column of a family in the `r_max` rows.
+fn col(f: Family) -> usize {
+    Family::ALL
+        .iter()
+        .position(|x| *x == f)
+        .expect("every family is in ALL")
+}
+
+/// Margin within which two r_max values tie (the optimisers reach family
+/// optima to ~1e-9 v; a better strategy would show by >= 1e-3 v).
+const TIE: f64 = 1e-6;
+
+/// On alpha1 in [pi/2, pi]: how far the best rival (other families and the
+/// general optimiser) gets above `tangent`.
+fn lead_over(r: &Results, tangent: Family) -> (f64, f64, &'static str, usize) {
+    let mut worst = (f64::NEG_INFINITY, 0.0, "");
+    let mut ties = 0;
+    for row in r.rows.iter().filter(|x| x.alpha1 >= FRAC_PI_2 - 1e-12) {
+        let t = row.family[col(tangent)];
+        let (rival_name, rival) = Family::ALL
+            .iter()
+            .filter(|f| **f != tangent && !is_tangent_pair(**f, tangent))
+            .map(|f| (f.name(), row.family[col(*f)]))
+            .chain(row.general.as_ref().map(|g| ("general", g.0)))
+            .fold(
+                ("", f64::NEG_INFINITY),
+                |m, x| if x.1 > m.1 { x } else { m },
+            );
+        if (rival - t).abs() <= TIE {
+            ties += 1;
+        }
+        if rival - t > worst.0 {
+            worst = (rival - t, row.alpha1, rival_name);
+        }
+    }
+    (worst.0, worst.1, worst.2, ties)
+}
+
+/// The literal tangent family is a restriction of the free-leg one, so it
+/// is not the chosen tangent's rival; the free-leg one is the literal's.
+fn is_tangent_pair(f: Family, tangent: Family) -> bool {
+    tangent == Family::TangentFreeLeg && f == Family::Tangent
+}
+
+fn tangent_above_pi_2(r: &Results) -> Reproduced {
+    let judged = |tangent: Family| {
+        let (lead, at, rival, ties) = lead_over(r, tangent);
+        Reproduced::holds_at(
+            lead <= TIE,
+            lead,
+            format!(
+                "alpha1 in [pi/2, pi]: best rival minus {} at most {lead:.2e} v ({rival} at alpha1 = {at:.4}); {ties} rows tie within 1e-6 v",
+                tangent.name()
+            ),
+        )
+    };
+    judged(Family::TangentFreeLeg).under_reading(
+        "tangent = drone 2's first leg free",
+        [(
+            "literal: drone 2 flies to its own tangent point from the start",
+            judged(Family::Tangent),
+        )],
+    )
+}
+
+fn hybrid_beats(r: &Results) -> Reproduced {
+    let margin = |row: &RMaxRow| {
+        let h = row.family[col(Family::Hybrid)];
+        let best = [Family::Radial, Family::Tangent, Family::TangentFreeLeg]
+            .iter()
+            .map(|f| row.family[col(*f)])
+            .fold(f64::NEG_INFINITY, f64::max);
+        h - best
+    };
+    let inside: Vec<&RMaxRow> = r
+        .rows
+        .iter()
+        .filter(|x| x.alpha1 > 0.0 && x.alpha1 < r.hybrid_limit)
+        .collect();
+    let (min, at) = inside
+        .iter()
+        .map(|x| (margin(x), x.alpha1))
+        .fold((f64::INFINITY, 0.0), |m, x| if x.0 < m.0 { x } else { m });
+    let at_zero = r.rows.iter().find(|x| x.alpha1 == 0.0).map(margin);
+    let mut detail = format!(
+        "{} rows with 0 < alpha1 < {:.4}: smallest lead of the hybrid over radial and both tangent variants {min:.4} v (at alpha1 = {at:.4})",
+        inside.len(),
+        r.hybrid_limit
+    );
+    if let Some(z) = at_zero {
+        detail += &format!("; at alpha1 = 0 (a tie the paper's 0 <= includes): {z:.2e} v");
+    }
+    Reproduced::holds_at(!inside.is_empty() && min > TIE, min, detail)
+}
+
+fn fig5_panels(p: &Params, r: &Results) -> Reproduced {
+    let judged = |tangent: Family| {
+        let mut ok = true;
+        let mut parts = Vec::new();
+        for ((a, ranked), label) in r.comparisons.panels.iter().zip(&p.panel_families) {
+            let want = match label.as_str() {
+                "radial" => Family::Radial,
+                "tangent" => tangent,
+                "hybrid" => Family::Hybrid,
+                _ => Family::Transition,
+            };
+            let best = ranked[0].1;
+            let got = ranked
+                .iter()
+                .find(|(f, _)| *f == want)
+                .map_or(f64::NAN, |x| x.1);
+            let tied: Vec<&str> = ranked
+                .iter()
+                .filter(|(_, x)| best - x <= TIE)
+                .map(|(f, _)| f.name())
+                .collect();
+            let holds = best - got <= TIE;
+            ok &= holds;
+            parts.push(format!(
+                "alpha1 = {a}: {label} {got:.4} v, best {} ({})",
+                tied.join(" = "),
+                if holds { "ok" } else { "not best" }
+            ));
+        }
+        Reproduced::holds(ok, parts.join("; "))
+    };
+    judged(Family::TangentFreeLeg).under_reading(
+        "tangent = drone 2's first leg free",
+        [(
+            "literal: drone 2 flies to its own tangent point from the start",
+            judged(Family::Tangent),
+        )],
     )
 }

@@ -8,6 +8,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use turret_pipeline::prelude::*;
 use turret_theory::two_drones::{
+    comparison::{family_peak, rank_families},
     engagement::Leg,
     escape::SurvivorTest,
     optimiser::general_optimum,
@@ -31,6 +32,43 @@ pub struct Results {
     pub engagements: Vec<Engagement>,
     /// The published constants under the other readings of the strategies.
     pub readings: OtherReadings,
+    /// The optimal alpha1 of each family and the Fig. 5 panel rankings.
+    pub comparisons: Comparisons,
+}
+
+/// Where each family's r_max peaks over alpha1, and the ranking of the
+/// families at each replayed alpha1 (Fig. 5's panels).
+pub struct Comparisons {
+    /// The radial family's peak over alpha1 in [0, pi] (r_max in v).
+    pub radial_peak: Optimum,
+    /// The tangent family's peak, drone 2's first leg free (chosen).
+    pub tangent_free_leg_peak: Optimum,
+    /// The literal tangent family's peak (drone 2 to its own tangent point).
+    pub tangent_peak: Optimum,
+    /// `(alpha1, families best first with r_max in v)` for each `path_alphas`.
+    pub panels: Vec<(f64, Vec<(Family, f64)>)>,
+}
+
+/// Peaks over alpha1 (a 36-cell grid refined by Brent, so a kink is found
+/// to ~1e-8) and the panel rankings; parallel over the five jobs.
+pub fn comparisons(p: &Params, ctx: &ComputeContext) -> Comparisons {
+    let rd = p.readings();
+    let peak_of = [Family::Radial, Family::TangentFreeLeg, Family::Tangent];
+    let peaks = ctx.par_map(&peak_of, "family peaks over alpha1", |&f| {
+        family_peak(f, &rd, 0.0, PI, 36)
+    });
+    let panels = ctx.par_map(&p.path_alphas, "Fig. 5 panel rankings", |&a| {
+        let ranked = rank_families(&rd, a);
+        (a, ranked.into_iter().map(|(f, r)| (f, r / p.v)).collect())
+    });
+    let [radial_peak, tangent_free_leg_peak, tangent_peak] =
+        <[Optimum; 3]>::try_from(peaks).unwrap_or_else(|_| unreachable!("three peaks"));
+    Comparisons {
+        radial_peak,
+        tangent_free_leg_peak,
+        tangent_peak,
+        panels,
+    }
 }
 
 /// The published constants recomputed under readings other than the TOML's.
@@ -45,6 +83,7 @@ pub struct OtherReadings {
 /// The claims' values under another first-target rule.
 pub struct FirstTargetReading {
     pub first_target: FirstTargetParam,
+    /// The radial family's peak over alpha1 (in v).
     pub radial_r_max: f64,
     pub r_perp: f64,
     pub transition_r_max: f64,
@@ -61,7 +100,7 @@ pub fn other_readings(p: &Params, ctx: &ComputeContext) -> OtherReadings {
         let peak = transition_peak(&rd, limit - 0.05, FRAC_PI_2);
         FirstTargetReading {
             first_target: t,
-            radial_r_max: Family::Radial.optimum(&rd, FRAC_PI_2).r_max / p.v,
+            radial_r_max: family_peak(Family::Radial, &rd, 0.0, PI, 36).r_max / p.v,
             r_perp: Family::TangentFreeLeg.optimum(&rd, FRAC_PI_2).r_max / p.v,
             transition_r_max: peak.r_max / p.v,
             transition_peak: peak,
@@ -97,6 +136,7 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         transition_peak: peak,
         engagements,
         readings: other_readings(p, ctx),
+        comparisons: comparisons(p, ctx),
     })
 }
 

@@ -72,6 +72,9 @@ pub struct Params {
     pub replay_dt: f64,
     pub replay_rel: f64,
     pub record_every: usize,
+    /// The strategy each Fig. 5 panel shows, one per `path_alphas` entry:
+    /// "radial", "tangent", "hybrid" or "transition" (the paper's labels).
+    pub panel_families: Vec<String>,
     /// The other first-target rules whose claims are computed as readings.
     pub reading_first_targets: Vec<FirstTargetParam>,
 }
@@ -100,6 +103,24 @@ impl Validate for Params {
         ensure_range("replay_dt", self.replay_dt, 1e-6, 0.01)?;
         ensure_range("replay_rel", self.replay_rel, 1e-5, 0.1)?;
         ensure_at_least("record_every", self.record_every, 1)?;
+        if self.panel_families.len() != self.path_alphas.len() {
+            return Err(Invalid::new(
+                "panel_families",
+                format!(
+                    "must name one strategy per path_alphas entry ({}), got {}",
+                    self.path_alphas.len(),
+                    self.panel_families.len()
+                ),
+            ));
+        }
+        for (i, f) in self.panel_families.iter().enumerate() {
+            if !["radial", "tangent", "hybrid", "transition"].contains(&f.as_str()) {
+                return Err(Invalid::new(
+                    &format!("panel_families[{i}]"),
+                    format!("must be radial, tangent, hybrid or transition, got `{f}`"),
+                ));
+            }
+        }
         for (i, t) in self.reading_first_targets.iter().enumerate() {
             if *t == self.first_target || self.reading_first_targets[..i].contains(t) {
                 return Err(Invalid::new(

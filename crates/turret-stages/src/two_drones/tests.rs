@@ -23,6 +23,15 @@ fn bad_params_name_the_field() {
     let mut p = quick_params();
     p.path_alphas.clear();
     assert_eq!(p.validate().unwrap_err().field, "path_alphas");
+    let mut p = quick_params();
+    p.panel_families.pop();
+    assert_eq!(p.validate().unwrap_err().field, "panel_families");
+    let mut p = quick_params();
+    p.panel_families[1] = "spiral".into();
+    assert_eq!(p.validate().unwrap_err().field, "panel_families[1]");
+    let mut p = quick_params();
+    p.reading_first_targets = vec![params::FirstTargetParam::Nearest];
+    assert_eq!(p.validate().unwrap_err().field, "reading_first_targets[0]");
 }
 
 #[test]
