@@ -14,7 +14,39 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
         ("tilted-mount", tilted_mount(r)),
         ("evasion", evasion(p, r)),
         ("cylinder", cylinder(r)),
+        ("sphere-radius", Reproduced::Value(mean(&sphere_radii(r)))),
+        (
+            "sphere-isotropic",
+            Reproduced::Value(spread(&sphere_radii(r))),
+        ),
+        (
+            "cone-upper-half-angle",
+            Reproduced::Value(r.fig6.cone_half_angles_deg.0),
+        ),
+        (
+            "cone-lower-half-angle",
+            Reproduced::Value(r.fig6.cone_half_angles_deg.1),
+        ),
     ])
+}
+
+fn sphere_radii(r: &Results) -> Vec<f64> {
+    r.fig6.sphere.iter().map(|s| s.1).collect()
+}
+
+fn mean(xs: &[f64]) -> f64 {
+    xs.iter().sum::<f64>() / xs.len() as f64
+}
+
+/// (max - min) / mean: zero for a radius that does not depend on where it
+/// is measured.
+fn spread(xs: &[f64]) -> f64 {
+    let (lo, hi) = xs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+            (l.min(x), h.max(x))
+        });
+    (hi - lo) / mean(xs)
 }
 
 fn jacobian(r: &Results) -> Reproduced {

@@ -10,6 +10,7 @@ use turret_pipeline::prelude::*;
 use turret_theory::regions_3d::evasion::{
     DronePolicy, EvasionConfig, EvasionRun, TurretKind, run_evasion,
 };
+use turret_theory::regions_3d::fig6_search as fs;
 use turret_theory::regions_3d::kinematics::{
     JointState, SingularGrid, SingularSample, distance_to_singular_tilt, forward, jacobian,
     jacobian_fd, refine_singular_extension, refine_singular_tilts,
@@ -35,6 +36,54 @@ pub struct Results {
     /// The inside drone starts inside the pan cylinder and the outside one outside.
     pub evasion_geometry_ok: bool,
     pub sweep: Vec<SweepRow>,
+    /// Fig. 6 A and C recomputed by search (no v / omega, no cone formula).
+    pub fig6: Fig6Search,
+}
+
+/// Fig. 6 A and C by search (B's height independence holds by construction,
+/// the pan angle does not see z, so it gets no row): see `turret_theory::regions_3d::fig6_search`.
+pub struct Fig6Search {
+    /// `(direction, searched sphere radius in m)`.
+    pub sphere: Vec<([f64; 3], f64)>,
+    /// Unreachable cone half-angles about +z and -z (deg), from a
+    /// forward-kinematics scan of the reachable barrel directions.
+    pub cone_half_angles_deg: (f64, f64),
+}
+
+/// The directions at which the sphere's radius is searched: the axes both
+/// ways and one diagonal.
+const SPHERE_DIRECTIONS: [[f64; 3]; 7] = [
+    [1.0, 0.0, 0.0],
+    [-1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [0.0, -1.0, 0.0],
+    [0.0, 0.0, 1.0],
+    [0.0, 0.0, -1.0],
+    [
+        0.577_350_269_189_625_8,
+        0.577_350_269_189_625_8,
+        0.577_350_269_189_625_8,
+    ],
+];
+
+pub fn fig6_search(p: &Params, ctx: &ComputeContext) -> Fig6Search {
+    let v = p.drone_speed_m_s;
+    let dirs = turret_shp::points::fibonacci_sphere(p.n_search_directions);
+    let omega = p.traverse_rate_deg_s.to_radians();
+    let sphere = ctx.par_map(&SPHERE_DIRECTIONS, "Fig. 6A radius searches", |d| {
+        let u = Vector3::new(d[0], d[1], d[2]);
+        (*d, fs::sphere_radius_by_search(v, omega, &u, &dirs))
+    });
+    let (up, down) = fs::unreachable_cone_half_angles(
+        p.tilt_min_deg.to_radians(),
+        p.tilt_max_deg.to_radians(),
+        36,
+        111,
+    );
+    Fig6Search {
+        sphere,
+        cone_half_angles_deg: (up.to_degrees(), down.to_degrees()),
+    }
 }
 
 /// The four Fig. 6 regions built from the params.
@@ -117,6 +166,7 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         evasion_geometry_ok: PanTiltCylinder::axial_distance(&in_pos) < pan_radius
             && PanTiltCylinder::axial_distance(&out_pos) >= pan_radius,
         sweep: sweep(p, &regions, ctx),
+        fig6: fig6_search(p, ctx),
     })
 }
 

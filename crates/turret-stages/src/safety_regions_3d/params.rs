@@ -7,6 +7,8 @@ use turret_pipeline::prelude::*;
 #[serde(deny_unknown_fields)]
 pub struct Params {
     pub drone_speed_m_s: f64,
+    /// Fibonacci velocity directions of the Fig. 6 A/B radius searches.
+    pub n_search_directions: usize,
     pub traverse_rate_deg_s: f64,
     pub pan_rate_deg_s: f64,
     pub tilt_rate_deg_s: f64,
@@ -36,6 +38,13 @@ pub struct Params {
 impl Validate for Params {
     fn validate(&self) -> Result<(), Invalid> {
         ensure_positive("drone_speed_m_s", self.drone_speed_m_s)?;
+        // Each search point costs a root over this many directions.
+        ensure_range(
+            "n_search_directions",
+            self.n_search_directions as f64,
+            100.0,
+            100_000.0,
+        )?;
         ensure_positive("traverse_rate_deg_s", self.traverse_rate_deg_s)?;
         ensure_positive("pan_rate_deg_s", self.pan_rate_deg_s)?;
         ensure_positive("tilt_rate_deg_s", self.tilt_rate_deg_s)?;

@@ -50,6 +50,10 @@ fn safety_regions_3d_rejects_bad_params_naming_the_field() {
     let base = quick_params();
     let cases: &[turret_pipeline::testing::BrokenRule<Params>] = &[
         ("drone_speed_m_s", |p| p.drone_speed_m_s = -5.0),
+        ("n_search_directions", |p| p.n_search_directions = 10),
+        ("n_search_directions", |p| {
+            p.n_search_directions = 10_000_000
+        }),
         ("traverse_rate_deg_s", |p| p.traverse_rate_deg_s = f64::NAN),
         ("pan_rate_deg_s", |p| p.pan_rate_deg_s = 0.0),
         ("tilt_min_deg", |p| p.tilt_min_deg = 90.0),
