@@ -84,7 +84,7 @@ mod tests {
         let spec = ClaimSpec {
             id: "x".into(),
             statement: "s".into(),
-            published: Published::Number(5.712388980384690),
+            published: Published::Number(5.712_388_980_384_69),
             unit: "v".into(),
             tolerance: Some(1e-6),
             paper_ref: "II-C".into(),
@@ -98,7 +98,7 @@ mod tests {
             6.202_362_188_429_877,
             2.225_073_858_507_201e-308,
             1.0 / 3.0,
-            9.999_999_999_999_999e22,
+            1e23 / 3.0,
         ];
         let claims: Vec<_> = values
             .iter()

@@ -116,7 +116,7 @@ impl Validate for Params {
         for (i, f) in self.panel_families.iter().enumerate() {
             if !["radial", "tangent", "hybrid", "transition"].contains(&f.as_str()) {
                 return Err(Invalid::new(
-                    &format!("panel_families[{i}]"),
+                    format!("panel_families[{i}]"),
                     format!("must be radial, tangent, hybrid or transition, got `{f}`"),
                 ));
             }
@@ -124,7 +124,7 @@ impl Validate for Params {
         for (i, t) in self.reading_first_targets.iter().enumerate() {
             if *t == self.first_target || self.reading_first_targets[..i].contains(t) {
                 return Err(Invalid::new(
-                    &format!("reading_first_targets[{i}]"),
+                    format!("reading_first_targets[{i}]"),
                     format!(
                         "`{}` repeats first_target or an earlier entry: list each other rule once",
                         t.name()
