@@ -138,7 +138,7 @@ fn judge(setting: Setting, results: Vec<Search>) -> SettingRun {
         .into_iter()
         .map(|(id, v)| match v {
             Reproduced::Holds { holds, detail } => (id, holds, detail),
-            Reproduced::Value(x) => (id, false, format!("unexpected value {x}")),
+            other => (id, false, format!("unexpected {other:?}")),
         })
         .collect();
     SettingRun {

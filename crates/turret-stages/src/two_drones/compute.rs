@@ -8,6 +8,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use turret_pipeline::prelude::*;
 use turret_theory::two_drones::{
+    comparison::{family_peak, rank_families},
     engagement::Leg,
     escape::SurvivorTest,
     optimiser::general_optimum,
@@ -15,7 +16,7 @@ use turret_theory::two_drones::{
     strategies::{Family, Optimum, Readings, behind_radius, hybrid_limit, transition_peak},
 };
 
-use super::params::Params;
+use super::params::{FirstTargetParam, Params};
 
 pub struct Results {
     pub rows: Vec<RMaxRow>,
@@ -29,6 +30,86 @@ pub struct Results {
     /// r_max / v at the transition maximum.
     pub transition_r_max: f64,
     pub engagements: Vec<Engagement>,
+    /// The published constants under the other readings of the strategies.
+    pub readings: OtherReadings,
+    /// The optimal alpha1 of each family and the Fig. 5 panel rankings.
+    pub comparisons: Comparisons,
+}
+
+/// Where each family's r_max peaks over alpha1, and the ranking of the
+/// families at each replayed alpha1 (Fig. 5's panels).
+pub struct Comparisons {
+    /// The radial family's peak over alpha1 in [0, pi] (r_max in v).
+    pub radial_peak: Optimum,
+    /// The tangent family's peak, drone 2's first leg free (chosen).
+    pub tangent_free_leg_peak: Optimum,
+    /// The literal tangent family's peak (drone 2 to its own tangent point).
+    pub tangent_peak: Optimum,
+    /// `(alpha1, families best first with r_max in v)` for each `path_alphas`.
+    pub panels: Vec<(f64, Vec<(Family, f64)>)>,
+}
+
+/// Peaks over alpha1 (a 36-cell grid refined by Brent, so a kink is found
+/// to ~1e-8) and the panel rankings; parallel over the five jobs.
+pub fn comparisons(p: &Params, ctx: &ComputeContext) -> Comparisons {
+    let rd = p.readings();
+    let peak_of = [Family::Radial, Family::TangentFreeLeg, Family::Tangent];
+    let peaks = ctx.par_map(&peak_of, "family peaks over alpha1", |&f| {
+        family_peak(f, &rd, 0.0, PI, 36)
+    });
+    let panels = ctx.par_map(&p.path_alphas, "Fig. 5 panel rankings", |&a| {
+        let ranked = rank_families(&rd, a);
+        (a, ranked.into_iter().map(|(f, r)| (f, r / p.v)).collect())
+    });
+    let [radial_peak, tangent_free_leg_peak, tangent_peak] =
+        <[Optimum; 3]>::try_from(peaks).unwrap_or_else(|_| unreachable!("three peaks"));
+    Comparisons {
+        radial_peak,
+        tangent_free_leg_peak,
+        tangent_peak,
+        panels,
+    }
+}
+
+/// The published constants recomputed under readings other than the TOML's.
+pub struct OtherReadings {
+    /// r_max / v at pi/2 when drone 2 flies to its own tangent point from
+    /// the start (the paper's tangent strategy taken literally).
+    pub r_perp_tangent_from_start: f64,
+    /// Per other first-target rule (`reading_first_targets`).
+    pub by_first_target: Vec<FirstTargetReading>,
+}
+
+/// The claims' values under another first-target rule.
+pub struct FirstTargetReading {
+    pub first_target: FirstTargetParam,
+    /// The radial family's peak over alpha1 (in v).
+    pub radial_r_max: f64,
+    pub r_perp: f64,
+    pub transition_r_max: f64,
+    pub transition_peak: Optimum,
+}
+
+/// The other readings: the literal tangent strategy, and every other
+/// first-target rule (parallel over the rules; each costs a transition peak).
+pub fn other_readings(p: &Params, ctx: &ComputeContext) -> OtherReadings {
+    let rd = p.readings();
+    let by_first_target = ctx.par_map(&p.reading_first_targets, "first-target readings", |&t| {
+        let rd = p.readings_with(t);
+        let limit = hybrid_limit(p.v, behind_radius(p.v, rd.survivor));
+        let peak = transition_peak(&rd, limit - 0.05, FRAC_PI_2);
+        FirstTargetReading {
+            first_target: t,
+            radial_r_max: family_peak(Family::Radial, &rd, 0.0, PI, 36).r_max / p.v,
+            r_perp: Family::TangentFreeLeg.optimum(&rd, FRAC_PI_2).r_max / p.v,
+            transition_r_max: peak.r_max / p.v,
+            transition_peak: peak,
+        }
+    });
+    OtherReadings {
+        r_perp_tangent_from_start: Family::Tangent.optimum(&rd, FRAC_PI_2).r_max / p.v,
+        by_first_target,
+    }
 }
 
 /// Cell `index` of the stage: the `r_max` row of alpha1 sample `index`.
@@ -69,6 +150,8 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
         transition_r_max: peak.r_max / p.v,
         transition_peak: peak,
         engagements,
+        readings: other_readings(p, ctx),
+        comparisons: comparisons(p, ctx),
     })
 }
 

@@ -39,8 +39,8 @@ impl Stage for TwoDrones {
         compute_all(self, p, ctx)
     }
 
-    fn claims(_p: &Params, r: &Results) -> Claims {
-        claims::claims(r)
+    fn claims(p: &Params, r: &Results) -> Claims {
+        claims::claims(p, r)
     }
 
     fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
