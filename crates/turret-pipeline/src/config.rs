@@ -94,6 +94,16 @@ impl StageConfig {
         Ok(cfg)
     }
 
+    /// The repo root this stage file belongs to (the parent of its
+    /// `pipelines/` dir): file paths in params are relative to it.
+    pub fn root(&self) -> PathBuf {
+        self.path
+            .parent()
+            .and_then(Path::parent)
+            .map(Path::to_path_buf)
+            .unwrap_or_default()
+    }
+
     /// `[params]` with the profile's overrides merged in (nested tables merge key by key).
     pub fn params_for(&self, profile: Profile) -> toml::Table {
         let mut merged = self.params.clone();

@@ -10,6 +10,7 @@
 //! leaves half-written results.
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
 use serde::Serialize;
 use serde::de::DeserializeOwned;
@@ -20,7 +21,7 @@ use crate::compute::ComputeContext;
 use crate::config::{Profile, StageConfig};
 use crate::error::InputError;
 use crate::outputs::Outputs;
-use crate::validate::Validate;
+use crate::validate::{Invalid, Validate};
 
 /// The reproduced value of each claim a stage checks, by the claim's short id
 /// (the `id` of its `[[claims]]` entry in the TOML).
@@ -42,6 +43,15 @@ pub trait Stage: Default + Send + Sync + 'static {
     const NAME: &'static str;
     /// One line for `turret list` and the report.
     const TITLE: &'static str;
+    /// Reads and checks the files the params name (paths relative to the
+    /// repo root `root`) and keeps what they hold in the params, before any
+    /// stage runs: a bad file is then bad input (exit 2), never a half-run
+    /// stage. Whatever it records in the serialised params (a checksum, a
+    /// tool version) goes into the hash and the manifest. Most stages read
+    /// no files.
+    fn load_inputs(_p: &mut Self::Params, _root: &Path) -> Result<(), Invalid> {
+        Ok(())
+    }
     /// The only place that calls the math crates.
     fn compute(&self, p: &Self::Params, ctx: &ComputeContext) -> anyhow::Result<Self::Results>;
     /// Pure (no I/O): the reproduced value of each declared claim, by short id.
@@ -88,7 +98,14 @@ impl<S: Stage> DynStage for S {
         S::TITLE
     }
     fn prepare(&self, config: StageConfig, profile: Profile) -> Result<PreparedStage, InputError> {
-        let params: S::Params = typed_params(&config, profile)?;
+        let mut params: S::Params = typed_params(&config, profile)?;
+        S::load_inputs(&mut params, &config.root()).map_err(|inv| {
+            InputError::in_file(
+                &config.path,
+                Some(format!("params.{}", inv.field)),
+                format!("{} (profile {})", inv.rule, profile.as_str()),
+            )
+        })?;
         let params_json = serde_json::to_value(&params).map_err(|e| {
             InputError::in_file(&config.path, None, format!("params do not serialise: {e}"))
         })?;

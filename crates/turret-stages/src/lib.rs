@@ -2,7 +2,7 @@
 //! and the registry that lists them.
 //!
 //! Each stage is glue: params from `pipelines/<stage>.toml` into the math
-//! crates (`turret-theory`, `turret-shp`, `turret-sim`), and their results
+//! crates (`turret-theory`, `turret-shp`, `turret-sim`, `turret-terrain`), and their results
 //! into claims, tables, figures and a recording through the framework in
 //! `turret-pipeline`. The registry below and the CLI are the only places that
 //! name the stages.
@@ -15,12 +15,16 @@ pub mod n_drones_radial;
 pub mod one_drone;
 pub mod safety_regions_3d;
 pub mod sphere_shp;
+pub mod terrain_masking;
 pub mod two_drones;
 
 /// All stages, in paper order (the report follows this order).
 pub fn registry() -> Vec<&'static dyn DynStage> {
     vec![
         &one_drone::OneDrone,
+        // Sec. II's opening and the inset of Fig. 2; after one-drone (II-A)
+        // because it judges real terrain by the one-drone regions.
+        &terrain_masking::TerrainMasking,
         &n_drones_radial::NDronesRadial,
         &two_drones::TwoDrones,
         &safety_regions_3d::SafetyRegions3d,
