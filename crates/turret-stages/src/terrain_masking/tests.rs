@@ -101,7 +101,7 @@ fn bad_dem_files_are_refused_naming_the_field_and_file() {
     for (body, says) in [
         ("1 2 3\n4 5\n", "truncated"),
         ("1 2 3 4\n5 6\n", "wrong size"),
-        ("1 2 3\n4 NaN 6\n", "NaN"),
+        ("1 2 3\n4 NaN 6\n", "not finite"),
         ("1 2 3\n4 -9999 6\n", "no-data"),
     ] {
         let e = load_with(Some(&asc(body)), |_| {}).expect_err(body);
