@@ -54,6 +54,13 @@ fn one_drone() {
 }
 
 #[test]
+fn terrain_masking() {
+    // Needs SPLAT! on PATH (tools/splat-install.sh; CI installs it): without
+    // it the agreement claim reads "not run" and the snapshot differs.
+    snapshot("terrain-masking");
+}
+
+#[test]
 fn n_drones_radial() {
     snapshot("n-drones-radial");
 }

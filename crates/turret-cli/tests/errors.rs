@@ -19,7 +19,7 @@ struct Sandbox {
 impl Sandbox {
     fn new() -> Self {
         let dir = tempfile::tempdir().unwrap();
-        for sub in ["pipelines", "paper"] {
+        for sub in ["pipelines", "paper", "assets/terrain"] {
             std::fs::create_dir_all(dir.path().join(sub)).unwrap();
             for e in std::fs::read_dir(repo_root().join(sub)).unwrap().flatten() {
                 std::fs::copy(e.path(), dir.path().join(sub).join(e.file_name())).unwrap();
@@ -34,7 +34,10 @@ impl Sandbox {
         self.root().join("pipelines").join(format!("{STAGE}.toml"))
     }
     fn edit(&self, f: impl FnOnce(String) -> String) {
-        let p = self.stage_file();
+        self.edit_stage(STAGE, f)
+    }
+    fn edit_stage(&self, stage: &str, f: impl FnOnce(String) -> String) {
+        let p = self.root().join("pipelines").join(format!("{stage}.toml"));
         let text = std::fs::read_to_string(&p).unwrap();
         std::fs::write(&p, f(text)).unwrap();
     }
@@ -53,7 +56,12 @@ impl Sandbox {
 
 /// Replaces the first `key = ...` line under `[params]`.
 fn set_param(text: String, key: &str, value: &str) -> String {
-    let start = text.find("[params]").expect("[params] table");
+    set_in(text, "[params]", key, value)
+}
+
+/// Replaces the first `key = ...` line under the table `header`.
+fn set_in(text: String, header: &str, key: &str, value: &str) -> String {
+    let start = text.find(header).expect("table header");
     let mut out = text[..start].to_string();
     let mut done = false;
     for line in text[start..].split_inclusive('\n') {
@@ -64,7 +72,7 @@ fn set_param(text: String, key: &str, value: &str) -> String {
             out.push_str(line);
         }
     }
-    assert!(done, "no `{key}` in [params]");
+    assert!(done, "no `{key}` in {header}");
     out
 }
 
@@ -197,4 +205,100 @@ fn bad_input_leaves_previous_results_untouched() {
 fn check_without_results_says_what_to_do() {
     let sb = Sandbox::new();
     assert_input_error(&sb.turret(&["check"]), &["turret reproduce"]);
+}
+
+/// `terrain-masking` reads its DEM before any stage runs: each broken file,
+/// site, height or count exits 2 naming the stage file, the field and (for a
+/// file) the DEM, and nothing is run.
+mod terrain_masking {
+    use super::*;
+
+    const TM: &str = "terrain-masking";
+
+    fn run(sb: &Sandbox) -> Output {
+        sb.turret(&["reproduce", "--profile", "quick", "--only", TM])
+    }
+
+    /// A sandbox whose `bad.asc` holds the first `rows` rows of the shipped
+    /// DEM with `edit` applied, named by the stage's `dem` param.
+    fn with_dem(edit: impl FnOnce(Vec<String>) -> Vec<String>) -> Sandbox {
+        let sb = Sandbox::new();
+        let text =
+            std::fs::read_to_string(sb.root().join("assets/terrain/jacksboro_fault_dem.asc"))
+                .unwrap();
+        let lines = edit(text.lines().map(str::to_owned).collect());
+        std::fs::write(sb.root().join("bad.asc"), lines.join("\n") + "\n").unwrap();
+        sb.edit_stage(TM, |t| set_param(t, "dem", "\"bad.asc\""));
+        sb
+    }
+
+    /// Replaces the first value of body row `row` (header is 6 lines).
+    fn set_cell(mut lines: Vec<String>, row: usize, value: &str) -> Vec<String> {
+        let l = &mut lines[6 + row];
+        let rest = l.split_once(' ').unwrap().1.to_owned();
+        *l = format!("{value} {rest}");
+        lines
+    }
+
+    #[test]
+    fn truncated_dem_names_the_file() {
+        let sb = with_dem(|l| l[..100].to_vec());
+        let out = run(&sb);
+        assert_input_error(&out, &["terrain-masking.toml", "params.dem", "bad.asc", "truncated"]);
+        assert!(!sb.root().join("results").join(TM).exists(), "nothing written");
+    }
+
+    #[test]
+    fn dem_row_of_wrong_size_is_refused() {
+        let sb = with_dem(|mut l| {
+            l[10].push_str(" 500");
+            l
+        });
+        assert_input_error(&run(&sb), &["params.dem", "bad.asc", "wrong size"]);
+    }
+
+    #[test]
+    fn nan_and_no_data_cells_are_refused() {
+        for (value, says) in [("NaN", "not finite"), ("-32768", "no-data")] {
+            let sb = with_dem(|l| set_cell(l, 5, value));
+            assert_input_error(&run(&sb), &["params.dem", "bad.asc", "row 5", says]);
+        }
+    }
+
+    #[test]
+    fn missing_dem_names_the_path() {
+        let sb = Sandbox::new();
+        sb.edit_stage(TM, |t| set_param(t, "dem", "\"no/such.asc\""));
+        assert_input_error(&run(&sb), &["params.dem", "no/such.asc", "cannot read"]);
+    }
+
+    #[test]
+    fn site_outside_the_dem_is_refused() {
+        let sb = Sandbox::new();
+        sb.edit_stage(TM, |t| set_param(t, "site_lon_deg", "-80.0"));
+        assert_input_error(&run(&sb), &["params.site_lon_deg", "outside the DEM"]);
+    }
+
+    #[test]
+    fn negative_heights_are_refused() {
+        let sb = Sandbox::new();
+        sb.edit_stage(TM, |t| set_param(t, "antenna_height_m", "-9.0"));
+        assert_input_error(&run(&sb), &["params.antenna_height_m"]);
+        let sb = Sandbox::new();
+        sb.edit_stage(TM, |t| set_in(t, "[profiles.quick]", "drone_heights_m", "[10.0, -30.0]"));
+        assert_input_error(&run(&sb), &["params.drone_heights_m[1]"]);
+    }
+
+    #[test]
+    fn counts_have_upper_bounds() {
+        for (key, value) in [
+            ("n_azimuths", "100000000"),
+            ("brute_force_cells", "100000000"),
+            ("figure_pixels", "1000000"),
+        ] {
+            let sb = Sandbox::new();
+            sb.edit_stage(TM, |t| set_in(t, "[profiles.quick]", key, value));
+            assert_input_error(&run(&sb), &[&format!("params.{key}"), "at most"]);
+        }
+    }
 }

@@ -83,9 +83,9 @@ fn splat_agreement(r: &Results) -> Reproduced {
     Reproduced::holds(
         pass(0) && pass(1) && pass(2),
         format!(
-            "SPLAT! v{version}, h = {} m: cell agreement >= {:.2} % ((a) >= 95 %: {}), \
-             disagreements on our edges >= {:.1} % ((b) >= 90 %: {}), \
-             no verdict <= {no_verdict} of {cells} cells ((c) <= 0.1 %: {})",
+            "SPLAT! v{version}, h = {} m: lowest cell agreement {:.2} % ((a) >= 95 %: {}), \
+             lowest share of disagreements on our edges {:.1} % ((b) >= 90 %: {}), \
+             at most {no_verdict} of {cells} cells without a verdict ((c) <= 0.1 %: {})",
             listed.join("/"),
             100.0 * agree,
             verdict(pass(0)),
