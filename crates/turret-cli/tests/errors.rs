@@ -244,8 +244,14 @@ mod terrain_masking {
     fn truncated_dem_names_the_file() {
         let sb = with_dem(|l| l[..100].to_vec());
         let out = run(&sb);
-        assert_input_error(&out, &["terrain-masking.toml", "params.dem", "bad.asc", "truncated"]);
-        assert!(!sb.root().join("results").join(TM).exists(), "nothing written");
+        assert_input_error(
+            &out,
+            &["terrain-masking.toml", "params.dem", "bad.asc", "truncated"],
+        );
+        assert!(
+            !sb.root().join("results").join(TM).exists(),
+            "nothing written"
+        );
     }
 
     #[test]
@@ -285,7 +291,9 @@ mod terrain_masking {
         sb.edit_stage(TM, |t| set_param(t, "antenna_height_m", "-9.0"));
         assert_input_error(&run(&sb), &["params.antenna_height_m"]);
         let sb = Sandbox::new();
-        sb.edit_stage(TM, |t| set_in(t, "[profiles.quick]", "drone_heights_m", "[10.0, -30.0]"));
+        sb.edit_stage(TM, |t| {
+            set_in(t, "[profiles.quick]", "drone_heights_m", "[10.0, -30.0]")
+        });
         assert_input_error(&run(&sb), &["params.drone_heights_m[1]"]);
     }
 

@@ -254,8 +254,8 @@ fn splat_height(
     );
     let (mut marker, mut other) = (0, 0);
     for (i, px) in pixels_on_dem(dem, &map, &geo).iter().enumerate() {
-        let near_site =
-            (i / nc).abs_diff(sr) <= MARKER_RADIUS_CELLS && (i % nc).abs_diff(sc) <= MARKER_RADIUS_CELLS;
+        let near_site = (i / nc).abs_diff(sr) <= MARKER_RADIUS_CELLS
+            && (i % nc).abs_diff(sc) <= MARKER_RADIUS_CELLS;
         match px {
             Some(Pixel::LineOfSight | Pixel::NoSight) => {}
             Some(Pixel::Marker) if near_site => marker += 1,

@@ -93,15 +93,22 @@ impl Inset {
 /// pixels across as up (`dim` is the plotting area in pixels).
 fn equal_aspect_extent(dem: &Dem, frame: &LocalFrame, dim: (u32, u32)) -> ((f64, f64), (f64, f64)) {
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for (r, c) in [(0, 0), (0, dem.ncols() - 1), (dem.nrows() - 1, 0), (dem.nrows() - 1, dem.ncols() - 1)]
-    {
+    for (r, c) in [
+        (0, 0),
+        (0, dem.ncols() - 1),
+        (dem.nrows() - 1, 0),
+        (dem.nrows() - 1, dem.ncols() - 1),
+    ] {
         let [e, n] = frame.to_local(dem.cell_centre(r, c));
         (x0, x1, y0, y1) = (x0.min(e), x1.max(e), y0.min(n), y1.max(n));
     }
     let (x0, x1, y0, y1) = (x0 / 1e3, x1 / 1e3, y0 / 1e3, y1 / 1e3);
     let km_per_px = ((x1 - x0) / dim.0 as f64).max((y1 - y0) / dim.1 as f64) * 1.02;
     let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-    let (hw, hh) = (0.5 * km_per_px * dim.0 as f64, 0.5 * km_per_px * dim.1 as f64);
+    let (hw, hh) = (
+        0.5 * km_per_px * dim.0 as f64,
+        0.5 * km_per_px * dim.1 as f64,
+    );
     ((cx - hw, cx + hw), (cy - hh, cy + hh))
 }
 
@@ -162,12 +169,14 @@ impl Figure for Inset {
             .build_cartesian_2d(self.x.0..self.x.1, self.y.0..self.y.1)
             .map_err(plot_err)?;
         chart
-            .draw_series(std::iter::once(BitMapElement::with_owned_buffer(
-                (self.x.0, self.y.1),
-                self.raster_dim,
-                self.raster.clone(),
-            )
-            .expect("raster is w x h x 3")))
+            .draw_series(std::iter::once(
+                BitMapElement::with_owned_buffer(
+                    (self.x.0, self.y.1),
+                    self.raster_dim,
+                    self.raster.clone(),
+                )
+                .expect("raster is w x h x 3"),
+            ))
             .map_err(plot_err)?;
         chart
             .configure_mesh()
@@ -226,7 +235,11 @@ impl Inset {
             ))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], BLACK.stroke_width(2)));
         chart
-            .draw_series(std::iter::once(TriangleMarker::new((0.0, 0.0), 8, RED.filled())))
+            .draw_series(std::iter::once(TriangleMarker::new(
+                (0.0, 0.0),
+                8,
+                RED.filled(),
+            )))
             .map_err(plot_err)?
             .label("radar")
             .legend(|(x, y)| TriangleMarker::new((x + 7, y), 6, RED.filled()));

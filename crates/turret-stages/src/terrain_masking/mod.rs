@@ -50,10 +50,6 @@ impl Stage for TerrainMasking {
         tables::write(p, r, out)?;
         recording::record_inset(p, r, out)?;
         let px = p.figure_pixels as u32;
-        out.figure(
-            "fig-terrain-masking",
-            (px, px),
-            &figures::Inset::new(p, r)?,
-        )
+        out.figure("fig-terrain-masking", (px, px), &figures::Inset::new(p, r)?)
     }
 }

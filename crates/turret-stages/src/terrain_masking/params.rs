@@ -115,7 +115,10 @@ fn ensure_at_most(field: &str, n: usize, max: usize) -> Result<(), Invalid> {
     if n <= max {
         Ok(())
     } else {
-        Err(Invalid::new(field, format!("must be at most {max}, got {n}")))
+        Err(Invalid::new(
+            field,
+            format!("must be at most {max}, got {n}"),
+        ))
     }
 }
 

@@ -16,19 +16,35 @@ use super::params::Params;
 const VERTICAL_EXAGGERATION: f32 = 3.0;
 
 pub(super) fn record_inset(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
-    out.blueprint(rerun::blueprint::Horizontal::new([
-        rerun::blueprint::Spatial3DView::new(format!(
-            "Fig. 2 inset: terrain masking (metres, heights x{VERTICAL_EXAGGERATION})"
-        ))
-        .with_origin("inset")
-        .into(),
-        rerun::blueprint::TextDocumentView::new("About")
-            .with_origin("about")
+    // The 3D terrain takes most of the width; the About text and the colour
+    // key share a narrow column beside it.
+    out.blueprint(
+        rerun::blueprint::Horizontal::new([
+            rerun::blueprint::Spatial3DView::new(format!(
+                "Fig. 2 inset: terrain masking (metres, heights x{VERTICAL_EXAGGERATION})"
+            ))
+            .with_origin("inset")
             .into(),
-    ]))?;
+            rerun::blueprint::Vertical::new([
+                rerun::blueprint::TextDocumentView::new("About")
+                    .with_origin("about")
+                    .into(),
+                rerun::blueprint::TextDocumentView::new("Colour key")
+                    .with_origin("key")
+                    .into(),
+            ])
+            .into(),
+        ])
+        .with_column_shares([3.0, 1.0]),
+    )?;
     let rec = out.recording()?;
     let mut heights = p.drone_heights_m.clone();
     heights.sort_by(f64::total_cmp);
+    rec.log_static("inset", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
+    rec.log_static(
+        "key",
+        &rerun::TextDocument::from_markdown(colour_key(p, &heights)),
+    )?;
     let ncols = r.viewshed.ncols();
     let z0 = r.site.ground_m as f32;
     let up = |z: f64| (z as f32 - z0) * VERTICAL_EXAGGERATION;
@@ -86,10 +102,11 @@ fn record_outlines(
             .iter()
             .map(|d| {
                 let az = d.azimuth_deg.to_radians();
-                let en = [d.first_detection_m * az.sin(), d.first_detection_m * az.cos()];
-                let ground = dem
-                    .bilinear(dem.to_grid(frame.to_lonlat(en)))
-                    .unwrap_or(z0);
+                let en = [
+                    d.first_detection_m * az.sin(),
+                    d.first_detection_m * az.cos(),
+                ];
+                let ground = dem.bilinear(dem.to_grid(frame.to_lonlat(en))).unwrap_or(z0);
                 let z = (ground + hr.height_m - z0) as f32 * VERTICAL_EXAGGERATION;
                 [en[0] as f32, en[1] as f32, z]
             })
@@ -99,9 +116,36 @@ fn record_outlines(
             format!("inset/first_detection/h{}m", hr.height_m),
             &LineStrips3D::new([ring])
                 .with_colors([Color::from_rgb(c.0 / 2, c.1 / 2, c.2 / 2)])
-                .with_radii([25.0f32])
-                .with_labels([format!("seen for good from here in: {} m drone", hr.height_m)]),
+                .with_radii([25.0f32]),
         )?;
     }
     Ok(())
+}
+
+/// What the colours and lines of the 3D view mean.
+fn colour_key(p: &Params, heights: &[f64]) -> String {
+    let mut md = String::from(
+        "Terrain around the radar, x = east, y = north (m), relief exaggerated \
+         so the valleys show. Green: where a drone is visible from the radar's \
+         antenna, darkest for the lowest drone height:\n\n",
+    );
+    let n = heights.len();
+    for (k, h) in heights.iter().enumerate() {
+        let shade = match k {
+            0 => "darkest green".to_string(),
+            k if k + 1 == n => "palest green".to_string(),
+            k => format!("green, shade {} of {n} from dark", k + 1),
+        };
+        let lower = if k == 0 { "" } else { " (not lower)" };
+        md.push_str(&format!("* {shade}: visible at {h} m{lower}\n"));
+    }
+    md.push_str(&format!(
+        "* grey: hidden even at {} m\n\nRed: the radar on its {} m tower. \
+         Lines `first_detection/h<height>`: along each azimuth, the distance \
+         from which a drone at that height stays visible all the way in, drawn \
+         at that height above the ground.",
+        heights[heights.len() - 1],
+        p.antenna_height_m
+    ));
+    md
 }

@@ -47,7 +47,9 @@ fn ranges_table(r: &Results) -> anyhow::Result<DataFrame> {
     let col = |f: &dyn Fn(&DetectionRanges, &AzimuthEngagement) -> f64| {
         rows.iter().map(|(d, e)| f(d, e)).collect::<Vec<f64>>()
     };
-    let flag = |f: &dyn Fn(&AzimuthEngagement) -> bool| rows.iter().map(|(_, e)| f(e)).collect::<Vec<bool>>();
+    let flag = |f: &dyn Fn(&AzimuthEngagement) -> bool| {
+        rows.iter().map(|(_, e)| f(e)).collect::<Vec<bool>>()
+    };
     Ok(df!(
         "azimuth_deg" => col(&|d, _| d.azimuth_deg),
         "height_m" => col(&|d, _| d.height_m),
@@ -77,12 +79,20 @@ fn splat_table(s: &SplatOutcome) -> anyhow::Result<DataFrame> {
     };
     let n = rows.len().max(1);
     let col = |f: &dyn Fn(&SplatHeight) -> f64| {
-        (0..n).map(|i| rows.get(i).map(f)).collect::<Vec<Option<f64>>>()
+        (0..n)
+            .map(|i| rows.get(i).map(f))
+            .collect::<Vec<Option<f64>>>()
     };
     let count = |f: &dyn Fn(&SplatHeight) -> usize| {
-        (0..n).map(|i| rows.get(i).map(|s| f(s) as u64)).collect::<Vec<Option<u64>>>()
+        (0..n)
+            .map(|i| rows.get(i).map(|s| f(s) as u64))
+            .collect::<Vec<Option<u64>>>()
     };
-    let crit = |k: usize| (0..n).map(|i| rows.get(i).map(|s| s.meets_criterion()[k])).collect::<Vec<Option<bool>>>();
+    let crit = |k: usize| {
+        (0..n)
+            .map(|i| rows.get(i).map(|s| s.meets_criterion()[k]))
+            .collect::<Vec<Option<bool>>>()
+    };
     Ok(df!(
         "splat" => vec![status; n],
         "height_m" => col(&|s| s.height_m),
@@ -113,7 +123,11 @@ fn summary_table(p: &Params, r: &Results) -> anyhow::Result<DataFrame> {
         ("site_ground_m", s.ground_m, "m"),
         ("antenna_height_m", s.site.antenna_height_m, "m"),
         ("k", r.earth.k(), "1"),
-        ("effective_earth_radius_m", r.earth.effective_radius_m(), "m"),
+        (
+            "effective_earth_radius_m",
+            r.earth.effective_radius_m(),
+            "m",
+        ),
         ("dem_rows", r.viewshed.nrows() as f64, "count"),
         ("dem_cols", r.viewshed.ncols() as f64, "count"),
         ("dem_cell_arcsec", r.cell_arcsec, "arcsec"),
@@ -124,7 +138,11 @@ fn summary_table(p: &Params, r: &Results) -> anyhow::Result<DataFrame> {
         ("aim_deg", p.aim_deg, "deg"),
         ("brute_force_cells", r.brute.cells as f64, "count"),
         ("brute_force_step_m", r.brute.step_m, "m"),
-        ("brute_force_max_threshold_diff_m", r.brute.max_threshold_diff_m, "m"),
+        (
+            "brute_force_max_threshold_diff_m",
+            r.brute.max_threshold_diff_m,
+            "m",
+        ),
     ];
     Ok(df!(
         "quantity" => rows.iter().map(|r| r.0).collect::<Vec<_>>(),

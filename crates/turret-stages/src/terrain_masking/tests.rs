@@ -113,7 +113,10 @@ fn bad_dem_files_are_refused_naming_the_field_and_file() {
         );
     }
     let e = load_with(None, |p| p.dem = "no/such/dem.asc".into()).unwrap_err();
-    assert!(e.field == "dem" && e.rule.contains("no/such/dem.asc"), "{e:?}");
+    assert!(
+        e.field == "dem" && e.rule.contains("no/such/dem.asc"),
+        "{e:?}"
+    );
 }
 
 #[test]
@@ -156,5 +159,8 @@ fn height_colours_run_from_strong_to_pale() {
     assert!(c.windows(2).all(|w| w[0].1 < w[1].1), "{c:?}");
     assert_eq!(figures::lowest_visible(&[10.0, 30.0], 20.0), Some(1));
     assert_eq!(figures::lowest_visible(&[10.0, 30.0], 31.0), None);
-    assert_eq!(figures::lowest_visible(&[10.0, 30.0], f64::NEG_INFINITY), Some(0));
+    assert_eq!(
+        figures::lowest_visible(&[10.0, 30.0], f64::NEG_INFINITY),
+        Some(0)
+    );
 }
