@@ -12,14 +12,9 @@ use turret_terrain::{Dem, Earth, PlacedSite, Site};
 
 const HEIGHTS_M: [f64; 4] = [10.0, 30.0, 60.0, 120.0];
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
+/// The median of `v` (shared with the stage's tables).
+fn median(v: Vec<f64>) -> f64 {
+    turret_numeric::stats::median(&v)
 }
 
 fn main() {

@@ -2,6 +2,7 @@
 //! entry declares: masking shortens detection, the viewshed reproduces
 //! SPLAT!'s, and no drone first detected on real terrain reaches the turret.
 
+use turret_numeric::stats::median;
 use turret_pipeline::prelude::*;
 
 use super::compute::{HeightResult, Results, SplatOutcome};
@@ -15,27 +16,21 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
     ])
 }
 
-/// Median of a non-empty list (mean of the middle two for an even count).
-pub fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
 /// Median first-detection range over azimuths, with terrain and on a smooth
 /// earth capped by the same DEM edge.
 pub fn median_ranges(h: &HeightResult) -> (f64, f64) {
     (
-        median(h.engagements.iter().map(|e| e.first_detection_m).collect()),
         median(
-            h.engagements
+            &h.engagements
+                .iter()
+                .map(|e| e.first_detection_m)
+                .collect::<Vec<_>>(),
+        ),
+        median(
+            &h.engagements
                 .iter()
                 .map(|e| e.flat_first_detection_m)
-                .collect(),
+                .collect::<Vec<_>>(),
         ),
     )
 }
