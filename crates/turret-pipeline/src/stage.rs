@@ -176,3 +176,73 @@ fn hash_inputs(
     }
     h.finalize().iter().map(|b| format!("{b:02x}")).collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::prelude::*;
+
+    /// A stage that reads the file its params name, recording its length.
+    #[derive(Debug, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct P {
+        file: String,
+        #[serde(skip_deserializing)]
+        bytes: usize,
+    }
+    impl Validate for P {
+        fn validate(&self) -> Result<(), Invalid> {
+            Ok(())
+        }
+    }
+    #[derive(Default)]
+    struct Reads;
+    impl Stage for Reads {
+        type Params = P;
+        type Results = ();
+        const NAME: &'static str = "reads";
+        const TITLE: &'static str = "reads a file";
+        fn load_inputs(p: &mut P, root: &Path) -> Result<(), Invalid> {
+            let text = std::fs::read(root.join(&p.file))
+                .map_err(|e| Invalid::new("file", format!("{}: {e}", p.file)))?;
+            p.bytes = text.len();
+            Ok(())
+        }
+        fn compute(&self, _: &P, _: &ComputeContext) -> anyhow::Result<()> {
+            Ok(())
+        }
+        fn claims(_: &P, _: &()) -> Claims {
+            Claims::new()
+        }
+        fn outputs(&self, _: &P, _: &(), _: &mut Outputs) -> anyhow::Result<()> {
+            Ok(())
+        }
+    }
+
+    fn prepare(root: &Path) -> Result<PreparedStage, InputError> {
+        let stage_file = root.join("pipelines").join("reads.toml");
+        let cfg =
+            StageConfig::parse(&stage_file, "seed = 1\n[params]\nfile = \"data.txt\"\n").unwrap();
+        assert_eq!(cfg.root(), root);
+        Reads.prepare(cfg, Profile::Quick)
+    }
+
+    #[test]
+    fn load_inputs_reads_relative_to_the_root_before_anything_runs() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = prepare(dir.path())
+            .err()
+            .expect("missing file is bad input");
+        assert_eq!(e.field.as_deref(), Some("params.file"));
+        assert!(e.file.unwrap().ends_with("pipelines/reads.toml"));
+        assert!(e.rule.contains("data.txt"), "{}", e.rule);
+
+        std::fs::write(dir.path().join("data.txt"), "abc").unwrap();
+        let a = prepare(dir.path()).unwrap();
+        assert_eq!(a.params_json["bytes"], 3);
+        // What the file held is part of the hash: new content, new hash.
+        std::fs::write(dir.path().join("data.txt"), "abcd").unwrap();
+        let b = prepare(dir.path()).unwrap();
+        assert_ne!(a.params_hash, b.params_hash);
+    }
+}
