@@ -10,6 +10,7 @@
 //! leaves half-written results.
 
 use std::collections::BTreeMap;
+use std::path::Path;
 use std::sync::Arc;
 
 use serde::Serialize;
@@ -22,7 +23,7 @@ use crate::compute::ComputeContext;
 use crate::config::{Profile, StageConfig};
 use crate::error::InputError;
 use crate::outputs::Outputs;
-use crate::validate::Validate;
+use crate::validate::{Invalid, Validate};
 
 /// The reproduced value of each claim a stage checks, by the claim's short id
 /// (the `id` of its `[[claims]]` entry in the TOML).
@@ -44,6 +45,15 @@ pub trait Stage: Default + Send + Sync + 'static {
     const NAME: &'static str;
     /// One line for `turret list` and the report.
     const TITLE: &'static str;
+    /// Reads and checks the files the params name (paths relative to the
+    /// repo root `root`) and keeps what they hold in the params, before any
+    /// stage runs: a bad file is then bad input (exit 2), never a half-run
+    /// stage. Whatever it records in the serialised params (a checksum, a
+    /// tool version) goes into the hash and the manifest. Most stages read
+    /// no files.
+    fn load_inputs(_p: &mut Self::Params, _root: &Path) -> Result<(), Invalid> {
+        Ok(())
+    }
     /// The only place that calls the math crates.
     fn compute(&self, p: &Self::Params, ctx: &ComputeContext) -> anyhow::Result<Self::Results>;
     /// Pure (no I/O): the reproduced value of each declared claim, by short id.
@@ -97,7 +107,14 @@ impl<S: Stage> DynStage for S {
         S::TITLE
     }
     fn prepare(&self, config: StageConfig, profile: Profile) -> Result<PreparedStage, InputError> {
-        let params: S::Params = typed_params(&config, profile)?;
+        let mut params: S::Params = typed_params(&config, profile)?;
+        S::load_inputs(&mut params, &config.root()).map_err(|inv| {
+            InputError::in_file(
+                &config.path,
+                Some(format!("params.{}", inv.field)),
+                format!("{} (profile {})", inv.rule, profile.as_str()),
+            )
+        })?;
         let params_json = serde_json::to_value(&params).map_err(|e| {
             InputError::in_file(&config.path, None, format!("params do not serialise: {e}"))
         })?;
@@ -170,4 +187,74 @@ fn hash_inputs(
         h.update([0u8]);
     }
     h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::prelude::*;
+
+    /// A stage that reads the file its params name, recording its length.
+    #[derive(Debug, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct P {
+        file: String,
+        #[serde(skip_deserializing)]
+        bytes: usize,
+    }
+    impl Validate for P {
+        fn validate(&self) -> Result<(), Invalid> {
+            Ok(())
+        }
+    }
+    #[derive(Default)]
+    struct Reads;
+    impl Stage for Reads {
+        type Params = P;
+        type Results = ();
+        const NAME: &'static str = "reads";
+        const TITLE: &'static str = "reads a file";
+        fn load_inputs(p: &mut P, root: &Path) -> Result<(), Invalid> {
+            let text = std::fs::read(root.join(&p.file))
+                .map_err(|e| Invalid::new("file", format!("{}: {e}", p.file)))?;
+            p.bytes = text.len();
+            Ok(())
+        }
+        fn compute(&self, _: &P, _: &ComputeContext) -> anyhow::Result<()> {
+            Ok(())
+        }
+        fn claims(_: &P, _: &()) -> Claims {
+            Claims::new()
+        }
+        fn outputs(&self, _: &P, _: &(), _: &mut Outputs) -> anyhow::Result<()> {
+            Ok(())
+        }
+    }
+
+    fn prepare(root: &Path) -> Result<PreparedStage, InputError> {
+        let stage_file = root.join("pipelines").join("reads.toml");
+        let cfg =
+            StageConfig::parse(&stage_file, "seed = 1\n[params]\nfile = \"data.txt\"\n").unwrap();
+        assert_eq!(cfg.root(), root);
+        Reads.prepare(cfg, Profile::Quick)
+    }
+
+    #[test]
+    fn load_inputs_reads_relative_to_the_root_before_anything_runs() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = prepare(dir.path())
+            .err()
+            .expect("missing file is bad input");
+        assert_eq!(e.field.as_deref(), Some("params.file"));
+        assert!(e.file.unwrap().ends_with("pipelines/reads.toml"));
+        assert!(e.rule.contains("data.txt"), "{}", e.rule);
+
+        std::fs::write(dir.path().join("data.txt"), "abc").unwrap();
+        let a = prepare(dir.path()).unwrap();
+        assert_eq!(a.params_json["bytes"], 3);
+        // What the file held is part of the hash: new content, new hash.
+        std::fs::write(dir.path().join("data.txt"), "abcd").unwrap();
+        let b = prepare(dir.path()).unwrap();
+        assert_ne!(a.params_hash, b.params_hash);
+    }
 }
