@@ -211,14 +211,21 @@ fn bad_input_leaves_previous_results_untouched() {
         String::from_utf8_lossy(&again.stderr)
     );
     assert_eq!(std::fs::read_to_string(&manifest).unwrap(), before);
+    // The intact results still check; the claims of the stages this sandbox
+    // never ran are reported as unreported, which fails check by design.
     let check = sb.turret(&["check"]);
-    assert_eq!(
-        check.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&check.stdout)
+    let said = format!(
+        "{}{}",
+        String::from_utf8_lossy(&check.stdout),
+        String::from_utf8_lossy(&check.stderr)
     );
-    assert!(String::from_utf8_lossy(&check.stdout).contains("one-drone/gamma-max"));
+    assert_eq!(check.status.code(), Some(1), "{said}");
+    assert!(said.contains("one-drone/gamma-max"), "{said}");
+    assert!(
+        said.contains("declared in pipelines/two-drones.toml but no stage reported it"),
+        "{said}"
+    );
+    assert!(!said.contains("one-drone.toml but no stage"), "{said}");
 }
 
 #[test]
