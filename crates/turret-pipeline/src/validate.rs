@@ -99,12 +99,14 @@ pub fn ensure_count(field: &str, n: usize, min: usize, max: usize) -> Result<(),
 
 /// A list of at most `max` entries (each entry is work to do).
 pub fn ensure_len<T>(field: &str, xs: &[T], max: usize) -> Result<(), Invalid> {
-    ensure_count(field, xs.len(), 0, max).map_err(|_| {
-        Invalid::new(
+    if xs.len() <= max {
+        Ok(())
+    } else {
+        Err(Invalid::new(
             field,
             format!("must have at most {max} entries, got {}", xs.len()),
-        )
-    })
+        ))
+    }
 }
 
 pub fn ensure_nonempty<T>(field: &str, xs: &[T]) -> Result<(), Invalid> {
