@@ -50,10 +50,14 @@ fn every_split_merges_to_the_unsharded_run() {
                 shard_all(split.path(), stage, n);
                 split.path()
             };
-            // Nothing but the shards before the merge.
+            // Nothing but the shards before the merge, and a staging dir a
+            // dead run (pid above Linux's maximum) left, which the merge sweeps.
             assert!(!dir.join(stage).join("manifest.json").exists());
+            let stale = dir.join(".tmp-ledger-4194305-zz9");
+            std::fs::create_dir_all(&stale).unwrap();
             let o = merge(dir, stage);
             assert!(o.status.success(), "{stage} merge of {n}: {}", stderr(&o));
+            assert!(!stale.exists(), "{stage}: merge left a dead run's dir");
             assert_same_outputs(base.path(), dir, stage);
             // The merged results keep their shards, and a plain reproduce
             // merges them again to the same tables.

@@ -272,6 +272,11 @@ pub fn merge_stage(
 ) -> Result<Outcome, PipelineError> {
     let p = prepare_shardable(paths, registry, name, profile)?;
     let commit = crate::manifest::git_commit(&paths.root);
+    // A merge writes results like a run, so it clears a dead run's leftovers
+    // first, as `turret reproduce` does.
+    for line in crate::staging::sweep_stale(&paths.out).map_err(PipelineError::Failed)? {
+        eprintln!("{line}");
+    }
     let outcome = merge(paths, &p, &commit, &MultiProgress::new())?;
     runner::write_ledger_and_report(paths, registry)?;
     Ok(outcome)
