@@ -31,7 +31,9 @@ features)
   split=$(join -j1 <(per_crate "$run") <(per_crate "$test") | awk '$2 != $3')
   if [ -n "$split" ]; then
     echo "check-one-build: these crates get other features in the test build than in cargo reproduce:"
-    echo "$split" | awk '{ printf "  %s: reproduce [%s], test [%s]\n", $1, $2, $3 }'
+    # A side with no features for one of its two builds starts or ends in "|".
+    echo "$split" | awk '{ for (i = 2; i <= 3; i++) gsub(/^\||\|$/, "", $i)
+                           printf "  %s: reproduce [%s], test [%s]\n", $1, $2, $3 }'
     echo "Pin the features in [workspace.dependencies] (or make the dev-dependency a normal one)."
     exit 1
   fi
