@@ -95,9 +95,43 @@ pub enum Reproduced {
         value: f64,
         detail: String,
     },
+    /// An estimate with a confidence interval (e.g. a bootstrap interval of
+    /// a fitted slope), judged by the interval's ends, not the estimate: the
+    /// [`Ends`] named must lie within the tolerance of the published number.
+    /// The typed `reproduced_value` is the estimate.
+    Interval {
+        estimate: f64,
+        lo: f64,
+        hi: f64,
+        ends: Ends,
+        /// How the interval was obtained (level, method, sample sizes).
+        detail: String,
+    },
     /// A verdict that rests on an interpretation of the paper's words: the
     /// chosen reading's result, and the other readings computed too.
     Read(Box<Readings>),
+}
+
+/// Which ends of a [`Reproduced::Interval`] a claim constrains.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Ends {
+    /// Both ends within the tolerance: the value is pinned ("grows as sqrt n").
+    Both,
+    /// The upper end no more than the tolerance above: a bound ("O(sqrt n)").
+    Upper,
+}
+
+impl Ends {
+    /// Does the interval `[lo, hi]` meet this criterion around `published`?
+    /// NaN ends compare false, so they fail.
+    pub fn accept(self, lo: f64, hi: f64, published: f64, tol: f64) -> bool {
+        let upper_ok = hi <= published + tol;
+        match self {
+            Ends::Both => upper_ok && lo >= published - tol && lo <= hi,
+            Ends::Upper => upper_ok,
+        }
+    }
 }
 
 /// The readings of one claim (see [`Reproduced::under_reading`]).
@@ -295,6 +329,28 @@ fn judge_plain(
             };
             Ok((format!("{x:.d$}"), Some(*x), status))
         }
+        (
+            Published::Number(p),
+            Reproduced::Interval {
+                estimate,
+                lo,
+                hi,
+                ends,
+                detail,
+            },
+        ) => {
+            let tol = spec
+                .tolerance
+                .ok_or_else(|| format!("claim `{}` has no tolerance", spec.id))?;
+            let d = decimals_for(spec.tolerance);
+            let status = if ends.accept(*lo, *hi, *p, tol) {
+                Status::Reproduced
+            } else {
+                Status::Deviates
+            };
+            let shown = format!("{estimate:.d$} in [{lo:.d$}, {hi:.d$}] ({detail})");
+            Ok((shown, Some(*estimate), status))
+        }
         (Published::Text(_), Reproduced::Holds { holds, detail }) => {
             Ok((detail.clone(), None, holds_status(*holds)))
         }
@@ -314,7 +370,7 @@ fn judge_plain(
             "claim `{}` is quantitative but the stage reported holds/fails",
             spec.id
         )),
-        (Published::Text(_), Reproduced::Value(_)) => Err(format!(
+        (Published::Text(_), Reproduced::Value(_) | Reproduced::Interval { .. }) => Err(format!(
             "claim `{}` is qualitative but the stage reported a number",
             spec.id
         )),
@@ -508,6 +564,32 @@ mod tests {
         assert_eq!(r.status, Status::HoldsUnderReading);
         assert_eq!(Status::parse(r.status.as_str()), Some(r.status));
         assert_eq!(r.readings.len(), 2);
+    }
+
+    #[test]
+    fn an_interval_is_judged_by_its_ends_not_its_estimate() {
+        let s = spec(Published::Number(0.5), Some(0.025));
+        let iv = |estimate, lo, hi, ends| Reproduced::Interval {
+            estimate,
+            lo,
+            hi,
+            ends,
+            detail: "95 %".into(),
+        };
+        let status = |r: &Reproduced| judge("st", &s, Profile::Full, r).unwrap().status;
+        let ok = judge("st", &s, Profile::Full, &iv(0.51, 0.49, 0.52, Ends::Both)).unwrap();
+        assert_eq!(ok.status, Status::Reproduced);
+        assert_eq!(ok.reproduced_value, Some(0.51));
+        assert_eq!(ok.reproduced, "0.5100 in [0.4900, 0.5200] (95 %)");
+        // The estimate inside the band, an end outside it: deviates.
+        assert_eq!(status(&iv(0.51, 0.49, 0.53, Ends::Both)), Status::Deviates);
+        assert_eq!(status(&iv(0.49, 0.47, 0.51, Ends::Both)), Status::Deviates);
+        // An upper bound ignores the lower end, not the upper one.
+        assert_eq!(status(&iv(0.49, 0.30, 0.51, Ends::Upper)), Status::Reproduced);
+        assert_eq!(status(&iv(0.52, 0.51, 0.53, Ends::Upper)), Status::Deviates);
+        assert_eq!(status(&iv(0.5, f64::NAN, 0.5, Ends::Both)), Status::Deviates);
+        let q = spec(Published::Text("grows".into()), None);
+        assert!(judge("st", &q, Profile::Full, &iv(0.5, 0.5, 0.5, Ends::Both)).is_err());
     }
 
     #[test]

@@ -35,7 +35,7 @@ pub mod validate;
 /// What a stage module needs, in one import.
 pub mod prelude {
     pub use crate::cells::{Cells, Sharding, compute_all};
-    pub use crate::claims::Reproduced;
+    pub use crate::claims::{Ends, Reproduced};
     pub use crate::compute::ComputeContext;
     pub use crate::figure::Figure;
     pub use crate::outputs::Outputs;

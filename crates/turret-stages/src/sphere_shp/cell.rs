@@ -1,6 +1,6 @@
 //! One solved instance in the form a shard stores it: plain numbers only
-//! (points as [x, y, z], paths as visiting order and length). The point set
-//! and n are the cell's index, so they are not stored.
+//! (points as [x, y, z], paths as visiting order and length). The job (point
+//! set, metric, n) is the cell's index, so it is not stored.
 
 use nalgebra::Vector3;
 use turret_pipeline::prelude::*;
@@ -46,8 +46,8 @@ impl From<Row> for RowCell {
 }
 
 impl RowCell {
-    /// The row of instance `(point_set, n)`.
-    pub fn into_row(self, (point_set, n): (PointSet, usize)) -> Row {
+    /// The row of an instance of `n` points labelled `point_set`.
+    pub fn into_row(self, point_set: PointSet, n: usize) -> Row {
         Row {
             point_set,
             n,

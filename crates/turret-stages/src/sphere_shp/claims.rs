@@ -1,23 +1,130 @@
-//! The claims of `sphere-shp`: the log-log slope of the Fibonacci SHP
-//! lengths (the sqrt(n) law) and the NN excess band.
+//! The claims of `sphere-shp`: the sqrt(n) law of the Fibonacci SHP and NN
+//! lengths (judged by the bootstrap interval of the log-log slope), the NN
+//! excess band, the two halves of "the sphere is an upper limit", and the
+//! Conclusions' sqrt(n) law in 3D under the pan-tilt metric.
 
 use turret_numeric::stats::Quartiles;
 use turret_pipeline::prelude::*;
+use turret_shp::Metric;
 
 use super::compute::Results;
 use super::compute::Row;
+use super::growth::Fit;
 use super::params::{Params, PointSet};
+use super::state_space::{CapRow, OffSphereRow};
 
 pub fn claims(p: &Params, r: &Results) -> Claims {
-    let fib_shp = r
-        .fits
-        .iter()
-        .find(|f| f.point_set == PointSet::Fibonacci && f.path == "shp")
-        .expect("Fibonacci is always swept");
+    let fib = |path: &str| {
+        r.fits
+            .iter()
+            .find(|f| f.point_set == PointSet::Fibonacci && f.path == path)
+            .expect("Fibonacci is always swept")
+    };
+    let (shp, nn) = (fib("shp"), fib("nn"));
     claims_from([
-        ("sqrt-fit", Reproduced::Value(fib_shp.loglog_slope)),
+        ("sqrt-fit", growth_law(shp)),
+        ("nn-sqrt-fit", growth_law(nn)),
         ("nn-excess", nn_excess(p, &r.rows)),
+        ("off-sphere-same-path", Reproduced::Value(max_off_sphere_change(&r.off_sphere))),
+        ("confined-shorter", confined_shorter(&r.caps, &r.off_sphere)),
+        ("sqrt-3d-pan-tilt", sqrt_3d(&r.pan_tilt_fit, shp)),
     ])
+}
+
+/// The slope interval, judged on both ends (the chosen reading) and on the
+/// upper end only (the literal "O(sqrt n)").
+pub(super) fn growth_law(fit: &Fit) -> Reproduced {
+    slope_interval(fit, Ends::Both).under_reading(
+        "Theta(sqrt n): the length grows as the square root (both ends of the interval)",
+        [(
+            "literal: O(sqrt n), an upper bound (upper end only)",
+            slope_interval(fit, Ends::Upper),
+        )],
+    )
+}
+
+fn slope_interval(fit: &Fit, ends: Ends) -> Reproduced {
+    let iv = fit.slope_interval;
+    Reproduced::Interval {
+        estimate: fit.loglog_slope,
+        lo: iv.lo,
+        hi: iv.hi,
+        ends,
+        detail: format!(
+            "{:.0} % bootstrap percentile interval of the log-log slope over {} sizes n = {}..{}, {} resamples ({} undefined)",
+            100.0 * iv.level,
+            fit.count,
+            fit.n_from,
+            fit.n_to,
+            iv.used,
+            iv.skipped
+        ),
+    }
+}
+
+/// Conclusions: the time to clear n radial drones in 3D is the SHP under the
+/// 3D turret's own metric (pan-tilt, Sec. III); the sweep's metric (the
+/// geodesic of Sec. III-A, i.e. `sqrt-fit`) is the literal reading.
+fn sqrt_3d(pan_tilt: &Fit, sweep: &Fit) -> Reproduced {
+    let label = match sweep.metric {
+        Metric::Geodesic => "literal: the geodesic metric of the Sec. III-A sweep (= sqrt-fit)",
+        Metric::PanTilt => "the stage's metric, pan-tilt here (= sqrt-fit)",
+    };
+    slope_interval(pan_tilt, Ends::Both).under_reading(
+        "pan-tilt metric: the 3D turret's independent axis rate limits",
+        [(label, slope_interval(sweep, Ends::Both))],
+    )
+}
+
+/// Largest change of a path's length when its drones leave the sphere.
+fn max_off_sphere_change(rows: &[OffSphereRow]) -> f64 {
+    rows.iter()
+        .map(|r| r.difference().abs())
+        .fold(0.0, f64::max)
+}
+
+/// Floating-point allowance when comparing a path on and off the sphere:
+/// each step's atan2 is good to a few ulps of pi, so a sum over at most
+/// 1e5 steps errs by far less (the off-sphere claim's own tolerance is set
+/// in the TOML).
+const ROUNDING_RAD: f64 = 1e-9;
+
+/// Every cap's SHP is shorter than the whole sphere's at the same n (the
+/// chosen reading); the literal reading, "drones off the sphere", is that
+/// moving them along their rays makes no path longer.
+fn confined_shorter(caps: &[CapRow], off: &[OffSphereRow]) -> Reproduced {
+    let longest = caps.iter().map(CapRow::ratio).fold(f64::NEG_INFINITY, f64::max);
+    let cases: Vec<String> = caps
+        .iter()
+        .map(|c| {
+            format!(
+                "n {} f {}: {:.3} (sqrt f {:.3})",
+                c.n,
+                c.fraction,
+                c.ratio(),
+                c.spacing_ratio()
+            )
+        })
+        .collect();
+    let detail = format!(
+        "SHP through a cap / through the whole sphere, {} cases, largest {longest:.4}: {}",
+        caps.len(),
+        cases.join("; ")
+    );
+    let shorter = Reproduced::holds_at(!caps.is_empty() && longest < 1.0, longest, detail);
+    let most_longer = off.iter().map(OffSphereRow::difference).fold(f64::NEG_INFINITY, f64::max);
+    let literal = Reproduced::holds_at(
+        !off.is_empty() && most_longer <= ROUNDING_RAD,
+        most_longer,
+        format!(
+            "{} NN and SHP paths re-measured through drones at random distances: longest by {most_longer:.3e} rad",
+            off.len()
+        ),
+    );
+    shorter.under_reading(
+        "the sphere of directions is the largest state space: drones confined to a cap of it have a shorter SHP",
+        [("literal: drones off the sphere (at other distances) make the path no longer", literal)],
+    )
 }
 
 /// The NN excess over the SHP on Fibonacci sets lies in the paper's band

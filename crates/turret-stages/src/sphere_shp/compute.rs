@@ -7,7 +7,6 @@
 use nalgebra::Vector3;
 use rand::RngExt;
 use std::time::Instant;
-use turret_numeric::stats;
 use turret_pipeline::prelude::*;
 use turret_shp::bound::{BoundOptions, held_karp_bound};
 use turret_shp::exact::exact_shp;
@@ -18,12 +17,26 @@ use turret_shp::points::{fibonacci_sphere, uniform_sphere};
 use turret_shp::voronoi::spherical_voronoi;
 use turret_shp::{Instance, ShpPath};
 
+use turret_shp::Metric;
+use turret_shp::state_space::fibonacci_cap;
+
+use super::growth::{self, Fit};
 use super::params::{Params, PointSet};
+use super::state_space::{self, CapRow, OffSphereRow};
 
 pub struct Results {
     /// One solved instance per (point set, n), point sets in params order.
     pub rows: Vec<Row>,
+    /// Fibonacci sets under the pan-tilt metric at the fit sizes.
+    pub pan_tilt_rows: Vec<Row>,
+    /// The sweep's fits, per point set and path.
     pub fits: Vec<Fit>,
+    /// The SHP fit of the pan-tilt sweep.
+    pub pan_tilt_fit: Fit,
+    /// Paths through drones moved off the sphere, per swept Fibonacci set.
+    pub off_sphere: Vec<OffSphereRow>,
+    /// SHP through a cap of the sphere vs the whole sphere (table `state_space`).
+    pub caps: Vec<CapRow>,
     pub start_sensitivity: Vec<StartRow>,
     /// The Voronoi cells of each row the recording shows (n <= record_max_n), by row.
     pub cells: Vec<Option<Cells>>,
@@ -41,33 +54,104 @@ pub struct FigureSet {
 /// The vertices of each Voronoi cell, one cell per point.
 pub type Cells = Vec<Vec<Vector3<f64>>>;
 
+/// What one cell solves. The sweep's instances come first (point sets in
+/// params order, n ascending), then the extra solves of the claims.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Job {
+    /// A sweep instance (Figs. 7-8) under the stage's metric.
+    Sweep(PointSet, usize),
+    /// n Fibonacci points under the pan-tilt metric (the Conclusions' 3D claim).
+    PanTilt(usize),
+    /// n Fibonacci points on the cap holding `fraction` of the sphere of
+    /// directions (1 = the whole sphere), under the stage's metric.
+    Cap { fraction: f64, n: usize },
+}
+
+impl Job {
+    pub fn n(self) -> usize {
+        match self {
+            Job::Sweep(_, n) | Job::PanTilt(n) | Job::Cap { n, .. } => n,
+        }
+    }
+
+    /// The point construction the row is labelled with.
+    pub fn point_set(self) -> PointSet {
+        match self {
+            Job::Sweep(set, _) => set,
+            Job::PanTilt(_) | Job::Cap { .. } => PointSet::Fibonacci,
+        }
+    }
+}
+
 /// The stage's cells: every (point set, n) of the sweep, point sets in
-/// params order, n ascending. Cell `i` is instance `i`, seeded by its n.
-pub fn instances(p: &Params) -> Vec<(PointSet, usize)> {
+/// params order, n ascending; then the pan-tilt sweep at the fit sizes; then
+/// the caps (the whole sphere first, then `cap_fractions`) at every
+/// `upper_limit_n`. Cell `i` is job `i`.
+pub fn instances(p: &Params) -> Vec<Job> {
     let mut jobs = vec![];
     for &set in &p.point_sets {
         for n in p.n_grid() {
             if set == PointSet::Lloyd && n < LLOYD_MIN_N {
                 continue;
             }
-            jobs.push((set, n));
+            jobs.push(Job::Sweep(set, n));
+        }
+    }
+    jobs.extend(p.fit_sizes().into_iter().map(Job::PanTilt));
+    for &n in &p.upper_limit_n {
+        for &fraction in std::iter::once(&1.0).chain(&p.cap_fractions) {
+            jobs.push(Job::Cap { fraction, n });
         }
     }
     jobs
 }
 
-/// Cell `index`: its instance solved.
+/// Cell `index`: its job solved.
 pub fn solve_instance(p: &Params, index: usize, ctx: &ComputeContext) -> anyhow::Result<Row> {
-    let (set, n) = *instances(p)
+    let job = *instances(p)
         .get(index)
         .ok_or_else(|| anyhow::anyhow!("no instance {index}"))?;
-    solve(p, set, n, ctx.rng(lloyd_stream(n)))
+    match job {
+        Job::Sweep(set, n) => {
+            let mut rng = ctx.rng(lloyd_stream(n));
+            let (points, lloyd) = point_set(p, set, n, &mut rng)?;
+            Ok(solve(p, set, points, lloyd, p.metric.metric(), rng))
+        }
+        Job::PanTilt(n) => {
+            let rng = ctx.rng(PAN_TILT_STREAMS + n as u64);
+            let points = fibonacci_sphere(n);
+            Ok(solve(p, job.point_set(), points, None, Metric::PanTilt, rng))
+        }
+        Job::Cap { fraction, n } => {
+            let rng = ctx.rng(CAP_STREAMS + index as u64);
+            let points = fibonacci_cap(n, 1.0 - 2.0 * fraction);
+            Ok(solve(p, job.point_set(), points, None, p.metric.metric(), rng))
+        }
+    }
 }
 
-/// The solved instances, in cell order, into the results (fits, the Voronoi
-/// cells, the Fig. 7 sets and the start sensitivity are computed here).
-pub fn reduce(p: &Params, rows: Vec<Row>, ctx: &ComputeContext) -> anyhow::Result<Results> {
-    let fits = fits(p, &rows);
+/// Random stream ids of the extra solves, far from the sweep's (which are n).
+const PAN_TILT_STREAMS: u64 = 1 << 40;
+const CAP_STREAMS: u64 = 2 << 40;
+
+/// The solved jobs, in cell order, into the results (fits, the Voronoi
+/// cells, the Fig. 7 sets, the start sensitivity and the state-space checks
+/// are computed here).
+pub fn reduce(p: &Params, solved: Vec<(Job, Row)>, ctx: &ComputeContext) -> anyhow::Result<Results> {
+    let (mut rows, mut pan_tilt_rows, mut cap_rows) = (vec![], vec![], vec![]);
+    for (job, row) in solved {
+        match job {
+            Job::Sweep(..) => rows.push(row),
+            Job::PanTilt(_) => pan_tilt_rows.push(row),
+            Job::Cap { fraction, .. } => cap_rows.push((fraction, row)),
+        }
+    }
+    let seed = ctx.seed();
+    let fits = growth::fits(p, &rows, p.metric.metric(), seed);
+    let pan_tilt_fit = growth::fit(p, &pan_tilt_rows, PointSet::Fibonacci, "shp", Metric::PanTilt, seed)
+        .ok_or_else(|| anyhow::anyhow!("pan-tilt sweep: fewer than 3 fit sizes"))?;
+    let off_sphere = state_space::off_sphere(p, &rows, &mut ctx.rng(OFF_SPHERE_STREAM));
+    let caps = state_space::caps(&cap_rows)?;
     let cells = rows
         .iter()
         .map(|r| {
@@ -80,11 +164,18 @@ pub fn reduce(p: &Params, rows: Vec<Row>, ctx: &ComputeContext) -> anyhow::Resul
     Ok(Results {
         start_sensitivity: start_sensitivity(p, ctx),
         rows,
+        pan_tilt_rows,
         fits,
+        pan_tilt_fit,
+        off_sphere,
+        caps,
         cells,
         figure_sets,
     })
 }
+
+/// Random stream of the off-sphere distances.
+const OFF_SPHERE_STREAM: u64 = 3 << 40;
 
 fn voronoi_cells(points: &[Vector3<f64>]) -> anyhow::Result<Cells> {
     Ok(spherical_voronoi(points)?
@@ -199,15 +290,19 @@ fn lloyd_stream(n: usize) -> u64 {
     n as u64
 }
 
+/// NN, SHP and the bound (or the exact optimum) of one point set; the
+/// heuristic seed is the next draw of `rng`.
 fn solve(
     p: &Params,
     set: PointSet,
-    n: usize,
+    points: Vec<Vector3<f64>>,
+    lloyd: Option<LloydTrace>,
+    metric: Metric,
     mut rng: rand_chacha::ChaCha8Rng,
-) -> anyhow::Result<Row> {
-    let (points, lloyd) = point_set(p, set, n, &mut rng)?;
+) -> Row {
+    let n = points.len();
     let heuristic_seed: u64 = rng.random();
-    let inst = Instance::new(points, p.metric.metric());
+    let inst = Instance::new(points, metric);
     let t = Instant::now();
     let nn = nearest_neighbour(&inst, START);
     let t_nn = t.elapsed().as_secs_f64();
@@ -235,7 +330,7 @@ fn solve(
         (heuristic.clone(), lb.min(heuristic.length), false)
     };
     let t_lb = t.elapsed().as_secs_f64();
-    Ok(Row {
+    Row {
         point_set: set,
         n,
         points: inst.points.clone(),
@@ -246,7 +341,7 @@ fn solve(
         exact,
         lloyd,
         seconds: [t_nn, t_shp, t_lb],
-    })
+    }
 }
 
 /// NN and SHP from one start point of a Fibonacci set.
@@ -284,66 +379,6 @@ fn start_sensitivity(p: &Params, ctx: &ComputeContext) -> Vec<StartRow> {
         };
         StartRow { n, start, nn, shp }
     })
-}
-
-/// Least-squares fits of one path family.
-#[derive(Debug, Clone)]
-pub struct Fit {
-    pub point_set: PointSet,
-    pub path: &'static str,
-    pub n_from: usize,
-    pub n_to: usize,
-    pub count: usize,
-    /// L = a sqrt(n) + b.
-    pub a: f64,
-    pub b: f64,
-    pub r2: f64,
-    /// ln L = slope ln n + c.
-    pub loglog_slope: f64,
-    pub loglog_intercept: f64,
-    pub loglog_r2: f64,
-}
-
-fn fits(p: &Params, rows: &[Row]) -> Vec<Fit> {
-    let mut out = vec![];
-    for &set in &p.point_sets {
-        for path in ["nn", "shp"] {
-            let sel: Vec<&Row> = rows
-                .iter()
-                .filter(|r| r.point_set == set && r.n >= p.fit_min_n)
-                .collect();
-            if sel.len() < 3 {
-                continue;
-            }
-            let len = |r: &Row| {
-                if path == "nn" {
-                    r.nn.length
-                } else {
-                    r.shp.length
-                }
-            };
-            let sqrt_n: Vec<f64> = sel.iter().map(|r| (r.n as f64).sqrt()).collect();
-            let ln_n: Vec<f64> = sel.iter().map(|r| (r.n as f64).ln()).collect();
-            let l: Vec<f64> = sel.iter().map(|r| len(r)).collect();
-            let ln_l: Vec<f64> = l.iter().map(|x| x.ln()).collect();
-            let (a, b, r2) = stats::least_squares(&sqrt_n, &l);
-            let (s, c, r2_log) = stats::least_squares(&ln_n, &ln_l);
-            out.push(Fit {
-                point_set: set,
-                path,
-                n_from: sel.first().unwrap().n,
-                n_to: sel.last().unwrap().n,
-                count: sel.len(),
-                a,
-                b,
-                r2,
-                loglog_slope: s,
-                loglog_intercept: c,
-                loglog_r2: r2_log,
-            });
-        }
-    }
-    out
 }
 
 /// Path-length constant of an ideal hexagonal lattice on the unit sphere:

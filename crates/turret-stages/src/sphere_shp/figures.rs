@@ -8,7 +8,8 @@ use turret_pipeline::figure::plot_err;
 use turret_pipeline::prelude::*;
 
 use super::compute::Results;
-use super::compute::{Fit, Row, hexagonal_constant};
+use super::compute::{Row, hexagonal_constant};
+use super::growth::Fit;
 use super::params::{Params, PointSet};
 
 pub fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {

@@ -12,8 +12,10 @@ mod cell;
 mod claims;
 mod compute;
 mod figures;
+mod growth;
 mod params;
 mod recording;
+mod state_space;
 mod tables;
 #[cfg(test)]
 mod tests;
@@ -54,7 +56,8 @@ impl Stage for SphereShp {
     }
 }
 
-/// The cells are the sweep's instances, one (point set, n) each.
+/// The cells are the sweep's instances, one (point set, n) each, then the
+/// claims' extra solves (pan-tilt sweep, caps), one point set each.
 impl Cells for SphereShp {
     type Cell = cell::RowCell;
 
@@ -73,7 +76,7 @@ impl Cells for SphereShp {
 
     /// Larger instances take longer (the sweep ran largest first before it had cells).
     fn weight(&self, p: &Params, index: usize) -> usize {
-        compute::instances(p).get(index).map_or(0, |&(_, n)| n)
+        compute::instances(p).get(index).map_or(0, |job| job.n())
     }
 
     fn reduce(
@@ -89,11 +92,11 @@ impl Cells for SphereShp {
             cells.len(),
             jobs.len()
         );
-        let rows = jobs
+        let solved = jobs
             .into_iter()
             .zip(cells)
-            .map(|(job, c)| c.into_row(job))
+            .map(|(job, c)| (job, c.into_row(job.point_set(), job.n())))
             .collect();
-        compute::reduce(p, rows, ctx)
+        compute::reduce(p, solved, ctx)
     }
 }

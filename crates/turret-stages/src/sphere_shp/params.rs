@@ -66,6 +66,17 @@ pub struct Params {
     pub start_sensitivity_n: Vec<usize>,
     /// Number of evenly spread start points per size.
     pub start_sensitivity_count: usize,
+    /// Case resamples of the bootstrap interval of each log-log slope.
+    pub bootstrap_resamples: usize,
+    /// Confidence level of that interval, in (0, 1).
+    pub bootstrap_level: f64,
+    /// Drones moved off the sphere get distances drawn uniformly from
+    /// [low, high) (in units of the sphere's radius).
+    pub off_sphere_radii: [f64; 2],
+    /// Solid-angle fractions of the caps the drones are confined to.
+    pub cap_fractions: Vec<f64>,
+    /// Sizes at which the caps are compared with the whole sphere.
+    pub upper_limit_n: Vec<usize>,
 }
 
 impl Validate for Params {
@@ -118,11 +129,7 @@ impl Validate for Params {
         )?;
         ensure_count("bound_patience", self.bound_patience, 1, 1_000_000)?;
         ensure_count("fit_min_n", self.fit_min_n, self.n_min.max(3), 100_000)?;
-        let fit_points = self
-            .n_grid()
-            .iter()
-            .filter(|&&n| n >= self.fit_min_n)
-            .count();
+        let fit_points = self.fit_sizes().len();
         if fit_points < 3 {
             return Err(Invalid::new(
                 "fit_min_n",
@@ -161,11 +168,57 @@ impl Validate for Params {
                 10_000,
             )?;
         }
-        Ok(())
+        self.validate_claim_params()
     }
 }
 
 impl Params {
+    /// The rules of the params the state-space and slope-interval claims add.
+    fn validate_claim_params(&self) -> Result<(), Invalid> {
+        ensure_count("bootstrap_resamples", self.bootstrap_resamples, 100, 1_000_000)?;
+        ensure_finite("bootstrap_level", self.bootstrap_level)?;
+        if !(self.bootstrap_level > 0.0 && self.bootstrap_level < 1.0) {
+            return Err(Invalid::new(
+                "bootstrap_level",
+                format!("must lie in (0, 1), got {}", self.bootstrap_level),
+            ));
+        }
+        let [lo, hi] = self.off_sphere_radii;
+        ensure_positive("off_sphere_radii", lo)?;
+        ensure_finite("off_sphere_radii", hi)?;
+        if lo >= hi {
+            return Err(Invalid::new(
+                "off_sphere_radii",
+                format!("must be [low, high] with 0 < low < high, got [{lo}, {hi}]"),
+            ));
+        }
+        ensure_nonempty("cap_fractions", &self.cap_fractions)?;
+        ensure_len("cap_fractions", &self.cap_fractions, 10)?;
+        for &f in &self.cap_fractions {
+            ensure_finite("cap_fractions", f)?;
+            if !(f > 0.0 && f < 1.0) {
+                return Err(Invalid::new(
+                    "cap_fractions",
+                    format!("each must lie in (0, 1) (a part of the sphere), got {f}"),
+                ));
+            }
+        }
+        ensure_nonempty("upper_limit_n", &self.upper_limit_n)?;
+        ensure_len("upper_limit_n", &self.upper_limit_n, 20)?;
+        for &n in &self.upper_limit_n {
+            ensure_count("upper_limit_n", n, 2, 100_000)?;
+        }
+        Ok(())
+    }
+
+    /// The swept n the growth laws are fitted on (n >= `fit_min_n`).
+    pub fn fit_sizes(&self) -> Vec<usize> {
+        self.n_grid()
+            .into_iter()
+            .filter(|&n| n >= self.fit_min_n)
+            .collect()
+    }
+
     /// The n values: every n up to `n_dense_max`, then log-spaced to `n_max`.
     pub fn n_grid(&self) -> Vec<usize> {
         let mut ns: Vec<usize> = (self.n_min..=self.n_dense_max).collect();

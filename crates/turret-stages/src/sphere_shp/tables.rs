@@ -1,16 +1,24 @@
-//! Tables `sweep`, `timings`, `fit`, `lloyd_energy` and `nn_start_sensitivity`.
+//! Tables `sweep`, `timings`, `fit`, `lloyd_energy`, `nn_start_sensitivity`,
+//! and those of the extra claims: `pan_tilt_sweep`, `off_sphere`, `state_space`.
 
 use turret_pipeline::prelude::*;
 
 use super::compute::Results;
-use super::compute::{Fit, Row, StartRow, hexagonal_constant};
+use super::compute::{Row, StartRow, hexagonal_constant};
+use super::growth::Fit;
+use super::state_space::{CapRow, OffSphereRow};
 
 pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("sweep", &mut sweep_table(&r.rows)?)?;
     // Wall-clock times differ between runs and machines, so they are kept out
     // of the deterministic sweep table.
     out.write_table("timings", &mut timings_table(&r.rows)?)?;
-    out.write_table("fit", &mut fit_table(&r.fits)?)?;
+    let mut fits = r.fits.clone();
+    fits.push(r.pan_tilt_fit.clone());
+    out.write_table("fit", &mut fit_table(&fits)?)?;
+    out.write_table("pan_tilt_sweep", &mut pan_tilt_table(&r.pan_tilt_rows)?)?;
+    out.write_table("off_sphere", &mut off_sphere_table(&r.off_sphere)?)?;
+    out.write_table("state_space", &mut state_space_table(&r.caps)?)?;
     out.write_table("lloyd_energy", &mut lloyd_table(&r.rows)?)?;
     // NN excess from several start points (the paper does not say where its
     // paths start), to show how much of the scatter the start explains.
@@ -66,6 +74,7 @@ fn fit_table(fits: &[Fit]) -> anyhow::Result<DataFrame> {
     Ok(df!(
         "point_set" => fits.iter().map(|f| f.point_set.as_str()).collect::<Vec<_>>(),
         "path" => fits.iter().map(|f| f.path).collect::<Vec<_>>(),
+        "metric" => fits.iter().map(|f| metric_name(f.metric)).collect::<Vec<_>>(),
         "n_from" => fits.iter().map(|f| f.n_from as u32).collect::<Vec<_>>(),
         "n_to" => fits.iter().map(|f| f.n_to as u32).collect::<Vec<_>>(),
         "count" => fits.iter().map(|f| f.count as u32).collect::<Vec<_>>(),
@@ -75,6 +84,9 @@ fn fit_table(fits: &[Fit]) -> anyhow::Result<DataFrame> {
         "loglog_slope" => col(|f| f.loglog_slope),
         "loglog_intercept" => col(|f| f.loglog_intercept),
         "loglog_r2" => col(|f| f.loglog_r2),
+        "slope_lo" => col(|f| f.slope_interval.lo),
+        "slope_hi" => col(|f| f.slope_interval.hi),
+        "slope_level" => col(|f| f.slope_interval.level),
         "a_hexagonal" => col(|_| hexagonal_constant()),
         "a_over_hexagonal" => col(|f| f.a / hexagonal_constant()),
     )?)
@@ -93,4 +105,48 @@ fn lloyd_table(rows: &[Row]) -> anyhow::Result<DataFrame> {
         }
     }
     Ok(df!("n" => n, "iteration" => it, "energy" => e, "max_move" => mv)?)
+}
+
+fn metric_name(m: turret_shp::Metric) -> &'static str {
+    match m {
+        turret_shp::Metric::Geodesic => "geodesic",
+        turret_shp::Metric::PanTilt => "pan-tilt",
+    }
+}
+
+/// The Fibonacci sets under the pan-tilt metric (claim `sqrt-3d-pan-tilt`).
+fn pan_tilt_table(rows: &[Row]) -> anyhow::Result<DataFrame> {
+    let col = |f: fn(&Row) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+    Ok(df!(
+        "n" => rows.iter().map(|r| r.n as u32).collect::<Vec<_>>(),
+        "nn_length" => col(|r| r.nn.length),
+        "shp_length" => col(|r| r.shp.length),
+        "lower_bound" => col(|r| r.lower_bound),
+        "gap" => col(Row::gap),
+        "exact" => rows.iter().map(|r| r.exact).collect::<Vec<_>>(),
+    )?)
+}
+
+fn off_sphere_table(rows: &[OffSphereRow]) -> anyhow::Result<DataFrame> {
+    Ok(df!(
+        "n" => rows.iter().map(|r| r.n as u32).collect::<Vec<_>>(),
+        "path" => rows.iter().map(|r| r.path).collect::<Vec<_>>(),
+        "on_sphere" => rows.iter().map(|r| r.on_sphere).collect::<Vec<_>>(),
+        "off_sphere" => rows.iter().map(|r| r.off_sphere).collect::<Vec<_>>(),
+        "difference" => rows.iter().map(OffSphereRow::difference).collect::<Vec<_>>(),
+    )?)
+}
+
+fn state_space_table(rows: &[CapRow]) -> anyhow::Result<DataFrame> {
+    let col = |f: fn(&CapRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+    Ok(df!(
+        "n" => rows.iter().map(|r| r.n as u32).collect::<Vec<_>>(),
+        "fraction" => col(|r| r.fraction),
+        "cap_length" => col(|r| r.cap_length),
+        "cap_gap" => col(|r| r.cap_gap),
+        "sphere_length" => col(|r| r.sphere_length),
+        "sphere_gap" => col(|r| r.sphere_gap),
+        "ratio" => col(CapRow::ratio),
+        "sqrt_fraction" => col(CapRow::spacing_ratio),
+    )?)
 }

@@ -1,4 +1,9 @@
-use super::compute::hexagonal_constant;
+use rand::{RngExt, SeedableRng};
+use turret_pipeline::claims::{Status, judge};
+use turret_pipeline::config::{Profile, StageConfig};
+use turret_shp::{Metric, ShpPath};
+
+use super::compute::{Job, Row, hexagonal_constant, instances};
 use super::*;
 
 fn quick() -> Params {
@@ -26,6 +31,11 @@ fn quick() -> Params {
         record_max_n: 200,
         start_sensitivity_n: vec![100],
         start_sensitivity_count: 4,
+        bootstrap_resamples: 2000,
+        bootstrap_level: 0.95,
+        off_sphere_radii: [0.2, 50.0],
+        cap_fractions: vec![0.5, 0.25],
+        upper_limit_n: vec![50, 100, 200],
     }
 }
 
@@ -40,6 +50,18 @@ fn bad_params_name_their_field() {
         ("exact_max_n", |p| p.exact_max_n = 20),
         ("fit_min_n", |p| p.fit_min_n = 190),
         ("nn_excess_band", |p| p.nn_excess_band = [10.0, 7.0]),
+        ("bootstrap_resamples", |p| p.bootstrap_resamples = 10),
+        ("bootstrap_level", |p| p.bootstrap_level = f64::NAN),
+        ("bootstrap_level", |p| p.bootstrap_level = 1.0),
+        ("off_sphere_radii", |p| p.off_sphere_radii = [0.0, 50.0]),
+        ("off_sphere_radii", |p| p.off_sphere_radii = [5.0, 2.0]),
+        ("off_sphere_radii", |p| p.off_sphere_radii = [0.2, f64::NAN]),
+        ("cap_fractions", |p| p.cap_fractions = vec![]),
+        ("cap_fractions", |p| p.cap_fractions = vec![0.5, 1.0]),
+        ("cap_fractions", |p| p.cap_fractions = vec![f64::NAN]),
+        ("upper_limit_n", |p| p.upper_limit_n = vec![]),
+        ("upper_limit_n", |p| p.upper_limit_n = vec![50, 1]),
+        ("upper_limit_n", |p| p.upper_limit_n = vec![10; 21]),
     ];
     turret_pipeline::testing::assert_rejects_each(&quick(), cases);
 }
@@ -58,4 +80,93 @@ fn hexagonal_constant_matches_its_definition() {
     let n = 1234.0;
     let s = (4.0 * std::f64::consts::PI / (n * 3f64.sqrt() / 2.0)).sqrt();
     assert!((n * s - hexagonal_constant() * n.sqrt()).abs() < 1e-9);
+}
+
+/// The shipped TOML's params for `profile`, and its claim `id`.
+fn shipped(profile: Profile, id: &str) -> (Params, turret_pipeline::claims::ClaimSpec) {
+    let cfg = StageConfig::load(&turret_pipeline::testing::stage_file::<SphereShp>()).unwrap();
+    let p: Params = toml::Value::Table(cfg.params_for(profile)).try_into().unwrap();
+    p.validate().unwrap();
+    let spec = cfg.claims.iter().find(|c| c.id == id).unwrap().clone();
+    (p, spec)
+}
+
+/// Rows whose SHP length follows `L = a n^k + b` with +-1 % seeded scatter
+/// at the full sweep's fit sizes (only n and the lengths are filled in).
+fn synthetic_rows(p: &Params, k: f64) -> Vec<Row> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let path = |length| ShpPath {
+        order: vec![],
+        length,
+    };
+    p.fit_sizes()
+        .into_iter()
+        .map(|n| {
+            let l = (3.44 * (n as f64).powf(k) - 0.57) * rng.random_range(0.99..1.01);
+            Row {
+                point_set: PointSet::Fibonacci,
+                n,
+                points: vec![],
+                nn: path(1.1 * l),
+                shp: path(l),
+                heuristic_length: l,
+                lower_bound: l,
+                exact: false,
+                lloyd: None,
+                seconds: [0.0; 3],
+            }
+        })
+        .collect()
+}
+
+/// The sqrt-fit verdict, through the stage's fit and claim and the ledger's
+/// judge with the shipped criterion, for a synthetic law n^k.
+fn sqrt_fit_status(k: f64) -> Status {
+    let (p, spec) = shipped(Profile::Full, "sqrt-fit");
+    let rows = synthetic_rows(&p, k);
+    let fit = growth::fit(&p, &rows, PointSet::Fibonacci, "shp", Metric::Geodesic, 1).unwrap();
+    assert_eq!(fit.count, p.fit_sizes().len());
+    let got = claims::growth_law(&fit);
+    judge("sphere-shp", &spec, Profile::Full, &got).unwrap().status
+}
+
+#[test]
+fn an_n_to_the_0_55_law_fails_sqrt_fit_on_the_full_design() {
+    assert!(shipped(Profile::Full, "sqrt-fit").0.fit_sizes().len() >= 20);
+    // Both readings fail: the interval lies above 0.525.
+    assert_eq!(sqrt_fit_status(0.55), Status::Deviates);
+    assert_eq!(sqrt_fit_status(0.45), Status::Deviates);
+    // The same design with the square-root law and the same scatter passes,
+    // so the failure above is the exponent's.
+    assert_eq!(sqrt_fit_status(0.5), Status::Reproduced);
+}
+
+#[test]
+fn slope_interval_holds_the_least_squares_slope() {
+    let (p, _) = shipped(Profile::Full, "sqrt-fit");
+    let rows = synthetic_rows(&p, 0.5);
+    let fit = growth::fit(&p, &rows, PointSet::Fibonacci, "shp", Metric::Geodesic, 1).unwrap();
+    let iv = fit.slope_interval;
+    assert_eq!(iv.estimate, fit.loglog_slope);
+    assert!(iv.lo < fit.loglog_slope && fit.loglog_slope < iv.hi, "{iv:?}");
+    assert_eq!(iv.used + iv.skipped, p.bootstrap_resamples);
+}
+
+#[test]
+fn jobs_are_the_sweep_then_pan_tilt_then_caps() {
+    let p = quick();
+    let jobs = instances(&p);
+    let sweep = jobs.iter().filter(|j| matches!(j, Job::Sweep(..))).count();
+    assert!(jobs[..sweep].iter().all(|j| matches!(j, Job::Sweep(..))));
+    let pan_tilt: Vec<usize> = jobs
+        .iter()
+        .filter_map(|j| match j {
+            Job::PanTilt(n) => Some(*n),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(pan_tilt, p.fit_sizes());
+    let caps = &jobs[sweep + pan_tilt.len()..];
+    assert_eq!(caps.len(), p.upper_limit_n.len() * (1 + p.cap_fractions.len()));
+    assert_eq!(caps[0], Job::Cap { fraction: 1.0, n: 50 });
 }
