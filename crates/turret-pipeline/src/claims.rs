@@ -585,9 +585,15 @@ mod tests {
         assert_eq!(status(&iv(0.51, 0.49, 0.53, Ends::Both)), Status::Deviates);
         assert_eq!(status(&iv(0.49, 0.47, 0.51, Ends::Both)), Status::Deviates);
         // An upper bound ignores the lower end, not the upper one.
-        assert_eq!(status(&iv(0.49, 0.30, 0.51, Ends::Upper)), Status::Reproduced);
+        assert_eq!(
+            status(&iv(0.49, 0.30, 0.51, Ends::Upper)),
+            Status::Reproduced
+        );
         assert_eq!(status(&iv(0.52, 0.51, 0.53, Ends::Upper)), Status::Deviates);
-        assert_eq!(status(&iv(0.5, f64::NAN, 0.5, Ends::Both)), Status::Deviates);
+        assert_eq!(
+            status(&iv(0.5, f64::NAN, 0.5, Ends::Both)),
+            Status::Deviates
+        );
         let q = spec(Published::Text("grows".into()), None);
         assert!(judge("st", &q, Profile::Full, &iv(0.5, 0.5, 0.5, Ends::Both)).is_err());
     }

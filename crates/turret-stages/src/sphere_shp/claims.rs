@@ -25,7 +25,10 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
         ("sqrt-fit", growth_law(shp)),
         ("nn-sqrt-fit", growth_law(nn)),
         ("nn-excess", nn_excess(p, &r.rows)),
-        ("off-sphere-same-path", Reproduced::Value(max_off_sphere_change(&r.off_sphere))),
+        (
+            "off-sphere-same-path",
+            Reproduced::Value(max_off_sphere_change(&r.off_sphere)),
+        ),
         ("confined-shorter", confined_shorter(&r.caps, &r.off_sphere)),
         ("sqrt-3d-pan-tilt", sqrt_3d(&r.pan_tilt_fit, shp)),
     ])
@@ -93,7 +96,10 @@ const ROUNDING_RAD: f64 = 1e-9;
 /// chosen reading); the literal reading, "drones off the sphere", is that
 /// moving them along their rays makes no path longer.
 fn confined_shorter(caps: &[CapRow], off: &[OffSphereRow]) -> Reproduced {
-    let longest = caps.iter().map(CapRow::ratio).fold(f64::NEG_INFINITY, f64::max);
+    let longest = caps
+        .iter()
+        .map(CapRow::ratio)
+        .fold(f64::NEG_INFINITY, f64::max);
     let cases: Vec<String> = caps
         .iter()
         .map(|c| {
@@ -112,7 +118,10 @@ fn confined_shorter(caps: &[CapRow], off: &[OffSphereRow]) -> Reproduced {
         cases.join("; ")
     );
     let shorter = Reproduced::holds_at(!caps.is_empty() && longest < 1.0, longest, detail);
-    let most_longer = off.iter().map(OffSphereRow::difference).fold(f64::NEG_INFINITY, f64::max);
+    let most_longer = off
+        .iter()
+        .map(OffSphereRow::difference)
+        .fold(f64::NEG_INFINITY, f64::max);
     let literal = Reproduced::holds_at(
         !off.is_empty() && most_longer <= ROUNDING_RAD,
         most_longer,

@@ -15,10 +15,8 @@ use turret_shp::lloyd::{LloydOptions, lloyd_relax};
 use turret_shp::nn::nearest_neighbour;
 use turret_shp::points::{fibonacci_sphere, uniform_sphere};
 use turret_shp::voronoi::spherical_voronoi;
-use turret_shp::{Instance, ShpPath};
-
-use turret_shp::Metric;
 use turret_shp::state_space::fibonacci_cap;
+use turret_shp::{Instance, Metric, ShpPath};
 
 use super::growth::{self, Fit};
 use super::params::{Params, PointSet};
@@ -120,12 +118,26 @@ pub fn solve_instance(p: &Params, index: usize, ctx: &ComputeContext) -> anyhow:
         Job::PanTilt(n) => {
             let rng = ctx.rng(PAN_TILT_STREAMS + n as u64);
             let points = fibonacci_sphere(n);
-            Ok(solve(p, job.point_set(), points, None, Metric::PanTilt, rng))
+            Ok(solve(
+                p,
+                job.point_set(),
+                points,
+                None,
+                Metric::PanTilt,
+                rng,
+            ))
         }
         Job::Cap { fraction, n } => {
             let rng = ctx.rng(CAP_STREAMS + index as u64);
             let points = fibonacci_cap(n, 1.0 - 2.0 * fraction);
-            Ok(solve(p, job.point_set(), points, None, p.metric.metric(), rng))
+            Ok(solve(
+                p,
+                job.point_set(),
+                points,
+                None,
+                p.metric.metric(),
+                rng,
+            ))
         }
     }
 }
@@ -137,7 +149,11 @@ const CAP_STREAMS: u64 = 2 << 40;
 /// The solved jobs, in cell order, into the results (fits, the Voronoi
 /// cells, the Fig. 7 sets, the start sensitivity and the state-space checks
 /// are computed here).
-pub fn reduce(p: &Params, solved: Vec<(Job, Row)>, ctx: &ComputeContext) -> anyhow::Result<Results> {
+pub fn reduce(
+    p: &Params,
+    solved: Vec<(Job, Row)>,
+    ctx: &ComputeContext,
+) -> anyhow::Result<Results> {
     let (mut rows, mut pan_tilt_rows, mut cap_rows) = (vec![], vec![], vec![]);
     for (job, row) in solved {
         match job {
@@ -148,8 +164,15 @@ pub fn reduce(p: &Params, solved: Vec<(Job, Row)>, ctx: &ComputeContext) -> anyh
     }
     let seed = ctx.seed();
     let fits = growth::fits(p, &rows, p.metric.metric(), seed);
-    let pan_tilt_fit = growth::fit(p, &pan_tilt_rows, PointSet::Fibonacci, "shp", Metric::PanTilt, seed)
-        .ok_or_else(|| anyhow::anyhow!("pan-tilt sweep: fewer than 3 fit sizes"))?;
+    let pan_tilt_fit = growth::fit(
+        p,
+        &pan_tilt_rows,
+        PointSet::Fibonacci,
+        "shp",
+        Metric::PanTilt,
+        seed,
+    )
+    .ok_or_else(|| anyhow::anyhow!("pan-tilt sweep: fewer than 3 fit sizes"))?;
     let off_sphere = state_space::off_sphere(p, &rows, &mut ctx.rng(OFF_SPHERE_STREAM));
     let caps = state_space::caps(&cap_rows)?;
     let cells = rows

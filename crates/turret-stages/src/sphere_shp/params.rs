@@ -175,7 +175,12 @@ impl Validate for Params {
 impl Params {
     /// The rules of the params the state-space and slope-interval claims add.
     fn validate_claim_params(&self) -> Result<(), Invalid> {
-        ensure_count("bootstrap_resamples", self.bootstrap_resamples, 100, 1_000_000)?;
+        ensure_count(
+            "bootstrap_resamples",
+            self.bootstrap_resamples,
+            100,
+            1_000_000,
+        )?;
         ensure_finite("bootstrap_level", self.bootstrap_level)?;
         if !(self.bootstrap_level > 0.0 && self.bootstrap_level < 1.0) {
             return Err(Invalid::new(

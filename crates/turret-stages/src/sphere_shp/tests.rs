@@ -85,7 +85,9 @@ fn hexagonal_constant_matches_its_definition() {
 /// The shipped TOML's params for `profile`, and its claim `id`.
 fn shipped(profile: Profile, id: &str) -> (Params, turret_pipeline::claims::ClaimSpec) {
     let cfg = StageConfig::load(&turret_pipeline::testing::stage_file::<SphereShp>()).unwrap();
-    let p: Params = toml::Value::Table(cfg.params_for(profile)).try_into().unwrap();
+    let p: Params = toml::Value::Table(cfg.params_for(profile))
+        .try_into()
+        .unwrap();
     p.validate().unwrap();
     let spec = cfg.claims.iter().find(|c| c.id == id).unwrap().clone();
     (p, spec)
@@ -127,7 +129,9 @@ fn sqrt_fit_status(k: f64) -> Status {
     let fit = growth::fit(&p, &rows, PointSet::Fibonacci, "shp", Metric::Geodesic, 1).unwrap();
     assert_eq!(fit.count, p.fit_sizes().len());
     let got = claims::growth_law(&fit);
-    judge("sphere-shp", &spec, Profile::Full, &got).unwrap().status
+    judge("sphere-shp", &spec, Profile::Full, &got)
+        .unwrap()
+        .status
 }
 
 #[test]
@@ -148,7 +152,10 @@ fn slope_interval_holds_the_least_squares_slope() {
     let fit = growth::fit(&p, &rows, PointSet::Fibonacci, "shp", Metric::Geodesic, 1).unwrap();
     let iv = fit.slope_interval;
     assert_eq!(iv.estimate, fit.loglog_slope);
-    assert!(iv.lo < fit.loglog_slope && fit.loglog_slope < iv.hi, "{iv:?}");
+    assert!(
+        iv.lo < fit.loglog_slope && fit.loglog_slope < iv.hi,
+        "{iv:?}"
+    );
     assert_eq!(iv.used + iv.skipped, p.bootstrap_resamples);
 }
 
@@ -167,6 +174,15 @@ fn jobs_are_the_sweep_then_pan_tilt_then_caps() {
         .collect();
     assert_eq!(pan_tilt, p.fit_sizes());
     let caps = &jobs[sweep + pan_tilt.len()..];
-    assert_eq!(caps.len(), p.upper_limit_n.len() * (1 + p.cap_fractions.len()));
-    assert_eq!(caps[0], Job::Cap { fraction: 1.0, n: 50 });
+    assert_eq!(
+        caps.len(),
+        p.upper_limit_n.len() * (1 + p.cap_fractions.len())
+    );
+    assert_eq!(
+        caps[0],
+        Job::Cap {
+            fraction: 1.0,
+            n: 50
+        }
+    );
 }
