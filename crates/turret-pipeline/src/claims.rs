@@ -580,7 +580,7 @@ mod tests {
         let ok = judge("st", &s, Profile::Full, &iv(0.51, 0.49, 0.52, Ends::Both)).unwrap();
         assert_eq!(ok.status, Status::Reproduced);
         assert_eq!(ok.reproduced_value, Some(0.51));
-        assert_eq!(ok.reproduced, "0.5100 in [0.4900, 0.5200] (95 %)");
+        assert_eq!(ok.reproduced, "0.510 in [0.490, 0.520] (95 %)");
         // The estimate inside the band, an end outside it: deviates.
         assert_eq!(status(&iv(0.51, 0.49, 0.53, Ends::Both)), Status::Deviates);
         assert_eq!(status(&iv(0.49, 0.47, 0.51, Ends::Both)), Status::Deviates);
