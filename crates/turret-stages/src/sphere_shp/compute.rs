@@ -14,8 +14,8 @@ use turret_shp::heuristic::{HeuristicOptions, heuristic_shp};
 use turret_shp::lloyd::{LloydOptions, lloyd_relax};
 use turret_shp::nn::nearest_neighbour;
 use turret_shp::points::{fibonacci_sphere, uniform_sphere};
-use turret_shp::voronoi::spherical_voronoi;
 use turret_shp::state_space::fibonacci_cap;
+use turret_shp::voronoi::spherical_voronoi;
 use turret_shp::{Instance, Metric, ShpPath};
 
 use super::growth::{self, Fit};

@@ -172,6 +172,16 @@ impl Validate for Params {
     }
 }
 
+/// Strictly between 0 and 1 (a level, a proper part of the sphere), finite.
+fn ensure_open_unit(field: &str, x: f64) -> Result<(), Invalid> {
+    ensure_finite(field, x)?;
+    if x > 0.0 && x < 1.0 {
+        Ok(())
+    } else {
+        Err(Invalid::new(field, format!("must lie in (0, 1), got {x}")))
+    }
+}
+
 impl Params {
     /// The rules of the params the state-space and slope-interval claims add.
     fn validate_claim_params(&self) -> Result<(), Invalid> {
@@ -181,13 +191,7 @@ impl Params {
             100,
             1_000_000,
         )?;
-        ensure_finite("bootstrap_level", self.bootstrap_level)?;
-        if !(self.bootstrap_level > 0.0 && self.bootstrap_level < 1.0) {
-            return Err(Invalid::new(
-                "bootstrap_level",
-                format!("must lie in (0, 1), got {}", self.bootstrap_level),
-            ));
-        }
+        ensure_open_unit("bootstrap_level", self.bootstrap_level)?;
         let [lo, hi] = self.off_sphere_radii;
         ensure_positive("off_sphere_radii", lo)?;
         ensure_finite("off_sphere_radii", hi)?;
@@ -200,13 +204,8 @@ impl Params {
         ensure_nonempty("cap_fractions", &self.cap_fractions)?;
         ensure_len("cap_fractions", &self.cap_fractions, 10)?;
         for &f in &self.cap_fractions {
-            ensure_finite("cap_fractions", f)?;
-            if !(f > 0.0 && f < 1.0) {
-                return Err(Invalid::new(
-                    "cap_fractions",
-                    format!("each must lie in (0, 1) (a part of the sphere), got {f}"),
-                ));
-            }
+            // The whole sphere (1) is the comparison, always solved.
+            ensure_open_unit("cap_fractions", f)?;
         }
         ensure_nonempty("upper_limit_n", &self.upper_limit_n)?;
         ensure_len("upper_limit_n", &self.upper_limit_n, 20)?;
