@@ -19,6 +19,8 @@
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use crate::stats::quantile;
+
 /// A bootstrap percentile interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Interval {
@@ -40,17 +42,6 @@ impl Interval {
 
     pub fn half_width(&self) -> f64 {
         0.5 * (self.hi - self.lo)
-    }
-}
-
-/// Quantile `q` in [0, 1] of sorted data, interpolating between ranks.
-fn quantile(sorted: &[f64], q: f64) -> f64 {
-    let x = q * (sorted.len() - 1) as f64;
-    let (i, t) = (x.floor() as usize, x - x.floor());
-    if i + 1 < sorted.len() {
-        sorted[i] * (1.0 - t) + sorted[i + 1] * t
-    } else {
-        sorted[i]
     }
 }
 

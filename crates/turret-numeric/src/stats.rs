@@ -1,5 +1,6 @@
 //! Summary statistics of a sample: mean, sample standard deviation, median,
-//! five-number summary, and an ordinary least-squares line.
+//! interpolated quantiles, five-number summary, and an ordinary least-squares
+//! line.
 
 /// Arithmetic mean; 0 for an empty sample (callers that must tell an empty
 /// sample apart check its length).
@@ -45,15 +46,7 @@ pub struct Quartiles {
 impl Quartiles {
     /// The summary of `sorted` (ascending, non-empty).
     pub fn of(sorted: &[f64]) -> Quartiles {
-        let q = |f: f64| {
-            let x = f * (sorted.len() - 1) as f64;
-            let (i, t) = (x.floor() as usize, x - x.floor());
-            if i + 1 < sorted.len() {
-                sorted[i] * (1.0 - t) + sorted[i + 1] * t
-            } else {
-                sorted[i]
-            }
-        };
+        let q = |f: f64| quantile(sorted, f);
         Quartiles {
             min: sorted[0],
             q1: q(0.25),
@@ -61,6 +54,18 @@ impl Quartiles {
             q3: q(0.75),
             max: sorted[sorted.len() - 1],
         }
+    }
+}
+
+/// Quantile `q` in [0, 1] of `sorted` (ascending, non-empty), interpolating
+/// linearly between the order statistics at ranks `q (len - 1)`.
+pub fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let x = q * (sorted.len() - 1) as f64;
+    let (i, t) = (x.floor() as usize, x - x.floor());
+    if i + 1 < sorted.len() {
+        sorted[i] * (1.0 - t) + sorted[i + 1] * t
+    } else {
+        sorted[i]
     }
 }
 

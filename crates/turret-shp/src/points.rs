@@ -8,10 +8,22 @@ use rand::{Rng, RngExt};
 /// bands `z_i = 1 - (2i + 1)/n`, each turned by the golden angle
 /// `pi (3 - sqrt 5)` from the previous one (Hardin, Michaels and Saff 2016).
 pub fn fibonacci_sphere(n: usize) -> Vec<Vector3<f64>> {
+    fibonacci_cap(n, -1.0)
+}
+
+/// `n` points spread evenly over the spherical cap `z >= z_min` (`z_min` in
+/// `[-1, 1)`; `-1` is the whole sphere): equal-area bands in `z`, each turned
+/// by the golden angle from the previous one.
+pub fn fibonacci_cap(n: usize, z_min: f64) -> Vec<Vector3<f64>> {
+    assert!(
+        (-1.0..1.0).contains(&z_min),
+        "z_min must lie in [-1, 1), got {z_min}"
+    );
     let golden_angle = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let height = 1.0 - z_min;
     (0..n)
         .map(|i| {
-            let z = 1.0 - (2 * i + 1) as f64 / n as f64;
+            let z = 1.0 - height * (i as f64 + 0.5) / n as f64;
             let r = (1.0 - z * z).max(0.0).sqrt();
             let phi = golden_angle * i as f64;
             Vector3::new(r * phi.cos(), r * phi.sin(), z)

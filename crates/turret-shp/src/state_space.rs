@@ -15,13 +15,16 @@
 //!   sphere of directions (a cap, as when they all approach from above a
 //!   given elevation) are closer together than drones spread over all of it.
 //!   [`fibonacci_cap`] spreads `n` points evenly over the cap `z >= z_min`
-//!   (solid-angle fraction `(1 - z_min) / 2`) with the same golden-angle
-//!   construction as [`crate::points::fibonacci_sphere`]; evenly spread points
+//!   (solid-angle fraction `(1 - z_min) / 2`) with the golden-angle
+//!   construction of [`crate::points::fibonacci_sphere`] (which is the cap
+//!   `z_min = -1`); evenly spread points
 //!   are `sqrt(area / n)` apart, so a path through them should shrink like the
 //!   square root of the fraction.
 
 use crate::metric::{Metric, angle_between};
 use nalgebra::Vector3;
+
+pub use crate::points::fibonacci_cap;
 
 /// The turret's turn between aims at positions `p` and `q` (turret at the
 /// origin, neither at it) under `metric`, from the positions themselves.
@@ -50,26 +53,6 @@ pub fn radially_moved(points: &[Vector3<f64>], radii: &[f64]) -> Vec<Vector3<f64
         .iter()
         .zip(radii)
         .map(|(p, &r)| p.normalize() * r)
-        .collect()
-}
-
-/// `n` points spread evenly over the spherical cap `z >= z_min` (`z_min` in
-/// `[-1, 1)`; `-1` is the whole sphere): equal-area bands in `z`, each turned
-/// by the golden angle from the previous one.
-pub fn fibonacci_cap(n: usize, z_min: f64) -> Vec<Vector3<f64>> {
-    assert!(
-        (-1.0..1.0).contains(&z_min),
-        "z_min must lie in [-1, 1), got {z_min}"
-    );
-    let golden_angle = std::f64::consts::PI * (3.0 - 5f64.sqrt());
-    let height = 1.0 - z_min;
-    (0..n)
-        .map(|i| {
-            let z = 1.0 - height * (i as f64 + 0.5) / n as f64;
-            let r = (1.0 - z * z).max(0.0).sqrt();
-            let phi = golden_angle * i as f64;
-            Vector3::new(r * phi.cos(), r * phi.sin(), z)
-        })
         .collect()
 }
 
@@ -127,7 +110,15 @@ mod tests {
 
     #[test]
     fn fibonacci_cap_stays_in_its_cap_and_covers_the_sphere_at_minus_one() {
-        assert_eq!(fibonacci_cap(100, -1.0), fibonacci_sphere(100));
+        // The whole sphere is the cap z_min = -1: its bands sit at the
+        // spiral's z_i = 1 - (2i + 1)/n, bit for bit.
+        for n in [1, 7, 100, 2000] {
+            let z: Vec<f64> = fibonacci_sphere(n).iter().map(|p| p.z).collect();
+            let want: Vec<f64> = (0..n)
+                .map(|i| 1.0 - (2 * i + 1) as f64 / n as f64)
+                .collect();
+            assert_eq!(z, want, "n = {n}");
+        }
         let cap = fibonacci_cap(200, 0.0);
         assert!(
             cap.iter()
