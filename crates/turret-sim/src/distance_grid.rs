@@ -36,6 +36,11 @@ impl SuccessProfile {
             .count()
     }
 
+    /// Successes, then failures (either run may be empty).
+    pub fn is_monotone(&self) -> bool {
+        self.extra_flips() == 0
+    }
+
     /// Flips beyond the one a monotone profile (successes, then failures)
     /// may have.
     pub fn extra_flips(&self) -> usize {
@@ -117,6 +122,17 @@ mod tests {
         assert_eq!(profile(&[false, true, false]).extra_flips(), 2);
         assert_eq!(profile(&[true, true]).extra_flips(), 0);
         assert_eq!(profile(&[]).flips(), 0);
+        // Monotone means successes then failures, checked pairwise here.
+        for bits in [
+            &[true, true, false][..],
+            &[false, false],
+            &[false, true],
+            &[true, false, true],
+            &[],
+        ] {
+            let pairwise = bits.windows(2).all(|w| w[0] || !w[1]);
+            assert_eq!(profile(bits).is_monotone(), pairwise, "{bits:?}");
+        }
     }
 
     #[test]

@@ -1,9 +1,11 @@
 //! The qualitative claims, judged on the sweep with the thresholds declared
 //! in the TOML (`claim_*` params) before any sweep was run. [`evaluate`] is
 //! pure and takes the sweep alone, so the sensitivity stage judges each of
-//! its settings with the same code.
+//! its settings with the same code; [`evaluate_benefits`] does the same for
+//! the findings added later.
 
 use turret_numeric::stats::{mean, median};
+use turret_sim::distance_grid::{SuccessProfile, curve_jumps};
 use turret_sim::{Formation, SearchResult, Strategy};
 
 use super::compute::Results;
@@ -121,7 +123,13 @@ fn gains(p: &Params, r: &[SearchResult]) -> Reproduced {
 
 /// Every claim of the TOML, by id, on the stage's own sweep.
 pub fn claims(p: &Params, r: &Results) -> Claims {
-    claims_from(evaluate(p, &r.sweep))
+    let mut all = evaluate(p, &r.sweep);
+    all.extend(evaluate_benefits(p, &r.sweep));
+    all.push((
+        "more-discontinuities-indirect",
+        more_discontinuities(p, &r.sweep, &r.profiles),
+    ));
+    claims_from(all)
 }
 
 /// Every claim of the TOML on `results`, by id, in the TOML's order.
@@ -136,4 +144,208 @@ pub fn evaluate(p: &Params, results: &[SearchResult]) -> Vec<(&'static str, Repr
         ("indirect-beats-direct", beats(p, results)),
         ("indirect-cylinder-gains", gains(p, results)),
     ]
+}
+
+// --- Sec. III-C/D findings added for the ledger (issue 12) -----------------
+//
+// Each is judged against the search resolution `step_min_m`: a difference of
+// max distances within it is not resolved by the search, so "benefits" needs
+// more than it and "does not hurt" allows a loss up to it. Like `evaluate`,
+// [`evaluate_benefits`] takes the sweep alone, so other stages can judge a
+// sweep of theirs with it; [`more_discontinuities`] also needs the grids.
+
+/// The max distance at xi = 0 of a curve (NaN if the sweep has none).
+fn d_at_zero(c: &[(f64, f64)]) -> f64 {
+    c.iter()
+        .find(|(xi, _)| *xi == 0.0)
+        .map_or(f64::NAN, |&(_, d)| d)
+}
+
+/// The largest change d(xi) - d(0) over the xis that `keep` selects, and
+/// where it is (NaN if none is selected).
+fn best_change(c: &[(f64, f64)], keep: impl Fn(f64) -> bool) -> (f64, f64) {
+    let d0 = d_at_zero(c);
+    c.iter()
+        .filter(|(xi, _)| keep(*xi))
+        .map(|&(xi, d)| (d - d0, xi))
+        .fold((f64::NAN, f64::NAN), |m, x| if m.0.is_nan() || x.0 > m.0 { x } else { m })
+}
+
+fn xis_where(c: &[(f64, f64)], keep: impl Fn(f64) -> bool) -> Vec<f64> {
+    c.iter().map(|x| x.0).filter(|&xi| keep(xi)).collect()
+}
+
+/// "Some initial benefit" of the direct cylinder: its best gain over xi in
+/// `claim_small_xi` exceeds the search resolution.
+pub fn direct_cylinder_initial_benefit(p: &Params, r: &[SearchResult]) -> Reproduced {
+    let c = curve(r, Formation::Cylinder, Strategy::Direct);
+    let small = |xi: f64| within(xi, &p.claim_small_xi) && xi > 0.0;
+    let (gain, at) = best_change(&c, small);
+    Reproduced::holds_at(
+        gain > p.step_min_m,
+        gain,
+        format!(
+            "direct cylinder: d(0) = {:.1} m; best gain over the swept xis {:?} in {:?}: {gain:.1} m at xi = {at:.1} (needs > {} m, the search resolution)",
+            d_at_zero(&c),
+            xis_where(&c, small),
+            p.claim_small_xi,
+            p.step_min_m
+        ),
+    )
+}
+
+/// "Low repulsion weights do not hurt": for every formation (direct), no xi
+/// in (0, claim_low_xi[1]] loses more than the search resolution.
+pub fn direct_low_xi_no_harm(p: &Params, r: &[SearchResult]) -> Reproduced {
+    let low = |xi: f64| xi > 0.0 && xi <= p.claim_low_xi[1] + 1e-9;
+    let mut worst = (f64::INFINITY, "", f64::NAN);
+    let mut parts = Vec::new();
+    for f in Formation::ALL {
+        let c = curve(r, f, Strategy::Direct);
+        let d0 = d_at_zero(&c);
+        let (change, at) = c
+            .iter()
+            .filter(|(xi, _)| low(*xi))
+            .map(|&(xi, d)| (d - d0, xi))
+            .fold((f64::INFINITY, f64::NAN), |m, x| if x.0 < m.0 { x } else { m });
+        parts.push(format!("{} {change:+.1} m (xi = {at:.1})", f.name()));
+        if change < worst.0 {
+            worst = (change, f.name(), at);
+        }
+    }
+    Reproduced::holds_at(
+        worst.0 >= -p.step_min_m,
+        worst.0,
+        format!(
+            "direct, worst change d(xi) - d(0) over 0 < xi <= {}: {} (allowed down to -{} m, the search resolution)",
+            p.claim_low_xi[1],
+            parts.join(", "),
+            p.step_min_m
+        ),
+    )
+}
+
+/// "The half-cylinder can benefit somewhat": its best direct gain over
+/// 0 < xi < claim_beats_xi_below exceeds the search resolution.
+pub fn direct_half_cylinder_benefits(p: &Params, r: &[SearchResult]) -> Reproduced {
+    let c = curve(r, Formation::HalfCylinder, Strategy::Direct);
+    let (gain, at) = best_change(&c, |xi| xi > 0.0 && xi < p.claim_beats_xi_below);
+    Reproduced::holds_at(
+        gain > p.step_min_m,
+        gain,
+        format!(
+            "direct half-cylinder: d(0) = {:.1} m; best gain over 0 < xi < {}: {gain:.1} m at xi = {at:.1} (needs > {} m, the search resolution)",
+            d_at_zero(&c),
+            p.claim_beats_xi_below,
+            p.step_min_m
+        ),
+    )
+}
+
+/// Under indirect attack "the plane and half-cylinder also benefit": each
+/// one's mean over `claim_gain_xi` exceeds its xi = 0 value by more than the
+/// search resolution. The value is the smaller of the two gains.
+pub fn indirect_plane_half_cylinder_benefit(p: &Params, r: &[SearchResult]) -> Reproduced {
+    let gains: Vec<(Formation, f64, f64)> = [Formation::Plane, Formation::HalfCylinder]
+        .into_iter()
+        .map(|f| {
+            let c = curve(r, f, Strategy::Indirect);
+            let d0 = d_at_zero(&c);
+            (f, d0, mean(&values_in(&c, &p.claim_gain_xi)) - d0)
+        })
+        .collect();
+    let least = gains.iter().map(|g| g.2).fold(f64::INFINITY, f64::min);
+    let parts: Vec<String> = gains
+        .iter()
+        .map(|(f, d0, g)| format!("{} {d0:.1} m at xi = 0, mean gain {g:+.1} m", f.name()))
+        .collect();
+    Reproduced::holds_at(
+        least > p.step_min_m,
+        least,
+        format!(
+            "indirect, mean over xi {:?} minus d(0): {} (each needs > {} m, the search resolution)",
+            p.claim_gain_xi,
+            parts.join("; "),
+            p.step_min_m
+        ),
+    )
+}
+
+/// The four sweep-only findings above, by id, in the TOML's order.
+pub fn evaluate_benefits(p: &Params, r: &[SearchResult]) -> Vec<(&'static str, Reproduced)> {
+    vec![
+        (
+            "direct-cylinder-initial-benefit",
+            direct_cylinder_initial_benefit(p, r),
+        ),
+        ("direct-low-xi-no-harm", direct_low_xi_no_harm(p, r)),
+        (
+            "direct-half-cylinder-benefits",
+            direct_half_cylinder_benefits(p, r),
+        ),
+        (
+            "indirect-plane-half-cylinder-benefit",
+            indirect_plane_half_cylinder_benefit(p, r),
+        ),
+    ]
+}
+
+/// Per strategy, a count summed over formations, as "direct a, indirect b".
+fn by_strategy(count: impl Fn(Strategy) -> usize) -> (usize, usize, String) {
+    let (d, i) = (count(Strategy::Direct), count(Strategy::Indirect));
+    (d, i, format!("direct {d}, indirect {i}"))
+}
+
+/// "More discontinuities under indirect attack". Chosen reading (the
+/// mechanism): extra flips of success on the distance grids, summed over
+/// formations and `discontinuity_xis`. Literal reading (the paper's plots):
+/// jumps of the max-distance-vs-xi curves, a jump being a step larger than
+/// max(2 resolutions, 10 % of the curve's median), over the xis below
+/// `claim_beats_xi_below` (at xi = 1 every curve drops to 0 by construction).
+pub fn more_discontinuities(
+    p: &Params,
+    r: &[SearchResult],
+    profiles: &[SuccessProfile],
+) -> Reproduced {
+    let (fd, fi, flips) = by_strategy(|s| {
+        profiles
+            .iter()
+            .filter(|g| g.case.strategy == s)
+            .map(SuccessProfile::extra_flips)
+            .sum()
+    });
+    let chosen = Reproduced::holds_at(
+        fi > fd,
+        fi as f64 - fd as f64,
+        format!(
+            "extra flips of success on {} m distance grids (xi {:?}, all formations): {flips}",
+            p.discontinuity_step_m, p.discontinuity_xis
+        ),
+    );
+    let (jd, ji, jumps) = by_strategy(|s| {
+        Formation::ALL
+            .into_iter()
+            .map(|f| {
+                let c: Vec<(f64, f64)> = curve(r, f, s)
+                    .into_iter()
+                    .filter(|(xi, _)| *xi < p.claim_beats_xi_below)
+                    .collect();
+                let ds: Vec<f64> = c.iter().map(|x| x.1).collect();
+                let threshold = (2.0 * p.step_min_m).max(0.1 * median(&ds));
+                curve_jumps(&c, threshold)
+            })
+            .sum()
+    });
+    let literal = Reproduced::holds_at(
+        ji > jd,
+        ji as f64 - jd as f64,
+        format!(
+            "jumps of the max-distance curves over xi < {} (step > max(2 x {} m, 10 % of the median)): {jumps}",
+            p.claim_beats_xi_below, p.step_min_m
+        ),
+    );
+    chosen.under_reading(
+        "extra flips of success on a grid of start distances",
+        [("literal: jumps of the max-distance-vs-xi curves", literal)],
+    )
 }

@@ -2,11 +2,15 @@
 //! formation x strategy x xi cell (and, optionally, the same sweep under the
 //! text's repulsion cone), the model constants the write-up argues from, and
 //! the engagements at the max distance that the MCAP logs and the recording
-//! replay with frames.
+//! replay with frames; the success grids behind the discontinuity count;
+//! and the repulsion exposure of every drone in the engagements at the max
+//! distance (the measurement behind the write-up's explanation).
 
 use turret_pipeline::prelude::*;
+use turret_sim::distance_grid::{SuccessProfile, distances, success_profile};
+use turret_sim::exposure::{Exposure, repulsion_exposure};
 use turret_sim::search::Job;
-use turret_sim::{Case, Engagement, EngagementResult, SearchResult, Setup, SimConfig};
+use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setup, SimConfig};
 
 use super::params::Params;
 
@@ -20,6 +24,19 @@ pub struct Results {
     /// `record_xi`, with frames.
     pub recorded: Vec<EngagementResult>,
     pub safety_radius: f64,
+    /// Success on a grid of start distances: for each `discontinuity_xis`
+    /// in turn, every formation x strategy in sweep order.
+    pub profiles: Vec<SuccessProfile>,
+    /// The repulsion exposure of each drone in the engagement at the max
+    /// distance of every formation and strategy at `record_xi`.
+    pub exposure: Vec<ExposureRun>,
+}
+
+/// One engagement's repulsion exposure, drone by drone.
+pub struct ExposureRun {
+    pub setup: Setup,
+    pub outcome: Outcome,
+    pub drones: Vec<Exposure>,
 }
 
 /// Every formation x strategy x xi cell (shared with `attack-sim-sensitivity`).
@@ -38,7 +55,11 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         run_sweep(ctx, &alt, &cases, "alt cone")
     });
     let recorded = record_engagements(p, &cfg, &sweep, ctx);
+    let profiles = success_profiles(p, &cfg, &sweep, ctx);
+    let exposure = exposures(p, &cfg, &sweep, ctx);
     Ok(Results {
+        profiles,
+        exposure,
         model: model_constants(&cfg),
         safety_radius: cfg.safety_radius(),
         sweep,
@@ -74,6 +95,28 @@ fn model_constants(cfg: &SimConfig) -> Vec<(&'static str, f64)> {
     ]
 }
 
+/// The searches at `xi` (one per formation and strategy), in sweep order.
+fn at_xi(results: &[SearchResult], xi: f64) -> Vec<&SearchResult> {
+    results
+        .iter()
+        .filter(|r| (r.case.xi - xi).abs() < 1e-9)
+        .collect()
+}
+
+/// The engagement at a search's max distance (at d_min if none succeeded).
+fn at_max_distance(cfg: &SimConfig, r: &SearchResult) -> Setup {
+    Setup {
+        formation: r.case.formation,
+        strategy: r.case.strategy,
+        xi: r.case.xi,
+        distance: if r.max_distance > 0.0 {
+            r.max_distance
+        } else {
+            cfg.search.d_min
+        },
+    }
+}
+
 /// Re-runs, with frames, the engagement at the max distance of each
 /// formation and strategy at `record_xi`.
 fn record_engagements(
@@ -82,22 +125,48 @@ fn record_engagements(
     results: &[SearchResult],
     ctx: &ComputeContext,
 ) -> Vec<EngagementResult> {
-    let chosen: Vec<&SearchResult> = results
+    ctx.par_map(&at_xi(results, p.record_xi), "recorded engagements", |r| {
+        Engagement::new(cfg, at_max_distance(cfg, r)).run(Some(p.record_stride))
+    })
+}
+
+/// Success of every formation x strategy at each `discontinuity_xis` on the
+/// grid d_min_m, d_min_m + step, ... up to `discontinuity_extent` times
+/// that cell's search max (the grid of a cell that never succeeded is d_min
+/// alone).
+fn success_profiles(
+    p: &Params,
+    cfg: &SimConfig,
+    results: &[SearchResult],
+    ctx: &ComputeContext,
+) -> Vec<SuccessProfile> {
+    let cells: Vec<&SearchResult> = p
+        .discontinuity_xis
         .iter()
-        .filter(|r| (r.case.xi - p.record_xi).abs() < 1e-9)
+        .flat_map(|&xi| at_xi(results, xi))
         .collect();
-    ctx.par_map(&chosen, "recorded engagements", |r| {
-        let d = if r.max_distance > 0.0 {
-            r.max_distance
-        } else {
-            cfg.search.d_min
-        };
-        let setup = Setup {
-            formation: r.case.formation,
-            strategy: r.case.strategy,
-            xi: r.case.xi,
-            distance: d,
-        };
-        Engagement::new(cfg, setup).run(Some(p.record_stride))
+    ctx.par_map(&cells, "discontinuity grids", |r| {
+        let end = (p.discontinuity_extent * r.max_distance).max(p.d_min_m);
+        let grid = distances(p.d_min_m, end, p.discontinuity_step_m);
+        success_profile(cfg, r.case, &grid)
+    })
+}
+
+/// The repulsion exposure in the engagement at the max distance of each
+/// formation and strategy at `record_xi`.
+fn exposures(
+    p: &Params,
+    cfg: &SimConfig,
+    results: &[SearchResult],
+    ctx: &ComputeContext,
+) -> Vec<ExposureRun> {
+    ctx.par_map(&at_xi(results, p.record_xi), "repulsion exposure", |r| {
+        let setup = at_max_distance(cfg, r);
+        let (outcome, drones) = repulsion_exposure(cfg, setup);
+        ExposureRun {
+            setup,
+            outcome,
+            drones,
+        }
     })
 }

@@ -67,7 +67,20 @@ pub struct Params {
     pub claim_beats_xi_below: f64,
     pub claim_gain_xi: Vec<f64>,
     pub claim_gain_min_ratio: f64,
+    /// The "small xi" of the direct cylinder's initial benefit.
+    pub claim_small_xi: Vec<f64>,
+    /// The xis whose success is simulated on a grid of start distances
+    /// (the discontinuity count); each must be one of `xis`.
+    pub discontinuity_xis: Vec<f64>,
+    /// Spacing of that grid, m.
+    pub discontinuity_step_m: f64,
+    /// The grid runs from `d_min_m` to this multiple of the cell's search max.
+    pub discontinuity_extent: f64,
 }
+
+/// Bound on the discontinuity grid's size per cell (a typo in the step
+/// must not start a million engagements).
+const MAX_GRID_POINTS: f64 = 100_000.0;
 
 pub fn parse_formation(name: &str) -> Option<Formation> {
     Formation::ALL.into_iter().find(|f| f.name() == name)
@@ -184,6 +197,7 @@ impl Validate for Params {
             ("claim_low_xi", &self.claim_low_xi),
             ("claim_high_xi", &self.claim_high_xi),
             ("claim_gain_xi", &self.claim_gain_xi),
+            ("claim_small_xi", &self.claim_small_xi),
         ] {
             ensure_interval(field, xs)?;
             if !self
@@ -198,6 +212,7 @@ impl Validate for Params {
         ensure_positive("claim_hurt_max_ratio", self.claim_hurt_max_ratio)?;
         ensure_range("claim_beats_xi_below", self.claim_beats_xi_below, 0.0, 1.0)?;
         ensure_positive("claim_gain_min_ratio", self.claim_gain_min_ratio)?;
+        self.validate_discontinuity_grid()?;
         if !self.xis.contains(&0.0) {
             return Err(Invalid::new(
                 "xis",
@@ -219,6 +234,36 @@ impl Validate for Params {
 }
 
 impl Params {
+    /// The discontinuity grid: xis from the sweep, a positive step, and at
+    /// most `MAX_GRID_POINTS` distances per cell even at `d_max_m`.
+    fn validate_discontinuity_grid(&self) -> Result<(), Invalid> {
+        ensure_nonempty("discontinuity_xis", &self.discontinuity_xis)?;
+        ensure_len("discontinuity_xis", &self.discontinuity_xis, 1000)?;
+        if let Some(bad) = self
+            .discontinuity_xis
+            .iter()
+            .find(|&&x| !self.xis.iter().any(|&y| (x - y).abs() < 1e-9))
+        {
+            return Err(Invalid::new(
+                "discontinuity_xis",
+                format!("{bad} is not one of xis (the grid's extent comes from that cell's search)"),
+            ));
+        }
+        ensure_range("discontinuity_extent", self.discontinuity_extent, 1.0, 10.0)?;
+        ensure_positive("discontinuity_step_m", self.discontinuity_step_m)?;
+        let points = (self.discontinuity_extent * self.d_max_m - self.d_min_m)
+            / self.discontinuity_step_m;
+        if points > MAX_GRID_POINTS {
+            return Err(Invalid::new(
+                "discontinuity_step_m",
+                format!(
+                    "too fine: up to {points:.0} grid distances per cell (discontinuity_extent x d_max_m / step), at most {MAX_GRID_POINTS}"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     pub fn formation_list(&self) -> Vec<Formation> {
         self.formations
             .iter()

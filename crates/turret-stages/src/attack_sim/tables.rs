@@ -1,10 +1,14 @@
-//! Tables `max_distance` (and `max_distance_alt_cone`), `engagements` and
-//! `model`.
+//! Tables `max_distance` (and `max_distance_alt_cone`), `engagements`,
+//! `model`, `discontinuities` (with the grids in `distance_grid`) and
+//! `repulsion_exposure` (with `repulsion_exposure_summary`).
 
+use turret_numeric::stats::median;
 use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
+use turret_sim::distance_grid::SuccessProfile;
+use turret_sim::exposure::Exposure;
 
-use super::compute::Results;
+use super::compute::{ExposureRun, Results};
 
 pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("max_distance", &mut max_distance_table(&r.sweep)?)?;
@@ -15,6 +19,13 @@ pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
             "quantity" => r.model.iter().map(|m| m.0).collect::<Vec<_>>(),
             "value" => r.model.iter().map(|m| m.1).collect::<Vec<_>>(),
         )?,
+    )?;
+    out.write_table("discontinuities", &mut discontinuities_table(&r.profiles)?)?;
+    out.write_table("distance_grid", &mut distance_grid_table(&r.profiles)?)?;
+    out.write_table("repulsion_exposure", &mut exposure_table(&r.exposure)?)?;
+    out.write_table(
+        "repulsion_exposure_summary",
+        &mut exposure_summary_table(&r.exposure)?,
     )?;
     if let Some(alt) = &r.alt_cone {
         out.write_table("max_distance_alt_cone", &mut max_distance_table(alt)?)?;
@@ -49,5 +60,89 @@ fn engagements_table(results: &[SearchResult]) -> anyhow::Result<DataFrame> {
         "kills" => rows.iter().map(|(_, t)| t.kills as u32).collect::<Vec<_>>(),
         "turret_aim_path_rad" => rows.iter().map(|(_, t)| t.aim_path).collect::<Vec<_>>(),
         "turret_pan_travel_rad" => rows.iter().map(|(_, t)| t.pan_travel).collect::<Vec<_>>(),
+    )?)
+}
+
+fn discontinuities_table(profiles: &[SuccessProfile]) -> anyhow::Result<DataFrame> {
+    Ok(df!(
+        "formation" => profiles.iter().map(|g| g.case.formation.name()).collect::<Vec<_>>(),
+        "strategy" => profiles.iter().map(|g| g.case.strategy.name()).collect::<Vec<_>>(),
+        "xi" => profiles.iter().map(|g| g.case.xi).collect::<Vec<_>>(),
+        "grid_points" => profiles.iter().map(|g| g.outcomes.len() as u32).collect::<Vec<_>>(),
+        "grid_end_m" => profiles.iter().map(|g| g.outcomes.last().map_or(f64::NAN, |o| o.0)).collect::<Vec<_>>(),
+        "flips" => profiles.iter().map(|g| g.flips() as u32).collect::<Vec<_>>(),
+        "extra_flips" => profiles.iter().map(|g| g.extra_flips() as u32).collect::<Vec<_>>(),
+    )?)
+}
+
+fn distance_grid_table(profiles: &[SuccessProfile]) -> anyhow::Result<DataFrame> {
+    let rows: Vec<(&SuccessProfile, &(f64, bool))> = profiles
+        .iter()
+        .flat_map(|g| g.outcomes.iter().map(move |o| (g, o)))
+        .collect();
+    Ok(df!(
+        "formation" => rows.iter().map(|(g, _)| g.case.formation.name()).collect::<Vec<_>>(),
+        "strategy" => rows.iter().map(|(g, _)| g.case.strategy.name()).collect::<Vec<_>>(),
+        "xi" => rows.iter().map(|(g, _)| g.case.xi).collect::<Vec<_>>(),
+        "d_m" => rows.iter().map(|(_, o)| o.0).collect::<Vec<_>>(),
+        "attack_succeeded" => rows.iter().map(|(_, o)| o.1).collect::<Vec<_>>(),
+    )?)
+}
+
+/// One row per drone of every exposure engagement.
+fn exposure_table(runs: &[ExposureRun]) -> anyhow::Result<DataFrame> {
+    let rows: Vec<(&ExposureRun, &Exposure)> = runs
+        .iter()
+        .flat_map(|e| e.drones.iter().map(move |x| (e, x)))
+        .collect();
+    let col = |f: fn(&Exposure) -> Option<f64>| rows.iter().map(|(_, x)| f(x)).collect::<Vec<_>>();
+    Ok(df!(
+        "formation" => rows.iter().map(|(e, _)| e.setup.formation.name()).collect::<Vec<_>>(),
+        "strategy" => rows.iter().map(|(e, _)| e.setup.strategy.name()).collect::<Vec<_>>(),
+        "xi" => rows.iter().map(|(e, _)| e.setup.xi).collect::<Vec<_>>(),
+        "d_m" => rows.iter().map(|(e, _)| e.setup.distance).collect::<Vec<_>>(),
+        "outcome" => rows.iter().map(|(e, _)| e.outcome.name()).collect::<Vec<_>>(),
+        "drone" => rows.iter().map(|(_, x)| x.drone as u32).collect::<Vec<_>>(),
+        "first_in_cone_s" => col(|x| x.first_in_cone.map(|c| c.0)),
+        "first_in_cone_range_m" => col(|x| x.first_in_cone.map(|c| c.1)),
+        "time_in_cone_s" => rows.iter().map(|(_, x)| x.time_in_cone).collect::<Vec<_>>(),
+        "shot_s" => col(|x| x.shot.map(|c| c.0)),
+        "shot_range_m" => col(|x| x.shot.map(|c| c.1)),
+        "warning_s" => col(Exposure::warning_time),
+    )?)
+}
+
+/// Per engagement: how many drones were shot, and over the shot ones the
+/// median and largest time in the cone, the median warning time and the
+/// median ratio of the range at first entry to the range at the kill.
+fn exposure_summary_table(runs: &[ExposureRun]) -> anyhow::Result<DataFrame> {
+    let shot = |e: &ExposureRun| -> Vec<Exposure> {
+        e.drones.iter().filter(|x| x.shot.is_some()).copied().collect()
+    };
+    let stat = |f: &dyn Fn(&Exposure) -> Option<f64>, agg: fn(&[f64]) -> f64| {
+        runs.iter()
+            .map(|e| {
+                let xs: Vec<f64> = shot(e).iter().filter_map(f).collect();
+                if xs.is_empty() { f64::NAN } else { agg(&xs) }
+            })
+            .collect::<Vec<_>>()
+    };
+    let max = |xs: &[f64]| xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let in_cone = |x: &Exposure| Some(x.time_in_cone);
+    let range_ratio = |x: &Exposure| Some(x.first_in_cone?.1 / x.shot?.1);
+    Ok(df!(
+        "formation" => runs.iter().map(|e| e.setup.formation.name()).collect::<Vec<_>>(),
+        "strategy" => runs.iter().map(|e| e.setup.strategy.name()).collect::<Vec<_>>(),
+        "xi" => runs.iter().map(|e| e.setup.xi).collect::<Vec<_>>(),
+        "d_m" => runs.iter().map(|e| e.setup.distance).collect::<Vec<_>>(),
+        "outcome" => runs.iter().map(|e| e.outcome.name()).collect::<Vec<_>>(),
+        "drones" => runs.iter().map(|e| e.drones.len() as u32).collect::<Vec<_>>(),
+        "shot" => runs.iter().map(|e| shot(e).len() as u32).collect::<Vec<_>>(),
+        "in_cone_at_start" => runs.iter().map(|e| e.drones.iter().filter(|x| x.first_in_cone.is_some_and(|c| c.0 == 0.0)).count() as u32).collect::<Vec<_>>(),
+        "median_time_in_cone_s" => stat(&in_cone, median),
+        "max_time_in_cone_s" => stat(&in_cone, max),
+        "median_warning_s" => stat(&Exposure::warning_time, median),
+        "max_warning_s" => stat(&Exposure::warning_time, max),
+        "median_entry_over_kill_range" => stat(&range_ratio, median),
     )?)
 }

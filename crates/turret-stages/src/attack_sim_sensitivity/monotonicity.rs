@@ -13,43 +13,40 @@
 //! judges the attack-sim claims on the grid xis under each definition, to show
 //! whether a verdict depends on which maximum is meant.
 
-use rayon::prelude::*;
 use turret_pipeline::prelude::*;
-use turret_sim::{Case, SearchResult, Setup, simulate};
+use turret_sim::distance_grid::{SuccessProfile, success_profile};
+use turret_sim::{Case, SearchResult};
 
 use super::params::Params;
 use super::settings::{Search, Setting, SettingRun};
 use crate::attack_sim::claims;
 
-/// One cell's grid.
+/// One cell's grid: its success profile (flips and monotonicity come from
+/// `turret_sim::distance_grid`, as in attack-sim's discontinuity count) and
+/// the readings of its maximum.
 pub struct GridCell {
     pub setting: String,
-    pub case: Case,
     pub search_max: f64,
-    /// (d, attack succeeded), increasing d.
-    pub outcomes: Vec<(f64, bool)>,
+    pub profile: SuccessProfile,
 }
 
 impl GridCell {
-    pub fn flips(&self) -> usize {
-        self.outcomes
-            .windows(2)
-            .filter(|w| w[0].1 != w[1].1)
-            .count()
+    pub fn case(&self) -> Case {
+        self.profile.case
     }
 
-    /// Successes then failures (either run may be empty).
-    pub fn monotone(&self) -> bool {
-        self.outcomes.windows(2).all(|w| w[0].1 || !w[1].1)
+    fn outcomes(&self) -> &[(f64, bool)] {
+        &self.profile.outcomes
     }
 
     pub fn first_failure(&self) -> Option<f64> {
-        self.outcomes.iter().find(|o| !o.1).map(|o| o.0)
+        self.outcomes()
+            .iter().find(|o| !o.1).map(|o| o.0)
     }
 
     /// The end of the run of successes that starts at the grid's first point.
     pub fn initial_run_end(&self) -> f64 {
-        self.outcomes
+        self.outcomes()
             .iter()
             .take_while(|o| o.1)
             .last()
@@ -57,13 +54,13 @@ impl GridCell {
     }
 
     pub fn last_success(&self) -> Option<f64> {
-        self.outcomes.iter().rev().find(|o| o.1).map(|o| o.0)
+        self.outcomes().iter().rev().find(|o| o.1).map(|o| o.0)
     }
 
     /// Distances where the outcome changes, as "d1->d2: S/F".
     pub fn flip_points(&self) -> String {
         let s = |b: bool| if b { "S" } else { "F" };
-        self.outcomes
+        self.outcomes()
             .windows(2)
             .filter(|w| w[0].1 != w[1].1)
             .map(|w| format!("{}{}@{:.1}", s(w[0].1), s(w[1].1), w[1].0))
@@ -114,20 +111,7 @@ pub fn grid_outcomes(
     let cfg = setting.params.sim_config(seed);
     grid_searches(p, searches)
         .into_iter()
-        .map(|s| {
-            distances(p, s.max_distance)
-                .into_par_iter()
-                .map(|d| {
-                    let setup = Setup {
-                        formation: s.case.formation,
-                        strategy: s.case.strategy,
-                        xi: s.case.xi,
-                        distance: d,
-                    };
-                    (d, simulate(&cfg, setup).outcome.attack_succeeded())
-                })
-                .collect()
-        })
+        .map(|s| success_profile(&cfg, s.case, &distances(p, s.max_distance)).outcomes)
         .collect()
 }
 
@@ -139,9 +123,11 @@ pub fn grid_cells(p: &Params, run: &SettingRun, outcomes: Vec<Vec<(f64, bool)>>)
         .zip(outcomes)
         .map(|(s, outcomes)| GridCell {
             setting: run.setting.label(),
-            case: s.case,
             search_max: s.max_distance,
-            outcomes,
+            profile: SuccessProfile {
+                case: s.case,
+                outcomes,
+            },
         })
         .collect()
 }
@@ -170,7 +156,7 @@ pub fn definition_verdicts(p: &Params, cells: &[GridCell]) -> Vec<DefinitionVerd
             let results: Vec<SearchResult> = mine
                 .iter()
                 .map(|c| SearchResult {
-                    case: c.case,
+                    case: c.case(),
                     max_distance: max_by(c, definition),
                     trials: Vec::new(),
                 })

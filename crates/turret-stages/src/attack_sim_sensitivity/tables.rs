@@ -58,13 +58,13 @@ fn summary_table(cells: &[GridCell]) -> anyhow::Result<DataFrame> {
     let opt = |x: Option<f64>| x.unwrap_or(f64::NAN);
     Ok(df!(
         "setting" => cells.iter().map(|c| c.setting.clone()).collect::<Vec<_>>(),
-        "formation" => cells.iter().map(|c| c.case.formation.name()).collect::<Vec<_>>(),
-        "strategy" => cells.iter().map(|c| c.case.strategy.name()).collect::<Vec<_>>(),
-        "xi" => cells.iter().map(|c| c.case.xi).collect::<Vec<_>>(),
-        "grid_points" => cells.iter().map(|c| c.outcomes.len() as u32).collect::<Vec<_>>(),
-        "grid_end_m" => cells.iter().map(|c| c.outcomes.last().map_or(f64::NAN, |o| o.0)).collect::<Vec<_>>(),
-        "flips" => cells.iter().map(|c| c.flips() as u32).collect::<Vec<_>>(),
-        "monotone" => cells.iter().map(GridCell::monotone).collect::<Vec<_>>(),
+        "formation" => cells.iter().map(|c| c.case().formation.name()).collect::<Vec<_>>(),
+        "strategy" => cells.iter().map(|c| c.case().strategy.name()).collect::<Vec<_>>(),
+        "xi" => cells.iter().map(|c| c.case().xi).collect::<Vec<_>>(),
+        "grid_points" => cells.iter().map(|c| c.profile.outcomes.len() as u32).collect::<Vec<_>>(),
+        "grid_end_m" => cells.iter().map(|c| c.profile.outcomes.last().map_or(f64::NAN, |o| o.0)).collect::<Vec<_>>(),
+        "flips" => cells.iter().map(|c| c.profile.flips() as u32).collect::<Vec<_>>(),
+        "monotone" => cells.iter().map(|c| c.profile.is_monotone()).collect::<Vec<_>>(),
         "search_max_m" => cells.iter().map(|c| c.search_max).collect::<Vec<_>>(),
         "first_failure_m" => cells.iter().map(|c| opt(c.first_failure())).collect::<Vec<_>>(),
         "initial_run_end_m" => cells.iter().map(GridCell::initial_run_end).collect::<Vec<_>>(),
@@ -76,13 +76,13 @@ fn summary_table(cells: &[GridCell]) -> anyhow::Result<DataFrame> {
 fn grid_table(cells: &[GridCell]) -> anyhow::Result<DataFrame> {
     let rows: Vec<(&GridCell, &(f64, bool))> = cells
         .iter()
-        .flat_map(|c| c.outcomes.iter().map(move |o| (c, o)))
+        .flat_map(|c| c.profile.outcomes.iter().map(move |o| (c, o)))
         .collect();
     Ok(df!(
         "setting" => rows.iter().map(|(c, _)| c.setting.clone()).collect::<Vec<_>>(),
-        "formation" => rows.iter().map(|(c, _)| c.case.formation.name()).collect::<Vec<_>>(),
-        "strategy" => rows.iter().map(|(c, _)| c.case.strategy.name()).collect::<Vec<_>>(),
-        "xi" => rows.iter().map(|(c, _)| c.case.xi).collect::<Vec<_>>(),
+        "formation" => rows.iter().map(|(c, _)| c.case().formation.name()).collect::<Vec<_>>(),
+        "strategy" => rows.iter().map(|(c, _)| c.case().strategy.name()).collect::<Vec<_>>(),
+        "xi" => rows.iter().map(|(c, _)| c.case().xi).collect::<Vec<_>>(),
         "d_m" => rows.iter().map(|(_, o)| o.0).collect::<Vec<_>>(),
         "attack_succeeded" => rows.iter().map(|(_, o)| o.1).collect::<Vec<_>>(),
     )?)

@@ -1,3 +1,4 @@
+use turret_sim::distance_grid::SuccessProfile;
 use turret_sim::{Case, Formation, Strategy};
 
 use super::claims::robustness_verdict;
@@ -146,34 +147,36 @@ fn bad_choices_are_rejected_by_name() {
 fn cell(outcomes: &[bool]) -> GridCell {
     GridCell {
         setting: "default".into(),
-        case: Case {
-            formation: Formation::Plane,
-            strategy: Strategy::Direct,
-            xi: 0.0,
-        },
         search_max: 0.0,
-        outcomes: outcomes
-            .iter()
-            .enumerate()
-            .map(|(k, &s)| (5.0 + k as f64, s))
-            .collect(),
+        profile: SuccessProfile {
+            case: Case {
+                formation: Formation::Plane,
+                strategy: Strategy::Direct,
+                xi: 0.0,
+            },
+            outcomes: outcomes
+                .iter()
+                .enumerate()
+                .map(|(k, &s)| (5.0 + k as f64, s))
+                .collect(),
+        },
     }
 }
 
 #[test]
 fn flips_and_the_two_maxima() {
     let c = cell(&[true, true, false, true, false, false]);
-    assert_eq!(c.flips(), 3);
-    assert!(!c.monotone());
+    assert_eq!(c.profile.flips(), 3);
+    assert!(!c.profile.is_monotone());
     assert_eq!(c.first_failure(), Some(7.0));
     assert_eq!(c.last_success(), Some(8.0));
     assert_eq!(c.initial_run_end(), 6.0);
     assert_eq!(cell(&[false, true]).initial_run_end(), 0.0);
     let m = cell(&[true, true, false, false]);
-    assert!(m.monotone() && m.flips() == 1);
+    assert!(m.profile.is_monotone() && m.profile.flips() == 1);
     assert_eq!(m.last_success().map(|d| d + 1.0), m.first_failure());
-    assert!(!cell(&[false, true]).monotone());
-    assert!(cell(&[false, false]).monotone());
+    assert!(!cell(&[false, true]).profile.is_monotone());
+    assert!(cell(&[false, false]).profile.is_monotone());
 }
 
 #[test]
