@@ -1,6 +1,7 @@
+use turret_sim::distance_grid::SuccessProfile;
 use turret_sim::{Case, Formation, SearchResult, Strategy};
 
-use super::claims::evaluate;
+use super::claims::{evaluate, evaluate_benefits, more_discontinuities};
 use super::*;
 
 fn params() -> Params {
@@ -68,4 +69,125 @@ fn the_shipped_params_validate() {
     let mut p = params();
     p.formations.push("sphere".into());
     assert_eq!(p.validate().unwrap_err().field, "formations");
+}
+
+#[test]
+fn bad_discontinuity_params_name_the_field() {
+    let mut p = params();
+    p.claim_small_xi = vec![0.3, 0.1];
+    assert_eq!(p.validate().unwrap_err().field, "claim_small_xi");
+    let mut p = params();
+    p.claim_small_xi = vec![0.31, 0.39];
+    assert_eq!(p.validate().unwrap_err().field, "claim_small_xi");
+    let mut p = params();
+    p.discontinuity_xis = vec![0.0, 0.55];
+    let err = p.validate().unwrap_err();
+    assert_eq!(err.field, "discontinuity_xis");
+    assert!(err.rule.contains("not one of xis"), "{}", err.rule);
+    let mut p = params();
+    p.discontinuity_xis.clear();
+    assert_eq!(p.validate().unwrap_err().field, "discontinuity_xis");
+    let mut p = params();
+    p.discontinuity_step_m = 0.0;
+    assert_eq!(p.validate().unwrap_err().field, "discontinuity_step_m");
+    let mut p = params();
+    p.discontinuity_step_m = 1e-3;
+    assert!(p.validate().unwrap_err().rule.contains("too fine"));
+    let mut p = params();
+    p.discontinuity_extent = 0.5;
+    assert_eq!(p.validate().unwrap_err().field, "discontinuity_extent");
+}
+
+fn holds(v: &Reproduced) -> bool {
+    match v {
+        Reproduced::Holds { holds, .. } | Reproduced::HoldsAt { holds, .. } => *holds,
+        Reproduced::Read(r) => holds(&r.result),
+        Reproduced::Value(_) => panic!("qualitative claims only"),
+    }
+}
+
+fn benefit_verdicts(r: &[SearchResult]) -> Vec<bool> {
+    evaluate_benefits(&params(), r)
+        .iter()
+        .map(|(_, v)| holds(v))
+        .collect()
+}
+
+#[test]
+fn the_benefit_claims_need_more_than_the_search_resolution() {
+    // The shipped resolution is 0.5 m. The paper's picture: the direct
+    // cylinder gains 2 m at small xi, nobody loses at low xi, the
+    // half-cylinder gains 3 m at high xi, the indirect plane and
+    // half-cylinder rise with xi.
+    let r = sweep(|f, s, xi| match (s, f) {
+        (Strategy::Direct, Formation::Cylinder) => 40.0 + if xi > 0.0 { 2.0 } else { 0.0 },
+        (Strategy::Direct, Formation::HalfCylinder) => 30.0 + if xi > 0.6 { 3.0 } else { 0.0 },
+        (Strategy::Direct, _) => 20.0,
+        (Strategy::Indirect, _) => 30.0 + 10.0 * xi,
+    });
+    assert_eq!(benefit_verdicts(&r), vec![true; 4]);
+    // Gains within the resolution are not gains; a low-xi loss of 0.4 m is
+    // no harm, one of 1 m is.
+    let r = sweep(|f, s, xi| match (s, f) {
+        (Strategy::Direct, Formation::Plane) => 20.0 - if xi > 0.0 { 0.4 } else { 0.0 },
+        _ => 30.0 + if xi > 0.0 { 0.5 } else { 0.0 },
+    });
+    assert_eq!(benefit_verdicts(&r), vec![false, true, false, false]);
+    let r = sweep(|f, _, xi| match f {
+        Formation::Plane => 20.0 - if xi > 0.0 { 1.0 } else { 0.0 },
+        _ => 30.0,
+    });
+    assert!(!benefit_verdicts(&r)[1]);
+}
+
+fn profile(strategy: Strategy, bits: &[bool]) -> SuccessProfile {
+    SuccessProfile {
+        case: Case {
+            formation: Formation::Plane,
+            strategy,
+            xi: 0.0,
+        },
+        outcomes: bits
+            .iter()
+            .enumerate()
+            .map(|(k, &b)| (5.0 + k as f64, b))
+            .collect(),
+    }
+}
+
+#[test]
+fn discontinuities_are_judged_on_the_grid_with_the_curves_as_the_literal_reading() {
+    let p = params();
+    // Direct curves smooth, indirect ones with a 20 m jump: the literal
+    // reading holds. Grids: direct monotone, indirect with a pocket.
+    let r = sweep(|_, s, xi| match s {
+        Strategy::Direct => 30.0,
+        Strategy::Indirect => 50.0 + if xi > 0.45 { 20.0 } else { 0.0 },
+    });
+    let grids = [
+        profile(Strategy::Direct, &[true, true, false]),
+        profile(Strategy::Indirect, &[true, false, true, false]),
+    ];
+    let Reproduced::Read(got) = more_discontinuities(&p, &r, &grids) else {
+        panic!("the claim has readings")
+    };
+    assert!(holds(&got.result));
+    assert!(holds(&got.others[0].1));
+    // Swap the grids: the chosen reading fails, the literal one still holds.
+    let grids = [
+        profile(Strategy::Direct, &[true, false, true, false]),
+        profile(Strategy::Indirect, &[true, true, false]),
+    ];
+    let Reproduced::Read(got) = more_discontinuities(&p, &r, &grids) else {
+        panic!("the claim has readings")
+    };
+    assert!(!holds(&got.result));
+    assert!(holds(&got.others[0].1));
+    // The drop to 0 at xi = 1 (no goal force) is not counted as a jump.
+    let flat = sweep(|_, _, xi| if xi > 0.95 { 0.0 } else { 40.0 });
+    let Reproduced::Read(got) = more_discontinuities(&p, &flat, &[]) else {
+        panic!("the claim has readings")
+    };
+    assert!(!holds(&got.others[0].1));
+    assert!(format!("{:?}", got.others[0].1).contains("direct 0, indirect 0"));
 }

@@ -9,7 +9,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use turret_theory::two_drones::strategies::Family;
 
-use super::compute::{FirstTargetReading, RMaxRow, Results};
+use super::compute::{FirstTargetReading, Placement, RMaxRow, Results};
 use super::params::Params;
 
 pub fn claims(p: &Params, r: &Results) -> Claims {
@@ -43,6 +43,8 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
         ("tangent-above-pi-2", tangent_above_pi_2(r)),
         ("hybrid-beats-radial-tangent", hybrid_beats(r)),
         ("fig5-panels", fig5_panels(p, r)),
+        ("drone2-placement", drone2_placement(p, r)),
+        ("same-start-radius", same_start_radius(r)),
         (
             "r-perp",
             Reproduced::Value(r.r_perp).under_reading(free_leg, r_perp_others),
@@ -231,5 +233,90 @@ fn fig5_panels(p: &Params, r: &Results) -> Reproduced {
             "literal: drone 2 flies to its own tangent point from the start",
             judged(Family::Tangent),
         )],
+    )
+}
+
+/// Median of the optimal widths (rad, within TIE) of the scans of `family`
+/// on one side of pi/2, and how many scans that is.
+fn median_width(p: &Params, scans: &[&Placement], below: bool) -> (f64, usize) {
+    let w: Vec<f64> = scans
+        .iter()
+        .filter(|x| (x.scan.alpha1 < FRAC_PI_2) == below)
+        .map(|x| x.scan.optimal_width(TIE * p.v))
+        .collect();
+    (turret_numeric::stats::median(&w), w.len())
+}
+
+/// "Drone 2 should start at pi + alpha1 below pi/2 and at -alpha1 from pi/2
+/// on": the paper's start is an optimal one (no scanned start beats it by
+/// more than TIE) for the radial and literal tangent families at every
+/// `placement_alphas` entry. The detail says where the optimum is flat.
+fn drone2_placement(p: &Params, r: &Results) -> Reproduced {
+    let shortfall = |x: &Placement| x.shortfall(p.v);
+    let worst = r
+        .placements
+        .iter()
+        .max_by(|a, b| shortfall(a).total_cmp(&shortfall(b)))
+        .expect("placement_alphas is not empty");
+    let losing = r.placements.iter().filter(|x| shortfall(x) > TIE).count();
+    let replays: Vec<(bool, bool)> = r.placements.iter().filter_map(|x| x.best_replay).collect();
+    let confirmed = replays.iter().filter(|&&(below, above)| below && !above).count();
+    let widths: Vec<String> = [Family::Radial, Family::Tangent]
+        .into_iter()
+        .map(|f| {
+            let mine: Vec<&Placement> = r.placements.iter().filter(|x| x.family == f).collect();
+            let (lo, n_lo) = median_width(p, &mine, true);
+            let (hi, n_hi) = median_width(p, &mine, false);
+            format!(
+                "{}: median optimal width {lo:.3} rad below pi/2 ({n_lo} alpha1), {hi:.3} rad from pi/2 on ({n_hi})",
+                f.name()
+            )
+        })
+        .collect();
+    Reproduced::holds_at(
+        losing == 0,
+        shortfall(worst),
+        format!(
+            "{} scans of {} start bearings (radial and literal tangent; the free-leg family optimises drone 2's leg, not its start, so it is not scanned): the best start beats the paper's by more than 1e-6 v in {losing} (the time-stepped replay confirms {confirmed} of them: a win just below the better r_max, a loss just above); largest shortfall {:.2e} v ({} at alpha1 = {}, best start {:.4} vs the paper's {:.4}); {}",
+            r.placements.len(),
+            p.placement_scan_points,
+            shortfall(worst),
+            worst.family.name(),
+            worst.scan.alpha1,
+            worst.scan.best_start,
+            worst.scan.paper_start,
+            widths.join("; ")
+        ),
+    )
+}
+
+/// "Both drones should start at the same radius": starting drone 2 k times
+/// as far out never raises the general optimum by more than TIE.
+fn same_start_radius(r: &Results) -> Reproduced {
+    let mut rise = f64::NEG_INFINITY;
+    let mut parts = Vec::new();
+    for x in &r.further {
+        let changes: Vec<String> = x
+            .by_factor
+            .iter()
+            .map(|&(k, rk)| {
+                rise = rise.max(rk - x.same_radius);
+                format!("k {k}: {:+.4}", rk - x.same_radius)
+            })
+            .collect();
+        parts.push(format!(
+            "alpha1 = {}: {:.4} v at k = 1, {}",
+            x.alpha1,
+            x.same_radius,
+            changes.join(", ")
+        ));
+    }
+    Reproduced::holds_at(
+        rise <= TIE,
+        rise,
+        format!(
+            "general optimum with drone 2 starting k times as far out, change of r_max (v): {}; largest rise {rise:.2e} v (allowed 1e-6)",
+            parts.join("; ")
+        ),
     )
 }

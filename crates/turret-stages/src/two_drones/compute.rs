@@ -2,13 +2,17 @@
 //! and the general optimiser, the published constants (radial and tangent
 //! r_max at pi/2, the hybrid limit, the transition maximum), the stay-alive
 //! switch points, and the optimal engagements of Fig. 5 (bottom) replayed on
-//! both sides of r_max.
+//! both sides of r_max; drone 2's start bearing scanned against the paper's
+//! placement, and r_max with drone 2 starting further out.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use turret_pipeline::prelude::*;
 use turret_theory::two_drones::{
-    comparison::{family_peak, rank_families},
+    comparison::{
+        StartScan, drone2_start_scan, family_peak, further_seeds, legs_with_start,
+        r_max_with_drone2_further, rank_families, survivor_test,
+    },
     engagement::Leg,
     escape::SurvivorTest,
     optimiser::general_optimum,
@@ -34,6 +38,83 @@ pub struct Results {
     pub readings: OtherReadings,
     /// The optimal alpha1 of each family and the Fig. 5 panel rankings.
     pub comparisons: Comparisons,
+    /// Drone 2's start bearing scanned, per (family, alpha1).
+    pub placements: Vec<Placement>,
+    /// r_max with drone 2 starting further out, per `path_alphas` entry.
+    pub further: Vec<Further>,
+}
+
+/// One scan of drone 2's start bearing (r in the TOML's units).
+pub struct Placement {
+    pub family: Family,
+    pub scan: StartScan,
+    /// Where the best start beats the paper's by more than 1e-6 v: the
+    /// time-stepped replay with drone 2 at the best start at r_max (1 -+
+    /// replay_rel), (drones win below, drones win above). An independent
+    /// check that the better start is real.
+    pub best_replay: Option<(bool, bool)>,
+}
+
+impl Placement {
+    pub fn shortfall(&self, v: f64) -> f64 {
+        (self.scan.best_r_max - self.scan.paper_r_max) / v
+    }
+}
+
+/// Margin (in v) beyond which a start beats the paper's (as the claims' TIE).
+const PLACEMENT_TIE: f64 = 1e-6;
+
+/// The general optimum at one alpha1 with drone 2 starting at k r, for
+/// k = 1 and every `further_factors` entry (r_max in v, in that order).
+pub struct Further {
+    pub alpha1: f64,
+    pub same_radius: f64,
+    pub by_factor: Vec<(f64, f64)>,
+}
+
+/// Drone 2's start scanned for the radial and literal tangent families at
+/// every `placement_alphas` entry; parallel over (family, alpha1).
+pub fn placements(p: &Params, ctx: &ComputeContext) -> Vec<Placement> {
+    let rd = p.readings();
+    let jobs: Vec<(Family, f64)> = [Family::Radial, Family::Tangent]
+        .into_iter()
+        .flat_map(|f| p.placement_alphas.iter().map(move |&a| (f, a)))
+        .collect();
+    ctx.par_map(&jobs, "drone 2 start scans", |&(family, a)| {
+        let scan = drone2_start_scan(family, &rd, a, p.placement_scan_points);
+        let beaten = (scan.best_r_max - scan.paper_r_max) / p.v > PLACEMENT_TIE;
+        let best_replay = beaten.then(|| {
+            let wins = |r: f64| {
+                let legs = legs_with_start(family, &rd, a, scan.best_start, r);
+                let test = survivor_test(family, &rd);
+                replay(&legs, rd.v, rd.first_target, test, p.replay_dt, usize::MAX).drones_win
+            };
+            (
+                wins(scan.best_r_max * (1.0 - p.replay_rel)),
+                wins(scan.best_r_max * (1.0 + p.replay_rel)),
+            )
+        });
+        Placement {
+            family,
+            scan,
+            best_replay,
+        }
+    })
+}
+
+/// The general optimiser with drone 2 further out, seeded once per alpha1
+/// (at the same-radius optimum and every family's); parallel over alpha1.
+pub fn further(p: &Params, ctx: &ComputeContext) -> Vec<Further> {
+    let rd = p.readings();
+    ctx.par_map(&p.path_alphas, "drone 2 further out", |&a| {
+        let seeds = further_seeds(&rd, a);
+        let r = |k: f64| r_max_with_drone2_further(&rd, a, k, &seeds) / p.v;
+        Further {
+            alpha1: a,
+            same_radius: r(1.0),
+            by_factor: p.further_factors.iter().map(|&k| (k, r(k))).collect(),
+        }
+    })
 }
 
 /// Where each family's r_max peaks over alpha1, and the ranking of the
@@ -152,6 +233,8 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
         engagements,
         readings: other_readings(p, ctx),
         comparisons: comparisons(p, ctx),
+        placements: placements(p, ctx),
+        further: further(p, ctx),
     })
 }
 

@@ -77,6 +77,14 @@ pub struct Params {
     pub panel_families: Vec<String>,
     /// The other first-target rules whose claims are computed as readings.
     pub reading_first_targets: Vec<FirstTargetParam>,
+    /// alpha1 at which drone 2's start bearing is scanned (radial and
+    /// literal tangent families) against the paper's placement.
+    pub placement_alphas: Vec<f64>,
+    /// Start bearings on the scan grid over (-pi, pi].
+    pub placement_scan_points: usize,
+    /// Drone 2 starts this many times as far out as drone 1 (each > 1); the
+    /// general optimiser is rerun at every `path_alphas` entry.
+    pub further_factors: Vec<f64>,
 }
 
 impl Validate for Params {
@@ -132,11 +140,34 @@ impl Validate for Params {
                 ));
             }
         }
-        Ok(())
+        self.validate_drone2_checks()
     }
 }
 
 impl Params {
+    fn validate_drone2_checks(&self) -> Result<(), Invalid> {
+        ensure_nonempty("placement_alphas", &self.placement_alphas)?;
+        ensure_len("placement_alphas", &self.placement_alphas, 1000)?;
+        for (i, a) in self.placement_alphas.iter().enumerate() {
+            // alpha1 = 0 puts drone 1 on the aim ray (it dies at once).
+            ensure_range(&format!("placement_alphas[{i}]"), *a, 1e-6, PI)?;
+        }
+        ensure_count("placement_scan_points", self.placement_scan_points, 8, 100_000)?;
+        ensure_nonempty("further_factors", &self.further_factors)?;
+        ensure_len("further_factors", &self.further_factors, 100)?;
+        for (i, k) in self.further_factors.iter().enumerate() {
+            let field = format!("further_factors[{i}]");
+            ensure_range(&field, *k, 1.0, 10.0)?;
+            if *k <= 1.0 {
+                return Err(Invalid::new(
+                    field,
+                    "must exceed 1 (k = 1, the same radius, is the baseline it is compared with)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// The strategy readings with another first-target rule.
     pub fn readings_with(&self, first_target: FirstTargetParam) -> Readings {
         Readings {

@@ -1,17 +1,57 @@
-//! Tables `r_max`, `stay_alive`, `paths` and `replays`.
+//! Tables `r_max`, `stay_alive`, `paths`, `replays`, `drone2_placement` and
+//! `drone2_further`.
 
 use turret_numeric::angle::wrap_angle_atan2 as wrap;
 use turret_pipeline::prelude::*;
 use turret_theory::two_drones::strategies::Family;
 
 use super::compute::Results;
-use super::compute::{Engagement, RMaxRow, StayAliveRow};
+use super::compute::{Engagement, Further, Placement, RMaxRow, StayAliveRow};
+use turret_theory::two_drones::comparison::StartScan;
 
 pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("r_max", &mut r_max_table(&r.rows)?)?;
     out.write_table("stay_alive", &mut stay_alive_table(&r.stay_alive)?)?;
     out.write_table("paths", &mut paths_table(&r.engagements)?)?;
-    out.write_table("replays", &mut replays_table(&r.engagements)?)
+    out.write_table("replays", &mut replays_table(&r.engagements)?)?;
+    out.write_table("drone2_placement", &mut placement_table(&r.placements)?)?;
+    out.write_table("drone2_further", &mut further_table(&r.further)?)
+}
+
+/// Per (family, alpha1): the paper's start for drone 2 and the best one
+/// scanned, with their r_max (in v; v = the TOML's v, r in its units).
+fn placement_table(rows: &[Placement]) -> anyhow::Result<DataFrame> {
+    let s = |f: fn(&StartScan) -> f64| rows.iter().map(|x| f(&x.scan)).collect::<Vec<_>>();
+    Ok(df!(
+        "family" => rows.iter().map(|x| x.family.name()).collect::<Vec<_>>(),
+        "alpha1" => s(|x| x.alpha1),
+        "paper_start" => s(|x| x.paper_start),
+        "paper_r_max" => s(|x| x.paper_r_max),
+        "best_start" => s(|x| x.best_start),
+        "best_r_max" => s(|x| x.best_r_max),
+        "shortfall" => s(|x| x.best_r_max - x.paper_r_max),
+        "optimal_width_rad" => s(|x| x.optimal_width(1e-6)),
+        "replay_win_below_best" => rows.iter().map(|x| x.best_replay.map(|b| b.0)).collect::<Vec<_>>(),
+        "replay_win_above_best" => rows.iter().map(|x| x.best_replay.map(|b| b.1)).collect::<Vec<_>>(),
+    )?)
+}
+
+/// Per (alpha1, k): the general optimum with drone 2 starting k r out.
+fn further_table(rows: &[Further]) -> anyhow::Result<DataFrame> {
+    let flat: Vec<(f64, f64, f64, f64)> = rows
+        .iter()
+        .flat_map(|x| {
+            std::iter::once((1.0, x.same_radius))
+                .chain(x.by_factor.iter().copied())
+                .map(move |(k, r)| (x.alpha1, k, r, r - x.same_radius))
+        })
+        .collect();
+    Ok(df!(
+        "alpha1" => flat.iter().map(|x| x.0).collect::<Vec<_>>(),
+        "k" => flat.iter().map(|x| x.1).collect::<Vec<_>>(),
+        "r_max" => flat.iter().map(|x| x.2).collect::<Vec<_>>(),
+        "change_from_k1" => flat.iter().map(|x| x.3).collect::<Vec<_>>(),
+    )?)
 }
 
 fn r_max_table(rows: &[RMaxRow]) -> anyhow::Result<DataFrame> {

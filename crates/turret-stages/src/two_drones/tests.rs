@@ -43,3 +43,30 @@ fn alpha_samples_cover_the_range_and_the_refinement() {
     assert!(s.windows(2).all(|w| w[0].0 < w[1].0));
     assert!(s.iter().any(|x| (x.0 - 1.445).abs() < 1e-9));
 }
+
+#[test]
+fn bad_drone2_params_name_the_field() {
+    let mut p = quick_params();
+    p.placement_alphas.clear();
+    assert_eq!(p.validate().unwrap_err().field, "placement_alphas");
+    let mut p = quick_params();
+    p.placement_alphas[2] = 0.0;
+    assert_eq!(p.validate().unwrap_err().field, "placement_alphas[2]");
+    let mut p = quick_params();
+    p.placement_alphas[0] = 3.5;
+    assert_eq!(p.validate().unwrap_err().field, "placement_alphas[0]");
+    let mut p = quick_params();
+    p.placement_scan_points = 3;
+    assert_eq!(p.validate().unwrap_err().field, "placement_scan_points");
+    let mut p = quick_params();
+    p.further_factors.clear();
+    assert_eq!(p.validate().unwrap_err().field, "further_factors");
+    let mut p = quick_params();
+    p.further_factors[1] = 1.0;
+    let err = p.validate().unwrap_err();
+    assert_eq!(err.field, "further_factors[1]");
+    assert!(err.rule.contains("exceed 1"), "{}", err.rule);
+    let mut p = quick_params();
+    p.further_factors[0] = 0.5;
+    assert_eq!(p.validate().unwrap_err().field, "further_factors[0]");
+}

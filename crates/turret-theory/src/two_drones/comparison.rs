@@ -43,7 +43,7 @@ pub fn family_peak(family: Family, rd: &Readings, lo: f64, hi: f64, grid: usize)
 
 /// The two first legs of the radial or literal tangent family with drone 2
 /// at start bearing `a2` instead of the paper's placement.
-fn legs_with_start(family: Family, rd: &Readings, alpha1: f64, a2: f64, r: f64) -> [Leg; 2] {
+pub fn legs_with_start(family: Family, rd: &Readings, alpha1: f64, a2: f64, r: f64) -> [Leg; 2] {
     let (v, s1) = (rd.v, if alpha1 < 0.0 { -1.0 } else { 1.0 });
     let s2 = if wrap(a2) >= 0.0 { 1.0 } else { -1.0 };
     match family {
@@ -61,13 +61,19 @@ fn legs_with_start(family: Family, rd: &Readings, alpha1: f64, a2: f64, r: f64) 
     }
 }
 
-/// `r_max` of the radial or literal tangent family with drone 2 at `a2`.
-pub fn r_max_with_start(family: Family, rd: &Readings, alpha1: f64, a2: f64) -> f64 {
-    let test = if family == Family::Radial {
+/// The survivor test of `family`: the radial family's survivor dives
+/// radially, every other family's uses the readings' test.
+pub fn survivor_test(family: Family, rd: &Readings) -> super::escape::SurvivorTest {
+    if family == Family::Radial {
         super::escape::SurvivorTest::Radial
     } else {
         rd.survivor
-    };
+    }
+}
+
+/// `r_max` of the radial or literal tangent family with drone 2 at `a2`.
+pub fn r_max_with_start(family: Family, rd: &Readings, alpha1: f64, a2: f64) -> f64 {
+    let test = survivor_test(family, rd);
     let margin = |r: f64| {
         drones_margin(
             &legs_with_start(family, rd, alpha1, a2, r),
