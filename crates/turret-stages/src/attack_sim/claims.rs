@@ -168,7 +168,9 @@ fn best_change(c: &[(f64, f64)], keep: impl Fn(f64) -> bool) -> (f64, f64) {
     c.iter()
         .filter(|(xi, _)| keep(*xi))
         .map(|&(xi, d)| (d - d0, xi))
-        .fold((f64::NAN, f64::NAN), |m, x| if m.0.is_nan() || x.0 > m.0 { x } else { m })
+        .fold((f64::NAN, f64::NAN), |m, x| {
+            if m.0.is_nan() || x.0 > m.0 { x } else { m }
+        })
 }
 
 fn xis_where(c: &[(f64, f64)], keep: impl Fn(f64) -> bool) -> Vec<f64> {
@@ -207,7 +209,10 @@ pub fn direct_low_xi_no_harm(p: &Params, r: &[SearchResult]) -> Reproduced {
             .iter()
             .filter(|(xi, _)| low(*xi))
             .map(|&(xi, d)| (d - d0, xi))
-            .fold((f64::INFINITY, f64::NAN), |m, x| if x.0 < m.0 { x } else { m });
+            .fold(
+                (f64::INFINITY, f64::NAN),
+                |m, x| if x.0 < m.0 { x } else { m },
+            );
         parts.push(format!("{} {change:+.1} m (xi = {at:.1})", f.name()));
         if change < worst.0 {
             worst = (change, f.name(), at);

@@ -246,13 +246,15 @@ impl Params {
         {
             return Err(Invalid::new(
                 "discontinuity_xis",
-                format!("{bad} is not one of xis (the grid's extent comes from that cell's search)"),
+                format!(
+                    "{bad} is not one of xis (the grid's extent comes from that cell's search)"
+                ),
             ));
         }
         ensure_range("discontinuity_extent", self.discontinuity_extent, 1.0, 10.0)?;
         ensure_positive("discontinuity_step_m", self.discontinuity_step_m)?;
-        let points = (self.discontinuity_extent * self.d_max_m - self.d_min_m)
-            / self.discontinuity_step_m;
+        let points =
+            (self.discontinuity_extent * self.d_max_m - self.d_min_m) / self.discontinuity_step_m;
         if points > MAX_GRID_POINTS {
             return Err(Invalid::new(
                 "discontinuity_step_m",

@@ -117,7 +117,11 @@ fn exposure_table(runs: &[ExposureRun]) -> anyhow::Result<DataFrame> {
 /// median ratio of the range at first entry to the range at the kill.
 fn exposure_summary_table(runs: &[ExposureRun]) -> anyhow::Result<DataFrame> {
     let shot = |e: &ExposureRun| -> Vec<Exposure> {
-        e.drones.iter().filter(|x| x.shot.is_some()).copied().collect()
+        e.drones
+            .iter()
+            .filter(|x| x.shot.is_some())
+            .copied()
+            .collect()
     };
     let stat = |f: &dyn Fn(&Exposure) -> Option<f64>, agg: fn(&[f64]) -> f64| {
         runs.iter()

@@ -40,8 +40,7 @@ impl GridCell {
     }
 
     pub fn first_failure(&self) -> Option<f64> {
-        self.outcomes()
-            .iter().find(|o| !o.1).map(|o| o.0)
+        self.outcomes().iter().find(|o| !o.1).map(|o| o.0)
     }
 
     /// The end of the run of successes that starts at the grid's first point.

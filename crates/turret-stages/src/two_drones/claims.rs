@@ -260,7 +260,10 @@ fn drone2_placement(p: &Params, r: &Results) -> Reproduced {
         .expect("placement_alphas is not empty");
     let losing = r.placements.iter().filter(|x| shortfall(x) > TIE).count();
     let replays: Vec<(bool, bool)> = r.placements.iter().filter_map(|x| x.best_replay).collect();
-    let confirmed = replays.iter().filter(|&&(below, above)| below && !above).count();
+    let confirmed = replays
+        .iter()
+        .filter(|&&(below, above)| below && !above)
+        .count();
     let widths: Vec<String> = [Family::Radial, Family::Tangent]
         .into_iter()
         .map(|f| {

@@ -152,7 +152,12 @@ impl Params {
             // alpha1 = 0 puts drone 1 on the aim ray (it dies at once).
             ensure_range(&format!("placement_alphas[{i}]"), *a, 1e-6, PI)?;
         }
-        ensure_count("placement_scan_points", self.placement_scan_points, 8, 100_000)?;
+        ensure_count(
+            "placement_scan_points",
+            self.placement_scan_points,
+            8,
+            100_000,
+        )?;
         ensure_nonempty("further_factors", &self.further_factors)?;
         ensure_len("further_factors", &self.further_factors, 100)?;
         for (i, k) in self.further_factors.iter().enumerate() {
