@@ -295,10 +295,15 @@ pub fn evaluate_benefits(p: &Params, r: &[SearchResult]) -> Vec<(&'static str, R
     ]
 }
 
-/// Per strategy, a count summed over formations, as "direct a, indirect b".
-fn by_strategy(count: impl Fn(Strategy) -> usize) -> (usize, usize, String) {
+/// Holds if indirect attack counts more than direct attack (the value is
+/// the difference); `what` describes the count.
+fn more_under_indirect(count: impl Fn(Strategy) -> usize, what: String) -> Reproduced {
     let (d, i) = (count(Strategy::Direct), count(Strategy::Indirect));
-    (d, i, format!("direct {d}, indirect {i}"))
+    Reproduced::holds_at(
+        i > d,
+        i as f64 - d as f64,
+        format!("{what}: direct {d}, indirect {i}"),
+    )
 }
 
 /// "More discontinuities under indirect attack". Chosen reading (the
@@ -312,40 +317,36 @@ pub fn more_discontinuities(
     r: &[SearchResult],
     profiles: &[SuccessProfile],
 ) -> Reproduced {
-    let (fd, fi, flips) = by_strategy(|s| {
-        profiles
-            .iter()
-            .filter(|g| g.case.strategy == s)
-            .map(SuccessProfile::extra_flips)
-            .sum()
-    });
-    let chosen = Reproduced::holds_at(
-        fi > fd,
-        fi as f64 - fd as f64,
+    let chosen = more_under_indirect(
+        |s| {
+            profiles
+                .iter()
+                .filter(|g| g.case.strategy == s)
+                .map(SuccessProfile::extra_flips)
+                .sum()
+        },
         format!(
-            "extra flips of success on {} m distance grids (xi {:?}, all formations): {flips}",
+            "extra flips of success on {} m distance grids (xi {:?}, all formations)",
             p.discontinuity_step_m, p.discontinuity_xis
         ),
     );
-    let (jd, ji, jumps) = by_strategy(|s| {
-        Formation::ALL
-            .into_iter()
-            .map(|f| {
-                let c: Vec<(f64, f64)> = curve(r, f, s)
-                    .into_iter()
-                    .filter(|(xi, _)| *xi < p.claim_beats_xi_below)
-                    .collect();
-                let ds: Vec<f64> = c.iter().map(|x| x.1).collect();
-                let threshold = (2.0 * p.step_min_m).max(0.1 * median(&ds));
-                curve_jumps(&c, threshold)
-            })
-            .sum()
-    });
-    let literal = Reproduced::holds_at(
-        ji > jd,
-        ji as f64 - jd as f64,
+    let literal = more_under_indirect(
+        |s| {
+            Formation::ALL
+                .into_iter()
+                .map(|f| {
+                    let c: Vec<(f64, f64)> = curve(r, f, s)
+                        .into_iter()
+                        .filter(|(xi, _)| *xi < p.claim_beats_xi_below)
+                        .collect();
+                    let ds: Vec<f64> = c.iter().map(|x| x.1).collect();
+                    let threshold = (2.0 * p.step_min_m).max(0.1 * median(&ds));
+                    curve_jumps(&c, threshold)
+                })
+                .sum()
+        },
         format!(
-            "jumps of the max-distance curves over xi < {} (step > max(2 x {} m, 10 % of the median)): {jumps}",
+            "jumps of the max-distance curves over xi < {} (step > max(2 x {} m, 10 % of the median))",
             p.claim_beats_xi_below, p.step_min_m
         ),
     );
