@@ -57,6 +57,8 @@ pub enum KnownDeviation {
         quick: Option<String>,
         #[serde(default)]
         full: Option<String>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        study: Option<String>,
     },
 }
 
@@ -67,6 +69,7 @@ impl KnownDeviation {
             (KnownDeviation::Always(s), _) => Some(s),
             (KnownDeviation::ByProfile { quick, .. }, Profile::Quick) => quick.as_deref(),
             (KnownDeviation::ByProfile { full, .. }, Profile::Full) => full.as_deref(),
+            (KnownDeviation::ByProfile { study, .. }, Profile::Study) => study.as_deref(),
         }
     }
 
@@ -74,8 +77,8 @@ impl KnownDeviation {
     pub fn texts(&self) -> Vec<&str> {
         match self {
             KnownDeviation::Always(s) => vec![s],
-            KnownDeviation::ByProfile { quick, full } => {
-                quick.iter().chain(full).map(String::as_str).collect()
+            KnownDeviation::ByProfile { quick, full, study } => {
+                quick.iter().chain(full).chain(study).map(String::as_str).collect()
             }
         }
     }

@@ -18,6 +18,9 @@ use crate::error::InputError;
 pub enum Profile {
     Quick,
     Full,
+    /// A stage's large design, meant for a cluster: run only when named, and
+    /// only by a stage that declares `[profiles.study]`.
+    Study,
 }
 
 impl Profile {
@@ -25,6 +28,7 @@ impl Profile {
         match self {
             Profile::Quick => "quick",
             Profile::Full => "full",
+            Profile::Study => "study",
         }
     }
 }
@@ -35,8 +39,9 @@ impl std::str::FromStr for Profile {
         match s {
             "quick" => Ok(Profile::Quick),
             "full" => Ok(Profile::Full),
+            "study" => Ok(Profile::Study),
             other => Err(InputError::new(format!(
-                "unknown profile `{other}` (expected `quick` or `full`)"
+                "unknown profile `{other}` (expected `quick`, `full` or `study`)"
             ))),
         }
     }
@@ -60,6 +65,8 @@ struct RawProfiles {
     quick: toml::Table,
     #[serde(default)]
     full: toml::Table,
+    #[serde(default)]
+    study: Option<toml::Table>,
 }
 
 /// A parsed stage file, not yet typed.
@@ -70,6 +77,8 @@ pub struct StageConfig {
     params: toml::Table,
     quick: toml::Table,
     full: toml::Table,
+    /// `None` when the stage declares no study profile.
+    study: Option<toml::Table>,
     pub claims: Vec<ClaimSpec>,
 }
 
@@ -88,6 +97,7 @@ impl StageConfig {
             params: raw.params,
             quick: raw.profiles.quick,
             full: raw.profiles.full,
+            study: raw.profiles.study,
             claims: raw.claims,
         };
         cfg.check_claims()?;
@@ -104,14 +114,25 @@ impl StageConfig {
             .unwrap_or_default()
     }
 
-    /// `[params]` with the profile's overrides merged in (nested tables merge key by key).
+    /// Whether the stage file declares `profile` (quick and full always
+    /// exist, empty by default; study only where `[profiles.study]` is given).
+    pub fn declares(&self, profile: Profile) -> bool {
+        profile != Profile::Study || self.study.is_some()
+    }
+
+    /// `[params]` with the profile's overrides merged in (nested tables merge
+    /// key by key). The study profile starts from the full one.
     pub fn params_for(&self, profile: Profile) -> toml::Table {
         let mut merged = self.params.clone();
-        let overrides = match profile {
-            Profile::Quick => &self.quick,
-            Profile::Full => &self.full,
-        };
-        merge(&mut merged, overrides);
+        merge(&mut merged, &self.full);
+        match profile {
+            Profile::Quick => {
+                merged = self.params.clone();
+                merge(&mut merged, &self.quick);
+            }
+            Profile::Full => {}
+            Profile::Study => merge(&mut merged, self.study.as_ref().unwrap_or(&toml::Table::new())),
+        }
         merged
     }
 

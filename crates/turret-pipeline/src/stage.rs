@@ -146,6 +146,16 @@ fn typed_params<P: DeserializeOwned + Validate>(
     config: &StageConfig,
     profile: Profile,
 ) -> Result<P, InputError> {
+    if !config.declares(profile) {
+        return Err(InputError::in_file(
+            &config.path,
+            Some("profiles".to_string()),
+            format!(
+                "declares no [profiles.{0}] (the {0} profile runs only stages that declare it; use --only)",
+                profile.as_str()
+            ),
+        ));
+    }
     let merged = toml::Value::Table(config.params_for(profile));
     let params: P = serde_path_to_error::deserialize(merged).map_err(|e| {
         let path = e.path().to_string();

@@ -10,6 +10,7 @@
 use turret_pipeline::stage::DynStage;
 
 pub mod attack_sim;
+pub mod attack_sim_model_space;
 pub mod attack_sim_sensitivity;
 pub mod n_drones_radial;
 pub mod one_drone;
@@ -31,5 +32,6 @@ pub fn registry() -> Vec<&'static dyn DynStage> {
         &sphere_shp::SphereShp,
         &attack_sim::AttackSim,
         &attack_sim_sensitivity::AttackSimSensitivity,
+        &attack_sim_model_space::AttackSimModelSpace,
     ]
 }

@@ -30,8 +30,14 @@ pub struct Params {
     pub separation_weight: f64,
     pub pan_rate_deg_s: f64,
     pub tilt_rate_deg_s: f64,
-    /// Empty for none, else [min, max] elevation in degrees.
+    /// Empty for none (elevation in [-90, 90]), else [min, max] elevation in
+    /// degrees; a maximum above 90 lets the barrel swing over the top.
     pub tilt_limits_deg: Vec<f64>,
+    /// Empty for rate limits only (the paper's turret), else the [pan, tilt]
+    /// slew acceleration limit in deg/s^2. Absent from the TOMLs that keep
+    /// the paper's turret, so their params (and outputs) stay as they were.
+    #[serde(default)]
+    pub slew_acceleration_deg_s2: Vec<f64>,
     pub kill_rule: String,
     pub kill_tolerance_deg: f64,
     pub miss_radius_m: f64,
@@ -130,7 +136,19 @@ impl Validate for Params {
         if !self.tilt_limits_deg.is_empty() {
             ensure_interval("tilt_limits_deg", &self.tilt_limits_deg)?;
             ensure_range("tilt_limits_deg", self.tilt_limits_deg[0], -90.0, 90.0)?;
-            ensure_range("tilt_limits_deg", self.tilt_limits_deg[1], -90.0, 90.0)?;
+            // Up to 180: past 90 the barrel swings over the zenith.
+            ensure_range("tilt_limits_deg", self.tilt_limits_deg[1], -90.0, 180.0)?;
+        }
+        if !self.slew_acceleration_deg_s2.is_empty() {
+            if self.slew_acceleration_deg_s2.len() != 2 {
+                return Err(Invalid::new(
+                    "slew_acceleration_deg_s2",
+                    "must be [] (none) or [pan, tilt]",
+                ));
+            }
+            for &a in &self.slew_acceleration_deg_s2 {
+                ensure_range("slew_acceleration_deg_s2", a, 1.0, 1e7)?;
+            }
         }
         if !matches!(self.kill_rule.as_str(), "angular" | "miss-distance") {
             return Err(Invalid::new(
@@ -266,7 +284,12 @@ impl Params {
                 initial_tilt: 0.0,
                 kill_rule,
                 target_rule,
-                slew_acceleration: None,
+                slew_acceleration: (self.slew_acceleration_deg_s2.len() == 2).then(|| {
+                    (
+                        self.slew_acceleration_deg_s2[0].to_radians(),
+                        self.slew_acceleration_deg_s2[1].to_radians(),
+                    )
+                }),
                 retarget_every_step: self.retarget_every_step,
             },
             repulsion: RepulsionConfig {

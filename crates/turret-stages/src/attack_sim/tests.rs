@@ -69,3 +69,27 @@ fn the_shipped_params_validate() {
     p.formations.push("sphere".into());
     assert_eq!(p.validate().unwrap_err().field, "formations");
 }
+
+#[test]
+fn slew_acceleration_and_over_the_top_are_validated_and_mapped() {
+    // The defaults keep the paper's turret: rate limits only, elevation in [-90, 90].
+    let cfg = params().sim_config(1);
+    assert_eq!(cfg.turret.slew_acceleration, None);
+    assert_eq!(cfg.turret.tilt_limits, None);
+    let mut p = params();
+    p.slew_acceleration_deg_s2 = vec![600.0, 300.0];
+    p.tilt_limits_deg = vec![-90.0, 180.0];
+    assert!(p.validate().is_ok());
+    let cfg = p.sim_config(1);
+    let (pan, tilt) = cfg.turret.slew_acceleration.unwrap();
+    assert!((pan - 600f64.to_radians()).abs() < 1e-12 && (tilt - 300f64.to_radians()).abs() < 1e-12);
+    assert_eq!(cfg.turret.tilt_limits, Some((-std::f64::consts::FRAC_PI_2, std::f64::consts::PI)));
+    for bad in [vec![600.0], vec![600.0, f64::NAN], vec![0.0, 100.0], vec![1.0, 2.0, 3.0]] {
+        let mut p = params();
+        p.slew_acceleration_deg_s2 = bad.clone();
+        assert_eq!(p.validate().unwrap_err().field, "slew_acceleration_deg_s2", "{bad:?}");
+    }
+    let mut p = params();
+    p.tilt_limits_deg = vec![-90.0, 181.0];
+    assert_eq!(p.validate().unwrap_err().field, "tilt_limits_deg");
+}

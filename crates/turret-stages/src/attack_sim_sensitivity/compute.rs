@@ -14,6 +14,7 @@ use turret_sim::search::Job;
 use super::monotonicity::{self, DefinitionVerdict, GridCell};
 use super::params::Params;
 use super::settings::{Search, Setting, SettingRun};
+use crate::attack_sim::Params as BaseParams;
 use crate::attack_sim::{cases, claims::evaluate};
 
 pub struct Results {
@@ -111,16 +112,18 @@ pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
 
 /// One setting's attack-sim sweep (searches in parallel, in case order).
 pub fn sweep_setting(setting: &Setting, seed: u64) -> Vec<SearchResult> {
-    let cfg = setting.params.sim_config(seed);
-    let jobs: Vec<Job> = cases(&setting.params)
-        .into_iter()
-        .map(|c| (&cfg, c))
-        .collect();
+    sweep_params(&setting.params, seed)
+}
+
+/// The attack-sim sweep under `params` (searches in parallel, in case order).
+pub fn sweep_params(params: &BaseParams, seed: u64) -> Vec<SearchResult> {
+    let cfg = params.sim_config(seed);
+    let jobs: Vec<Job> = cases(params).into_iter().map(|c| (&cfg, c)).collect();
     // Only outcomes and distances are used; the event lists are dropped.
     turret_sim::sweep(&jobs, false, &|| ())
 }
 
-fn summarise(results: &[SearchResult]) -> Vec<Search> {
+pub fn summarise(results: &[SearchResult]) -> Vec<Search> {
     results
         .iter()
         .map(|r| Search {
@@ -133,17 +136,25 @@ fn summarise(results: &[SearchResult]) -> Vec<Search> {
 
 /// A setting's searches judged with attack-sim's claims.
 fn judge(setting: Setting, results: Vec<Search>) -> SettingRun {
-    let for_claims: Vec<SearchResult> = results.iter().map(Search::for_claims).collect();
-    let verdicts = evaluate(&setting.params, &for_claims)
-        .into_iter()
-        .map(|(id, v)| match v {
-            Reproduced::Holds { holds, detail } => (id, holds, detail),
-            other => (id, false, format!("unexpected {other:?}")),
-        })
-        .collect();
+    let verdicts = verdicts(&setting.params, &results);
     SettingRun {
         setting,
         results,
         verdicts,
     }
+}
+
+/// Every attack-sim claim on `results`, as (claim id, holds, detail), in
+/// attack-sim's order (judged by attack-sim's own code and thresholds).
+pub fn verdicts(params: &BaseParams, results: &[Search]) -> Vec<(&'static str, bool, String)> {
+    let for_claims: Vec<SearchResult> = results.iter().map(Search::for_claims).collect();
+    evaluate(params, &for_claims)
+        .into_iter()
+        .map(|(id, v)| match v {
+            Reproduced::Holds { holds, detail } | Reproduced::HoldsAt { holds, detail, .. } => {
+                (id, holds, detail)
+            }
+            other => (id, false, format!("unexpected {other:?}")),
+        })
+        .collect()
 }

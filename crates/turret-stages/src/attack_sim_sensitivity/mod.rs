@@ -10,12 +10,12 @@
 //! `paper/attack-sim-sensitivity.md`.
 
 mod claims;
-mod compute;
+pub(crate) mod compute;
 mod figures;
 mod monotonicity;
 mod params;
 mod recording;
-mod settings;
+pub(crate) mod settings;
 mod tables;
 #[cfg(test)]
 mod tests;

@@ -37,12 +37,18 @@ impl Setting {
     /// The value as the tables show it: numbers in their shortest form
     /// (`9`, `11.25`), names as they are.
     pub fn value_text(&self) -> String {
-        match &self.value {
-            toml::Value::Float(x) => x.to_string(),
-            toml::Value::Integer(i) => i.to_string(),
-            toml::Value::String(s) => s.clone(),
-            other => other.to_string(),
-        }
+        value_text(&self.value)
+    }
+}
+
+/// A param value as the tables show it: numbers in their shortest form
+/// (`9`, `11.25`), names as they are.
+pub fn value_text(value: &toml::Value) -> String {
+    match value {
+        toml::Value::Float(x) => x.to_string(),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
     }
 }
 
@@ -77,11 +83,21 @@ pub struct SettingRun {
 }
 
 /// The base params as a TOML table (the form overrides merge into).
-fn base_table(base: &BaseParams) -> Result<toml::Table, Invalid> {
+pub fn base_table(base: &BaseParams) -> Result<toml::Table, Invalid> {
     match toml::Value::try_from(base) {
         Ok(toml::Value::Table(t)) => Ok(t),
         _ => Err(Invalid::new("base", "does not serialise to a table")),
     }
+}
+
+/// The base (as a table) with `overrides` merged in as a profile merges,
+/// typed; the error is the deserialiser's.
+pub fn override_params(base: &toml::Table, overrides: &toml::Table) -> Result<BaseParams, String> {
+    let mut t = base.clone();
+    merge(&mut t, overrides);
+    toml::Value::Table(t)
+        .try_into()
+        .map_err(|e: toml::de::Error| e.to_string())
 }
 
 /// The base with `param = value`, and that value as the typed params hold it.
@@ -90,14 +106,10 @@ fn with(
     param: &str,
     value: &toml::Value,
 ) -> Result<(BaseParams, toml::Value), String> {
-    let mut t = base.clone();
-    merge(
-        &mut t,
+    let params = override_params(
+        base,
         &toml::Table::from_iter([(param.to_string(), value.clone())]),
-    );
-    let params: BaseParams = toml::Value::Table(t)
-        .try_into()
-        .map_err(|e| e.to_string())?;
+    )?;
     let typed = base_table(&params)
         .map_err(|e| e.rule)?
         .remove(param)

@@ -1,0 +1,162 @@
+//! Everything `attack-sim-model-space` computes: the attack-sim sweep of
+//! every setting of the design, judged with attack-sim's own claims.
+//!
+//! The cells are the settings: cell `i` is the whole max-start-distance
+//! sweep (formations x strategies x xis) of setting `i` (0 = the default).
+//! A degenerate setting is not run (its cell is empty). The reduction only
+//! judges; the shares, effects and nearest settings are read off the
+//! verdicts in [`super::analysis`].
+
+use anyhow::{anyhow, ensure};
+use turret_pipeline::prelude::*;
+use turret_sim::{Case, SearchResult};
+
+use super::analysis::{self, Effect, Share};
+use super::design::{Factor, Setting};
+use super::params::Params;
+use crate::attack_sim::Params as BaseParams;
+use crate::attack_sim::{cases, claims::evaluate};
+use crate::attack_sim_sensitivity::compute::{summarise, sweep_params, verdicts};
+use crate::attack_sim_sensitivity::settings::Search;
+
+/// One cell: one setting's searches as (max distance, trials), in case order;
+/// empty for a degenerate setting.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct SettingCell {
+    pub searches: Vec<(f64, usize)>,
+}
+
+/// One setting, run and judged.
+pub struct SettingRun {
+    pub setting: Setting,
+    pub results: Vec<Search>,
+    /// (finding, holds, detail) for each of `findings`, in that order; empty
+    /// for a degenerate setting.
+    pub verdicts: Vec<(String, bool, String)>,
+}
+
+impl SettingRun {
+    /// Counted in the shares: a design setting that is not degenerate.
+    pub fn counted(&self) -> bool {
+        !self.setting.is_default() && self.setting.degenerate.is_none()
+    }
+
+    pub fn holds(&self, finding: usize) -> bool {
+        self.verdicts.get(finding).is_some_and(|v| v.1)
+    }
+
+    /// Every finding holds (false for a degenerate setting).
+    pub fn all_hold(&self) -> bool {
+        !self.verdicts.is_empty() && self.verdicts.iter().all(|v| v.1)
+    }
+}
+
+pub struct Results {
+    /// Every setting, the default first.
+    pub runs: Vec<SettingRun>,
+    pub factors: Vec<Factor>,
+    /// Each finding's share, then the joint one.
+    pub shares: Vec<Share>,
+    pub effects: Vec<Effect>,
+    /// (setting, distance) of the all-five settings nearest the default.
+    pub nearest: Vec<(usize, f64)>,
+}
+
+/// The ids of attack-sim's claims (judged on a placeholder sweep: only the ids are read).
+pub fn finding_ids(base: &BaseParams) -> Vec<&'static str> {
+    let placeholder: Vec<SearchResult> = cases(base)
+        .into_iter()
+        .map(|case: Case| SearchResult {
+            case,
+            max_distance: 10.0,
+            trials: Vec::new(),
+        })
+        .collect();
+    evaluate(base, &placeholder).into_iter().map(|(id, _)| id).collect()
+}
+
+/// Cell `index`: setting `index`'s sweep (nothing for a degenerate one).
+pub fn setting_cell(p: &Params, index: usize, seed: u64) -> anyhow::Result<SettingCell> {
+    let s = p
+        .setting(index)
+        .map_err(|e| anyhow!("{}: {}", e.field, e.rule))?;
+    if s.degenerate.is_some() {
+        return Ok(SettingCell { searches: vec![] });
+    }
+    let searches = summarise(&sweep_params(&s.params, seed))
+        .into_iter()
+        .map(|x| (x.max_distance, x.trials))
+        .collect();
+    Ok(SettingCell { searches })
+}
+
+/// Every setting's cell, in setting order, judged.
+pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
+    let all = p.settings().map_err(|e| anyhow!("{}: {}", e.field, e.rule))?;
+    ensure!(
+        all.len() == cells.len(),
+        "{} cells for {} settings",
+        cells.len(),
+        all.len()
+    );
+    let runs = all
+        .into_iter()
+        .zip(cells)
+        .map(|(setting, cell)| judge(p, setting, cell))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let factors = p.factor_list().map_err(|e| anyhow!("{}: {}", e.field, e.rule))?;
+    let shares = analysis::shares(&runs, &p.findings, &p.analysis);
+    let effects = analysis::effects(&runs, &factors, &p.findings, &p.analysis);
+    let nearest = analysis::nearest_all_hold(&runs, &factors, p.analysis.nearest);
+    Ok(Results {
+        runs,
+        factors,
+        shares,
+        effects,
+        nearest,
+    })
+}
+
+fn judge(p: &Params, setting: Setting, cell: SettingCell) -> anyhow::Result<SettingRun> {
+    if setting.degenerate.is_some() {
+        ensure!(cell.searches.is_empty(), "degenerate setting {} has searches", setting.index);
+        return Ok(SettingRun {
+            setting,
+            results: vec![],
+            verdicts: vec![],
+        });
+    }
+    let cases = cases(&setting.params);
+    ensure!(
+        cases.len() == cell.searches.len(),
+        "setting {}: {} searches for {} cases",
+        setting.index,
+        cell.searches.len(),
+        cases.len()
+    );
+    let results: Vec<Search> = cases
+        .into_iter()
+        .zip(cell.searches)
+        .map(|(case, (max_distance, trials))| Search {
+            case,
+            max_distance,
+            trials,
+        })
+        .collect();
+    let all = verdicts(&setting.params, &results);
+    let verdicts = p
+        .findings
+        .iter()
+        .map(|f| {
+            all.iter()
+                .find(|v| v.0 == f)
+                .map(|v| (f.clone(), v.1, v.2.clone()))
+                .ok_or_else(|| anyhow!("attack-sim has no claim {f:?}"))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    Ok(SettingRun {
+        setting,
+        results,
+        verdicts,
+    })
+}
