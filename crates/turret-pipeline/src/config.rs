@@ -273,6 +273,27 @@ paper_ref = "II-A"
     }
 
     #[test]
+    fn the_study_profile_builds_on_full_and_exists_only_where_declared() {
+        let cfg = StageConfig::parse(Path::new("x.toml"), GOOD).unwrap();
+        assert!(cfg.declares(Profile::Quick) && cfg.declares(Profile::Full));
+        assert!(!cfg.declares(Profile::Study));
+        let with_study = GOOD.replace(
+            "[[claims]]",
+            "[profiles.full]\nv = 2.0\n[profiles.study]\ngrid = { n = 1000 }\n[[claims]]",
+        );
+        let cfg = StageConfig::parse(Path::new("x.toml"), &with_study).unwrap();
+        assert!(cfg.declares(Profile::Study));
+        let s = cfg.params_for(Profile::Study);
+        assert_eq!(s["grid"]["n"].as_integer(), Some(1000));
+        assert_eq!(s["grid"]["lo"].as_float(), Some(0.0));
+        // Full's overrides carry into study, not into quick.
+        assert_eq!(s["v"].as_float(), Some(2.0));
+        assert_eq!(cfg.params_for(Profile::Quick)["v"].as_float(), Some(1.0));
+        assert_eq!("study".parse::<Profile>().unwrap(), Profile::Study);
+        assert!("huge".parse::<Profile>().is_err());
+    }
+
+    #[test]
     fn unknown_top_level_key_is_rejected_with_file_name() {
         let err =
             StageConfig::parse(Path::new("x.toml"), &format!("{GOOD}\nbogus = 1\n")).unwrap_err();

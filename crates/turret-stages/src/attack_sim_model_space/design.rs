@@ -136,9 +136,36 @@ pub fn factors(base: &BaseParams, table: &toml::Table) -> Result<Vec<Factor>, In
                 })?;
             }
         }
+        if let Some((other, param)) = shared_param(&out, &factor) {
+            return Err(Invalid::new(field, format!("sets {param}, which factor {other} sets too")));
+        }
         out.push(factor);
     }
     Ok(out)
+}
+
+/// The params a factor sets.
+fn params_set(f: &Factor) -> Vec<String> {
+    match f {
+        Factor::Range { name, .. } => vec![name.clone()],
+        Factor::Levels { levels, .. } => {
+            let mut keys: Vec<String> = levels.iter().flat_map(|l| l.keys().cloned()).collect();
+            keys.sort();
+            keys.dedup();
+            keys
+        }
+    }
+}
+
+/// A param `f` sets that an earlier factor sets too (overrides would collide).
+fn shared_param(earlier: &[Factor], f: &Factor) -> Option<(String, String)> {
+    let mine = params_set(f);
+    earlier.iter().find_map(|e| {
+        params_set(e)
+            .into_iter()
+            .find(|k| mine.contains(k))
+            .map(|k| (e.name().to_string(), k))
+    })
 }
 
 fn probe_values(f: &Factor) -> Vec<Value> {
