@@ -132,3 +132,8 @@ fn attack_sim() {
 fn attack_sim_sensitivity() {
     snapshot("attack-sim-sensitivity");
 }
+
+#[test]
+fn attack_sim_model_space() {
+    snapshot("attack-sim-model-space");
+}

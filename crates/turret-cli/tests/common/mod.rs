@@ -7,7 +7,12 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// The shardable stages, each tested with the quick profile.
-pub const SHARDABLE: [&str; 3] = ["attack-sim-sensitivity", "sphere-shp", "two-drones"];
+pub const SHARDABLE: [&str; 4] = [
+    "attack-sim-sensitivity",
+    "sphere-shp",
+    "two-drones",
+    "attack-sim-model-space",
+];
 
 /// The columns of a stage's CSVs that hold wall-clock times and so differ
 /// between any two runs, by file: compared by shape only (same rows).
