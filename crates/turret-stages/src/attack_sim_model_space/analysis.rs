@@ -295,6 +295,24 @@ pub fn decisive<'a>(effects: &'a [Effect], finding: &str) -> Vec<&'a str> {
         .collect()
 }
 
+/// The strongest main effects on `finding` in words: "f1 (0.62) and f2
+/// (0.40)", or that no factor moves it (it holds everywhere or nowhere).
+pub fn decided_by(effects: &[Effect], finding: &str) -> String {
+    let top: Vec<&Effect> = effects
+        .iter()
+        .filter(|e| e.finding == finding && e.factor2.is_none() && e.strength > 0.0)
+        .take(2)
+        .collect();
+    if top.is_empty() {
+        return "no factor moves it".to_string();
+    }
+    let names: Vec<String> = top
+        .iter()
+        .map(|e| format!("{} ({:.2})", e.factor, e.strength))
+        .collect();
+    format!("decided most by {}", names.join(" and "))
+}
+
 /// A setting's distance to the default: the root-mean-square over factors of
 /// the per-factor distance ([`Factor::distance`]; 1 where the default has no
 /// level of the factor). 0 is the default, 1 differs in everything.

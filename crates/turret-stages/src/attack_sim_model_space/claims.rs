@@ -6,7 +6,7 @@
 
 use turret_pipeline::prelude::*;
 
-use super::analysis::{JOINT, Share, decisive};
+use super::analysis::{JOINT, Share, decided_by};
 use super::compute::Results;
 use super::params::Params;
 
@@ -49,12 +49,12 @@ fn share_claim(p: &Params, r: &Results, s: &Share) -> Reproduced {
         JOINT => r.runs[0].all_hold(),
         f => r.runs[0].verdicts.iter().any(|v| v.0 == f && v.1),
     };
-    let by = decisive(&r.effects, &s.finding).join(" and ");
+    let by = decided_by(&r.effects, &s.finding);
     Reproduced::holds_at(
         iv.lo >= p.analysis.min_share,
         s.fraction(),
         format!(
-            "holds in {} of {} settings ({:.1} %, 95 % interval {:.1}..{:.1} %; sliver limit {:.0} %); at the default it {}; decided most by {by}",
+            "holds in {} of {} settings ({:.1} %, 95 % interval {:.1}..{:.1} %; sliver limit {:.0} %); at the default it {}; {by}",
             s.holds,
             s.counted,
             100.0 * s.fraction(),
