@@ -228,3 +228,34 @@ fn slurm_without_sbatch_says_how_to_get_it() {
         "{text}"
     );
 }
+
+#[test]
+fn the_study_profile_runs_only_a_stage_that_declares_it() {
+    let out = tempfile::tempdir().unwrap();
+    let o = turret(
+        out.path(),
+        &["reproduce", "--only", "one-drone", "--profile", "study"],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("one-drone.toml") && e.contains("[profiles.study]"),
+        "{e}"
+    );
+    assert!(!out.path().join("one-drone").exists());
+    // The model-space stage declares it: one shard of its 2001 cells runs.
+    turret_ok(
+        out.path(),
+        &[
+            "reproduce",
+            "--only",
+            "attack-sim-model-space",
+            "--profile",
+            "study",
+            "--shard",
+            "2000/2001",
+        ],
+    );
+    let shards = out.path().join("attack-sim-model-space").join("shards");
+    assert_eq!(std::fs::read_dir(shards).unwrap().count(), 1);
+}

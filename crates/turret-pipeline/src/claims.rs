@@ -77,9 +77,12 @@ impl KnownDeviation {
     pub fn texts(&self) -> Vec<&str> {
         match self {
             KnownDeviation::Always(s) => vec![s],
-            KnownDeviation::ByProfile { quick, full, study } => {
-                quick.iter().chain(full).chain(study).map(String::as_str).collect()
-            }
+            KnownDeviation::ByProfile { quick, full, study } => quick
+                .iter()
+                .chain(full)
+                .chain(study)
+                .map(String::as_str)
+                .collect(),
         }
     }
 }
@@ -527,6 +530,7 @@ mod tests {
         s.known_deviation = Some(KnownDeviation::ByProfile {
             quick: Some("short sample".into()),
             full: None,
+            study: None,
         });
         let q = judge("st", &s, Profile::Quick, &Reproduced::Value(2.0)).unwrap();
         assert_eq!(q.known_deviation.as_deref(), Some("short sample"));

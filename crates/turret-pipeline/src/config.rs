@@ -131,7 +131,10 @@ impl StageConfig {
                 merge(&mut merged, &self.quick);
             }
             Profile::Full => {}
-            Profile::Study => merge(&mut merged, self.study.as_ref().unwrap_or(&toml::Table::new())),
+            Profile::Study => merge(
+                &mut merged,
+                self.study.as_ref().unwrap_or(&toml::Table::new()),
+            ),
         }
         merged
     }

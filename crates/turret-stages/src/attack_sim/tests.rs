@@ -82,12 +82,26 @@ fn slew_acceleration_and_over_the_top_are_validated_and_mapped() {
     assert!(p.validate().is_ok());
     let cfg = p.sim_config(1);
     let (pan, tilt) = cfg.turret.slew_acceleration.unwrap();
-    assert!((pan - 600f64.to_radians()).abs() < 1e-12 && (tilt - 300f64.to_radians()).abs() < 1e-12);
-    assert_eq!(cfg.turret.tilt_limits, Some((-std::f64::consts::FRAC_PI_2, std::f64::consts::PI)));
-    for bad in [vec![600.0], vec![600.0, f64::NAN], vec![0.0, 100.0], vec![1.0, 2.0, 3.0]] {
+    assert!(
+        (pan - 600f64.to_radians()).abs() < 1e-12 && (tilt - 300f64.to_radians()).abs() < 1e-12
+    );
+    assert_eq!(
+        cfg.turret.tilt_limits,
+        Some((-std::f64::consts::FRAC_PI_2, std::f64::consts::PI))
+    );
+    for bad in [
+        vec![600.0],
+        vec![600.0, f64::NAN],
+        vec![0.0, 100.0],
+        vec![1.0, 2.0, 3.0],
+    ] {
         let mut p = params();
         p.slew_acceleration_deg_s2 = bad.clone();
-        assert_eq!(p.validate().unwrap_err().field, "slew_acceleration_deg_s2", "{bad:?}");
+        assert_eq!(
+            p.validate().unwrap_err().field,
+            "slew_acceleration_deg_s2",
+            "{bad:?}"
+        );
     }
     let mut p = params();
     p.tilt_limits_deg = vec![-90.0, 181.0];

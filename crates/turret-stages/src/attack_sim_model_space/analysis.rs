@@ -112,7 +112,11 @@ pub fn bin_label(f: &Factor, b: usize, bins: usize) -> String {
                     lo + u * (hi - lo)
                 }
             };
-            format!("{:.3}..{:.3}", at(b as f64 / bins as f64), at((b + 1) as f64 / bins as f64))
+            format!(
+                "{:.3}..{:.3}",
+                at(b as f64 / bins as f64),
+                at((b + 1) as f64 / bins as f64)
+            )
         }
     }
 }
@@ -168,7 +172,12 @@ fn rate((n, h): (usize, usize)) -> Option<f64> {
 
 /// Main effects of every factor on every finding (joint included), ranked
 /// per finding, then the strongest `top_interactions` pairs per finding.
-pub fn effects(runs: &[SettingRun], factors: &[Factor], findings: &[String], a: &Analysis) -> Vec<Effect> {
+pub fn effects(
+    runs: &[SettingRun],
+    factors: &[Factor],
+    findings: &[String],
+    a: &Analysis,
+) -> Vec<Effect> {
     let bins_of = binned(runs, factors, a.bins);
     let mut out = Vec::new();
     for (finding, holds) in outcomes(runs, findings) {
@@ -182,7 +191,14 @@ pub fn effects(runs: &[SettingRun], factors: &[Factor], findings: &[String], a: 
         let mut pairs = Vec::new();
         for j in 0..factors.len() {
             for k in j + 1..factors.len() {
-                pairs.push(interaction(&finding, factors, (j, k), &bins_of, &holds, a.bins));
+                pairs.push(interaction(
+                    &finding,
+                    factors,
+                    (j, k),
+                    &bins_of,
+                    &holds,
+                    a.bins,
+                ));
             }
         }
         rank(&mut pairs);
@@ -213,7 +229,8 @@ fn main_effect(
     let strength = if rates.is_empty() {
         0.0
     } else {
-        rates.iter().copied().fold(f64::MIN, f64::max) - rates.iter().copied().fold(f64::MAX, f64::min)
+        rates.iter().copied().fold(f64::MIN, f64::max)
+            - rates.iter().copied().fold(f64::MAX, f64::min)
     };
     let detail = t
         .iter()
@@ -265,7 +282,11 @@ fn interaction(
             worst = (residual, (bj, bk), c.0);
         }
     }
-    let strength = if weight == 0 { 0.0 } else { (sum / weight as f64).sqrt() };
+    let strength = if weight == 0 {
+        0.0
+    } else {
+        (sum / weight as f64).sqrt()
+    };
     let ((bj, bk), n) = (worst.1, worst.2);
     let detail = format!(
         "largest residual {:+.2} at {} = {} and {} = {} (n={n})",
@@ -316,7 +337,11 @@ pub fn decided_by(effects: &[Effect], finding: &str) -> String {
 /// A setting's distance to the default: the root-mean-square over factors of
 /// the per-factor distance ([`Factor::distance`]; 1 where the default has no
 /// level of the factor). 0 is the default, 1 differs in everything.
-pub fn distance_to_default(factors: &[Factor], default: &[Option<Value>], values: &[Option<Value>]) -> f64 {
+pub fn distance_to_default(
+    factors: &[Factor],
+    default: &[Option<Value>],
+    values: &[Option<Value>],
+) -> f64 {
     let sum: f64 = factors
         .iter()
         .zip(default.iter().zip(values))
@@ -335,7 +360,12 @@ pub fn nearest_all_hold(runs: &[SettingRun], factors: &[Factor], n: usize) -> Ve
     let mut hits: Vec<(usize, f64)> = runs
         .iter()
         .filter(|r| r.counted() && r.all_hold())
-        .map(|r| (r.setting.index, distance_to_default(factors, default, &r.setting.values)))
+        .map(|r| {
+            (
+                r.setting.index,
+                distance_to_default(factors, default, &r.setting.values),
+            )
+        })
         .collect();
     hits.sort_by(|a, b| a.1.total_cmp(&b.1));
     hits.truncate(n);

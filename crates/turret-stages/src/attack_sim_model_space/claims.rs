@@ -22,10 +22,9 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
     }
     let joint = r.shares.iter().find(|s| s.finding == JOINT);
     let somewhere = joint.map_or(0, |s| s.holds);
-    let nearest = r
-        .nearest
-        .first()
-        .map_or("none".to_string(), |(i, d)| format!("setting {i} at distance {d:.3}"));
+    let nearest = r.nearest.first().map_or("none".to_string(), |(i, d)| {
+        format!("setting {i} at distance {d:.3}")
+    });
     out.insert(
         "fig9-somewhere".to_string(),
         Reproduced::holds_at(

@@ -72,7 +72,10 @@ pub fn finding_ids(base: &BaseParams) -> Vec<&'static str> {
             trials: Vec::new(),
         })
         .collect();
-    evaluate(base, &placeholder).into_iter().map(|(id, _)| id).collect()
+    evaluate(base, &placeholder)
+        .into_iter()
+        .map(|(id, _)| id)
+        .collect()
 }
 
 /// Cell `index`: setting `index`'s sweep (nothing for a degenerate one).
@@ -92,7 +95,9 @@ pub fn setting_cell(p: &Params, index: usize, seed: u64) -> anyhow::Result<Setti
 
 /// Every setting's cell, in setting order, judged.
 pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
-    let all = p.settings().map_err(|e| anyhow!("{}: {}", e.field, e.rule))?;
+    let all = p
+        .settings()
+        .map_err(|e| anyhow!("{}: {}", e.field, e.rule))?;
     ensure!(
         all.len() == cells.len(),
         "{} cells for {} settings",
@@ -104,7 +109,9 @@ pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
         .zip(cells)
         .map(|(setting, cell)| judge(p, setting, cell))
         .collect::<anyhow::Result<Vec<_>>>()?;
-    let factors = p.factor_list().map_err(|e| anyhow!("{}: {}", e.field, e.rule))?;
+    let factors = p
+        .factor_list()
+        .map_err(|e| anyhow!("{}: {}", e.field, e.rule))?;
     let shares = analysis::shares(&runs, &p.findings, &p.analysis);
     let effects = analysis::effects(&runs, &factors, &p.findings, &p.analysis);
     let nearest = analysis::nearest_all_hold(&runs, &factors, p.analysis.nearest);
@@ -119,7 +126,11 @@ pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
 
 fn judge(p: &Params, setting: Setting, cell: SettingCell) -> anyhow::Result<SettingRun> {
     if setting.degenerate.is_some() {
-        ensure!(cell.searches.is_empty(), "degenerate setting {} has searches", setting.index);
+        ensure!(
+            cell.searches.is_empty(),
+            "degenerate setting {} has searches",
+            setting.index
+        );
         return Ok(SettingRun {
             setting,
             results: vec![],

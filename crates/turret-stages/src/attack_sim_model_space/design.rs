@@ -114,10 +114,19 @@ pub fn factors(base: &BaseParams, table: &toml::Table) -> Result<Vec<Factor>, In
     for (name, spec) in table {
         let field = format!("factors.{name}");
         let Some(spec) = spec.as_table() else {
-            return Err(Invalid::new(field, "must be { range = [lo, hi] } or { levels = [...] }"));
+            return Err(Invalid::new(
+                field,
+                "must be { range = [lo, hi] } or { levels = [...] }",
+            ));
         };
-        if let Some(bad) = spec.keys().find(|k| !["range", "scale", "levels"].contains(&k.as_str())) {
-            return Err(Invalid::new(field, format!("unknown key {bad:?} (range, scale, levels)")));
+        if let Some(bad) = spec
+            .keys()
+            .find(|k| !["range", "scale", "levels"].contains(&k.as_str()))
+        {
+            return Err(Invalid::new(
+                field,
+                format!("unknown key {bad:?} (range, scale, levels)"),
+            ));
         }
         let factor = match (spec.get("range"), spec.get("levels")) {
             (Some(range), None) => range_factor(&base_t, name, range, spec.get("scale"))?,
@@ -132,12 +141,18 @@ pub fn factors(base: &BaseParams, table: &toml::Table) -> Result<Vec<Factor>, In
                 .map_err(|e| Invalid::new(&field, format!("value {}: {e}", factor.text(value))))?;
             if degenerate(&p).is_none() {
                 p.validate().map_err(|e| {
-                    Invalid::new(&field, format!("value {}: {} ({})", factor.text(value), e.rule, e.field))
+                    Invalid::new(
+                        &field,
+                        format!("value {}: {} ({})", factor.text(value), e.rule, e.field),
+                    )
                 })?;
             }
         }
         if let Some((other, param)) = shared_param(&out, &factor) {
-            return Err(Invalid::new(field, format!("sets {param}, which factor {other} sets too")));
+            return Err(Invalid::new(
+                field,
+                format!("sets {param}, which factor {other} sets too"),
+            ));
         }
         out.push(factor);
     }
@@ -193,7 +208,10 @@ fn range_factor(
         .map(|a| a.iter().filter_map(toml_f64).collect())
         .unwrap_or_default();
     if xs.len() != 2 || !xs.iter().all(|x| x.is_finite()) || xs[0] >= xs[1] {
-        return Err(Invalid::new(field, "range must be [lo, hi] with finite lo < hi"));
+        return Err(Invalid::new(
+            field,
+            "range must be [lo, hi] with finite lo < hi",
+        ));
     }
     let log = match scale.map(|s| s.as_str()) {
         None | Some(Some("linear")) => false,
@@ -231,10 +249,16 @@ fn levels_factor(base: &toml::Table, name: &str, levels: &toml::Value) -> Result
             (true, _) => toml::Table::from_iter([(name.to_string(), v.clone())]),
             (false, toml::Value::Table(t)) => {
                 if let Some(bad) = t.keys().find(|k| !base.contains_key(*k)) {
-                    return Err(Invalid::new(&field, format!("level sets {bad:?}, not an attack-sim param")));
+                    return Err(Invalid::new(
+                        &field,
+                        format!("level sets {bad:?}, not an attack-sim param"),
+                    ));
                 }
                 if t.is_empty() {
-                    return Err(Invalid::new(&field, "a level table must set at least one param"));
+                    return Err(Invalid::new(
+                        &field,
+                        "a level table must set at least one param",
+                    ));
                 }
                 t.clone()
             }
@@ -248,7 +272,10 @@ fn levels_factor(base: &toml::Table, name: &str, levels: &toml::Value) -> Result
         let label = if is_param {
             value_text(v)
         } else {
-            t.iter().map(|(k, v)| format!("{k}={}", value_text(v))).collect::<Vec<_>>().join(" ")
+            t.iter()
+                .map(|(k, v)| format!("{k}={}", value_text(v)))
+                .collect::<Vec<_>>()
+                .join(" ")
         };
         if labels.contains(&label) {
             return Err(Invalid::new(field, format!("duplicate level {label}")));
@@ -383,7 +410,10 @@ pub fn setting(
     let degenerate = degenerate(&params);
     if degenerate.is_none() {
         params.validate().map_err(|e| {
-            Invalid::new("factors", format!("setting {index}: {} ({})", e.rule, e.field))
+            Invalid::new(
+                "factors",
+                format!("setting {index}: {} ({})", e.rule, e.field),
+            )
         })?;
     }
     Ok(Setting {

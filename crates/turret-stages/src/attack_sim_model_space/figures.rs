@@ -16,10 +16,18 @@ use super::design::{Factor, Value};
 const HOLDS: RGBColor = RGBColor(46, 160, 67);
 const FAILS: RGBColor = RGBColor(214, 39, 40);
 
+/// One axis: the factor's name, its level labels (for a level factor) and
+/// the span drawn.
+pub struct Axis {
+    pub name: String,
+    pub labels: Option<Vec<String>>,
+    pub span: (f64, f64),
+}
+
 pub struct HoldsMap {
     pub title: String,
-    /// (axis name, level labels if a level factor, (lo, hi)) for x and y.
-    pub axes: [(String, Option<Vec<String>>, (f64, f64)); 2],
+    /// x, y.
+    pub axes: [Axis; 2],
     /// (x, y, holds).
     pub points: Vec<(f64, f64, bool)>,
 }
@@ -33,12 +41,18 @@ fn coordinate(v: Value, spread: f64) -> f64 {
     }
 }
 
-fn axis(f: &Factor) -> (String, Option<Vec<String>>, (f64, f64)) {
+fn axis(f: &Factor) -> Axis {
     match f {
-        Factor::Range { name, lo, hi, .. } => (name.clone(), None, (*lo, *hi)),
-        Factor::Levels { name, labels, .. } => {
-            (name.clone(), Some(labels.clone()), (-0.5, labels.len() as f64 - 0.5))
-        }
+        Factor::Range { name, lo, hi, .. } => Axis {
+            name: name.clone(),
+            labels: None,
+            span: (*lo, *hi),
+        },
+        Factor::Levels { name, labels, .. } => Axis {
+            name: name.clone(),
+            labels: Some(labels.clone()),
+            span: (-0.5, labels.len() as f64 - 0.5),
+        },
     }
 }
 
@@ -69,7 +83,9 @@ impl HoldsMap {
             })
             .collect();
         Some(Self {
-            title: format!("{finding}: holds (green) / fails (red) by its two most decisive factors"),
+            title: format!(
+                "{finding}: holds (green) / fails (red) by its two most decisive factors"
+            ),
             axes: [axis(&r.factors[j]), axis(&r.factors[k])],
             points,
         })
@@ -96,7 +112,9 @@ impl Figure for HoldsMap {
     where
         DB::ErrorType: 'static,
     {
-        let [(xn, xl, xr), (yn, yl, yr)] = &self.axes;
+        let [x, y] = &self.axes;
+        let (xn, xl, xr) = (&x.name, &x.labels, x.span);
+        let (yn, yl, yr) = (&y.name, &y.labels, y.span);
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, (FONT_FAMILY, 18))
             .margin(12)
@@ -136,7 +154,11 @@ impl Figure for HoldsMap {
 pub fn draw(findings: &[String], r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     for (finding, holds) in outcomes(&r.runs, findings) {
         if let Some(fig) = HoldsMap::new(r, &finding, &holds) {
-            let name = if finding == JOINT { "fig-all".to_string() } else { format!("fig-{finding}") };
+            let name = if finding == JOINT {
+                "fig-all".to_string()
+            } else {
+                format!("fig-{finding}")
+            };
             out.figure(&name, (900, 700), &fig)?;
         }
     }

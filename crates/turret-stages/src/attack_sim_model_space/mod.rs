@@ -35,8 +35,7 @@ impl Stage for AttackSimModelSpace {
     type Params = Params;
     type Results = Results;
     const NAME: &'static str = "attack-sim-model-space";
-    const TITLE: &'static str =
-        "Attack-sim model space: where in the simulator's unstated choices the Fig. 9 findings hold";
+    const TITLE: &'static str = "Attack-sim model space: where in the simulator's unstated choices the Fig. 9 findings hold";
 
     fn compute(&self, p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         compute_all(self, p, ctx)

@@ -97,7 +97,12 @@ impl Validate for Params {
         }
         ensure_len("factors", &self.factors.keys().collect::<Vec<_>>(), 100)?;
         let a = &self.analysis;
-        ensure_count("analysis.bootstrap_resamples", a.bootstrap_resamples, 100, 1_000_000)?;
+        ensure_count(
+            "analysis.bootstrap_resamples",
+            a.bootstrap_resamples,
+            100,
+            1_000_000,
+        )?;
         ensure_range("analysis.min_share", a.min_share, 0.0, 1.0)?;
         ensure_count("analysis.bins", a.bins, 2, 20)?;
         ensure_count("analysis.top_interactions", a.top_interactions, 0, 1000)?;

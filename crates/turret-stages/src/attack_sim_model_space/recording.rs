@@ -20,14 +20,17 @@ const COLORS: [(u8, u8, u8); 3] = [(31, 119, 180), (255, 127, 14), (44, 160, 44)
 
 pub fn record(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     let rec = out.recording()?;
-    rec.log_static(
-        "summary",
-        &rerun::TextDocument::from_markdown(summary(r)),
-    )?;
+    rec.log_static("summary", &rerun::TextDocument::from_markdown(summary(r)))?;
     for run in &r.runs {
         rec.set_time_sequence("setting", run.setting.index as i64);
-        rec.log("setting", &rerun::TextDocument::from_markdown(describe(r, run)))?;
-        for (strategy, root) in [(Strategy::Direct, "fig9a_direct"), (Strategy::Indirect, "fig9b_indirect")] {
+        rec.log(
+            "setting",
+            &rerun::TextDocument::from_markdown(describe(r, run)),
+        )?;
+        for (strategy, root) in [
+            (Strategy::Direct, "fig9a_direct"),
+            (Strategy::Indirect, "fig9b_indirect"),
+        ] {
             log_curves(rec, root, &run.results, strategy)?;
         }
     }
@@ -42,7 +45,9 @@ pub fn record(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     ]);
     let step = Horizontal::new([
         curves.into(),
-        TextDocumentView::new("Setting").with_origin("setting").into(),
+        TextDocumentView::new("Setting")
+            .with_origin("setting")
+            .into(),
     ])
     .with_name("Step through settings");
     out.blueprint(Tabs::new([
@@ -84,7 +89,11 @@ fn describe(r: &Results, run: &SettingRun) -> String {
     let mut md = format!(
         "# Setting {}{}\n\n| factor | value |\n|---|---|\n",
         s.index,
-        if s.is_default() { " (the attack-sim default)" } else { "" }
+        if s.is_default() {
+            " (the attack-sim default)"
+        } else {
+            ""
+        }
     );
     for (f, v) in r.factors.iter().zip(&s.values) {
         let text = v.map_or("(no level: the base value)".to_string(), |v| f.text(v));
@@ -104,7 +113,9 @@ fn describe(r: &Results, run: &SettingRun) -> String {
 }
 
 fn summary(r: &Results) -> String {
-    let mut md = String::from("# Share of the model space where each finding holds\n\n| finding | holds | counted | share | 95 % interval |\n|---|---|---|---|---|\n");
+    let mut md = String::from(
+        "# Share of the model space where each finding holds\n\n| finding | holds | counted | share | 95 % interval |\n|---|---|---|---|---|\n",
+    );
     for s in &r.shares {
         let iv = s
             .interval
@@ -117,13 +128,18 @@ fn summary(r: &Results) -> String {
             s.fraction()
         ));
     }
-    md.push_str("\n# Strongest effects\n\n| finding | factor(s) | strength | detail |\n|---|---|---|---|\n");
+    md.push_str(
+        "\n# Strongest effects\n\n| finding | factor(s) | strength | detail |\n|---|---|---|---|\n",
+    );
     for e in r.effects.iter().filter(|e| e.rank <= 3) {
         let names = match &e.factor2 {
             Some(g) => format!("{} x {g}", e.factor),
             None => e.factor.clone(),
         };
-        md.push_str(&format!("| {} | {names} | {:.3} | {} |\n", e.finding, e.strength, e.detail));
+        md.push_str(&format!(
+            "| {} | {names} | {:.3} | {} |\n",
+            e.finding, e.strength, e.detail
+        ));
     }
     md.push_str("\n# All findings hold, nearest the default\n\n");
     if r.nearest.is_empty() {

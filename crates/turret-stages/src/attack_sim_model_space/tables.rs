@@ -53,7 +53,9 @@ fn settings_table(findings: &[String], r: &Results) -> anyhow::Result<DataFrame>
     let mut cols = vec![
         Column::new(
             "setting".into(),
-            runs.iter().map(|x| x.setting.index as u32).collect::<Vec<_>>(),
+            runs.iter()
+                .map(|x| x.setting.index as u32)
+                .collect::<Vec<_>>(),
         ),
         Column::new("role".into(), runs.iter().map(role).collect::<Vec<_>>()),
         Column::new(
@@ -63,7 +65,12 @@ fn settings_table(findings: &[String], r: &Results) -> anyhow::Result<DataFrame>
                 .collect::<Vec<_>>(),
         ),
     ];
-    cols.extend(r.factors.iter().enumerate().map(|(j, f)| factor_column(f, j, runs)));
+    cols.extend(
+        r.factors
+            .iter()
+            .enumerate()
+            .map(|(j, f)| factor_column(f, j, runs)),
+    );
     cols.push(Column::new(
         "distance_to_default".into(),
         runs.iter()
@@ -117,7 +124,9 @@ fn effects_table(r: &Results) -> anyhow::Result<DataFrame> {
 fn shares_table(r: &Results) -> anyhow::Result<DataFrame> {
     let s = &r.shares;
     let iv = |f: fn(&turret_numeric::bootstrap::Interval) -> f64| {
-        s.iter().map(|x| x.interval.as_ref().map_or(f64::NAN, f)).collect::<Vec<_>>()
+        s.iter()
+            .map(|x| x.interval.as_ref().map_or(f64::NAN, f))
+            .collect::<Vec<_>>()
     };
     Ok(df!(
         "finding" => s.iter().map(|x| x.finding.clone()).collect::<Vec<_>>(),

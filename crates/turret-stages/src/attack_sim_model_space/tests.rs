@@ -14,7 +14,10 @@ fn doc(stage: &str) -> toml::Table {
 }
 
 fn params_table() -> toml::Table {
-    doc("attack-sim-model-space")["params"].as_table().unwrap().clone()
+    doc("attack-sim-model-space")["params"]
+        .as_table()
+        .unwrap()
+        .clone()
 }
 
 fn params() -> Params {
@@ -47,8 +50,14 @@ fn the_shipped_params_and_every_profile_validate() {
     )))
     .unwrap();
     use turret_pipeline::config::Profile;
-    for (profile, n) in [(Profile::Quick, 20), (Profile::Full, 200), (Profile::Study, 2000)] {
-        let p: Params = toml::Value::Table(cfg.params_for(profile)).try_into().unwrap();
+    for (profile, n) in [
+        (Profile::Quick, 20),
+        (Profile::Full, 200),
+        (Profile::Study, 2000),
+    ] {
+        let p: Params = toml::Value::Table(cfg.params_for(profile))
+            .try_into()
+            .unwrap();
         p.validate().unwrap();
         assert_eq!(p.design.settings, n, "{profile:?}");
     }
@@ -146,9 +155,13 @@ fn a_setting_is_the_base_with_its_factor_values() {
                 assert_eq!(base[k.as_str()], *x, "setting {} changed {k}", s.index);
             }
         }
-        let Some(Value::Number(speed)) = s.values[1] else { panic!() };
+        let Some(Value::Number(speed)) = s.values[1] else {
+            panic!()
+        };
         assert_eq!(s.params.top_speed_m_s, speed);
-        let Some(Value::Level(k)) = s.values[8] else { panic!() };
+        let Some(Value::Level(k)) = s.values[8] else {
+            panic!()
+        };
         assert_eq!(s.params.n_drones, [12, 24, 48][k]);
     }
     // Setting i alone is the same as setting i of the whole list.
@@ -164,7 +177,10 @@ fn the_default_sits_on_its_levels_at_distance_zero() {
     assert!(d.values.iter().all(Option::is_some), "{:?}", d.values);
     assert_eq!(d.values[0], Some(Value::Level(0))); // full_effort = true
     assert_eq!(d.values[8], Some(Value::Level(1))); // 24 drones
-    assert_eq!(analysis::distance_to_default(&factors, &d.values, &d.values), 0.0);
+    assert_eq!(
+        analysis::distance_to_default(&factors, &d.values, &d.values),
+        0.0
+    );
     let s = p.setting(1).unwrap();
     let dist = analysis::distance_to_default(&factors, &d.values, &s.values);
     assert!(dist > 0.0 && dist <= 1.0, "{dist}");
@@ -174,9 +190,10 @@ fn the_default_sits_on_its_levels_at_distance_zero() {
 fn a_drone_that_cannot_hold_height_is_degenerate_and_not_run() {
     // TWR 2 at up to 70 deg of tilt: 2 cos(70 deg) = 0.68 < 1.
     let mut p = params();
-    p.factors = "thrust_to_weight = { levels = [2.0, 2.5] }\nmax_tilt_deg = { levels = [40.0, 70.0] }"
-        .parse()
-        .unwrap();
+    p.factors =
+        "thrust_to_weight = { levels = [2.0, 2.5] }\nmax_tilt_deg = { levels = [40.0, 70.0] }"
+            .parse()
+            .unwrap();
     p.design.settings = 8;
     let all = p.settings().unwrap();
     let flagged: Vec<&Setting> = all.iter().filter(|s| s.degenerate.is_some()).collect();
@@ -211,7 +228,10 @@ fn a_drone_that_cannot_hold_height_is_degenerate_and_not_run() {
         .collect();
     let r = reduce(&p, cells).unwrap();
     let counted = r.runs.iter().filter(|x| x.counted()).count();
-    assert_eq!(counted, 8 - flagged.iter().filter(|s| !s.is_default()).count());
+    assert_eq!(
+        counted,
+        8 - flagged.iter().filter(|s| !s.is_default()).count()
+    );
     assert!(r.shares.iter().all(|s| s.counted == counted));
     assert!(r.runs[k].verdicts.is_empty() && !r.runs[k].all_hold());
 }
@@ -230,33 +250,85 @@ fn bad_factors_and_design_are_rejected_by_name() {
     assert!(e.rule.contains("unknown factor"), "{}", e.rule);
     let e = err("factors = { swarm = { levels = [{ n_drones = 12 }, { n_ships = 3 }] } }");
     assert!(e.rule.contains("n_ships"), "{}", e.rule);
-    assert_eq!(err("factors = { top_speed_m_s = { range = [9.0, 5.0] } }").field, "factors.top_speed_m_s");
-    assert_eq!(err("factors = { top_speed_m_s = { range = [5.0, nan] } }").field, "factors.top_speed_m_s");
-    assert_eq!(err("factors = { top_speed_m_s = { range = [5.0] } }").field, "factors.top_speed_m_s");
+    assert_eq!(
+        err("factors = { top_speed_m_s = { range = [9.0, 5.0] } }").field,
+        "factors.top_speed_m_s"
+    );
+    assert_eq!(
+        err("factors = { top_speed_m_s = { range = [5.0, nan] } }").field,
+        "factors.top_speed_m_s"
+    );
+    assert_eq!(
+        err("factors = { top_speed_m_s = { range = [5.0] } }").field,
+        "factors.top_speed_m_s"
+    );
     // A value that is no valid attack-sim run, named with the factor.
     let e = err("factors = { top_speed_m_s = { range = [-1.0, 5.0] } }");
-    assert!(e.field == "factors.top_speed_m_s" && e.rule.contains("top_speed_m_s"), "{e:?}");
-    assert_eq!(err("factors = { dive_height_m = { range = [0.0, 5.0], scale = \"log\" } }").field, "factors.dive_height_m");
-    assert_eq!(err("factors = { dive_height_m = { range = [1.0, 5.0], scale = \"cubic\" } }").field, "factors.dive_height_m");
-    assert_eq!(err("factors = { dive_height_m = { range = [1.0, 5.0], step = 1 } }").field, "factors.dive_height_m");
-    assert_eq!(err("factors = { target_rule = { levels = [\"range\"] } }").field, "factors.target_rule");
-    assert!(err("factors = { target_rule = { levels = [\"range\", \"range\"] } }").rule.contains("duplicate"));
-    assert_eq!(err("factors = { target_rule = { levels = [\"range\", \"closest\"] } }").field, "factors.target_rule");
-    assert_eq!(err("factors = { n_drones = { levels = [12, 24.5] } }").field, "factors.n_drones");
+    assert!(
+        e.field == "factors.top_speed_m_s" && e.rule.contains("top_speed_m_s"),
+        "{e:?}"
+    );
+    assert_eq!(
+        err("factors = { dive_height_m = { range = [0.0, 5.0], scale = \"log\" } }").field,
+        "factors.dive_height_m"
+    );
+    assert_eq!(
+        err("factors = { dive_height_m = { range = [1.0, 5.0], scale = \"cubic\" } }").field,
+        "factors.dive_height_m"
+    );
+    assert_eq!(
+        err("factors = { dive_height_m = { range = [1.0, 5.0], step = 1 } }").field,
+        "factors.dive_height_m"
+    );
+    assert_eq!(
+        err("factors = { target_rule = { levels = [\"range\"] } }").field,
+        "factors.target_rule"
+    );
+    assert!(
+        err("factors = { target_rule = { levels = [\"range\", \"range\"] } }")
+            .rule
+            .contains("duplicate")
+    );
+    assert_eq!(
+        err("factors = { target_rule = { levels = [\"range\", \"closest\"] } }").field,
+        "factors.target_rule"
+    );
+    assert_eq!(
+        err("factors = { n_drones = { levels = [12, 24.5] } }").field,
+        "factors.n_drones"
+    );
     let mut p = params();
     p.factors = "n_drones = { range = [12.0, 24.0] }".parse().unwrap();
     let e = p.validate().unwrap_err();
-    assert!(e.field == "factors.n_drones" && e.rule.contains("real-valued"), "{e:?}");
+    assert!(
+        e.field == "factors.n_drones" && e.rule.contains("real-valued"),
+        "{e:?}"
+    );
     // Two factors may not set the same param.
     let e = err("factors = { swarm = { levels = [{ n_drones = 12 }, { n_drones = 48 }] } }");
     assert_eq!(e.field, "factors.swarm");
     assert!(e.rule.contains("n_drones"), "{}", e.rule);
-    assert_eq!(err("design = { seed = 1, settings = 0 }").field, "design.settings");
-    assert_eq!(err("design = { seed = 1, settings = 1000000000 }").field, "design.settings");
+    assert_eq!(
+        err("design = { seed = 1, settings = 0 }").field,
+        "design.settings"
+    );
+    assert_eq!(
+        err("design = { seed = 1, settings = 1000000000 }").field,
+        "design.settings"
+    );
     let e = err("findings = [\"direct-plane-hurt\", \"indirect-wins\"]");
-    assert!(e.field == "findings" && e.rule.contains("indirect-wins"), "{e:?}");
-    assert_eq!(err("analysis = { min_share = 1.5 }").field, "analysis.min_share");
-    assert_eq!(err("analysis = { min_share = nan }").field, "analysis.min_share");
+    assert!(
+        e.field == "findings" && e.rule.contains("indirect-wins"),
+        "{e:?}"
+    );
+    assert_eq!(
+        err("analysis = { min_share = 1.5 }").field,
+        "analysis.min_share"
+    );
+    assert_eq!(
+        err("analysis = { min_share = nan }").field,
+        "analysis.min_share"
+    );
     assert_eq!(err("analysis = { bins = 1 }").field, "analysis.bins");
     assert_eq!(err("base = { dt_s = 0.0 }").field, "base.dt_s");
 }
@@ -318,13 +390,22 @@ fn shares_effects_and_interactions_recover_a_known_structure() {
         // ... and its interval is about the normal one, +-1.96 sqrt(p(1-p)/n).
         let f = s.fraction();
         let half = 1.96 * (f * (1.0 - f) / s.counted as f64).sqrt();
-        assert!((iv.half_width() - half).abs() <= 0.2 * half + 1e-9, "{k}: {iv:?} vs {half}");
+        assert!(
+            (iv.half_width() - half).abs() <= 0.2 * half + 1e-9,
+            "{k}: {iv:?} vs {half}"
+        );
     }
     assert_eq!(shares[5].finding, JOINT);
     assert_eq!(shares[5].holds, 0);
     let effects = analysis::effects(&runs, &factors, &p.findings, &p.analysis);
-    assert_eq!(analysis::decisive(&effects, &p.findings[0])[0], "top_speed_m_s");
-    assert_eq!(analysis::decisive(&effects, &p.findings[4])[0], "target_rule");
+    assert_eq!(
+        analysis::decisive(&effects, &p.findings[0])[0],
+        "top_speed_m_s"
+    );
+    assert_eq!(
+        analysis::decisive(&effects, &p.findings[4])[0],
+        "target_rule"
+    );
     let main = |k: usize, name: &str| {
         effects
             .iter()
@@ -341,10 +422,16 @@ fn shares_effects_and_interactions_recover_a_known_structure() {
         .iter()
         .find(|e| e.finding == p.findings[3] && e.factor2.is_some() && e.rank == 1)
         .unwrap();
-    assert_eq!((top.factor.as_str(), top.factor2.as_deref()), ("full_effort", Some("tilt_limits_deg")));
+    assert_eq!(
+        (top.factor.as_str(), top.factor2.as_deref()),
+        ("full_effort", Some("tilt_limits_deg"))
+    );
     assert!(top.strength > 0.4, "{top:?}");
     assert_eq!(
-        effects.iter().filter(|e| e.finding == p.findings[3] && e.factor2.is_some()).count(),
+        effects
+            .iter()
+            .filter(|e| e.finding == p.findings[3] && e.factor2.is_some())
+            .count(),
         p.analysis.top_interactions
     );
 }
@@ -403,5 +490,8 @@ fn the_stage_claims_follow_the_declared_criterion() {
     let (somewhere, n) = verdict("fig9-somewhere");
     assert!(somewhere && n >= 1.0);
     let (joint, share) = verdict("fig9-joint-share");
-    assert_eq!(joint, share >= 0.0 && r.shares[5].interval.unwrap().lo >= p.analysis.min_share);
+    assert_eq!(
+        joint,
+        share >= 0.0 && r.shares[5].interval.unwrap().lo >= p.analysis.min_share
+    );
 }
