@@ -16,7 +16,7 @@ use super::design::{Factor, Setting};
 use super::params::Params;
 use crate::attack_sim::Params as BaseParams;
 use crate::attack_sim::{cases, claims::evaluate};
-use crate::attack_sim_sensitivity::compute::{summarise, sweep_params, verdicts};
+use crate::attack_sim_sensitivity::compute::{searches_of, summarise, sweep_params, verdicts};
 use crate::attack_sim_sensitivity::settings::Search;
 
 /// One cell: one setting's searches as (max distance, trials), in case order;
@@ -137,23 +137,7 @@ fn judge(p: &Params, setting: Setting, cell: SettingCell) -> anyhow::Result<Sett
             verdicts: vec![],
         });
     }
-    let cases = cases(&setting.params);
-    ensure!(
-        cases.len() == cell.searches.len(),
-        "setting {}: {} searches for {} cases",
-        setting.index,
-        cell.searches.len(),
-        cases.len()
-    );
-    let results: Vec<Search> = cases
-        .into_iter()
-        .zip(cell.searches)
-        .map(|(case, (max_distance, trials))| Search {
-            case,
-            max_distance,
-            trials,
-        })
-        .collect();
+    let results = searches_of(&setting.params, &setting.index.to_string(), cell.searches)?;
     let all = verdicts(&setting.params, &results);
     let verdicts = p
         .findings

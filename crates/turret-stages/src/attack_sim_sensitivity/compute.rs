@@ -70,23 +70,7 @@ pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
     let mut runs = Vec::with_capacity(all.len());
     let mut grid = Vec::new();
     for (setting, cell) in all.into_iter().zip(cells) {
-        let cases = cases(&setting.params);
-        ensure!(
-            cases.len() == cell.searches.len(),
-            "setting {}: {} searches for {} cases",
-            setting.label(),
-            cell.searches.len(),
-            cases.len()
-        );
-        let results: Vec<Search> = cases
-            .into_iter()
-            .zip(cell.searches)
-            .map(|(case, (max_distance, trials))| Search {
-                case,
-                max_distance,
-                trials,
-            })
-            .collect();
+        let results = searches_of(&setting.params, &setting.label(), cell.searches)?;
         let run = judge(setting, results);
         let expected = if monotonicity::has_grid(p, &run.setting.label()) {
             monotonicity::grid_searches(p, &run.results).len()
@@ -108,6 +92,31 @@ pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
         cells: grid,
         by_definition,
     })
+}
+
+/// A cell's stored (max distance, trials) back into the searches of the
+/// sweep under `params`, in case order; `label` names the setting in the error.
+pub fn searches_of(
+    params: &BaseParams,
+    label: &str,
+    searches: Vec<(f64, usize)>,
+) -> anyhow::Result<Vec<Search>> {
+    let cases = cases(params);
+    ensure!(
+        cases.len() == searches.len(),
+        "setting {label}: {} searches for {} cases",
+        searches.len(),
+        cases.len()
+    );
+    Ok(cases
+        .into_iter()
+        .zip(searches)
+        .map(|(case, (max_distance, trials))| Search {
+            case,
+            max_distance,
+            trials,
+        })
+        .collect())
 }
 
 /// One setting's attack-sim sweep (searches in parallel, in case order).
