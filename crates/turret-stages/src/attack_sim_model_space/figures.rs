@@ -56,9 +56,15 @@ fn axis(f: &Factor) -> Axis {
     }
 }
 
-/// A fixed spread from the setting index (golden-ratio sequence).
-fn spread(index: usize, salt: usize) -> f64 {
-    ((index * 2 + salt) as f64 * 0.618_033_988_749_895).fract()
+/// A fixed spread in [0, 1) from the setting index and the axis (a 64-bit
+/// mix, so the two axes' spreads are unrelated and a level shows as a
+/// cloud, not a line).
+fn spread(index: usize, axis: u64) -> f64 {
+    let mut z = (index as u64 ^ axis << 32).wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64
 }
 
 impl HoldsMap {
