@@ -18,6 +18,9 @@ use crate::error::InputError;
 pub enum Profile {
     Quick,
     Full,
+    /// A stage's large design, meant for a cluster: run only when named, and
+    /// only by a stage that declares `[profiles.study]`.
+    Study,
 }
 
 impl Profile {
@@ -25,6 +28,7 @@ impl Profile {
         match self {
             Profile::Quick => "quick",
             Profile::Full => "full",
+            Profile::Study => "study",
         }
     }
 }
@@ -35,8 +39,9 @@ impl std::str::FromStr for Profile {
         match s {
             "quick" => Ok(Profile::Quick),
             "full" => Ok(Profile::Full),
+            "study" => Ok(Profile::Study),
             other => Err(InputError::new(format!(
-                "unknown profile `{other}` (expected `quick` or `full`)"
+                "unknown profile `{other}` (expected `quick`, `full` or `study`)"
             ))),
         }
     }
@@ -60,6 +65,8 @@ struct RawProfiles {
     quick: toml::Table,
     #[serde(default)]
     full: toml::Table,
+    #[serde(default)]
+    study: Option<toml::Table>,
 }
 
 /// A parsed stage file, not yet typed.
@@ -70,6 +77,8 @@ pub struct StageConfig {
     params: toml::Table,
     quick: toml::Table,
     full: toml::Table,
+    /// `None` when the stage declares no study profile.
+    study: Option<toml::Table>,
     pub claims: Vec<ClaimSpec>,
 }
 
@@ -88,6 +97,7 @@ impl StageConfig {
             params: raw.params,
             quick: raw.profiles.quick,
             full: raw.profiles.full,
+            study: raw.profiles.study,
             claims: raw.claims,
         };
         cfg.check_claims()?;
@@ -104,14 +114,28 @@ impl StageConfig {
             .unwrap_or_default()
     }
 
-    /// `[params]` with the profile's overrides merged in (nested tables merge key by key).
+    /// Whether the stage file declares `profile` (quick and full always
+    /// exist, empty by default; study only where `[profiles.study]` is given).
+    pub fn declares(&self, profile: Profile) -> bool {
+        profile != Profile::Study || self.study.is_some()
+    }
+
+    /// `[params]` with the profile's overrides merged in (nested tables merge
+    /// key by key). The study profile starts from the full one.
     pub fn params_for(&self, profile: Profile) -> toml::Table {
         let mut merged = self.params.clone();
-        let overrides = match profile {
-            Profile::Quick => &self.quick,
-            Profile::Full => &self.full,
-        };
-        merge(&mut merged, overrides);
+        merge(&mut merged, &self.full);
+        match profile {
+            Profile::Quick => {
+                merged = self.params.clone();
+                merge(&mut merged, &self.quick);
+            }
+            Profile::Full => {}
+            Profile::Study => merge(
+                &mut merged,
+                self.study.as_ref().unwrap_or(&toml::Table::new()),
+            ),
+        }
         merged
     }
 
@@ -249,6 +273,27 @@ paper_ref = "II-A"
             cfg.params_for(Profile::Full)["grid"]["n"].as_integer(),
             Some(10)
         );
+    }
+
+    #[test]
+    fn the_study_profile_builds_on_full_and_exists_only_where_declared() {
+        let cfg = StageConfig::parse(Path::new("x.toml"), GOOD).unwrap();
+        assert!(cfg.declares(Profile::Quick) && cfg.declares(Profile::Full));
+        assert!(!cfg.declares(Profile::Study));
+        let with_study = GOOD.replace(
+            "[[claims]]",
+            "[profiles.full]\nv = 2.0\n[profiles.study]\ngrid = { n = 1000 }\n[[claims]]",
+        );
+        let cfg = StageConfig::parse(Path::new("x.toml"), &with_study).unwrap();
+        assert!(cfg.declares(Profile::Study));
+        let s = cfg.params_for(Profile::Study);
+        assert_eq!(s["grid"]["n"].as_integer(), Some(1000));
+        assert_eq!(s["grid"]["lo"].as_float(), Some(0.0));
+        // Full's overrides carry into study, not into quick.
+        assert_eq!(s["v"].as_float(), Some(2.0));
+        assert_eq!(cfg.params_for(Profile::Quick)["v"].as_float(), Some(1.0));
+        assert_eq!("study".parse::<Profile>().unwrap(), Profile::Study);
+        assert!("huge".parse::<Profile>().is_err());
     }
 
     #[test]
