@@ -10,12 +10,15 @@ use std::path::PathBuf;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-/// `tools/slurm-local.sh` of this checkout.
+/// `tools/slurm-local.sh` of this checkout. A test run gets its crate's
+/// folder from cargo at run time (every crate sits in `crates/<name>`); the
+/// path baked in at compile time is only the fallback, because a target dir
+/// shared by two checkouts may hold this crate compiled in the other one.
 pub fn script() -> PathBuf {
-    PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tools/slurm-local.sh"
-    ))
+    let crate_dir = std::env::var_os("CARGO_MANIFEST_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")));
+    crate_dir.join("../../tools/slurm-local.sh")
 }
 
 fn is_root() -> bool {

@@ -12,9 +12,14 @@ use crate::outputs::Outputs;
 use crate::stage::{Claims, DynStage, Stage};
 use crate::validate::Validate;
 
-/// The repo's `pipelines/<stage>.toml`.
+/// The repo's `pipelines/<stage>.toml`. The test's crate folder comes from
+/// cargo at run time: a target dir shared by two checkouts may hold this
+/// crate compiled in the other one, with the other path baked in.
 pub fn stage_file<S: Stage>() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../../pipelines/{}.toml", S::NAME))
+    let crate_dir = std::env::var_os("CARGO_MANIFEST_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")));
+    crate_dir.join(format!("../../pipelines/{}.toml", S::NAME))
 }
 
 /// The quick-profile params of the shipped TOML (not yet validated).

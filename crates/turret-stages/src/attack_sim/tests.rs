@@ -102,7 +102,7 @@ fn holds(v: &Reproduced) -> bool {
     match v {
         Reproduced::Holds { holds, .. } | Reproduced::HoldsAt { holds, .. } => *holds,
         Reproduced::Read(r) => holds(&r.result),
-        Reproduced::Value(_) => panic!("qualitative claims only"),
+        Reproduced::Value(_) | Reproduced::Interval { .. } => panic!("qualitative claims only"),
     }
 }
 
