@@ -26,7 +26,8 @@ pub enum KillRule {
 /// How the turret picks its next target among live drones.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TargetRule {
-    /// Least time to slew onto it, both axes moving at once (the paper's rule).
+    /// Least time to slew onto it, both axes moving at once (our default: the
+    /// paper says only "nearest neighbour"; its Sec. III-A metric is geodesic).
     PanTiltTime,
     /// Least angle between the aim and the drone's direction.
     Geodesic,

@@ -108,7 +108,8 @@ impl Turret {
     }
 
     /// Time to point at `p`, both axes slewing at their rate limits at once
-    /// (the paper's rule; an acceleration limit, if set, is not counted).
+    /// (the pan-tilt-time target rule; an acceleration limit, if set, is not
+    /// counted).
     pub fn pan_tilt_time(&self, s: &TurretState, p: &Vector3<f64>) -> f64 {
         self.slew_time(self.offsets_to(s, p))
     }
