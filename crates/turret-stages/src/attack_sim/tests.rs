@@ -3,11 +3,10 @@ use turret_sim::{Case, Formation, SearchResult, Strategy};
 
 use super::claims::{evaluate, evaluate_benefits, more_discontinuities};
 use super::*;
+use turret_pipeline::testing::pipeline_file;
 
 fn params() -> Params {
-    let root = std::env::var("TURRET_ROOT")
-        .unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../..").to_string());
-    let text = std::fs::read_to_string(format!("{root}/pipelines/attack-sim.toml")).unwrap();
+    let text = std::fs::read_to_string(pipeline_file("attack-sim")).unwrap();
     let doc: toml::Table = text.parse().unwrap();
     doc["params"].clone().try_into().unwrap()
 }

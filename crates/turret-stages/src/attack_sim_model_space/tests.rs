@@ -2,14 +2,10 @@ use super::analysis::{self, JOINT};
 use super::compute::{SettingCell, SettingRun, reduce, setting_cell};
 use super::design::{self, Factor, Setting, Value};
 use super::*;
-
-fn root() -> String {
-    std::env::var("TURRET_ROOT")
-        .unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../..").to_string())
-}
+use turret_pipeline::testing::pipeline_file;
 
 fn doc(stage: &str) -> toml::Table {
-    let text = std::fs::read_to_string(format!("{}/pipelines/{stage}.toml", root())).unwrap();
+    let text = std::fs::read_to_string(pipeline_file(stage)).unwrap();
     text.parse().unwrap()
 }
 
@@ -44,11 +40,8 @@ fn the_base_is_the_attack_sim_default() {
 
 #[test]
 fn the_shipped_params_and_every_profile_validate() {
-    let cfg = turret_pipeline::config::StageConfig::load(std::path::Path::new(&format!(
-        "{}/pipelines/attack-sim-model-space.toml",
-        root()
-    )))
-    .unwrap();
+    let cfg = turret_pipeline::config::StageConfig::load(&pipeline_file("attack-sim-model-space"))
+        .unwrap();
     use turret_pipeline::config::Profile;
     for (profile, n) in [
         (Profile::Quick, 20),

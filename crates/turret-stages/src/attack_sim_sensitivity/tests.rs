@@ -7,14 +7,10 @@ use super::monotonicity::{GridCell, distances};
 use super::settings::{Setting, SettingRun};
 use super::tables::degenerate;
 use super::*;
-
-fn root() -> String {
-    std::env::var("TURRET_ROOT")
-        .unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../..").to_string())
-}
+use turret_pipeline::testing::pipeline_file;
 
 fn params_table(stage: &str) -> toml::Table {
-    let text = std::fs::read_to_string(format!("{}/pipelines/{stage}.toml", root())).unwrap();
+    let text = std::fs::read_to_string(pipeline_file(stage)).unwrap();
     let doc: toml::Table = text.parse().unwrap();
     doc["params"].as_table().unwrap().clone()
 }
