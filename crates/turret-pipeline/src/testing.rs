@@ -12,20 +12,24 @@ use crate::outputs::Outputs;
 use crate::stage::{Claims, DynStage, Stage};
 use crate::validate::Validate;
 
-/// The repo's `pipelines/<name>.toml`: under `TURRET_ROOT` if set, else
-/// found from the test's crate folder, which cargo gives at run time (a
-/// target dir shared by two checkouts may hold this crate compiled in the
-/// other one, with the other path baked in).
-pub fn pipeline_file(name: &str) -> PathBuf {
-    let root = std::env::var_os("TURRET_ROOT")
+/// The checkout the tests run in: `TURRET_ROOT` if set, else found from the
+/// test's crate folder, which cargo gives at run time (a target dir shared
+/// by two checkouts may hold this crate compiled in the other one, with the
+/// other path baked in).
+pub fn repo_root() -> PathBuf {
+    std::env::var_os("TURRET_ROOT")
         .map(PathBuf::from)
         .unwrap_or_else(|| {
             std::env::var_os("CARGO_MANIFEST_DIR")
                 .map(PathBuf::from)
                 .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")))
                 .join("../..")
-        });
-    root.join(format!("pipelines/{name}.toml"))
+        })
+}
+
+/// The repo's `pipelines/<name>.toml` (see [`repo_root`]).
+pub fn pipeline_file(name: &str) -> PathBuf {
+    repo_root().join(format!("pipelines/{name}.toml"))
 }
 
 /// The stage's own `pipelines/<stage>.toml` (see [`pipeline_file`]).

@@ -1,14 +1,8 @@
 //! The stage end to end on the quick profile of the real TOML, its
 //! parameter validation, and the input files it reads before running.
 
-use std::path::{Path, PathBuf};
-
 use super::*;
-use turret_pipeline::testing::{quick_params as quick, run_quick};
-
-fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use turret_pipeline::testing::{quick_params as quick, repo_root, run_quick};
 
 fn quick_params() -> Params {
     quick::<TerrainMasking>()
