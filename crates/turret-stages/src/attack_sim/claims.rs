@@ -123,13 +123,24 @@ fn gains(p: &Params, r: &[SearchResult]) -> Reproduced {
 
 /// Every claim of the TOML, by id, on the stage's own sweep.
 pub fn claims(p: &Params, r: &Results) -> Claims {
-    let mut all = evaluate(p, &r.sweep);
-    all.extend(evaluate_benefits(p, &r.sweep));
+    claims_from(judge(p, &r.sweep, &r.profiles))
+}
+
+/// Every claim of the TOML on a sweep and its discontinuity grids (the
+/// profiles of `discontinuity_grids`), by id, in the TOML's order. Pure, so
+/// the sensitivity stage judges each of its settings with it.
+pub fn judge(
+    p: &Params,
+    sweep: &[SearchResult],
+    profiles: &[SuccessProfile],
+) -> Vec<(&'static str, Reproduced)> {
+    let mut all = evaluate(p, sweep);
+    all.extend(evaluate_benefits(p, sweep));
     all.push((
         "more-discontinuities-indirect",
-        more_discontinuities(p, &r.sweep, &r.profiles),
+        more_discontinuities(p, sweep, profiles),
     ));
-    claims_from(all)
+    all
 }
 
 /// Every claim of the TOML on `results`, by id, in the TOML's order.

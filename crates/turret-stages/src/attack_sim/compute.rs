@@ -130,26 +130,36 @@ fn record_engagements(
     })
 }
 
-/// Success of every formation x strategy at each `discontinuity_xis` on the
-/// grid d_min_m, d_min_m + step, ... up to `discontinuity_extent` times
-/// that cell's search max (the grid of a cell that never succeeded is d_min
-/// alone).
+/// Success of every formation x strategy at each `discontinuity_xis` on its
+/// distance grid (see [`discontinuity_grids`]).
 fn success_profiles(
     p: &Params,
     cfg: &SimConfig,
     results: &[SearchResult],
     ctx: &ComputeContext,
 ) -> Vec<SuccessProfile> {
-    let cells: Vec<&SearchResult> = p
-        .discontinuity_xis
+    ctx.par_map(
+        &discontinuity_grids(p, results),
+        "discontinuity grids",
+        |(case, grid)| success_profile(cfg, *case, grid),
+    )
+}
+
+/// The cells of the discontinuity count and their grids of start distances:
+/// every formation x strategy at each `discontinuity_xis` in turn (sweep
+/// order within one xi), on the grid d_min_m, d_min_m + step, ... up to
+/// `discontinuity_extent` times that cell's search max (the grid of a cell
+/// that never succeeded is d_min alone). Shared with
+/// `attack-sim-sensitivity`, which counts the same flips per setting.
+pub fn discontinuity_grids(p: &Params, results: &[SearchResult]) -> Vec<(Case, Vec<f64>)> {
+    p.discontinuity_xis
         .iter()
         .flat_map(|&xi| at_xi(results, xi))
-        .collect();
-    ctx.par_map(&cells, "discontinuity grids", |r| {
-        let end = (p.discontinuity_extent * r.max_distance).max(p.d_min_m);
-        let grid = distances(p.d_min_m, end, p.discontinuity_step_m);
-        success_profile(cfg, r.case, &grid)
-    })
+        .map(|r| {
+            let end = (p.discontinuity_extent * r.max_distance).max(p.d_min_m);
+            (r.case, distances(p.d_min_m, end, p.discontinuity_step_m))
+        })
+        .collect()
 }
 
 /// The repulsion exposure in the engagement at the max distance of each

@@ -16,7 +16,7 @@ mod tests;
 
 use turret_pipeline::prelude::*;
 
-pub use compute::{Results, cases};
+pub use compute::{Results, cases, discontinuity_grids};
 pub use params::Params;
 
 #[derive(Default)]

@@ -3,19 +3,22 @@
 //! monotonicity check with the claims under each reading of "max distance".
 //!
 //! The stage's cells are its settings: cell `i` is the whole sweep of setting
-//! `i` (and its monotonicity grids, if it has any), so a shard runs whole
+//! `i`, the distance grids of attack-sim's discontinuity count under that
+//! setting, and its monotonicity grids if it has any, so a shard runs whole
 //! settings and the reduction only relabels and judges.
 
 use anyhow::{anyhow, ensure};
 use turret_pipeline::prelude::*;
-use turret_sim::SearchResult;
+use turret_sim::distance_grid::{SuccessProfile, success_profile};
 use turret_sim::search::Job;
+use turret_sim::{SearchResult, SimConfig};
 
 use super::monotonicity::{self, DefinitionVerdict, GridCell};
 use super::params::Params;
-use super::settings::{Search, Setting, SettingRun};
+use super::settings::{ReadingVerdict, Search, Setting, SettingRun, Verdict};
 use crate::attack_sim::Params as BaseParams;
-use crate::attack_sim::{cases, claims::evaluate};
+use crate::attack_sim::claims::{evaluate, judge as judge_claims};
+use crate::attack_sim::{cases, discontinuity_grids};
 
 pub struct Results {
     /// One sweep per setting, the default first.
@@ -33,6 +36,9 @@ pub struct SettingCell {
     pub searches: Vec<(f64, usize)>,
     /// The grid outcomes of each grid search (see `monotonicity::grid_outcomes`).
     pub grids: Vec<Vec<(f64, bool)>>,
+    /// The outcomes on each of attack-sim's discontinuity grids under this
+    /// setting, in `attack_sim::discontinuity_grids` order.
+    pub discontinuities: Vec<Vec<(f64, bool)>>,
 }
 
 /// The settings of `p` (already validated, so an error here is a bug upstream).
@@ -49,13 +55,52 @@ pub fn setting_cell(p: &Params, index: usize, seed: u64) -> anyhow::Result<Setti
     let results = sweep_setting(&setting, seed);
     let searches = summarise(&results);
     let grids = monotonicity::grid_outcomes(p, &setting, &searches, seed);
+    let discontinuities = discontinuity_outcomes(&setting.params, &results, seed);
     Ok(SettingCell {
         searches: searches
             .iter()
             .map(|s| (s.max_distance, s.trials))
             .collect(),
         grids,
+        discontinuities,
     })
+}
+
+/// The outcomes on attack-sim's discontinuity grids of a sweep under
+/// `params` (the grids follow each cell's search max, as in attack-sim).
+fn discontinuity_outcomes(
+    params: &BaseParams,
+    sweep: &[SearchResult],
+    seed: u64,
+) -> Vec<Vec<(f64, bool)>> {
+    let cfg: SimConfig = params.sim_config(seed);
+    discontinuity_grids(params, sweep)
+        .into_iter()
+        .map(|(case, grid)| success_profile(&cfg, case, &grid).outcomes)
+        .collect()
+}
+
+/// Stored discontinuity outcomes back into profiles, with the cases of
+/// attack-sim's grids for `results`; `label` names the setting in the error.
+fn profiles_of(
+    params: &BaseParams,
+    label: &str,
+    results: &[Search],
+    outcomes: Vec<Vec<(f64, bool)>>,
+) -> anyhow::Result<Vec<SuccessProfile>> {
+    let for_claims: Vec<SearchResult> = results.iter().map(Search::for_claims).collect();
+    let grids = discontinuity_grids(params, &for_claims);
+    ensure!(
+        grids.len() == outcomes.len(),
+        "setting {label}: {} discontinuity grids for {} cells",
+        outcomes.len(),
+        grids.len()
+    );
+    Ok(grids
+        .into_iter()
+        .zip(outcomes)
+        .map(|((case, _), outcomes)| SuccessProfile { case, outcomes })
+        .collect())
 }
 
 /// Every setting's cell, in setting order, into the results.
@@ -70,8 +115,10 @@ pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
     let mut runs = Vec::with_capacity(all.len());
     let mut grid = Vec::new();
     for (setting, cell) in all.into_iter().zip(cells) {
-        let results = searches_of(&setting.params, &setting.label(), cell.searches)?;
-        let run = judge(setting, results);
+        let label = setting.label();
+        let results = searches_of(&setting.params, &label, cell.searches)?;
+        let profiles = profiles_of(&setting.params, &label, &results, cell.discontinuities)?;
+        let run = judge(setting, results, &profiles);
         let expected = if monotonicity::has_grid(p, &run.setting.label()) {
             monotonicity::grid_searches(p, &run.results).len()
         } else {
@@ -143,27 +190,64 @@ pub fn summarise(results: &[SearchResult]) -> Vec<Search> {
         .collect()
 }
 
-/// A setting's searches judged with attack-sim's claims.
-fn judge(setting: Setting, results: Vec<Search>) -> SettingRun {
-    let verdicts = verdicts(&setting.params, &results);
+/// A setting's searches and discontinuity grids judged with every
+/// attack-sim claim.
+fn judge(setting: Setting, results: Vec<Search>, profiles: &[SuccessProfile]) -> SettingRun {
+    let for_claims: Vec<SearchResult> = results.iter().map(Search::for_claims).collect();
+    let mut verdicts = Vec::new();
+    let mut readings = Vec::new();
+    for (id, v) in judge_claims(&setting.params, &for_claims, profiles) {
+        readings.extend(reading_verdicts(id, &v));
+        verdicts.push(flatten(id, v));
+    }
     SettingRun {
         setting,
         results,
         verdicts,
+        readings,
     }
 }
 
-/// Every attack-sim claim on `results`, as (claim id, holds, detail), in
-/// attack-sim's order (judged by attack-sim's own code and thresholds).
-pub fn verdicts(params: &BaseParams, results: &[Search]) -> Vec<(&'static str, bool, String)> {
+/// The five sweep-only findings of Fig. 9 on `results`, as (claim id,
+/// holds, detail), in attack-sim's order (attack-sim's own code and
+/// thresholds; the model-space stage judges its settings with this).
+pub fn verdicts(params: &BaseParams, results: &[Search]) -> Vec<Verdict> {
     let for_claims: Vec<SearchResult> = results.iter().map(Search::for_claims).collect();
     evaluate(params, &for_claims)
         .into_iter()
-        .map(|(id, v)| match v {
-            Reproduced::Holds { holds, detail } | Reproduced::HoldsAt { holds, detail, .. } => {
-                (id, holds, detail)
+        .map(|(id, v)| flatten(id, v))
+        .collect()
+}
+
+/// A verdict as (claim id, holds, detail). A claim judged under readings
+/// holds as its chosen reading does; the detail names every reading.
+fn flatten(id: &'static str, v: Reproduced) -> Verdict {
+    match v {
+        Reproduced::Holds { holds, detail } | Reproduced::HoldsAt { holds, detail, .. } => {
+            (id, holds, detail)
+        }
+        Reproduced::Read(r) => {
+            let (_, holds, detail) = flatten(id, r.result);
+            let word = |h: bool| if h { "holds" } else { "fails" };
+            let mut parts = vec![format!("{}: {} {detail}", r.chosen, word(holds))];
+            for (name, x) in r.others {
+                let (_, h, d) = flatten(id, x);
+                parts.push(format!("{name}: {} {d}", word(h)));
             }
-            other => (id, false, format!("unexpected {other:?}")),
-        })
+            (id, holds, parts.join("; "))
+        }
+        other => (id, false, format!("unexpected {other:?}")),
+    }
+}
+
+/// Every reading of a claim judged under readings, chosen first (none for
+/// a claim without readings).
+fn reading_verdicts(id: &'static str, v: &Reproduced) -> Vec<ReadingVerdict> {
+    let Reproduced::Read(r) = v else {
+        return Vec::new();
+    };
+    std::iter::once((&r.chosen, &r.result))
+        .chain(r.others.iter().map(|(n, x)| (n, x)))
+        .map(|(name, x)| (id, name.clone(), flatten(id, x.clone()).1))
         .collect()
 }

@@ -24,8 +24,19 @@ pub fn record(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     }
     md.push_str("\n## Robustness verdicts\n\n");
     for (id, v) in &verdicts {
-        if let Reproduced::Holds { detail, .. } = v {
-            md.push_str(&format!("* **{id}**: {detail}\n"));
+        match v {
+            Reproduced::Holds { detail, .. } => md.push_str(&format!("* **{id}**: {detail}\n")),
+            Reproduced::Read(r) => {
+                if let Reproduced::Holds { detail, .. } = &r.result {
+                    md.push_str(&format!("* **{id}** (reading: {}): {detail}\n", r.chosen));
+                }
+                for (name, x) in &r.others {
+                    if let Reproduced::Holds { detail, .. } = x {
+                        md.push_str(&format!("  * under {name}: {detail}\n"));
+                    }
+                }
+            }
+            _ => {}
         }
     }
     let rec = out.recording()?;

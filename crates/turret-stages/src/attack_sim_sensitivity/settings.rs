@@ -74,12 +74,22 @@ impl Search {
     }
 }
 
+/// One attack-sim claim under one setting: (claim id, holds, detail).
+pub type Verdict = (&'static str, bool, String);
+
+/// One reading of a reading-dependent claim under one setting: (claim id,
+/// reading, holds).
+pub type ReadingVerdict = (&'static str, String, bool);
+
 /// The attack-sim sweep of one setting, with its claim verdicts.
 pub struct SettingRun {
     pub setting: Setting,
     pub results: Vec<Search>,
-    /// (claim id, holds, detail), in attack-sim's order.
-    pub verdicts: Vec<(&'static str, bool, String)>,
+    /// In attack-sim's order; a claim judged under readings holds as its
+    /// chosen reading does.
+    pub verdicts: Vec<Verdict>,
+    /// Every reading of the claims judged under readings, chosen first.
+    pub readings: Vec<ReadingVerdict>,
 }
 
 /// The base params as a TOML table (the form overrides merge into).

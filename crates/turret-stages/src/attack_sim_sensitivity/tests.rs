@@ -198,6 +198,7 @@ fn run_with(label_holds: &[bool]) -> Vec<SettingRun> {
             setting,
             results: vec![],
             verdicts: vec![("c", h, String::new())],
+            readings: vec![],
         })
         .collect()
 }
