@@ -11,7 +11,7 @@ use anyhow::{anyhow, ensure};
 use turret_pipeline::prelude::*;
 use turret_sim::distance_grid::{SuccessProfile, success_profile};
 use turret_sim::search::Job;
-use turret_sim::{SearchResult, SimConfig};
+use turret_sim::{Case, SearchResult, SimConfig};
 
 use super::monotonicity::{self, DefinitionVerdict, GridCell};
 use super::params::Params;
@@ -55,7 +55,16 @@ pub fn setting_cell(p: &Params, index: usize, seed: u64) -> anyhow::Result<Setti
     let results = sweep_setting(&setting, seed);
     let searches = summarise(&results);
     let grids = monotonicity::grid_outcomes(p, &setting, &searches, seed);
-    let discontinuities = discontinuity_outcomes(&setting.params, &results, seed);
+    let known: Vec<(Case, &[(f64, bool)])> = if grids.is_empty() {
+        Vec::new()
+    } else {
+        let cases = monotonicity::grid_searches(p, &searches).into_iter();
+        cases
+            .map(|s| s.case)
+            .zip(grids.iter().map(Vec::as_slice))
+            .collect()
+    };
+    let discontinuities = discontinuity_outcomes(&setting.params, &results, &known, seed);
     Ok(SettingCell {
         searches: searches
             .iter()
@@ -68,16 +77,36 @@ pub fn setting_cell(p: &Params, index: usize, seed: u64) -> anyhow::Result<Setti
 
 /// The outcomes on attack-sim's discontinuity grids of a sweep under
 /// `params` (the grids follow each cell's search max, as in attack-sim).
-fn discontinuity_outcomes(
+/// An engagement is deterministic given the setting, the case and d, so a
+/// grid that starts a `known` grid of the same case (the monotonicity grid:
+/// same d_min and step, often the same xis and a longer reach) is read off
+/// it instead of being simulated twice.
+pub fn discontinuity_outcomes(
     params: &BaseParams,
     sweep: &[SearchResult],
+    known: &[(Case, &[(f64, bool)])],
     seed: u64,
 ) -> Vec<Vec<(f64, bool)>> {
     let cfg: SimConfig = params.sim_config(seed);
     discontinuity_grids(params, sweep)
         .into_iter()
-        .map(|(case, grid)| success_profile(&cfg, case, &grid).outcomes)
+        .map(|(case, grid)| {
+            known
+                .iter()
+                .filter(|(c, _)| *c == case)
+                .find_map(|(_, outcomes)| prefix_on(outcomes, &grid))
+                .unwrap_or_else(|| success_profile(&cfg, case, &grid).outcomes)
+        })
         .collect()
+}
+
+/// The first `grid.len()` outcomes, if their distances are exactly `grid`.
+fn prefix_on(outcomes: &[(f64, bool)], grid: &[f64]) -> Option<Vec<(f64, bool)>> {
+    let head = outcomes.get(..grid.len())?;
+    head.iter()
+        .zip(grid)
+        .all(|(o, d)| o.0 == *d)
+        .then(|| head.to_vec())
 }
 
 /// Stored discontinuity outcomes back into profiles, with the cases of

@@ -1,8 +1,8 @@
 use turret_sim::distance_grid::SuccessProfile;
 use turret_sim::{Case, Formation, Strategy};
 
-use super::claims::robustness_verdict;
-use super::compute::sweep_setting;
+use super::claims::{robustness_verdict, robustness_verdicts};
+use super::compute::{discontinuity_outcomes, sweep_params, sweep_setting};
 use super::monotonicity::{GridCell, distances};
 use super::settings::{Setting, SettingRun};
 use super::tables::degenerate;
@@ -251,4 +251,91 @@ fn the_sweep_is_identical_for_one_and_two_threads() {
     }
     // The settings really differ (top speed 9 vs 12 m/s changes the engagements).
     assert_ne!(one[0], one[1]);
+}
+
+/// A small sweep for the grid tests: the plane at two xis, four drones.
+fn small_params() -> Params {
+    let mut p = params();
+    p.base.formations = vec!["plane".into()];
+    p.base.xis = vec![0.0, 0.8];
+    p.base.n_drones = 4;
+    p.base.rows = 2;
+    p.base.step_min_m = 8.0;
+    p.base.max_trials = 4;
+    p.base.discontinuity_xis = vec![0.0, 0.8];
+    p.base.discontinuity_step_m = 4.0;
+    p
+}
+
+#[test]
+fn discontinuity_grids_read_off_a_longer_grid_equal_fresh_ones() {
+    let p = small_params();
+    let sweep = sweep_params(&p.base, 1);
+    let fresh = discontinuity_outcomes(&p.base, &sweep, &[], 1);
+    assert_eq!(fresh.len(), 4, "plane x 2 strategies x 2 xis");
+    // A known grid of the same cases that reaches 12 m further, simulated
+    // independently; reading the prefix must give the fresh outcomes.
+    let cfg = p.base.sim_config(1);
+    let longer: Vec<(Case, Vec<(f64, bool)>)> =
+        crate::attack_sim::discontinuity_grids(&p.base, &sweep)
+            .into_iter()
+            .map(|(case, grid)| {
+                let end = grid.last().unwrap() + 12.0;
+                let d = turret_sim::distance_grid::distances(p.base.d_min_m, end, 4.0);
+                (
+                    case,
+                    turret_sim::distance_grid::success_profile(&cfg, case, &d).outcomes,
+                )
+            })
+            .collect();
+    let known: Vec<(Case, &[(f64, bool)])> =
+        longer.iter().map(|(c, o)| (*c, o.as_slice())).collect();
+    assert_eq!(discontinuity_outcomes(&p.base, &sweep, &known, 1), fresh);
+    // It is really read: a known grid with every outcome inverted inverts them.
+    let inverted: Vec<(Case, Vec<(f64, bool)>)> = longer
+        .iter()
+        .map(|(c, o)| (*c, o.iter().map(|&(d, s)| (d, !s)).collect()))
+        .collect();
+    let known: Vec<(Case, &[(f64, bool)])> =
+        inverted.iter().map(|(c, o)| (*c, o.as_slice())).collect();
+    let read = discontinuity_outcomes(&p.base, &sweep, &known, 1);
+    for (r, f) in read.iter().zip(&fresh) {
+        assert!(r.iter().zip(f).all(|(a, b)| a.0 == b.0 && a.1 != b.1));
+    }
+    // A known grid on other distances (offset by half a step) is not used.
+    let shifted: Vec<(Case, Vec<(f64, bool)>)> = longer
+        .iter()
+        .map(|(c, o)| (*c, o.iter().map(|&(d, _)| (d + 2.0, false)).collect()))
+        .collect();
+    let known: Vec<(Case, &[(f64, bool)])> =
+        shifted.iter().map(|(c, o)| (*c, o.as_slice())).collect();
+    assert_eq!(discontinuity_outcomes(&p.base, &sweep, &known, 1), fresh);
+}
+
+#[test]
+fn a_claim_under_readings_is_robust_per_reading() {
+    // Three settings; the chosen reading holds everywhere, the literal one
+    // only under the default.
+    let mut runs = run_with(&[true, true, true]);
+    for (k, r) in runs.iter_mut().enumerate() {
+        r.readings = vec![
+            ("c", "chosen".into(), true),
+            ("c", "literal".into(), k == 0),
+        ];
+    }
+    let (_, v) = robustness_verdicts(&runs).remove(0);
+    let Reproduced::Read(r) = v else {
+        unreachable!("{v:?}")
+    };
+    assert_eq!(r.chosen, "chosen");
+    assert!(
+        matches!(&r.result, Reproduced::Holds { holds: true, detail } if detail.starts_with("robust"))
+    );
+    assert_eq!(r.others.len(), 1);
+    assert_eq!(r.others[0].0, "literal");
+    assert!(
+        matches!(&r.others[0].1, Reproduced::Holds { holds: false, detail } if detail.contains("only under default")),
+        "{:?}",
+        r.others[0].1
+    );
 }
