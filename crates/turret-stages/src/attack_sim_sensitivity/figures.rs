@@ -45,7 +45,7 @@ impl Figure for RobustnessMap {
         DB::ErrorType: 'static,
     {
         let (w, h) = root.dim_in_pixel();
-        let (left, top, bottom, right) = (210i32, 50i32, 190i32, 20i32);
+        let (left, top, bottom, right) = (260i32, 50i32, 190i32, 20i32);
         let cols = self.settings.len().max(1) as i32;
         let rows = self.claims.len().max(1) as i32;
         let cw = (w as i32 - left - right) / cols;

@@ -48,7 +48,7 @@ impl Stage for AttackSimSensitivity {
         tables::write(r, out)?;
         out.figure(
             "fig-claim-robustness",
-            (1400, 520),
+            (1400, 600),
             &figures::RobustnessMap::new(&r.runs),
         )?;
         recording::record(r, out)
