@@ -228,13 +228,7 @@ fn robustness_classification() {
 
 #[test]
 fn the_sweep_is_identical_for_one_and_two_threads() {
-    let mut p = params();
-    p.base.formations = vec!["plane".into()];
-    p.base.xis = vec![0.0, 0.8];
-    p.base.n_drones = 4;
-    p.base.rows = 2;
-    p.base.step_min_m = 8.0;
-    p.base.max_trials = 4;
+    let p = small_params();
     let all: Vec<Setting> = p.settings().unwrap().into_iter().take(3).collect();
     let run = |threads| {
         let pool = rayon::ThreadPoolBuilder::new()
@@ -253,7 +247,8 @@ fn the_sweep_is_identical_for_one_and_two_threads() {
     assert_ne!(one[0], one[1]);
 }
 
-/// A small sweep for the grid tests: the plane at two xis, four drones.
+/// A small sweep for the tests that simulate: the plane at two xis, four
+/// drones, a coarse search and coarse discontinuity grids.
 fn small_params() -> Params {
     let mut p = params();
     p.base.formations = vec!["plane".into()];
