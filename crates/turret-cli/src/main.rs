@@ -92,7 +92,12 @@ enum Command {
     /// List the stages and the claims each checks.
     List,
     /// Print the claim ledger; exit 1 on any undocumented deviation or failure.
-    Check,
+    Check {
+        /// Check only these stages (comma-separated), e.g. a results dir
+        /// that holds one stage's study run.
+        #[arg(long, value_delimiter = ',')]
+        only: Vec<String>,
+    },
     /// Re-render results/REPORT.md from paper/*.md and the existing results.
     Report,
     /// Open a stage's recording in the rerun viewer.
@@ -164,7 +169,7 @@ fn run(command: Command, paths: &Paths) -> Result<ExitCode, PipelineError> {
             reproduce(paths, &opts)
         }
         Command::List => list(paths),
-        Command::Check => check_cmd(paths),
+        Command::Check { only } => check_cmd(paths, &only),
         Command::Report => {
             runner::write_ledger_and_report(paths, &registry())?;
             println!("wrote {}", paths.out.join("REPORT.md").display());
@@ -203,7 +208,8 @@ fn list(paths: &Paths) -> Result<ExitCode, PipelineError> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn check_cmd(paths: &Paths) -> Result<ExitCode, PipelineError> {
+fn check_cmd(paths: &Paths, only: &[String]) -> Result<ExitCode, PipelineError> {
+    let stages = runner::resolve(&registry(), only)?;
     if !paths.out.join("claims.parquet").exists() {
         return Err(InputError::new(format!(
             "no ledger at {}: run `turret reproduce` first",
@@ -211,8 +217,13 @@ fn check_cmd(paths: &Paths) -> Result<ExitCode, PipelineError> {
         ))
         .into());
     }
-    let claims = check::read_ledger(&paths.out)?;
-    let declared = check::Declared::load(paths, &registry())?;
+    let mut claims = check::read_ledger(&paths.out)?;
+    let mut declared = check::Declared::load(paths, &registry())?;
+    if !only.is_empty() {
+        let names: Vec<&str> = stages.iter().map(|s| s.name()).collect();
+        claims.retain(|c| names.contains(&c.stage.as_str()));
+        declared.require_only(&names);
+    }
     println!("{}", check::format_table(&claims));
     let problems = check::problems(&claims, &declared);
     let known = claims

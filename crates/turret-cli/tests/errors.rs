@@ -226,6 +226,15 @@ fn bad_input_leaves_previous_results_untouched() {
         "{said}"
     );
     assert!(!said.contains("one-drone.toml but no stage"), "{said}");
+    // Checked as what it is, a results dir of one stage, it passes.
+    let only = sb.turret(&["check", "--only", STAGE]);
+    let said = String::from_utf8_lossy(&only.stderr);
+    assert_eq!(only.status.code(), Some(0), "{said}");
+    assert!(!String::from_utf8_lossy(&only.stdout).contains("two-drones/"));
+    assert_input_error(
+        &sb.turret(&["check", "--only", "one-drone,no-such-stage"]),
+        &["unknown stage `no-such-stage`"],
+    );
 }
 
 #[test]

@@ -213,9 +213,19 @@ pub struct Declared {
     pub stages: Vec<(String, Vec<String>)>,
     /// `(file name, placeholder id)`.
     pub placeholders: Vec<(String, String)>,
+    /// The stages whose claims must all be in the ledger (`None`: every
+    /// stage); see [`Declared::require_only`].
+    pub required: Option<Vec<String>>,
 }
 
 impl Declared {
+    /// Requires only `stages`' claims in the ledger (`turret check --only`):
+    /// the other stages did not run into this results dir. Placeholders are
+    /// still checked against every stage's declarations.
+    pub fn require_only(&mut self, stages: &[&str]) {
+        self.required = Some(stages.iter().map(|s| s.to_string()).collect());
+    }
+
     /// Reads every registered stage's TOML and every write-up.
     pub fn load(paths: &Paths, registry: &[&'static dyn DynStage]) -> Result<Self, InputError> {
         let mut d = Declared::default();
@@ -267,7 +277,8 @@ pub fn coverage_problems(claims: &[ClaimResult], declared: &Declared) -> Vec<Str
             ));
         }
     }
-    for (stage, ids) in &declared.stages {
+    let required = |stage: &String| declared.required.as_ref().is_none_or(|r| r.contains(stage));
+    for (stage, ids) in declared.stages.iter().filter(|(s, _)| required(s)) {
         for id in ids.iter().filter(|id| !in_ledger.contains(id.as_str())) {
             out.push(format!(
                 "{id} is declared in pipelines/{stage}.toml but no stage reported it (run `turret stage {stage}`)"
