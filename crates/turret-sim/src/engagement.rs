@@ -401,26 +401,33 @@ impl<'a> Engagement<'a> {
     }
 
     /// Every live drone the barrel passed over this step is destroyed.
+    ///
+    /// The drones' positions are read in place, not copied: a copy to the
+    /// stack read back at another width cannot be forwarded from the store
+    /// buffer, and that stall cost more than the test itself.
     fn shoot(&mut self, turret_before: &TurretState, before: &[Vector3<f64>]) {
-        let sweep = &mut self.scratch.sweep;
-        let aims = self.scratch.step_aims.take();
-        sweep.start(&self.turret, turret_before, &self.turret_state, aims);
+        let Scratch {
+            live,
+            sweep,
+            step_aims,
+            ..
+        } = &mut self.scratch;
+        sweep.start(&self.turret, turret_before, &self.turret_state, step_aims.take());
         let mut k = 0;
-        while k < self.scratch.live.len() {
-            let i = self.scratch.live[k];
-            let p = self.drones[i].position;
-            if !self.scratch.sweep.passes_over(&self.turret, &before[i], &p) {
+        while k < live.len() {
+            let i = live[k];
+            if !sweep.passes_over(&self.turret, &before[i], &self.drones[i].position) {
                 k += 1;
                 continue;
             }
-            self.scratch.live.remove(k);
+            live.remove(k);
             self.alive[i] = false;
             self.kills += 1;
             self.events.push(Event {
                 time: self.time,
                 drone: i,
                 kind: EventKind::Kill,
-                position: p,
+                position: self.drones[i].position,
             });
         }
     }
