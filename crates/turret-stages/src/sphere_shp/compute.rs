@@ -35,6 +35,9 @@ pub struct Results {
     pub off_sphere: Vec<OffSphereRow>,
     /// SHP through a cap of the sphere vs the whole sphere (table `state_space`).
     pub caps: Vec<CapRow>,
+    /// The solves behind `caps`, in cell order, each with its cap fraction
+    /// (1 = the whole sphere): the tours the recording shows.
+    pub cap_rows: Vec<(f64, Row)>,
     pub start_sensitivity: Vec<StartRow>,
     /// The Voronoi cells of each row the recording shows (n <= record_max_n), by row.
     pub cells: Vec<Option<Cells>>,
@@ -192,6 +195,7 @@ pub fn reduce(
         pan_tilt_fit,
         off_sphere,
         caps,
+        cap_rows,
         cells,
         figure_sets,
     })

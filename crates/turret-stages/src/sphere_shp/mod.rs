@@ -13,6 +13,7 @@ mod claims;
 mod compute;
 mod figures;
 mod growth;
+mod moves;
 mod params;
 mod recording;
 mod state_space;

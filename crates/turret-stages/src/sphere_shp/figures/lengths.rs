@@ -1,143 +1,20 @@
-//! Figures: the two 200-point sets with their Voronoi cells (like Fig. 7) and
-//! path length vs n with the sqrt(n) fit (like Fig. 8).
+//! `fig-nn-vs-shp` (like Fig. 8): NN and SHP length vs n with the sqrt(n)
+//! fit and the hexagonal reference, and the NN excess against the paper's band.
 
-use nalgebra::Vector3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use turret_pipeline::figure::plot_err;
 use turret_pipeline::prelude::*;
 
-use super::compute::Results;
-use super::compute::{Row, hexagonal_constant};
-use super::growth::Fit;
-use super::params::{Params, PointSet};
+use super::super::compute::{Row, hexagonal_constant};
+use super::super::growth::Fit;
+use super::super::params::{Params, PointSet};
+use super::colour;
 
-pub fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
-    let panels: Vec<SpherePanel> = r
-        .figure_sets
-        .iter()
-        .map(|f| SpherePanel {
-            title: format!("{} points, {}", p.figure_n, set_label(f.set)),
-            points: &f.points,
-            cells: &f.cells,
-        })
-        .collect();
-    out.figure(
-        "fig-point-sets",
-        (700 * panels.len() as u32, 720),
-        &PointSetsFigure { panels },
-    )?;
-    out.figure(
-        "fig-nn-vs-shp",
-        (1000, 1000),
-        &LengthsFigure {
-            rows: &r.rows,
-            fits: &r.fits,
-            p,
-        },
-    )
-}
-
-fn set_label(set: PointSet) -> &'static str {
-    match set {
-        PointSet::Fibonacci => "Fibonacci spiral",
-        PointSet::Lloyd => "random + Lloyd",
-    }
-}
-
-/// Points along the minor great-circle arc from `a` to `b`.
-pub fn arc(a: &Vector3<f64>, b: &Vector3<f64>, steps: usize) -> Vec<Vector3<f64>> {
-    let theta = a.cross(b).norm().atan2(a.dot(b));
-    if theta < 1e-12 {
-        return vec![*a, *b];
-    }
-    (0..=steps)
-        .map(|k| {
-            let t = k as f64 / steps as f64;
-            (a * ((1.0 - t) * theta).sin() + b * (t * theta).sin()) / theta.sin()
-        })
-        .collect()
-}
-
-struct SpherePanel<'a> {
-    title: String,
-    points: &'a [Vector3<f64>],
-    cells: &'a [Vec<Vector3<f64>>],
-}
-
-struct PointSetsFigure<'a> {
-    panels: Vec<SpherePanel<'a>>,
-}
-
-/// Orthographic view from a direction above the equator, so both a pole
-/// region and the equator are visible.
-fn view_basis() -> [Vector3<f64>; 3] {
-    let view = Vector3::new(1.0, 0.6, 0.7).normalize();
-    let right = Vector3::z().cross(&view).normalize();
-    let up = view.cross(&right);
-    [right, up, view]
-}
-
-impl Figure for PointSetsFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
-    where
-        DB::ErrorType: 'static,
-    {
-        let areas = root.split_evenly((1, self.panels.len()));
-        let [right, up, view] = view_basis();
-        let project = |v: &Vector3<f64>| (v.dot(&right), v.dot(&up));
-        for (panel, area) in self.panels.iter().zip(areas) {
-            let mut chart = ChartBuilder::on(&area)
-                .caption(&panel.title, ("sans-serif", 26).into_font())
-                .margin(15)
-                .build_cartesian_2d(-1.08f64..1.08, -1.08f64..1.08)
-                .map_err(plot_err)?;
-            let outline = (0..=200).map(|k| {
-                let a = std::f64::consts::TAU * k as f64 / 200.0;
-                (a.cos(), a.sin())
-            });
-            chart
-                .draw_series(LineSeries::new(outline, BLACK.stroke_width(2)))
-                .map_err(plot_err)?;
-            let cell_style = RGBColor(90, 120, 200).stroke_width(1);
-            for cell in panel.cells {
-                for k in 0..cell.len() {
-                    let samples = arc(&cell[k], &cell[(k + 1) % cell.len()], 8);
-                    // Draw only the visible (front) hemisphere, piece by piece.
-                    for run in samples
-                        .split(|v| v.dot(&view) < 0.0)
-                        .filter(|r| r.len() > 1)
-                    {
-                        chart
-                            .draw_series(LineSeries::new(run.iter().map(project), cell_style))
-                            .map_err(plot_err)?;
-                    }
-                }
-            }
-            let front = panel.points.iter().filter(|v| v.dot(&view) >= 0.0);
-            chart
-                .draw_series(
-                    front.map(|v| Circle::new(project(v), 4, RGBColor(200, 40, 40).filled())),
-                )
-                .map_err(plot_err)?;
-        }
-        Ok(())
-    }
-}
-
-struct LengthsFigure<'a> {
-    rows: &'a [Row],
-    fits: &'a [Fit],
-    p: &'a Params,
-}
-
-fn colour(set: PointSet, path: &str) -> RGBColor {
-    match (set, path) {
-        (PointSet::Fibonacci, "shp") => RGBColor(30, 80, 220),
-        (PointSet::Fibonacci, _) => RGBColor(20, 160, 60),
-        (PointSet::Lloyd, "shp") => RGBColor(140, 170, 240),
-        (PointSet::Lloyd, _) => RGBColor(140, 210, 150),
-    }
+pub struct LengthsFigure<'a> {
+    pub rows: &'a [Row],
+    pub fits: &'a [Fit],
+    pub p: &'a Params,
 }
 
 impl Figure for LengthsFigure<'_> {
