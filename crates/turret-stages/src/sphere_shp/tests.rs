@@ -1,3 +1,5 @@
+use std::collections::BTreeMap;
+
 use rand::{RngExt, SeedableRng};
 use turret_pipeline::claims::{Status, judge};
 use turret_pipeline::config::{Profile, StageConfig};
@@ -185,4 +187,81 @@ fn jobs_are_the_sweep_then_pan_tilt_then_caps() {
             n: 50
         }
     );
+}
+
+#[test]
+fn growth_law_figure_shows_the_slopes_the_ledger_judges() {
+    // The legend's slope and interval are the judged claim's own, so a figure
+    // wired to the wrong fit (say Lloyd's, or the pan-tilt NN) fails here.
+    let p = turret_pipeline::testing::quick_params::<SphereShp>();
+    p.validate().unwrap();
+    let r = SphereShp
+        .compute(&p, &turret_pipeline::testing::quick_context::<SphereShp>())
+        .unwrap();
+    let claims = SphereShp::claims(&p, &r);
+    let fig = figures::growth_law::GrowthLawFigure::of(&r);
+    let claimed: Vec<&str> = fig.families.iter().map(|f| f.claim).collect();
+    assert_eq!(claimed, ["sqrt-fit", "nn-sqrt-fit", "sqrt-3d-pan-tilt"]);
+    for f in &fig.families {
+        let Some(Reproduced::Read(readings)) = claims.get(f.claim) else {
+            panic!("{} is not a claim read under a reading", f.claim)
+        };
+        let Reproduced::Interval {
+            estimate, lo, hi, ..
+        } = readings.result
+        else {
+            panic!("{} is not judged by an interval", f.claim)
+        };
+        let iv = f.fit.slope_interval;
+        assert_eq!((f.fit.loglog_slope, iv.lo, iv.hi), (estimate, lo, hi), "{}", f.claim);
+        // Every plotted size is a solved one, and the fitted ones are the fit's.
+        let fitted = f.lengths.iter().filter(|q| q.0 >= p.fit_min_n as f64).count();
+        assert_eq!(fitted, f.fit.count, "{}", f.claim);
+    }
+}
+
+/// For each entity of the recording, the `n` values it was logged at.
+fn logged_at(content: &turret_pipeline::recording_content::Content) -> BTreeMap<String, Vec<i64>> {
+    let mut out: BTreeMap<String, Vec<i64>> = BTreeMap::new();
+    for line in content.keys() {
+        let mut words = line.split(' ');
+        let entity = words.next().unwrap().trim_start_matches('/').to_string();
+        let n = words.find_map(|w| w.strip_prefix("n=")).map(|n| n.parse::<i64>().unwrap());
+        let at = out.entry(entity).or_default();
+        at.extend(n);
+        at.sort();
+        at.dedup();
+    }
+    out
+}
+
+#[test]
+fn recording_holds_the_pan_tilt_and_cap_tours_at_their_sizes() {
+    let run = turret_pipeline::testing::run_quick::<SphereShp>();
+    run.assert_wrote(&[
+        "fig-point-sets.png",
+        "fig-nn-vs-shp.png",
+        "fig-growth-law.png",
+        "fig-growth-law.svg",
+        "fig-confined-shorter.png",
+        "fig-confined-shorter.svg",
+    ]);
+    let rrd = run.dir.path().join("sphere-shp.rrd");
+    let at = logged_at(&turret_pipeline::recording_content::read(&rrd).unwrap());
+    let p = turret_pipeline::testing::quick_params::<SphereShp>();
+    let ns = |v: Vec<usize>| v.into_iter().map(|n| n as i64).collect::<Vec<_>>();
+    let recorded = |v: &[usize]| ns(v.iter().copied().filter(|&n| n <= p.record_max_n).collect());
+    let fit = p.fit_sizes();
+    assert_eq!(at["sqrt3d_pan_tilt/shp"], recorded(&fit));
+    assert_eq!(at["sqrt3d_pan_tilt/points"], recorded(&fit));
+    assert_eq!(at["sqrt3d_lengths/shp"], ns(fit));
+    assert!(at.contains_key("sqrt3d_pan_tilt/sphere"));
+    for cap in ["sphere", "cap_0_5", "cap_0_25"] {
+        assert_eq!(at[&format!("confined_caps/{cap}/shp")], recorded(&p.upper_limit_n), "{cap}");
+        assert_eq!(at[&format!("confined_lengths/{cap}")], ns(p.upper_limit_n.clone()), "{cap}");
+    }
+    // The older entities are still there.
+    for e in ["fig7_point_sets/fibonacci/cells", "fig8_paths/lloyd/shp", "fig8_lengths/fibonacci/nn"] {
+        assert!(at.contains_key(e), "{e} missing");
+    }
 }

@@ -7,7 +7,7 @@
 //! stage's results as computed; none solves anything.
 
 mod confined;
-mod growth_law;
+pub(super) mod growth_law;
 mod lengths;
 mod point_sets;
 
