@@ -255,7 +255,7 @@ fn blueprint(p: &Params, res: &Results, out: &mut Outputs) -> anyhow::Result<()>
             .with_origin("sqrt3d_lengths")
             .into(),
     ])
-    .with_name("sqrt-3d-pan-tilt");
+    .with_name("Pan-tilt SHP (sqrt-3d-pan-tilt)");
     let caps: Vec<_> = cap_fractions(res)
         .into_iter()
         .map(|f| {
@@ -272,7 +272,7 @@ fn blueprint(p: &Params, res: &Results, out: &mut Outputs) -> anyhow::Result<()>
             .with_origin("confined_lengths")
             .into()])
         .collect();
-    let caps = Grid::new(caps).with_name("confined-shorter");
+    let caps = Grid::new(caps).with_name("Caps vs whole sphere (confined-shorter)");
     out.blueprint(Tabs::new([
         fig7.into(),
         fig8.into(),
