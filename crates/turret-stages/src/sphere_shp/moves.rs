@@ -1,9 +1,11 @@
 //! The turret's move from one drone's direction to the next, sampled as
 //! points on the unit sphere so a figure or the recording can draw a tour:
 //! under the geodesic metric the gun swings along the great-circle arc;
-//! under the pan-tilt metric both axes slew together, so the move is a
-//! straight line in (pan, tilt) (pan the shorter way round), whose length in
-//! time is the larger of the two axis turns that the metric charges.
+//! under the pan-tilt metric it is drawn with both axes turning so that they
+//! arrive together, a straight line in (pan, tilt) (pan the shorter way
+//! round). That line takes exactly the time the metric charges (the axis
+//! with the larger turn at full rate, the other slower), so it is one of the
+//! fastest moves, not the only one.
 
 use nalgebra::Vector3;
 use turret_shp::Metric;

@@ -159,8 +159,8 @@ fn tour(metric: Metric, r: &Row, colour: rerun::Color) -> rerun::LineStrips3D {
 }
 
 /// Claim `sqrt-3d-pan-tilt`: the pan-tilt SHP through each Fibonacci set of
-/// the fit sizes up to `record_max_n` (each move drawn as the turret makes
-/// it, pan and tilt together), and the pan-tilt lengths at every fit size.
+/// the fit sizes up to `record_max_n` (each move with pan and tilt arriving
+/// together, see `moves`), and the pan-tilt lengths at every fit size.
 fn record_pan_tilt(p: &Params, res: &Results, rec: &rerun::RecordingStream) -> anyhow::Result<()> {
     log_sphere(rec, PAN_TILT_ROOT)?;
     let orange = rerun::Color::from_rgb(210, 100, 20);
