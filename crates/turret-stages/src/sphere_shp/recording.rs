@@ -11,6 +11,7 @@ use turret_pipeline::prelude::*;
 use turret_shp::Metric;
 
 use super::compute::{Results, Row};
+use super::figures::{SPHERE_RGB, cap_rgb};
 use super::moves::{arc, turret_move};
 use super::params::{Params, PointSet};
 
@@ -164,15 +165,33 @@ fn tour(metric: Metric, r: &Row, colour: rerun::Color) -> rerun::LineStrips3D {
 fn record_pan_tilt(p: &Params, res: &Results, rec: &rerun::RecordingStream) -> anyhow::Result<()> {
     log_sphere(rec, PAN_TILT_ROOT)?;
     let orange = rerun::Color::from_rgb(210, 100, 20);
+    let grey = rerun::Color::from_rgb(130, 130, 130);
+    for (entity, colour, name) in [
+        ("sqrt3d_lengths/shp", orange, "pan-tilt SHP"),
+        ("sqrt3d_lengths/lower_bound", grey, "Held-Karp bound"),
+    ] {
+        rec.log_static(
+            entity,
+            &rerun::SeriesLines::new()
+                .with_colors([colour])
+                .with_names([name]),
+        )?;
+    }
     for r in &res.pan_tilt_rows {
         rec.set_time_sequence("n", r.n as i64);
         rec.log("sqrt3d_lengths/shp", &rerun::Scalars::single(r.shp.length))?;
-        rec.log("sqrt3d_lengths/lower_bound", &rerun::Scalars::single(r.lower_bound))?;
+        rec.log(
+            "sqrt3d_lengths/lower_bound",
+            &rerun::Scalars::single(r.lower_bound),
+        )?;
         if r.n > p.record_max_n {
             continue;
         }
         rec.log(format!("{PAN_TILT_ROOT}/points"), &drones(r))?;
-        rec.log(format!("{PAN_TILT_ROOT}/shp"), &tour(Metric::PanTilt, r, orange))?;
+        rec.log(
+            format!("{PAN_TILT_ROOT}/shp"),
+            &tour(Metric::PanTilt, r, orange),
+        )?;
     }
     Ok(())
 }
@@ -193,21 +212,49 @@ fn cap_name(fraction: f64) -> String {
 /// Claim `confined-shorter`: the SHP through the caps and the whole sphere at
 /// each n of `upper_limit_n` up to `record_max_n`, and every length.
 fn record_caps(p: &Params, res: &Results, rec: &rerun::RecordingStream) -> anyhow::Result<()> {
-    for f in cap_fractions(res) {
-        log_sphere(rec, &format!("{CAPS_ROOT}/{}", cap_name(f)))?;
+    let fractions = cap_fractions(res);
+    // The whole sphere comes first; the caps take the figure's colours.
+    let colour = |f: f64| {
+        let k = fractions.iter().position(|&x| x == f).unwrap_or(0);
+        let [r, g, b] = if f == 1.0 { SPHERE_RGB } else { cap_rgb(k - 1) };
+        rerun::Color::from_rgb(r, g, b)
+    };
+    for &f in &fractions {
+        let name = cap_name(f);
+        log_sphere(rec, &format!("{CAPS_ROOT}/{name}"))?;
+        rec.log_static(
+            format!("confined_lengths/{name}"),
+            &rerun::SeriesLines::new()
+                .with_colors([colour(f)])
+                .with_names([cap_label(f)]),
+        )?;
     }
-    let blue = rerun::Color::from_rgb(30, 80, 220);
     for (fraction, r) in &res.cap_rows {
         let name = cap_name(*fraction);
         rec.set_time_sequence("n", r.n as i64);
-        rec.log(format!("confined_lengths/{name}"), &rerun::Scalars::single(r.shp.length))?;
+        rec.log(
+            format!("confined_lengths/{name}"),
+            &rerun::Scalars::single(r.shp.length),
+        )?;
         if r.n > p.record_max_n {
             continue;
         }
         rec.log(format!("{CAPS_ROOT}/{name}/points"), &drones(r))?;
-        rec.log(format!("{CAPS_ROOT}/{name}/shp"), &tour(p.metric.metric(), r, blue))?;
+        rec.log(
+            format!("{CAPS_ROOT}/{name}/shp"),
+            &tour(p.metric.metric(), r, colour(*fraction)),
+        )?;
     }
     Ok(())
+}
+
+/// How a view or a series names a cap fraction.
+fn cap_label(f: f64) -> String {
+    if f == 1.0 {
+        "whole sphere".into()
+    } else {
+        format!("cap holding {f} of the sphere")
+    }
 }
 
 /// The cap fractions of the recording, in cell order (the whole sphere first).
@@ -259,18 +306,15 @@ fn blueprint(p: &Params, res: &Results, out: &mut Outputs) -> anyhow::Result<()>
     let caps: Vec<_> = cap_fractions(res)
         .into_iter()
         .map(|f| {
-            let title = if f == 1.0 {
-                "Whole sphere: SHP".to_string()
-            } else {
-                format!("Cap holding {f} of the sphere: SHP")
-            };
-            Spatial3DView::new(title)
+            Spatial3DView::new(format!("SHP, {}", cap_label(f)))
                 .with_origin(format!("{CAPS_ROOT}/{}", cap_name(f)))
                 .into()
         })
-        .chain([TimeSeriesView::new("SHP length vs n, caps and whole sphere")
-            .with_origin("confined_lengths")
-            .into()])
+        .chain([
+            TimeSeriesView::new("SHP length vs n, caps and whole sphere")
+                .with_origin("confined_lengths")
+                .into(),
+        ])
         .collect();
     let caps = Grid::new(caps).with_name("Caps vs whole sphere (confined-shorter)");
     out.blueprint(Tabs::new([

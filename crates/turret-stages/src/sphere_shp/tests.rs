@@ -213,9 +213,18 @@ fn growth_law_figure_shows_the_slopes_the_ledger_judges() {
             panic!("{} is not judged by an interval", f.claim)
         };
         let iv = f.fit.slope_interval;
-        assert_eq!((f.fit.loglog_slope, iv.lo, iv.hi), (estimate, lo, hi), "{}", f.claim);
+        assert_eq!(
+            (f.fit.loglog_slope, iv.lo, iv.hi),
+            (estimate, lo, hi),
+            "{}",
+            f.claim
+        );
         // Every plotted size is a solved one, and the fitted ones are the fit's.
-        let fitted = f.lengths.iter().filter(|q| q.0 >= p.fit_min_n as f64).count();
+        let fitted = f
+            .lengths
+            .iter()
+            .filter(|q| q.0 >= p.fit_min_n as f64)
+            .count();
         assert_eq!(fitted, f.fit.count, "{}", f.claim);
     }
 }
@@ -226,7 +235,9 @@ fn logged_at(content: &turret_pipeline::recording_content::Content) -> BTreeMap<
     for line in content.keys() {
         let mut words = line.split(' ');
         let entity = words.next().unwrap().trim_start_matches('/').to_string();
-        let n = words.find_map(|w| w.strip_prefix("n=")).map(|n| n.parse::<i64>().unwrap());
+        let n = words
+            .find_map(|w| w.strip_prefix("n="))
+            .map(|n| n.parse::<i64>().unwrap());
         let at = out.entry(entity).or_default();
         at.extend(n);
         at.sort();
@@ -257,11 +268,23 @@ fn recording_holds_the_pan_tilt_and_cap_tours_at_their_sizes() {
     assert_eq!(at["sqrt3d_lengths/shp"], ns(fit));
     assert!(at.contains_key("sqrt3d_pan_tilt/sphere"));
     for cap in ["sphere", "cap_0_5", "cap_0_25"] {
-        assert_eq!(at[&format!("confined_caps/{cap}/shp")], recorded(&p.upper_limit_n), "{cap}");
-        assert_eq!(at[&format!("confined_lengths/{cap}")], ns(p.upper_limit_n.clone()), "{cap}");
+        assert_eq!(
+            at[&format!("confined_caps/{cap}/shp")],
+            recorded(&p.upper_limit_n),
+            "{cap}"
+        );
+        assert_eq!(
+            at[&format!("confined_lengths/{cap}")],
+            ns(p.upper_limit_n.clone()),
+            "{cap}"
+        );
     }
     // The older entities are still there.
-    for e in ["fig7_point_sets/fibonacci/cells", "fig8_paths/lloyd/shp", "fig8_lengths/fibonacci/nn"] {
+    for e in [
+        "fig7_point_sets/fibonacci/cells",
+        "fig8_paths/lloyd/shp",
+        "fig8_lengths/fibonacci/nn",
+    ] {
         assert!(at.contains_key(e), "{e} missing");
     }
 }

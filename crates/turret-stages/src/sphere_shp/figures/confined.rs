@@ -12,18 +12,17 @@ use turret_pipeline::figure::plot_err;
 use turret_pipeline::prelude::*;
 
 use super::super::state_space::CapRow;
+use super::{SPHERE_RGB, cap_rgb};
 
 pub struct ConfinedFigure<'a> {
     pub caps: &'a [CapRow],
 }
 
-const SPHERE: RGBColor = RGBColor(30, 80, 220);
-const PALETTE: [RGBColor; 4] = [
-    RGBColor(200, 60, 140),
-    RGBColor(220, 120, 20),
-    RGBColor(40, 150, 90),
-    RGBColor(110, 80, 190),
-];
+const SPHERE: RGBColor = rgb(SPHERE_RGB);
+
+const fn rgb([r, g, b]: [u8; 3]) -> RGBColor {
+    RGBColor(r, g, b)
+}
 
 impl ConfinedFigure<'_> {
     /// The cap fractions in table order.
@@ -54,7 +53,9 @@ impl ConfinedFigure<'_> {
 
     fn n_range(&self) -> (f64, f64) {
         let ns = self.caps.iter().map(|c| c.n as f64);
-        let (lo, hi) = ns.fold((f64::INFINITY, 0.0f64), |(lo, hi), n| (lo.min(n), hi.max(n)));
+        let (lo, hi) = ns.fold((f64::INFINITY, 0.0f64), |(lo, hi), n| {
+            (lo.min(n), hi.max(n))
+        });
         (lo / 1.25, hi * 1.25)
     }
 
@@ -79,7 +80,11 @@ impl Figure for ConfinedFigure<'_> {
         let n = self.n_range();
         let sphere = self.sphere();
         let l_max = sphere.iter().map(|q| q.1).fold(0.0, f64::max);
-        let l_min = self.caps.iter().map(|c| c.cap_length).fold(f64::INFINITY, f64::min);
+        let l_min = self
+            .caps
+            .iter()
+            .map(|c| c.cap_length)
+            .fold(f64::INFINITY, f64::min);
         let mut upper = ChartBuilder::on(&top)
             .caption(
                 "Drones confined to a cap: SHP length vs n",
@@ -108,20 +113,24 @@ impl Figure for ConfinedFigure<'_> {
             .label("whole sphere")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], SPHERE.stroke_width(2)));
         for (k, f) in self.fractions().into_iter().enumerate() {
-            let c = PALETTE[k % PALETTE.len()];
-            let cap: Vec<(f64, f64)> =
-                self.of_fraction(f).map(|r| (r.n as f64, r.cap_length)).collect();
+            let c = rgb(cap_rgb(k));
+            let cap: Vec<(f64, f64)> = self
+                .of_fraction(f)
+                .map(|r| (r.n as f64, r.cap_length))
+                .collect();
             upper
                 .draw_series(solid(c, cap))
                 .map_err(plot_err)?
                 .label(cap_label(f))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2))
+                });
             let expected = self
                 .of_fraction(f)
                 .map(|r| (r.n as f64, r.spacing_ratio() * r.sphere_length))
                 .collect::<Vec<_>>();
             upper
-                .draw_series(DashedLineSeries::new(expected.into_iter(), 6, 4, c.stroke_width(1)))
+                .draw_series(DashedLineSeries::new(expected, 6, 4, c.stroke_width(1)))
                 .map_err(plot_err)?
                 .label(format!("sqrt({f}) x whole sphere"))
                 .legend(move |(x, y)| {
@@ -146,18 +155,26 @@ impl Figure for ConfinedFigure<'_> {
             .map_err(plot_err)?;
         let red = RGBColor(200, 30, 30);
         lower
-            .draw_series(LineSeries::new([(n.0, 1.0), (n.1, 1.0)], red.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                [(n.0, 1.0), (n.1, 1.0)],
+                red.stroke_width(2),
+            ))
             .map_err(plot_err)?
             .label("claim: every ratio below 1")
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], red.stroke_width(2)));
         for (k, f) in self.fractions().into_iter().enumerate() {
-            let c = PALETTE[k % PALETTE.len()];
-            let ratio: Vec<(f64, f64)> = self.of_fraction(f).map(|r| (r.n as f64, r.ratio())).collect();
+            let c = rgb(cap_rgb(k));
+            let ratio: Vec<(f64, f64)> = self
+                .of_fraction(f)
+                .map(|r| (r.n as f64, r.ratio()))
+                .collect();
             lower
                 .draw_series(solid(c, ratio))
                 .map_err(plot_err)?
                 .label(format!("f = {f}"))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2))
+                });
             lower
                 .draw_series(DashedLineSeries::new(
                     [(n.0, f.sqrt()), (n.1, f.sqrt())],
@@ -167,7 +184,9 @@ impl Figure for ConfinedFigure<'_> {
                 ))
                 .map_err(plot_err)?
                 .label(format!("sqrt({f}) = {:.3}", f.sqrt()))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 8, y)], c.stroke_width(1)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 8, y)], c.stroke_width(1))
+                });
         }
         turret_pipeline::figure::draw_legend(&mut lower, SeriesLabelPosition::LowerRight, 15)?;
         Ok(())

@@ -61,7 +61,11 @@ impl<'a> GrowthLawFigure<'a> {
             rows.iter()
                 .filter(|r| r.point_set == PointSet::Fibonacci)
                 .map(|r| {
-                    let l = if path == "nn" { r.nn.length } else { r.shp.length };
+                    let l = if path == "nn" {
+                        r.nn.length
+                    } else {
+                        r.shp.length
+                    };
                     (r.n as f64, l)
                 })
                 .collect()
@@ -99,8 +103,13 @@ impl<'a> GrowthLawFigure<'a> {
     }
 
     fn n_range(&self) -> (f64, f64) {
-        let ns = self.families.iter().flat_map(|f| f.lengths.iter().map(|q| q.0));
-        let (lo, hi) = ns.fold((f64::INFINITY, 0.0f64), |(lo, hi), n| (lo.min(n), hi.max(n)));
+        let ns = self
+            .families
+            .iter()
+            .flat_map(|f| f.lengths.iter().map(|q| q.0));
+        let (lo, hi) = ns.fold((f64::INFINITY, 0.0f64), |(lo, hi), n| {
+            (lo.min(n), hi.max(n))
+        });
         (lo / 1.2, hi * 1.2)
     }
 
@@ -110,7 +119,9 @@ impl<'a> GrowthLawFigure<'a> {
             .families
             .iter()
             .flat_map(|f| f.lengths.iter().map(|&(n, l)| y(n, l)));
-        let (lo, hi) = ys.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        let (lo, hi) = ys.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
         (lo / pad, hi * pad)
     }
 }
@@ -121,7 +132,12 @@ impl Family<'_> {
         let (a, b) = (self.fit.n_from as f64, self.fit.n_to as f64);
         (0..=60)
             .map(|k| a * (b / a).powf(k as f64 / 60.0))
-            .map(|n| (n, (self.fit.loglog_intercept + self.fit.loglog_slope * n.ln()).exp()))
+            .map(|n| {
+                (
+                    n,
+                    (self.fit.loglog_intercept + self.fit.loglog_slope * n.ln()).exp(),
+                )
+            })
             .collect()
     }
 
@@ -196,6 +212,9 @@ where
     Ok(())
 }
 
+/// A chart with a log n axis.
+type LogNChart<'a, DB, Y> = ChartContext<'a, DB, Cartesian2d<LogCoord<f64>, Y>>;
+
 /// A chart on `area` with log x from `n` and y from `y`.
 fn log_chart<'a, DB, YR>(
     area: &'a DrawingArea<DB, Shift>,
@@ -203,7 +222,7 @@ fn log_chart<'a, DB, YR>(
     n: (f64, f64),
     y: YR,
     y_desc: &str,
-) -> anyhow::Result<ChartContext<'a, DB, Cartesian2d<LogCoord<f64>, YR::CoordDescType>>>
+) -> anyhow::Result<LogNChart<'a, DB, YR::CoordDescType>>
 where
     DB: DrawingBackend,
     DB::ErrorType: 'static,
@@ -260,9 +279,16 @@ impl Figure for GrowthLawFigure<'_> {
             draw_family(&mut upper, f, length, true)?;
         }
         upper
-            .draw_series(DashedLineSeries::new(reference(length), 8, 5, grey.stroke_width(1)))
+            .draw_series(DashedLineSeries::new(
+                reference(length),
+                8,
+                5,
+                grey.stroke_width(1),
+            ))
             .map_err(plot_err)?
-            .label(format!("slope 1/2 reference: hexagonal lattice {hex:.3} sqrt(n)"))
+            .label(format!(
+                "slope 1/2 reference: hexagonal lattice {hex:.3} sqrt(n)"
+            ))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], grey));
         upper
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())

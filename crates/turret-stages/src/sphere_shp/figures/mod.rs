@@ -60,6 +60,20 @@ fn set_label(set: PointSet) -> &'static str {
     }
 }
 
+/// The colour of the whole sphere's SHP and of the k-th cap's (cap
+/// fractions in params order), shared by `fig-confined-shorter` and the
+/// recording so the two read alike.
+pub(super) const SPHERE_RGB: [u8; 3] = [30, 80, 220];
+pub(super) fn cap_rgb(k: usize) -> [u8; 3] {
+    const PALETTE: [[u8; 3]; 4] = [
+        [200, 60, 140],
+        [220, 120, 20],
+        [40, 150, 90],
+        [110, 80, 190],
+    ];
+    PALETTE[k % PALETTE.len()]
+}
+
 /// The colour of a path family, shared by the figures that show it.
 fn colour(set: PointSet, path: &str) -> RGBColor {
     match (set, path) {

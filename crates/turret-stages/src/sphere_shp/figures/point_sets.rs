@@ -74,4 +74,3 @@ impl Figure for PointSetsFigure<'_> {
         Ok(())
     }
 }
-
