@@ -213,10 +213,13 @@ fn cap_name(fraction: f64) -> String {
 /// each n of `upper_limit_n` up to `record_max_n`, and every length.
 fn record_caps(p: &Params, res: &Results, rec: &rerun::RecordingStream) -> anyhow::Result<()> {
     let fractions = cap_fractions(res);
-    // The whole sphere comes first; the caps take the figure's colours.
+    // The caps take the figure's colours: the k-th cap fraction, cap_rgb(k).
     let colour = |f: f64| {
-        let k = fractions.iter().position(|&x| x == f).unwrap_or(0);
-        let [r, g, b] = if f == 1.0 { SPHERE_RGB } else { cap_rgb(k - 1) };
+        let mut caps = fractions.iter().filter(|&&x| x != 1.0);
+        let [r, g, b] = match caps.position(|&x| x == f) {
+            Some(k) => cap_rgb(k),
+            None => SPHERE_RGB,
+        };
         rerun::Color::from_rgb(r, g, b)
     };
     for &f in &fractions {
@@ -295,7 +298,7 @@ fn blueprint(p: &Params, res: &Results, out: &mut Outputs) -> anyhow::Result<()>
     let fig8 = Grid::new(paths).with_name("Fig. 8 paths");
     let lengths = TimeSeriesView::new("Fig. 8: path length vs n").with_origin("fig8_lengths");
     let pan_tilt = Horizontal::new([
-        Spatial3DView::new("Conclusions: pan-tilt SHP (pan and tilt slew together)")
+        Spatial3DView::new("Conclusions: pan-tilt SHP (pan and tilt arrive together)")
             .with_origin(PAN_TILT_ROOT)
             .into(),
         TimeSeriesView::new("Pan-tilt SHP length and bound vs n")
