@@ -412,7 +412,12 @@ impl<'a> Engagement<'a> {
             step_aims,
             ..
         } = &mut self.scratch;
-        sweep.start(&self.turret, turret_before, &self.turret_state, step_aims.take());
+        sweep.start(
+            &self.turret,
+            turret_before,
+            &self.turret_state,
+            step_aims.take(),
+        );
         let mut k = 0;
         while k < live.len() {
             let i = live[k];
