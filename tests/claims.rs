@@ -37,7 +37,7 @@ fn ledger_of(stage: &str) -> String {
 fn typed(v: Option<f64>) -> String {
     match v {
         None => "null".to_string(),
-        Some(x) if x == 0.0 => "0".to_string(),
+        Some(0.0) => "0".to_string(),
         Some(x) if x.abs() < 1e-12 => "|x| < 1e-12".to_string(),
         Some(x) => format!("{x:.11e}"),
     }
