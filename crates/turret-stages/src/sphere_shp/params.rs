@@ -150,12 +150,7 @@ impl Validate for Params {
         let [lo, hi] = self.nn_excess_band;
         ensure_finite("nn_excess_band", lo)?;
         ensure_finite("nn_excess_band", hi)?;
-        if lo >= hi {
-            return Err(Invalid::new(
-                "nn_excess_band",
-                format!("must be [low, high] with low < high, got [{lo}, {hi}]"),
-            ));
-        }
+        ensure_ordered("nn_excess_band", lo, hi)?;
         ensure_count("figure_n", self.figure_n, 4, 100_000)?;
         for &n in &self.start_sensitivity_n {
             ensure_count("start_sensitivity_n", n, 2, 100_000)?;
@@ -169,6 +164,18 @@ impl Validate for Params {
             )?;
         }
         self.validate_claim_params()
+    }
+}
+
+/// A `[low, high]` pair with `low < high`.
+fn ensure_ordered(field: &str, lo: f64, hi: f64) -> Result<(), Invalid> {
+    if lo < hi {
+        Ok(())
+    } else {
+        Err(Invalid::new(
+            field,
+            format!("must be [low, high] with low < high, got [{lo}, {hi}]"),
+        ))
     }
 }
 
@@ -195,12 +202,7 @@ impl Params {
         let [lo, hi] = self.off_sphere_radii;
         ensure_positive("off_sphere_radii", lo)?;
         ensure_finite("off_sphere_radii", hi)?;
-        if lo >= hi {
-            return Err(Invalid::new(
-                "off_sphere_radii",
-                format!("must be [low, high] with 0 < low < high, got [{lo}, {hi}]"),
-            ));
-        }
+        ensure_ordered("off_sphere_radii", lo, hi)?;
         ensure_nonempty("cap_fractions", &self.cap_fractions)?;
         ensure_len("cap_fractions", &self.cap_fractions, 10)?;
         for &f in &self.cap_fractions {
