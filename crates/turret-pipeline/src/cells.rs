@@ -61,6 +61,19 @@ pub fn compute_all<S: Cells>(
     stage.reduce(p, cells, ctx)
 }
 
+/// What a `reduce` pairs its cells with (the stage's own list of settings,
+/// instances or samples), zipped in order; an error naming `what` if the
+/// two counts differ, i.e. the list and `n_cells` disagree.
+pub fn paired<T, C>(items: Vec<T>, cells: Vec<C>, what: &str) -> anyhow::Result<Vec<(T, C)>> {
+    anyhow::ensure!(
+        items.len() == cells.len(),
+        "{} cells for {} {what}",
+        cells.len(),
+        items.len()
+    );
+    Ok(items.into_iter().zip(cells).collect())
+}
+
 /// The cells `indices`, in that order, with a progress bar over cells.
 fn compute_some<S: Cells>(
     stage: &S,

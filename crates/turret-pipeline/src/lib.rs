@@ -34,7 +34,7 @@ pub mod validate;
 
 /// What a stage module needs, in one import.
 pub mod prelude {
-    pub use crate::cells::{Cells, Sharding, compute_all};
+    pub use crate::cells::{Cells, Sharding, compute_all, paired};
     pub use crate::claims::{Ends, Reproduced};
     pub use crate::compute::ComputeContext;
     pub use crate::figure::Figure;

@@ -98,15 +98,8 @@ pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
     let all = p
         .settings()
         .map_err(|e| anyhow!("{}: {}", e.field, e.rule))?;
-    ensure!(
-        all.len() == cells.len(),
-        "{} cells for {} settings",
-        cells.len(),
-        all.len()
-    );
-    let runs = all
+    let runs = paired(all, cells, "settings")?
         .into_iter()
-        .zip(cells)
         .map(|(setting, cell)| judge(p, setting, cell))
         .collect::<anyhow::Result<Vec<_>>>()?;
     let factors = p

@@ -135,15 +135,9 @@ fn profiles_of(
 /// Every setting's cell, in setting order, into the results.
 pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
     let all = settings(p)?;
-    ensure!(
-        all.len() == cells.len(),
-        "{} cells for {} settings",
-        cells.len(),
-        all.len()
-    );
     let mut runs = Vec::with_capacity(all.len());
     let mut grid = Vec::new();
-    for (setting, cell) in all.into_iter().zip(cells) {
+    for (setting, cell) in paired(all, cells, "settings")? {
         let label = setting.label();
         let results = searches_of(&setting.params, &label, cell.searches)?;
         let profiles = profiles_of(&setting.params, &label, &results, cell.discontinuities)?;

@@ -87,15 +87,8 @@ impl Cells for SphereShp {
         ctx: &ComputeContext,
     ) -> anyhow::Result<Results> {
         let jobs = compute::instances(p);
-        anyhow::ensure!(
-            jobs.len() == cells.len(),
-            "{} cells for {} instances",
-            cells.len(),
-            jobs.len()
-        );
-        let solved = jobs
+        let solved = paired(jobs, cells, "instances")?
             .into_iter()
-            .zip(cells)
             .map(|(job, c)| (job, c.into_row(job.point_set(), job.n())))
             .collect();
         compute::reduce(p, solved, ctx)
