@@ -43,8 +43,8 @@ enum Command {
     Reproduce {
         #[arg(long, default_value = "full")]
         profile: String,
-        /// Run only this stage (repeatable).
-        #[arg(long)]
+        /// Run only these stages (repeatable or comma-separated, as for `check`).
+        #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
         /// Rerun stages even when their results are current.
         #[arg(long)]
@@ -93,8 +93,8 @@ enum Command {
     List,
     /// Print the claim ledger; exit 1 on any undocumented deviation or failure.
     Check {
-        /// Check only these stages (comma-separated), e.g. a results dir
-        /// that holds one stage's study run.
+        /// Check only these stages (repeatable or comma-separated), e.g. a
+        /// results dir that holds one stage's study run.
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
     },

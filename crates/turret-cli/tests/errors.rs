@@ -157,6 +157,13 @@ fn unknown_stage_lists_the_known_ones() {
         &sb.turret(&["reproduce", "--only", "no-such-stage"]),
         &["unknown stage `no-such-stage`", STAGE],
     );
+    // The comma form names each stage, as `check --only` does: an unknown
+    // one among them is refused before any stage runs.
+    assert_input_error(
+        &sb.turret(&["reproduce", "--only", &format!("{STAGE},no-such-stage")]),
+        &["unknown stage `no-such-stage`"],
+    );
+    assert!(!sb.root().join("results").join(STAGE).exists());
 }
 
 #[test]
