@@ -8,7 +8,7 @@
 //! thrust magnitude and attitude. The attitude follows its command at a
 //! bounded tilt rate, which is the model's inertia.
 
-use nalgebra::Vector3;
+use nalgebra::{Vector2, Vector3};
 
 pub use crate::angles::wrap_angle;
 use crate::config::{DroneConfig, GRAVITY};
@@ -24,20 +24,28 @@ pub struct DroneState {
     pub thrust_axis: Vector3<f64>,
     /// Current thrust magnitude, N.
     pub thrust: f64,
-    /// Heading, rad.
-    pub yaw: f64,
+    /// Unit horizontal direction of the nose, `(cos yaw, sin yaw)`. Kept as a
+    /// vector so that turning it needs no `atan2` per step; [`DroneState::yaw`]
+    /// gives the angle when a pose is shown.
+    pub heading: Vector2<f64>,
 }
 
 impl DroneState {
     /// Hovering at rest at `position`, facing `yaw`.
     pub fn hover(position: Vector3<f64>, yaw: f64, weight: f64) -> Self {
+        let (sin, cos) = yaw.sin_cos();
         Self {
             position,
             velocity: Vector3::zeros(),
             thrust_axis: Vector3::z(),
             thrust: weight,
-            yaw,
+            heading: Vector2::new(cos, sin),
         }
+    }
+
+    /// Heading, rad, in [-pi, pi] (the angle of [`DroneState::heading`]).
+    pub fn yaw(&self) -> f64 {
+        self.heading.y.atan2(self.heading.x)
     }
 
     /// Angle of the thrust axis from vertical, rad.
@@ -86,9 +94,29 @@ pub struct TimeStep {
     /// Cosine above which the axis reaches its command in one step.
     cos_reachable: f64,
     dt_over_mass: f64,
-    max_yaw_step: f64,
+    yaw_turn: YawTurn,
     /// Whether to turn the nose (see [`TimeStep::without_yaw`]).
     yaw: bool,
+}
+
+/// The largest turn of the nose in one step, as the rotation that makes it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct YawTurn {
+    cos: f64,
+    sin: f64,
+    /// The turn is half a revolution or more: any heading is reached at once.
+    whole: bool,
+}
+
+impl YawTurn {
+    fn new(max_step: f64) -> Self {
+        let (sin, cos) = max_step.sin_cos();
+        Self {
+            cos,
+            sin,
+            whole: max_step >= std::f64::consts::PI,
+        }
+    }
 }
 
 impl TimeStep {
@@ -135,7 +163,7 @@ impl DroneModel {
             max_turn,
             cos_reachable: prefilter::cos_certainly_at_most(max_turn),
             dt_over_mass: dt / self.config.mass,
-            max_yaw_step: self.config.max_yaw_rate * dt,
+            yaw_turn: YawTurn::new(self.config.max_yaw_rate * dt),
             yaw: true,
         }
     }
@@ -188,7 +216,7 @@ impl DroneModel {
     pub fn advance(&self, s: &mut DroneState, cmd: &Command, k: &TimeStep) {
         self.fly(s, cmd, k);
         if k.yaw {
-            s.yaw = next_yaw(s, k.max_yaw_step);
+            s.heading = next_heading(s, &k.yaw_turn);
         }
     }
 
@@ -208,7 +236,7 @@ impl DroneModel {
         }
         if k.yaw {
             for &i in live {
-                drones[i].yaw = next_yaw(&drones[i], k.max_yaw_step);
+                drones[i].heading = next_heading(&drones[i], &k.yaw_turn);
             }
         }
     }
@@ -242,17 +270,33 @@ impl DroneModel {
 
 /// The nose turns toward the horizontal velocity at the bounded yaw rate
 /// (the dynamics are yaw-symmetric, so this only matters for the pose).
-fn next_yaw(s: &DroneState, max_step: f64) -> f64 {
+///
+/// The same rule as stepping the angle (`yaw += clamp(wrap(atan2(v) - yaw),
+/// -max, max)`), done on the unit heading: within reach, the nose takes the
+/// velocity's direction; otherwise it turns by the largest step toward it,
+/// counter-clockwise when the velocity is exactly behind (as `wrap` maps
+/// -pi to pi). No `atan2` per step.
+fn next_heading(s: &DroneState, turn: &YawTurn) -> Vector2<f64> {
     let (vx, vy) = (s.velocity.x, s.velocity.y);
-    let slow = match prefilter::longer_than(vx * vx + vy * vy, 0.5) {
+    let speed_sq = vx * vx + vy * vy;
+    let slow = match prefilter::longer_than(speed_sq, 0.5) {
         Some(longer) => !longer,
         None => vx.hypot(vy) < 0.5,
     };
     if slow {
-        return s.yaw;
+        return s.heading;
     }
-    let error = wrap_angle(vy.atan2(vx) - s.yaw);
-    wrap_angle(s.yaw + error.clamp(-max_step, max_step))
+    let to = Vector2::new(vx, vy) / speed_sq.sqrt();
+    let h = s.heading;
+    if turn.whole || h.dot(&to) >= turn.cos {
+        return to;
+    }
+    let sin = if h.perp(&to) >= 0.0 {
+        turn.sin
+    } else {
+        -turn.sin
+    };
+    Vector2::new(h.x * turn.cos - h.y * sin, h.x * sin + h.y * turn.cos)
 }
 
 /// Rotates unit vector `from` toward unit vector `to` by at most `k.max_turn`.
@@ -334,7 +378,7 @@ mod tests {
             );
             assert!(s.tilt() <= m.config.max_tilt + 1e-9, "tilt {}", s.tilt());
             assert!(s.thrust <= m.max_thrust + 1e-9 && s.thrust >= 0.0);
-            assert!(wrap_angle(s.yaw - before.yaw).abs() <= m.config.max_yaw_rate * dt + 1e-9);
+            assert!(wrap_angle(s.yaw() - before.yaw()).abs() <= m.config.max_yaw_rate * dt + 1e-9);
             max_speed = max_speed.max(s.velocity.norm());
         }
         let v = m.config.top_speed;
@@ -354,8 +398,52 @@ mod tests {
             s.position.z
         );
         assert!(
-            wrap_angle(s.yaw - std::f64::consts::FRAC_PI_4).abs() < 0.01,
+            wrap_angle(s.yaw() - std::f64::consts::FRAC_PI_4).abs() < 0.01,
             "nose follows velocity"
+        );
+    }
+
+    /// The rule the heading implements, on the angle: the nose turns toward
+    /// the horizontal velocity by at most `max_step` (the simulator's yaw
+    /// update before it kept the heading as a vector).
+    fn angle_rule(yaw: f64, v: &Vector3<f64>, max_step: f64) -> f64 {
+        if v.x.hypot(v.y) < 0.5 {
+            return yaw;
+        }
+        let error = wrap_angle(v.y.atan2(v.x) - yaw);
+        wrap_angle(yaw + error.clamp(-max_step, max_step))
+    }
+
+    #[test]
+    fn the_heading_follows_the_angle_rule() {
+        // Velocities that swing, reverse, stop and turn faster than the yaw
+        // rate, stepped side by side with the rule on the angle.
+        let dt = 0.01;
+        let m = model();
+        let k = m.time_step(dt);
+        let max_step = m.config.max_yaw_rate * dt;
+        let mut s = DroneState::hover(Vector3::zeros(), 2.5, m.weight);
+        let mut yaw = 2.5;
+        let mut turned = 0;
+        for step in 0..20_000 {
+            let t = step as f64 * dt;
+            let speed = 6.0 * (0.3 * t).sin() + 0.2;
+            let course = 4.0 * (0.11 * t).sin() + 9.0 * (0.05 * t).cos();
+            s.velocity = Vector3::new(speed * course.cos(), speed * course.sin(), 1.0);
+            s.heading = next_heading(&s, &k.yaw_turn);
+            let before = yaw;
+            yaw = angle_rule(yaw, &s.velocity, max_step);
+            turned += usize::from((wrap_angle(yaw - before).abs() - max_step).abs() < 1e-12);
+            assert!(
+                wrap_angle(s.yaw() - yaw).abs() < 1e-9,
+                "step {step}: heading {} vs angle rule {yaw}",
+                s.yaw()
+            );
+            assert!((s.heading.norm() - 1.0).abs() < 1e-12);
+        }
+        assert!(
+            turned > 1000,
+            "the rate limit was exercised: {turned} steps"
         );
     }
 

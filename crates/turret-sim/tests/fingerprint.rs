@@ -17,6 +17,11 @@
 //!   frames (as the recordings are made), including the pose (thrust axis,
 //!   thrust, yaw) and phases, which the other tiers do not see.
 //!
+//! The `frames` lines were rewritten once, when the nose's heading became a
+//! unit vector instead of an angle (no `atan2` per step): the yaw then differs
+//! from the angle rule by rounding, which `drone::tests` bounds by 1e-9 rad
+//! over 20,000 steps; every other line stayed as it was.
+//!
 //! A change that is meant to alter floating-point order must still leave
 //! every `search` line alone and has to say why in its commit; the failure
 //! message counts the differing lines per tier to make that visible.
@@ -193,7 +198,7 @@ fn frames_line(out: &mut String, name: &str, cfg: &SimConfig, setup: Setup) {
                 }
             }
             h.f(d.thrust);
-            h.f(d.yaw);
+            h.f(d.yaw());
         }
     }
     writeln!(

@@ -245,7 +245,7 @@ pub fn write(path: &Path, result: &EngagementResult, safety_radius: f64) -> anyh
         )?;
         let drones: Vec<Value> = f.drones.iter().enumerate().map(|(i, d)| json!({
             "id": i, "alive": f.alive[i], "phase": phase_name(f.phases[i]), "position": xyz(&d.position),
-            "velocity": xyz(&d.velocity), "speed": d.velocity.norm(), "yaw_rad": d.yaw, "tilt_rad": d.tilt(), "thrust_n": d.thrust})).collect();
+            "velocity": xyz(&d.velocity), "speed": d.velocity.norm(), "yaw_rad": d.yaw(), "tilt_rad": d.tilt(), "thrust_n": d.thrust})).collect();
         put(
             &mut w,
             ch.drones,
@@ -253,7 +253,7 @@ pub fn write(path: &Path, result: &EngagementResult, safety_radius: f64) -> anyh
             &json!({"timestamp": stamp(f.time), "drones": drones}),
         )?;
         let poses: Vec<Value> = f.drones.iter().enumerate().filter(|(i, _)| f.alive[*i]).map(|(_, d)| {
-            let q = orientation(&d.thrust_axis, d.yaw);
+            let q = orientation(&d.thrust_axis, d.yaw());
             json!({"position": xyz(&d.position), "orientation": {"x": q.i, "y": q.j, "z": q.k, "w": q.w}})
         }).collect();
         put(
