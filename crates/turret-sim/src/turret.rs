@@ -51,17 +51,22 @@ pub struct Turret {
     pub config: TurretConfig,
     /// Cosine of the angular kill tolerance (computed once, used per drone).
     cos_tolerance: f64,
+    /// Its sine, for the miss bound of [`Sweep`].
+    sin_tolerance: f64,
 }
 
 impl Turret {
     pub fn new(config: &TurretConfig) -> Self {
-        let cos_tolerance = match config.kill_rule {
-            KillRule::Angular { tolerance } => tolerance.cos(),
-            KillRule::MissDistance { .. } => f64::NAN,
+        // The kill test sees only the cosine, so the tolerance acts as its
+        // absolute value; the sine of the bound is taken of that too.
+        let (sin_tolerance, cos_tolerance) = match config.kill_rule {
+            KillRule::Angular { tolerance } => (tolerance.sin().abs(), tolerance.cos()),
+            KillRule::MissDistance { .. } => (f64::NAN, f64::NAN),
         };
         Self {
             config: config.clone(),
             cos_tolerance,
+            sin_tolerance,
         }
     }
 
@@ -268,18 +273,20 @@ struct Span {
 }
 
 /// A test that rules out a kill under the angular rule without the
-/// sub-samples. With `a0` the first aim, `D` a bound on the distance of any
-/// sampled aim from it and `q` any
-/// sampled drone position, `a . q <= max(a0 . p0, a0 . p1) + D |q|` and
-/// `|q| >= |p1| - |p1 - p0|`; if the first term stays below
-/// `(cos(tol) - D) (|p1| - |p1 - p0|)`, no sample can be within the
-/// tolerance. Lengths are bounded without square roots (the 1-norm bounds the
-/// step from above) and a relative slack of 1e-6 covers all rounding, so a
-/// miss here is always a miss under the exact per-sample test.
+/// sub-samples. Every sampled aim is within angle `b` of the first aim `a0`
+/// (`b` bounds the barrel's path), so a kill at a sampled drone position `q`
+/// needs `angle(a0, q) <= tol + b`, i.e. `a0 . q >= cos(tol + b) |q|`. Since
+/// `a . q <= max(a0 . p0, a0 . p1)` on the step and
+/// `|q| >= |p1| - |p1 - p0|`, no sample can be within the tolerance if the
+/// first term stays below `c (|p1| - |p1 - p0|)`, with
+/// `c = cos(tol) (1 - b^2 / 2) - sin(tol) b <= cos(tol + b)` (no libm call).
+/// Lengths are bounded without square roots (the 1-norm bounds the step from
+/// above) and a relative slack of 1e-6 covers all rounding, so a miss here is
+/// always a miss under the exact per-sample test.
 #[derive(Debug, Clone, Copy)]
 struct MissBound {
     a0: Vector3<f64>,
-    /// `cos(tol) - D`, positive.
+    /// `c`, positive (so `tol + b < pi / 2`).
     slack: f64,
     /// `slack^2 (1 - 1e-6)`.
     slack_sq: f64,
@@ -320,8 +327,8 @@ impl Sweep {
             // by cos(tilt) times it, a tilt step by exactly it); rounding is
             // covered by the padding.
             let path = (s1.pan - s0.pan).abs() + (s1.tilt - s0.tilt).abs();
-            let chord = path * (1.0 + prefilter::MARGIN) + 1e-12;
-            let slack = turret.cos_tolerance - chord;
+            let b = path * (1.0 + prefilter::MARGIN) + 1e-12;
+            let slack = turret.cos_tolerance * (1.0 - 0.5 * b * b) - turret.sin_tolerance * b;
             self.bound = (slack > 0.0).then(|| MissBound {
                 a0: aims.map_or_else(|| s0.aim(), |(a0, _)| a0),
                 slack,
@@ -468,6 +475,74 @@ mod tests {
         assert!(!t.on_aim_line(&s0.aim(), &p) && !t.on_aim_line(&s1.aim(), &p));
         assert!(t.sweeps_over(&s0, &s1, &p, &p));
         assert!(!t.sweeps_over(&s0, &s0, &p, &p));
+    }
+
+    #[test]
+    fn the_miss_bound_never_rules_out_a_kill_and_decides_the_clear_misses() {
+        // Random barrel steps (up to a 4 deg path, over the top included) and
+        // drone steps near the aim line: whenever the bound says "missed",
+        // the sub-sampled test must agree. A hovering drone more than
+        // tol + path + 0.1 deg off the first aim must be decided by the bound.
+        use rand::{RngExt, SeedableRng};
+        let t = Turret::new(&TurretConfig {
+            tilt_limits: Some((-FRAC_PI_2, PI)),
+            ..TurretConfig::default()
+        });
+        let tol = 1f64.to_radians();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let (mut ruled_out, mut clear, mut kills) = (0, 0, 0);
+        for _ in 0..200_000 {
+            let s0 = TurretState::at(rng.random_range(-PI..PI), rng.random_range(-1.4..2.9));
+            let (dp, dt) = (rng.random_range(-0.05..0.05), rng.random_range(-0.02..0.02));
+            let s1 = TurretState::at(s0.pan + dp, s0.tilt + dt);
+            let off = rng.random_range(0.0..0.12);
+            let at = |f: f64| aim_vector(s0.pan + dp * f + off, s0.tilt + dt * f - off);
+            // A drone step of up to 0.2 m (20 m/s for 0.01 s) per axis.
+            let p0 = at(rng.random_range(0.0..1.0)) * rng.random_range(2.0..60.0);
+            let mut step = || rng.random_range(-0.2..0.2);
+            let p1 = p0 + Vector3::new(step(), step(), step());
+            let mut sweep = Sweep::default();
+            sweep.start(&t, &s0, &s1, None);
+            let bound = sweep.bound.expect("a short step has a bound");
+            let hit = sweep.sampled_pass(&t, &p0, &p1);
+            kills += usize::from(hit);
+            if bound.certainly_missed(&p0, &p1) {
+                assert!(!hit, "bound ruled out a kill: {s0:?} {s1:?} {p0:?} {p1:?}");
+                ruled_out += 1;
+            }
+            let a0 = s0.aim();
+            let angle = |p: &Vector3<f64>| (a0.dot(p) / p.norm()).clamp(-1.0, 1.0).acos();
+            let margin = tol + dp.abs() + dt.abs() + 0.1f64.to_radians();
+            if angle(&p1) > margin {
+                clear += 1;
+                assert!(
+                    bound.certainly_missed(&p1, &p1),
+                    "clear miss left to the samples"
+                );
+            }
+        }
+        assert!(
+            kills > 1000 && ruled_out > 10_000 && clear > 0,
+            "{kills} {ruled_out} {clear}"
+        );
+        // The worst case: a pan step along the horizon (its path is exactly
+        // the angle turned) and a hovering drone just inside the tolerance
+        // beyond its end, tol + path - 1e-4 rad from the first aim.
+        for k in 0..1000 {
+            let dp = 0.001 + 0.04 * f64::from(k) / 1000.0;
+            let (s0, s1) = (TurretState::at(0.3, 0.0), TurretState::at(0.3 + dp, 0.0));
+            let p = aim_vector(0.3 + dp + tol - 1e-4, 0.0) * 30.0;
+            let mut sweep = Sweep::default();
+            sweep.start(&t, &s0, &s1, None);
+            assert!(
+                sweep.sampled_pass(&t, &p, &p),
+                "dp {dp}: the drone is on the aim line"
+            );
+            assert!(
+                !sweep.bound.unwrap().certainly_missed(&p, &p),
+                "dp {dp}: ruled out"
+            );
+        }
     }
 
     #[test]
