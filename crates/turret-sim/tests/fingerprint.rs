@@ -4,7 +4,7 @@
 //! `fingerprint.txt` was written by the simulator *before* it was optimised
 //! (branch start of the speed work) and is compared line by line here, so any
 //! change to the engagement loop that alters a single bit of a trajectory, a
-//! kill time or a max distance fails this test. The lines come in three tiers,
+//! kill time or a max distance fails this test. The lines come in four tiers,
 //! from the most to the least sensitive:
 //!
 //! * `trace`: a hash of the whole state (turret, target, every drone's
