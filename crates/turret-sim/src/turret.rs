@@ -142,6 +142,24 @@ impl Turret {
         best.map(|(i, _)| i)
     }
 
+    /// The time the gun needs to point at every drone of `drones` in turn,
+    /// from `from`, picking each next one by the target rule and slewing at
+    /// the rate limits (the pan-tilt time): the static tour that the
+    /// engagement's kills follow when nothing moves. Under the angular rule
+    /// a drone within the tolerance would die on the way; this counts the
+    /// full slew to each, so it bounds the tour from above.
+    pub fn tour_time(&self, from: &TurretState, drones: &[Vector3<f64>]) -> f64 {
+        let mut alive = vec![true; drones.len()];
+        let (mut s, mut time) = (*from, 0.0);
+        while let Some(t) = self.select_target(&s, drones, &alive) {
+            let (dp, dtilt) = self.offsets_to(&s, &drones[t]);
+            time += self.slew_time((dp, dtilt));
+            s = TurretState::at(s.pan + dp, s.tilt + dtilt);
+            alive[t] = false;
+        }
+        time
+    }
+
     /// Slews each axis toward `p` for `dt`, stopping on it: at most its rate
     /// times `dt` (the paper's model), or, with a slew acceleration limit,
     /// by a speed that changes at most by the acceleration times `dt` and
@@ -543,6 +561,23 @@ mod tests {
                 "dp {dp}: ruled out"
             );
         }
+    }
+
+    #[test]
+    fn the_tour_visits_every_drone_in_rule_order_at_the_rate_limits() {
+        // On the horizon at pans 1.5, 0.5, 1.0 rad (and a second drone on the
+        // first bearing): from pan 0 the nearest-first tour sweeps 0 -> 1.5
+        // rad once, 1.5 / pan_rate; a drone at 40 deg up then adds its tilt.
+        let t = turret();
+        let level = [1.5, 0.5, 1.0, 0.5].map(|pan| aim_vector(pan, 0.0) * 30.0);
+        let s = TurretState::at(0.0, 0.0);
+        let w = t.config.pan_rate;
+        assert!((t.tour_time(&s, &level) - 1.5 / w).abs() < 1e-12);
+        let mut more = level.to_vec();
+        more.push(aim_vector(1.5, 40f64.to_radians()) * 30.0);
+        let expected = 1.5 / w + 40f64.to_radians() / t.config.tilt_rate;
+        assert!((t.tour_time(&s, &more) - expected).abs() < 1e-12);
+        assert_eq!(t.tour_time(&s, &[]), 0.0);
     }
 
     #[test]

@@ -4,11 +4,11 @@
 //! its settings with the same code; [`evaluate_benefits`] does the same for
 //! the findings added later.
 
-use turret_numeric::stats::{mean, median};
+use turret_numeric::stats::{least_squares, mean, median};
 use turret_sim::distance_grid::{SuccessProfile, curve_jumps};
 use turret_sim::{Formation, SearchResult, Strategy};
 
-use super::compute::Results;
+use super::compute::{Results, ScalingRun};
 use super::params::Params;
 use turret_pipeline::prelude::*;
 
@@ -123,7 +123,68 @@ fn gains(p: &Params, r: &[SearchResult]) -> Reproduced {
 
 /// Every claim of the TOML, by id, on the stage's own sweep.
 pub fn claims(p: &Params, r: &Results) -> Claims {
-    claims_from(judge(p, &r.sweep, &r.profiles))
+    let mut all = judge(p, &r.sweep, &r.profiles);
+    all.push(("sqrt-n-survivability", sqrt_n_survivability(p, &r.scaling)));
+    claims_from(all)
+}
+
+/// The Conclusions' "only an O(sqrt n) increase in survivability", read in
+/// the simulator: for every formation and strategy, the least-squares slope
+/// of ln(max distance) on ln(n) over the scaling sizes is at most
+/// `claim_scaling_max_slope`. The value is the largest slope; a size at
+/// which no start distance succeeds has no logarithm and fails the claim.
+pub fn sqrt_n_survivability(p: &Params, runs: &[ScalingRun]) -> Reproduced {
+    if runs.is_empty() {
+        return Reproduced::holds(false, "not run: scaling_drones is empty");
+    }
+    let mut parts = Vec::new();
+    let (mut largest, mut failed) = (f64::NEG_INFINITY, false);
+    for f in p.formation_list() {
+        for s in Strategy::ALL {
+            let cell: Vec<&ScalingRun> = runs
+                .iter()
+                .filter(|r| r.search.case.formation == f && r.search.case.strategy == s)
+                .collect();
+            let name = format!("{} {}", f.name(), s.name());
+            if let Some(zero) = cell.iter().find(|r| r.search.max_distance <= 0.0) {
+                failed = true;
+                parts.push(format!("{name}: no success at n = {}", zero.n));
+                continue;
+            }
+            let slope = log_log_slope(&cell);
+            largest = largest.max(slope);
+            // NaN (a degenerate fit) fails too.
+            failed |= slope.is_nan() || slope > p.claim_scaling_max_slope;
+            let ends = (cell[0], cell[cell.len() - 1]);
+            parts.push(format!(
+                "{name} {:.1} -> {:.1} m, slope {slope:.3}",
+                ends.0.search.max_distance, ends.1.search.max_distance
+            ));
+        }
+    }
+    let sizes: Vec<String> = p
+        .scaling_drones
+        .iter()
+        .map(|[n, rows]| format!("{n}/{rows}"))
+        .collect();
+    Reproduced::holds_at(
+        !failed,
+        largest,
+        format!(
+            "max start distance at xi = {} against n (n/rows {}), ln-ln slope: {}; largest {largest:.3} (limit {})",
+            p.scaling_xi,
+            sizes.join(", "),
+            parts.join("; "),
+            p.claim_scaling_max_slope
+        ),
+    )
+}
+
+/// Least-squares slope of ln(max distance) on ln(n).
+fn log_log_slope(cell: &[&ScalingRun]) -> f64 {
+    let x: Vec<f64> = cell.iter().map(|r| (r.n as f64).ln()).collect();
+    let y: Vec<f64> = cell.iter().map(|r| r.search.max_distance.ln()).collect();
+    least_squares(&x, &y).0
 }
 
 /// Every claim of the TOML on a sweep and its discontinuity grids (the

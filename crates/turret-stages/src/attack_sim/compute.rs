@@ -30,6 +30,19 @@ pub struct Results {
     /// The repulsion exposure of each drone in the engagement at the max
     /// distance of every formation and strategy at `record_xi`.
     pub exposure: Vec<ExposureRun>,
+    /// The searches at `scaling_xi` for every size of `scaling_drones`.
+    pub scaling: Vec<ScalingRun>,
+}
+
+/// One formation and strategy's max start distance at one drone count.
+pub struct ScalingRun {
+    pub n: usize,
+    pub rows: usize,
+    pub search: SearchResult,
+    /// The gun's static tour through the formation's start bearings (the
+    /// target rule's order, full slews at the rate limits), s: the part of
+    /// survivability that the turret's path alone explains.
+    pub tour_s: f64,
 }
 
 /// One engagement's repulsion exposure, drone by drone.
@@ -57,7 +70,9 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let recorded = record_engagements(p, &cfg, &sweep, ctx);
     let profiles = success_profiles(p, &cfg, &sweep, ctx);
     let exposure = exposures(p, &cfg, &sweep, ctx);
+    let scaling = scaling_runs(p, &cfg, ctx);
     Ok(Results {
+        scaling,
         profiles,
         exposure,
         model: model_constants(&cfg),
@@ -179,4 +194,45 @@ fn exposures(
             drones,
         }
     })
+}
+
+/// The max start distance of every formation and strategy at `scaling_xi`,
+/// with the formation rebuilt at each `[n, rows]` of `scaling_drones` (size
+/// by size, sweep order within a size).
+fn scaling_runs(p: &Params, cfg: &SimConfig, ctx: &ComputeContext) -> Vec<ScalingRun> {
+    let configs: Vec<SimConfig> = p
+        .scaling_drones
+        .iter()
+        .map(|&[n, rows]| {
+            let mut c = cfg.clone();
+            c.formation.n = n;
+            c.formation.rows = rows;
+            c
+        })
+        .collect();
+    let cases = turret_sim::grid(&p.formation_list(), &[p.scaling_xi]);
+    let jobs: Vec<Job> = configs
+        .iter()
+        .flat_map(|c| cases.iter().map(move |&case| (c, case)))
+        .collect();
+    let searches = ctx.with_progress(jobs.len(), "drone counts", |tick| {
+        turret_sim::sweep(&jobs, false, tick)
+    });
+    jobs.iter()
+        .zip(searches)
+        .map(|((c, case), search)| ScalingRun {
+            n: c.formation.n,
+            rows: c.formation.rows,
+            search,
+            tour_s: static_tour(c, case.formation),
+        })
+        .collect()
+}
+
+/// [`turret_sim::turret::Turret::tour_time`] through `formation`'s start
+/// positions under `cfg` (bearings do not depend on the start distance).
+fn static_tour(cfg: &SimConfig, formation: turret_sim::Formation) -> f64 {
+    let turret = turret_sim::turret::Turret::new(&cfg.turret);
+    let drones = turret_sim::formation::start_positions(formation, 50.0, &cfg.formation);
+    turret.tour_time(&turret.initial_state(), &drones)
 }

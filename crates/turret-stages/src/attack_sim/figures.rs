@@ -1,4 +1,5 @@
-//! Fig. 9 a/b analogues: max start distance against the repulsion weight xi.
+//! Fig. 9 a/b analogues: max start distance against the repulsion weight xi;
+//! and `fig-scaling` (drawn by [`super::scaling_figure`]).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -9,6 +10,7 @@ use turret_sim::Strategy;
 use super::claims::curve;
 use super::compute::Results;
 use super::params::Params;
+use super::scaling_figure::ScalingFigure;
 
 /// `fig-direct-attack` and `fig-indirect-attack`.
 pub fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
@@ -37,6 +39,10 @@ pub fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
                 curves,
             },
         )?;
+    }
+    if !r.scaling.is_empty() {
+        let fig = ScalingFigure::new(&r.scaling, &p.formation_list(), p.top_speed_m_s);
+        out.figure("fig-scaling", (900, 650), &fig)?;
     }
     Ok(())
 }

@@ -10,6 +10,7 @@ mod figures;
 mod mcap_log;
 mod params;
 mod recording;
+mod scaling_figure;
 mod tables;
 #[cfg(test)]
 mod tests;

@@ -82,6 +82,17 @@ pub struct Params {
     pub discontinuity_step_m: f64,
     /// The grid runs from `d_min_m` to this multiple of the cell's search max.
     pub discontinuity_extent: f64,
+    /// `[n, rows]` formation sizes of the survivability-against-n searches
+    /// (the Conclusions' O(sqrt n)); empty skips them. Absent from the
+    /// sensitivity and model-space bases, which do not judge that claim.
+    #[serde(default)]
+    pub scaling_drones: Vec<[usize; 2]>,
+    /// The repulsion weight of those searches.
+    #[serde(default)]
+    pub scaling_xi: f64,
+    /// The largest ln(max distance)-on-ln(n) slope the claim allows.
+    #[serde(default)]
+    pub claim_scaling_max_slope: f64,
 }
 
 /// Bound on the discontinuity grid's size per cell (a typo in the step
@@ -231,6 +242,7 @@ impl Validate for Params {
         ensure_range("claim_beats_xi_below", self.claim_beats_xi_below, 0.0, 1.0)?;
         ensure_positive("claim_gain_min_ratio", self.claim_gain_min_ratio)?;
         self.validate_discontinuity_grid()?;
+        self.validate_scaling()?;
         if !self.xis.contains(&0.0) {
             return Err(Invalid::new(
                 "xis",
@@ -282,6 +294,43 @@ impl Params {
             ));
         }
         Ok(())
+    }
+
+    /// The scaling sizes: none, or at least three (a slope needs a spread)
+    /// with n strictly increasing and 1 <= rows <= n.
+    fn validate_scaling(&self) -> Result<(), Invalid> {
+        if self.scaling_drones.is_empty() {
+            return Ok(());
+        }
+        if self.scaling_drones.len() < 3 {
+            return Err(Invalid::new(
+                "scaling_drones",
+                "must be empty or list at least 3 [n, rows] sizes",
+            ));
+        }
+        ensure_len("scaling_drones", &self.scaling_drones, 50)?;
+        for &[n, rows] in &self.scaling_drones {
+            ensure_count("scaling_drones", n, 1, 1_000)?;
+            if rows == 0 || rows > n {
+                return Err(Invalid::new(
+                    "scaling_drones",
+                    format!("[{n}, {rows}]: rows must be 1..=n"),
+                ));
+            }
+        }
+        if !self.scaling_drones.windows(2).all(|w| w[0][0] < w[1][0]) {
+            return Err(Invalid::new(
+                "scaling_drones",
+                "n must be strictly increasing",
+            ));
+        }
+        ensure_range("scaling_xi", self.scaling_xi, 0.0, 1.0)?;
+        ensure_range(
+            "claim_scaling_max_slope",
+            self.claim_scaling_max_slope,
+            1e-6,
+            10.0,
+        )
     }
 
     pub fn formation_list(&self) -> Vec<Formation> {

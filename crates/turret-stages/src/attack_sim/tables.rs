@@ -1,6 +1,6 @@
 //! Tables `max_distance` (and `max_distance_alt_cone`), `engagements`,
 //! `model`, `discontinuities` (with the grids in `distance_grid`) and
-//! `repulsion_exposure` (with `repulsion_exposure_summary`).
+//! `repulsion_exposure` (with `repulsion_exposure_summary`) and `scaling`.
 
 use turret_numeric::stats::median;
 use turret_pipeline::prelude::*;
@@ -8,7 +8,7 @@ use turret_sim::SearchResult;
 use turret_sim::distance_grid::SuccessProfile;
 use turret_sim::exposure::Exposure;
 
-use super::compute::{ExposureRun, Results};
+use super::compute::{ExposureRun, Results, ScalingRun};
 
 pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("max_distance", &mut max_distance_table(&r.sweep)?)?;
@@ -27,10 +27,24 @@ pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
         "repulsion_exposure_summary",
         &mut exposure_summary_table(&r.exposure)?,
     )?;
+    out.write_table("scaling", &mut scaling_table(&r.scaling)?)?;
     if let Some(alt) = &r.alt_cone {
         out.write_table("max_distance_alt_cone", &mut max_distance_table(alt)?)?;
     }
     Ok(())
+}
+
+fn scaling_table(runs: &[ScalingRun]) -> anyhow::Result<DataFrame> {
+    Ok(df!(
+        "formation" => runs.iter().map(|r| r.search.case.formation.name()).collect::<Vec<_>>(),
+        "strategy" => runs.iter().map(|r| r.search.case.strategy.name()).collect::<Vec<_>>(),
+        "xi" => runs.iter().map(|r| r.search.case.xi).collect::<Vec<_>>(),
+        "n_drones" => runs.iter().map(|r| r.n as u32).collect::<Vec<_>>(),
+        "rows" => runs.iter().map(|r| r.rows as u32).collect::<Vec<_>>(),
+        "max_distance_m" => runs.iter().map(|r| r.search.max_distance).collect::<Vec<_>>(),
+        "trials" => runs.iter().map(|r| r.search.trials.len() as u32).collect::<Vec<_>>(),
+        "static_tour_s" => runs.iter().map(|r| r.tour_s).collect::<Vec<_>>(),
+    )?)
 }
 
 fn max_distance_table(results: &[SearchResult]) -> anyhow::Result<DataFrame> {

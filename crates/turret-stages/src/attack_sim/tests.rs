@@ -228,3 +228,89 @@ fn slew_acceleration_and_over_the_top_are_validated_and_mapped() {
     p.tilt_limits_deg = vec![-90.0, 181.0];
     assert_eq!(p.validate().unwrap_err().field, "tilt_limits_deg");
 }
+
+#[test]
+fn bad_scaling_params_name_the_field() {
+    let with = |f: fn(&mut Params)| {
+        let mut p = params();
+        f(&mut p);
+        p.validate().unwrap_err()
+    };
+    let e = with(|p| p.scaling_drones.truncate(2));
+    assert_eq!(e.field, "scaling_drones");
+    assert!(e.rule.contains("at least 3"), "{}", e.rule);
+    let e = with(|p| p.scaling_drones[1] = [18, 19]);
+    assert!(e.rule.contains("rows must be 1..=n"), "{}", e.rule);
+    let e = with(|p| p.scaling_drones.swap(0, 1));
+    assert!(e.rule.contains("strictly increasing"), "{}", e.rule);
+    assert_eq!(
+        with(|p| p.scaling_drones[0] = [0, 0]).field,
+        "scaling_drones"
+    );
+    assert_eq!(with(|p| p.scaling_xi = f64::NAN).field, "scaling_xi");
+    assert_eq!(
+        with(|p| p.claim_scaling_max_slope = -1.0).field,
+        "claim_scaling_max_slope"
+    );
+    // Empty turns the searches off (the sensitivity and model-space bases).
+    let mut p = params();
+    p.scaling_drones.clear();
+    p.claim_scaling_max_slope = 0.0;
+    assert!(p.validate().is_ok());
+}
+
+/// Synthetic scaling searches with max distance `d(n)` in every cell.
+fn scaling(p: &Params, d: impl Fn(usize) -> f64) -> Vec<compute::ScalingRun> {
+    let mut out = Vec::new();
+    for &[n, rows] in &p.scaling_drones {
+        for f in p.formation_list() {
+            for s in Strategy::ALL {
+                out.push(compute::ScalingRun {
+                    n,
+                    rows,
+                    search: SearchResult {
+                        case: Case {
+                            formation: f,
+                            strategy: s,
+                            xi: p.scaling_xi,
+                        },
+                        max_distance: d(n),
+                        trials: vec![],
+                    },
+                    tour_s: 0.0,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The number a `HoldsAt` verdict carries.
+fn slope_of(v: &Reproduced) -> f64 {
+    match v {
+        Reproduced::HoldsAt { value, .. } => *value,
+        _ => panic!("a verdict with its slope"),
+    }
+}
+
+#[test]
+fn survivability_growing_as_sqrt_n_holds_and_faster_fails() {
+    use super::claims::sqrt_n_survivability;
+    let p = params();
+    let at = |d: &dyn Fn(usize) -> f64| sqrt_n_survivability(&p, &scaling(&p, d));
+    let sqrt = at(&|n| 7.0 * (n as f64).sqrt());
+    assert!(holds(&sqrt));
+    assert!((slope_of(&sqrt) - 0.5).abs() < 1e-12);
+    // Slower growth holds ("only" bounds it from above); n^0.7 does not.
+    assert!(holds(&at(&|n| 20.0 + (n as f64).ln())));
+    let fast = at(&|n| 3.0 * (n as f64).powf(0.7));
+    assert!(!holds(&fast));
+    assert!((slope_of(&fast) - 0.7).abs() < 1e-12);
+    // A size with no success at any distance fails the claim.
+    assert!(!holds(&at(&|n| if n == 8 {
+        0.0
+    } else {
+        (n as f64).sqrt()
+    })));
+    assert!(!holds(&sqrt_n_survivability(&p, &[])));
+}

@@ -35,6 +35,10 @@ fn the_base_is_the_attack_sim_default() {
     // The alternative-cone table of attack-sim is replaced by the cone factor.
     ours.remove("alt_repulsion_cone_deg");
     theirs.remove("alt_repulsion_cone_deg");
+    // The drone-count searches and their claim are attack-sim's own.
+    for key in ["scaling_drones", "scaling_xi", "claim_scaling_max_slope"] {
+        theirs.remove(key);
+    }
     assert_eq!(ours, theirs);
 }
 
