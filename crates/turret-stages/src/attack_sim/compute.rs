@@ -43,6 +43,11 @@ pub struct ScalingRun {
     /// target rule's order, full slews at the rate limits), s: the part of
     /// survivability that the turret's path alone explains.
     pub tour_s: f64,
+    /// The time the turret took to shoot every drone in the search's
+    /// closest all-killed trial beyond the max distance, s (None if it has
+    /// none): how long clearing the formation took where the attack just
+    /// failed.
+    pub clear_s: Option<f64>,
 }
 
 /// One engagement's repulsion exposure, drone by drone.
@@ -223,10 +228,21 @@ fn scaling_runs(p: &Params, cfg: &SimConfig, ctx: &ComputeContext) -> Vec<Scalin
         .map(|((c, case), search)| ScalingRun {
             n: c.formation.n,
             rows: c.formation.rows,
-            search,
             tour_s: static_tour(c, case.formation),
+            clear_s: clear_time(&search),
+            search,
         })
         .collect()
+}
+
+/// See [`ScalingRun::clear_s`].
+pub(super) fn clear_time(search: &SearchResult) -> Option<f64> {
+    search
+        .trials
+        .iter()
+        .filter(|t| t.outcome == Outcome::AllKilled && t.setup.distance > search.max_distance)
+        .min_by(|a, b| a.setup.distance.total_cmp(&b.setup.distance))
+        .map(|t| t.time)
 }
 
 /// [`turret_sim::turret::Turret::tour_time`] through `formation`'s start

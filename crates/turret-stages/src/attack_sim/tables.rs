@@ -4,9 +4,9 @@
 
 use turret_numeric::stats::median;
 use turret_pipeline::prelude::*;
+use turret_sim::SearchResult;
 use turret_sim::distance_grid::SuccessProfile;
 use turret_sim::exposure::Exposure;
-use turret_sim::{Outcome, SearchResult};
 
 use super::compute::{ExposureRun, Results, ScalingRun};
 
@@ -44,20 +44,8 @@ fn scaling_table(runs: &[ScalingRun]) -> anyhow::Result<DataFrame> {
         "max_distance_m" => runs.iter().map(|r| r.search.max_distance).collect::<Vec<_>>(),
         "trials" => runs.iter().map(|r| r.search.trials.len() as u32).collect::<Vec<_>>(),
         "static_tour_s" => runs.iter().map(|r| r.tour_s).collect::<Vec<_>>(),
-        "clear_time_s" => runs.iter().map(|r| clear_time(&r.search)).collect::<Vec<_>>(),
+        "clear_time_s" => runs.iter().map(|r| r.clear_s).collect::<Vec<_>>(),
     )?)
-}
-
-/// The time the turret took to shoot every drone in the search's closest
-/// all-killed trial beyond the max distance (None if it has none): how long
-/// clearing the formation took where the attack just failed.
-fn clear_time(search: &SearchResult) -> Option<f64> {
-    search
-        .trials
-        .iter()
-        .filter(|t| t.outcome == Outcome::AllKilled && t.setup.distance > search.max_distance)
-        .min_by(|a, b| a.setup.distance.total_cmp(&b.setup.distance))
-        .map(|t| t.time)
 }
 
 fn max_distance_table(results: &[SearchResult]) -> anyhow::Result<DataFrame> {
@@ -176,52 +164,4 @@ fn exposure_summary_table(runs: &[ExposureRun]) -> anyhow::Result<DataFrame> {
         "max_warning_s" => stat(&Exposure::warning_time, max),
         "median_entry_over_kill_range" => stat(&range_ratio, median),
     )?)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use turret_sim::{Case, EngagementResult, Formation, Setup, Strategy};
-
-    fn trial(distance: f64, outcome: Outcome, time: f64) -> EngagementResult {
-        EngagementResult {
-            setup: Setup {
-                formation: Formation::Plane,
-                strategy: Strategy::Direct,
-                xi: 0.0,
-                distance,
-            },
-            outcome,
-            time,
-            kills: 0,
-            aim_path: 0.0,
-            pan_travel: 0.0,
-            drone_steps: 0,
-            events: vec![],
-            frames: vec![],
-        }
-    }
-
-    #[test]
-    fn clear_time_is_the_closest_all_killed_trial_beyond_the_max_distance() {
-        let hit = Outcome::TurretHit { drone: 0 };
-        let search = |trials| SearchResult {
-            case: Case {
-                formation: Formation::Plane,
-                strategy: Strategy::Direct,
-                xi: 0.0,
-            },
-            max_distance: 10.0,
-            trials,
-        };
-        let s = search(vec![
-            trial(10.0, hit, 1.0),
-            trial(14.0, Outcome::AllKilled, 3.0),
-            trial(8.0, Outcome::AllKilled, 9.0),
-            trial(12.0, Outcome::AllKilled, 2.5),
-            trial(11.0, Outcome::Timeout, 7.0),
-        ]);
-        assert_eq!(clear_time(&s), Some(2.5));
-        assert_eq!(clear_time(&search(vec![trial(10.0, hit, 1.0)])), None);
-    }
 }

@@ -1,5 +1,5 @@
 use turret_sim::distance_grid::SuccessProfile;
-use turret_sim::{Case, Formation, SearchResult, Strategy};
+use turret_sim::{Case, EngagementResult, Formation, Outcome, SearchResult, Setup, Strategy};
 
 use super::claims::{evaluate, evaluate_benefits, more_discontinuities};
 use super::*;
@@ -278,6 +278,7 @@ fn scaling(p: &Params, d: impl Fn(usize) -> f64) -> Vec<compute::ScalingRun> {
                         trials: vec![],
                     },
                     tour_s: 0.0,
+                    clear_s: None,
                 });
             }
         }
@@ -313,4 +314,50 @@ fn survivability_growing_as_sqrt_n_holds_and_faster_fails() {
         (n as f64).sqrt()
     })));
     assert!(!holds(&sqrt_n_survivability(&p, &[])));
+}
+
+/// A search trial with only its distance, outcome and end time set.
+fn trial(distance: f64, outcome: Outcome, time: f64) -> EngagementResult {
+    EngagementResult {
+        setup: Setup {
+            formation: Formation::Plane,
+            strategy: Strategy::Direct,
+            xi: 0.0,
+            distance,
+        },
+        outcome,
+        time,
+        kills: 0,
+        aim_path: 0.0,
+        pan_travel: 0.0,
+        drone_steps: 0,
+        events: vec![],
+        frames: vec![],
+    }
+}
+
+#[test]
+fn clear_time_is_the_closest_all_killed_trial_beyond_the_max_distance() {
+    let hit = Outcome::TurretHit { drone: 0 };
+    let search = |trials| SearchResult {
+        case: Case {
+            formation: Formation::Plane,
+            strategy: Strategy::Direct,
+            xi: 0.0,
+        },
+        max_distance: 10.0,
+        trials,
+    };
+    let s = search(vec![
+        trial(10.0, hit, 1.0),
+        trial(14.0, Outcome::AllKilled, 3.0),
+        trial(8.0, Outcome::AllKilled, 9.0),
+        trial(12.0, Outcome::AllKilled, 2.5),
+        trial(11.0, Outcome::Timeout, 7.0),
+    ]);
+    assert_eq!(compute::clear_time(&s), Some(2.5));
+    assert_eq!(
+        compute::clear_time(&search(vec![trial(10.0, hit, 1.0)])),
+        None
+    );
 }
