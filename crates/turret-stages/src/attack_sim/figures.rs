@@ -5,11 +5,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
 use turret_pipeline::prelude::*;
-use turret_sim::Strategy;
+use turret_sim::{Formation, Strategy};
 
 use super::claims::curve;
 use super::compute::Results;
-use super::params::Params;
+use super::params::{Params, parse_formation};
 use super::scaling_figure::ScalingFigure;
 
 /// `fig-direct-attack` and `fig-indirect-attack`.
@@ -53,13 +53,21 @@ pub struct SweepFigure {
     pub curves: Vec<(String, Vec<(f64, f64)>)>,
 }
 
-fn style(name: &str) -> (RGBColor, bool) {
-    // The paper draws the cylinder solid black; the others get distinct colours.
-    match name {
-        "cylinder" => (BLACK, true),
-        "half-cylinder" => (RGBColor(31, 119, 180), false),
-        _ => (RGBColor(214, 39, 40), false),
+/// The colour of a formation in every attack-sim figure: the paper draws
+/// the cylinder black; the others get distinct colours.
+pub(super) fn formation_colour(f: Formation) -> RGBColor {
+    match f {
+        Formation::Cylinder => BLACK,
+        Formation::HalfCylinder => RGBColor(31, 119, 180),
+        Formation::Plane => RGBColor(214, 39, 40),
     }
+}
+
+/// Colour and whether the line is drawn heavy (the cylinder, as the paper's
+/// solid black line).
+fn style(name: &str) -> (RGBColor, bool) {
+    let f = parse_formation(name).unwrap_or(Formation::Plane);
+    (formation_colour(f), f == Formation::Cylinder)
 }
 
 impl Figure for SweepFigure {

@@ -9,6 +9,7 @@ use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
 use turret_sim::{Formation, Strategy};
 
 use super::compute::ScalingRun;
+use super::figures::formation_colour;
 
 pub struct ScalingFigure {
     pub series: Vec<Series>,
@@ -29,14 +30,6 @@ fn pale(c: RGBColor) -> RGBColor {
     RGBColor(mix(c.0), mix(c.1), mix(c.2))
 }
 
-fn colour(f: Formation) -> RGBColor {
-    match f {
-        Formation::Cylinder => BLACK,
-        Formation::HalfCylinder => RGBColor(31, 119, 180),
-        Formation::Plane => RGBColor(214, 39, 40),
-    }
-}
-
 impl ScalingFigure {
     /// Solid: max start distance, direct; dashed: indirect; thin and pale:
     /// top speed times the static tour time.
@@ -55,7 +48,7 @@ impl ScalingFigure {
                 let pts = points(f, s, &|r| r.search.max_distance);
                 series.push(Series {
                     label,
-                    color: colour(f),
+                    color: formation_colour(f),
                     dashed: s == Strategy::Indirect,
                     width: 2,
                     points: pts,
@@ -65,7 +58,7 @@ impl ScalingFigure {
             let pts = points(f, Strategy::Direct, &|r| top_speed * r.tour_s);
             series.push(Series {
                 label,
-                color: pale(colour(f)),
+                color: pale(formation_colour(f)),
                 dashed: false,
                 width: 1,
                 points: pts,
