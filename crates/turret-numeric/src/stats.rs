@@ -86,6 +86,13 @@ pub fn least_squares(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
     (m, c, 1.0 - ss_res / ss_tot)
 }
 
+/// [`least_squares`] of `ln y` on `ln x`: the exponent of a power law
+/// `y = e^c x^slope`, returned as `(slope, c, R^2)` on the log-log axes.
+pub fn log_log_least_squares(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
+    let ln = |v: &[f64]| v.iter().map(|a| a.ln()).collect::<Vec<_>>();
+    least_squares(&ln(x), &ln(y))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -125,5 +132,15 @@ mod tests {
         let y: Vec<f64> = x.iter().map(|v| 3.0 * v - 2.0).collect();
         let (m, c, r2) = least_squares(&x, &y);
         assert!((m - 3.0).abs() < 1e-12 && (c + 2.0).abs() < 1e-12 && (r2 - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn log_log_least_squares_recovers_a_power_law() {
+        // y = 2.5 x^0.7: slope 0.7, intercept ln 2.5.
+        let x: Vec<f64> = [3.0, 8.0, 20.0, 55.0, 140.0].to_vec();
+        let y: Vec<f64> = x.iter().map(|v| 2.5 * v.powf(0.7)).collect();
+        let (slope, c, r2) = log_log_least_squares(&x, &y);
+        assert!((slope - 0.7).abs() < 1e-12, "{slope}");
+        assert!((c - 2.5f64.ln()).abs() < 1e-12 && (r2 - 1.0).abs() < 1e-12);
     }
 }

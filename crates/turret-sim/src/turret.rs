@@ -565,9 +565,9 @@ mod tests {
 
     #[test]
     fn the_tour_visits_every_drone_in_rule_order_at_the_rate_limits() {
-        // On the horizon at pans 1.5, 0.5, 1.0 rad (and a second drone on the
-        // first bearing): from pan 0 the nearest-first tour sweeps 0 -> 1.5
-        // rad once, 1.5 / pan_rate; a drone at 40 deg up then adds its tilt.
+        // On the horizon at pans 1.5, 0.5, 1.0 rad and a second drone at 0.5:
+        // from pan 0 the nearest-first tour sweeps 0 -> 1.5 rad once,
+        // 1.5 / pan_rate; a drone at 40 deg up then adds its tilt.
         let t = turret();
         let level = [1.5, 0.5, 1.0, 0.5].map(|pan| aim_vector(pan, 0.0) * 30.0);
         let s = TurretState::at(0.0, 0.0);

@@ -4,7 +4,7 @@
 //! its settings with the same code; [`evaluate_benefits`] does the same for
 //! the findings added later.
 
-use turret_numeric::stats::{least_squares, mean, median};
+use turret_numeric::stats::{log_log_least_squares, mean, median};
 use turret_sim::distance_grid::{SuccessProfile, curve_jumps};
 use turret_sim::{Formation, SearchResult, Strategy};
 
@@ -182,9 +182,9 @@ pub fn sqrt_n_survivability(p: &Params, runs: &[ScalingRun]) -> Reproduced {
 
 /// Least-squares slope of ln(max distance) on ln(n).
 fn log_log_slope(cell: &[&ScalingRun]) -> f64 {
-    let x: Vec<f64> = cell.iter().map(|r| (r.n as f64).ln()).collect();
-    let y: Vec<f64> = cell.iter().map(|r| r.search.max_distance.ln()).collect();
-    least_squares(&x, &y).0
+    let n: Vec<f64> = cell.iter().map(|r| r.n as f64).collect();
+    let d: Vec<f64> = cell.iter().map(|r| r.search.max_distance).collect();
+    log_log_least_squares(&n, &d).0
 }
 
 /// Every claim of the TOML on a sweep and its discontinuity grids (the

@@ -71,9 +71,8 @@ pub fn fit(
     let l: Vec<f64> = sel.iter().map(|r| len(r)).collect();
     let sqrt_n: Vec<f64> = n.iter().map(|&n| (n as f64).sqrt()).collect();
     let (a, b, r2) = stats::least_squares(&sqrt_n, &l);
-    let ln_n: Vec<f64> = n.iter().map(|&n| (n as f64).ln()).collect();
-    let ln_l: Vec<f64> = l.iter().map(|x| x.ln()).collect();
-    let (s, c, r2_log) = stats::least_squares(&ln_n, &ln_l);
+    let n_f: Vec<f64> = n.iter().map(|&n| n as f64).collect();
+    let (s, c, r2_log) = stats::log_log_least_squares(&n_f, &l);
     Some(Fit {
         point_set: set,
         path,
