@@ -27,6 +27,8 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::VecDeque;
 
+mod three_opt;
+
 /// Knobs of the iterated local search.
 #[derive(Debug, Clone, Copy)]
 pub struct HeuristicOptions {
@@ -37,6 +39,10 @@ pub struct HeuristicOptions {
     /// Largest total length (in tour positions) of the two swapped segments.
     pub kick_window: usize,
     pub seed: u64,
+    /// Extra candidates: the nearest this many in each (pan, tilt) quadrant.
+    pub quadrant_neighbours: usize,
+    /// Sequential 3-opt moves (else 2-opt only) besides Or-opt.
+    pub three_opt: bool,
 }
 
 impl Default for HeuristicOptions {
@@ -46,6 +52,8 @@ impl Default for HeuristicOptions {
             kicks: 2000,
             kick_window: 50,
             seed: 0,
+            quadrant_neighbours: 0,
+            three_opt: false,
         }
     }
 }
@@ -62,7 +70,7 @@ pub fn heuristic_shp(inst: &Instance, start: usize, opts: &HeuristicOptions) -> 
         return exact_shp(inst, start);
     }
     let init = nearest_neighbour(inst, start);
-    let mut search = Search::new(inst, start, &init.order, opts.neighbours);
+    let mut search = Search::new(inst, start, &init.order, opts);
     search.local_search();
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
     let (mut saved_order, mut saved_pos) = (search.order.clone(), search.pos.clone());
@@ -70,7 +78,11 @@ pub fn heuristic_shp(inst: &Instance, start: usize, opts: &HeuristicOptions) -> 
         saved_order.copy_from_slice(&search.order);
         saved_pos.copy_from_slice(&search.pos);
         let before = search.length;
-        search.double_bridge(&mut rng, opts.kick_window);
+        if three_opt::flag("XK4") {
+            search.double_bridge4(&mut rng, opts.kick_window);
+        } else {
+            search.double_bridge(&mut rng, opts.kick_window);
+        }
         search.local_search();
         if search.length > before {
             search.order.copy_from_slice(&saved_order);
@@ -85,23 +97,30 @@ struct Search<'a> {
     inst: &'a Instance,
     start: usize,
     phantom: usize,
-    cand: Vec<Vec<usize>>,
+    /// Candidate neighbours of each vertex with their distances, closest first.
+    cand: Vec<Vec<(usize, f64)>>,
     order: Vec<usize>,
     pos: Vec<usize>,
     length: f64,
     queue: VecDeque<usize>,
     queued: Vec<bool>,
+    three_opt: bool,
 }
 
 impl<'a> Search<'a> {
-    fn new(inst: &'a Instance, start: usize, path: &[usize], k: usize) -> Self {
+    fn new(inst: &'a Instance, start: usize, path: &[usize], opts: &HeuristicOptions) -> Self {
         let n = inst.len();
         let phantom = n;
         let mut order = vec![phantom];
         order.extend_from_slice(path);
         let mut pos = vec![0; n + 1];
         order.iter().enumerate().for_each(|(i, &v)| pos[v] = i);
-        let mut cand = inst.neighbour_lists(k);
+        let mut cand: Vec<Vec<(usize, f64)>> = inst
+            .quadrant_neighbour_lists(opts.neighbours, opts.quadrant_neighbours)
+            .into_iter()
+            .enumerate()
+            .map(|(i, l)| l.into_iter().map(|j| (j, inst.dist(i, j))).collect())
+            .collect();
         cand.push(vec![]);
         let mut s = Search {
             inst,
@@ -113,6 +132,7 @@ impl<'a> Search<'a> {
             length: 0.0,
             queue: VecDeque::new(),
             queued: vec![false; n + 1],
+            three_opt: opts.three_opt,
         };
         s.length = (0..=n)
             .map(|i| s.cost(s.order[i], s.order[(i + 1) % (n + 1)]))
@@ -121,7 +141,7 @@ impl<'a> Search<'a> {
         s
     }
 
-    #[inline]
+    #[inline(always)]
     fn cost(&self, i: usize, j: usize) -> f64 {
         if i == self.phantom || j == self.phantom {
             if i + j - self.phantom == self.start {
@@ -134,19 +154,31 @@ impl<'a> Search<'a> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn size(&self) -> usize {
         self.order.len()
     }
 
-    #[inline]
+    #[inline(always)]
     fn succ(&self, v: usize) -> usize {
-        self.order[(self.pos[v] + 1) % self.size()]
+        let p = self.pos[v] + 1;
+        self.order[if p == self.size() { 0 } else { p }]
     }
 
-    #[inline]
+    #[inline(always)]
     fn pred(&self, v: usize) -> usize {
-        self.order[(self.pos[v] + self.size() - 1) % self.size()]
+        let p = self.pos[v];
+        self.order[if p == 0 { self.size() - 1 } else { p - 1 }]
+    }
+
+    /// Steps forward from tour position `from` to position `to`, in `0..size`.
+    #[inline(always)]
+    fn offset(&self, from: usize, to: usize) -> usize {
+        if to >= from {
+            to - from
+        } else {
+            to + self.size() - from
+        }
     }
 
     fn push(&mut self, v: usize) {
@@ -172,8 +204,8 @@ impl<'a> Search<'a> {
             self.pos[b] = i;
             self.order[j] = a;
             self.pos[a] = j;
-            i = (i + 1) % size;
-            j = (j + size - 1) % size;
+            i = if i + 1 == size { 0 } else { i + 1 };
+            j = if j == 0 { size - 1 } else { j - 1 };
         }
     }
 
@@ -190,7 +222,12 @@ impl<'a> Search<'a> {
     fn local_search(&mut self) {
         while let Some(a) = self.queue.pop_front() {
             self.queued[a] = false;
-            if self.improve_2opt(a) || self.improve_or_opt(a) {
+            let better = if self.three_opt {
+                self.improve_3opt(a)
+            } else {
+                self.improve_2opt(a)
+            };
+            if better || self.improve_or_opt(a) {
                 self.push(a);
             }
         }
@@ -201,8 +238,8 @@ impl<'a> Search<'a> {
             let b = if forward { self.succ(a) } else { self.pred(a) };
             let d_ab = self.cost(a, b);
             for idx in 0..self.cand[a].len() {
-                let c = self.cand[a][idx];
-                let g1 = d_ab - self.cost(a, c);
+                let (c, d_ac) = self.cand[a][idx];
+                let g1 = d_ab - d_ac;
                 if g1 <= EPS {
                     break;
                 }
@@ -252,7 +289,7 @@ impl<'a> Search<'a> {
     }
 
     fn in_segment(&self, v: usize, f: usize, seg_len: usize) -> bool {
-        (self.pos[v] + self.size() - self.pos[f]) % self.size() < seg_len
+        self.offset(self.pos[f], self.pos[v]) < seg_len
     }
 
     /// Best first insertion of the forward segment f..l elsewhere in the tour.
@@ -264,8 +301,8 @@ impl<'a> Search<'a> {
         }
         for end in [f, l] {
             for idx in 0..self.cand[end].len() {
-                let c = self.cand[end][idx];
-                let g1 = g0 - self.cost(end, c);
+                let (c, d_ec) = self.cand[end][idx];
+                let g1 = g0 - d_ec;
                 if g1 <= EPS {
                     break;
                 }
@@ -345,6 +382,60 @@ impl<'a> Search<'a> {
             self.cost(ends[0], ends[3]) + self.cost(ends[4], ends[1]) + self.cost(ends[2], ends[5]);
         self.length += new - old.iter().sum::<f64>();
         ends.into_iter().for_each(|v| self.push(v));
+    }
+
+    /// Reorders three consecutive tour segments B C D as D C B, each kept in
+    /// its direction: a double bridge (two alternating cycles of two
+    /// exchanges each), which no sequential 3-opt move undoes.
+    fn double_bridge4(&mut self, rng: &mut ChaCha8Rng, window: usize) {
+        let size = self.size();
+        if three_opt::flag("XNEAR") {
+            let v = rng.random_range(0..size - 1);
+            let k = self.cand[v].len();
+            if k >= 3 {
+                let mut pick = [0usize; 3];
+                let mut idx: Vec<usize> = (0..k).collect();
+                for slot in &mut pick {
+                    let r = rng.random_range(0..idx.len());
+                    *slot = self.cand[v][idx.swap_remove(r)].0;
+                }
+                let mut offs = pick.map(|x| (self.pos[x] + size - self.pos[v]) % size);
+                offs.sort_unstable();
+                return self.double_bridge_at(self.pos[v], offs[0], offs[1], offs[2]);
+            }
+        }
+        let mut w = window.min(size - 1).max(3);
+        if three_opt::flag("XGLOBAL") && rng.random_range(0..10) == 0 {
+            w = size - 1;
+        }
+        let i = rng.random_range(0..size);
+        let o1 = rng.random_range(1..w - 1);
+        let o2 = rng.random_range(o1 + 1..w);
+        let o3 = rng.random_range(o2 + 1..=w);
+        self.double_bridge_at(i, o1, o2, o3);
+    }
+
+    /// The double bridge after tour positions i, i + o1, i + o2, i + o3.
+    fn double_bridge_at(&mut self, i: usize, o1: usize, o2: usize, o3: usize) {
+        let size = self.size();
+        let at = |k: usize| (i + k) % size;
+        let v = |k: usize| self.order[at(k)];
+        // Junctions a|b, b|c, c|d, d|e by their end vertices.
+        let (a, b0, b1, c0, c1, d0, d1, e) =
+            (v(0), v(1), v(o1), v(o1 + 1), v(o2), v(o2 + 1), v(o3), v(o3 + 1));
+        let old = self.cost(a, b0) + self.cost(b1, c0) + self.cost(c1, d0) + self.cost(d1, e);
+        let new = self.cost(a, d0) + self.cost(d1, c0) + self.cost(c1, b0) + self.cost(b1, e);
+        let seg = |lo: usize, hi: usize| (lo..=hi).map(v).collect::<Vec<usize>>();
+        let (sb, sc, sd) = (seg(1, o1), seg(o1 + 1, o2), seg(o2 + 1, o3));
+        for (k, x) in sd.into_iter().chain(sc).chain(sb).enumerate() {
+            let slot = at(k + 1);
+            self.order[slot] = x;
+            self.pos[x] = slot;
+        }
+        self.length += new - old;
+        [a, b0, b1, c0, c1, d0, d1, e]
+            .into_iter()
+            .for_each(|x| self.push(x));
     }
 
     /// Cuts the tour at the phantom and returns the path from the start.
@@ -428,7 +519,11 @@ mod tests {
     #[test]
     fn tracked_length_matches_recomputed_length() {
         let inst = Instance::new(fibonacci_sphere(120), Metric::PanTilt);
-        let mut s = Search::new(&inst, 3, &nearest_neighbour(&inst, 3).order, 8);
+        let opts = HeuristicOptions {
+            neighbours: 8,
+            ..Default::default()
+        };
+        let mut s = Search::new(&inst, 3, &nearest_neighbour(&inst, 3).order, &opts);
         s.local_search();
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         for _ in 0..50 {

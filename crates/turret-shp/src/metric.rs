@@ -126,46 +126,50 @@ impl Instance {
     /// difference exceeds the k-th best distance found: O(n sqrt(k n)) for
     /// spread-out points instead of O(n^2).
     pub fn neighbour_lists(&self, k: usize) -> Vec<Vec<usize>> {
+        self.quadrant_neighbour_lists(k, 0)
+    }
+
+    /// Quadrant candidate lists: the `k` nearest other points of every point
+    /// together with the `q` nearest in each quadrant of (pan, tilt) around
+    /// it (pan difference wrapped, either sign; tilt above or below), sorted
+    /// by distance (ties by index). Nearest-only lists can all lie on one
+    /// side of a point (under pan-tilt the nearest points of a point often
+    /// share its tilt row or its pan column), and a tour then lacks the
+    /// edges that leave that side; the quadrants supply them.
+    pub fn quadrant_neighbour_lists(&self, k: usize, q: usize) -> Vec<Vec<usize>> {
         let n = self.len();
         let k = k.min(n.saturating_sub(1));
-        let tilt: Vec<f64> = self
-            .points
-            .iter()
-            .map(|p| p.z.clamp(-1.0, 1.0).asin())
-            .collect();
+        let (pan, tilt): (Vec<f64>, Vec<f64>) = self.points.iter().map(pan_tilt_angles).unzip();
         let mut by_tilt: Vec<usize> = (0..n).collect();
         by_tilt.sort_by(|&a, &b| tilt[a].total_cmp(&tilt[b]).then(a.cmp(&b)));
         let mut rank = vec![0; n];
         by_tilt.iter().enumerate().for_each(|(r, &i)| rank[i] = r);
         (0..n)
             .map(|i| {
-                let mut best: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
-                let kth = |best: &Vec<(f64, usize)>| {
-                    if best.len() < k {
-                        f64::INFINITY
-                    } else {
-                        best[k - 1].0
-                    }
-                };
-                for dir in [1isize, -1] {
+                let mut nearest = Nearest::new(k);
+                let mut quads = [(); 4].map(|_| Nearest::new(q));
+                for (up, dir) in [(true, 1isize), (false, -1)] {
                     let mut r = rank[i] as isize + dir;
                     while (0..n as isize).contains(&r) {
                         let j = by_tilt[r as usize];
-                        // Slack: the tilt bound holds exactly, the distance has rounding.
-                        if (tilt[j] - tilt[i]).abs() > kth(&best) + 1e-12 {
+                        let east = wrapped_difference(pan[j], pan[i]) >= 0.0;
+                        let (qa, qb) = (2 * up as usize, 2 * up as usize + 1);
+                        let reach = nearest.kth().max(quads[qa].kth()).max(quads[qb].kth());
+                        // Both metrics are at least the tilt difference (slack for rounding).
+                        if (tilt[j] - tilt[i]).abs() > reach + 1e-12 {
                             break;
                         }
                         let cand = (self.dist(i, j), j);
-                        let at = best
-                            .partition_point(|b| b.0 < cand.0 || (b.0 == cand.0 && b.1 < cand.1));
-                        if at < k {
-                            best.insert(at, cand);
-                            best.truncate(k);
-                        }
+                        nearest.offer(cand);
+                        quads[2 * up as usize + east as usize].offer(cand);
                         r += dir;
                     }
                 }
-                best.into_iter().map(|(_, j)| j).collect()
+                let mut all: Vec<(f64, usize)> = nearest.best;
+                quads.into_iter().for_each(|qd| all.extend(qd.best));
+                all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                all.dedup_by_key(|c| c.1);
+                all.into_iter().map(|(_, j)| j).collect()
             })
             .collect()
     }
@@ -176,6 +180,49 @@ impl Instance {
         match (&self.dense, self.metric) {
             (None, Metric::Geodesic) => -self.points[i].dot(&self.points[j]),
             _ => self.dist(i, j),
+        }
+    }
+}
+
+/// `a - b` wrapped to `(-pi, pi]`.
+fn wrapped_difference(a: f64, b: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let d = (a - b).rem_euclid(TAU);
+    if d > PI { d - TAU } else { d }
+}
+
+/// The `k` smallest (distance, index) pairs offered, closest first.
+struct Nearest {
+    k: usize,
+    best: Vec<(f64, usize)>,
+}
+
+impl Nearest {
+    fn new(k: usize) -> Self {
+        Nearest {
+            k,
+            best: Vec::with_capacity(k + 1),
+        }
+    }
+
+    /// The k-th smallest distance so far (infinite until k were offered).
+    fn kth(&self) -> f64 {
+        if self.k == 0 {
+            0.0
+        } else if self.best.len() < self.k {
+            f64::INFINITY
+        } else {
+            self.best[self.k - 1].0
+        }
+    }
+
+    fn offer(&mut self, cand: (f64, usize)) {
+        let at = self
+            .best
+            .partition_point(|b| b.0 < cand.0 || (b.0 == cand.0 && b.1 < cand.1));
+        if at < self.k {
+            self.best.insert(at, cand);
+            self.best.truncate(self.k);
         }
     }
 }
