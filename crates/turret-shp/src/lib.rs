@@ -5,9 +5,10 @@
 //! unit sphere, from a fixed start (the first target) with a free end.
 //!
 //! * [`points`]: Fibonacci spiral and uniform random point sets.
-//! * [`hull`], [`voronoi`], [`lloyd`]: the 3D convex hull (= spherical
-//!   Delaunay triangulation), exact spherical Voronoi cells, and Lloyd's
-//!   relaxation with its energy history.
+//! * [`hull`], [`flip`], [`voronoi`], [`lloyd`]: the 3D convex hull (=
+//!   spherical Delaunay triangulation), its repair by edge flips after the
+//!   points moved, exact spherical Voronoi cells, and Lloyd's relaxation
+//!   with its energy history.
 //! * [`metric`]: geodesic and pan-tilt turret metrics, and [`metric::Instance`]
 //!   (a point set with its metric and cached distances).
 //! * [`nn`], [`heuristic`], [`exact`], [`bound`]: nearest neighbour, iterated
@@ -21,6 +22,7 @@
 
 pub mod bound;
 pub mod exact;
+pub mod flip;
 pub mod heuristic;
 pub mod hull;
 pub mod lloyd;

@@ -7,9 +7,10 @@
 //! fixed generators the Voronoi partition is the best one. It is recorded per
 //! iteration so that this monotonicity is visible (and tested).
 
-use crate::hull::HullError;
+use crate::flip;
+use crate::hull::{Hull, HullError, sphere_hull};
 use crate::metric::geodesic;
-use crate::voronoi::{Cell, spherical_voronoi};
+use crate::voronoi::{Cell, cell_moments};
 use nalgebra::Vector3;
 
 /// When to stop relaxing.
@@ -38,11 +39,27 @@ pub fn lloyd_energy(cells: &[Cell]) -> f64 {
     cells.iter().map(Cell::energy).sum()
 }
 
-/// One Lloyd step: cells of `pts`, their energy, and the new generators.
-fn lloyd_step(pts: &[Vector3<f64>]) -> Result<(f64, Vec<Vector3<f64>>), HullError> {
-    let cells = spherical_voronoi(pts)?;
-    let next = cells.iter().map(|c| c.moment().normalize()).collect();
-    Ok((lloyd_energy(&cells), next))
+/// The energy from the cell moments alone: the cells tile the sphere, so
+/// `sum_i 2 A_i = 8 pi` and `E = 8 pi - 2 sum_i z_i . M_i`.
+fn energy_from_moments(pts: &[Vector3<f64>], moments: &[Vector3<f64>]) -> f64 {
+    8.0 * std::f64::consts::PI - 2.0 * pts.iter().zip(moments).map(|(z, m)| z.dot(m)).sum::<f64>()
+}
+
+/// One Lloyd step on the Delaunay triangulation `hull` of `pts`: the energy
+/// and the new generators (the cells' centroids projected on the sphere).
+fn lloyd_step(pts: &[Vector3<f64>], hull: &Hull) -> (f64, Vec<Vector3<f64>>) {
+    let moments = cell_moments(pts, hull);
+    let e = energy_from_moments(pts, &moments);
+    (e, moments.iter().map(|m| m.normalize()).collect())
+}
+
+/// The Delaunay triangulation of `pts`, repaired from the previous one by
+/// edge flips when it can be, else built afresh.
+fn triangulate(pts: &[Vector3<f64>], previous: Option<Hull>) -> Result<Hull, HullError> {
+    match previous.and_then(|h| flip::repair(pts, h)) {
+        Some(h) => Ok(h),
+        None => sphere_hull(pts),
+    }
 }
 
 /// Relaxes `start` until the largest move is below `opts.tolerance`.
@@ -51,8 +68,9 @@ pub fn lloyd_relax(start: Vec<Vector3<f64>>, opts: LloydOptions) -> Result<Lloyd
     let mut energy = vec![];
     let mut max_move = vec![];
     let mut converged = false;
+    let mut hull = triangulate(&pts, None)?;
     for _ in 0..opts.max_iterations {
-        let (e, next) = lloyd_step(&pts)?;
+        let (e, next) = lloyd_step(&pts, &hull);
         let step = pts
             .iter()
             .zip(&next)
@@ -61,12 +79,13 @@ pub fn lloyd_relax(start: Vec<Vector3<f64>>, opts: LloydOptions) -> Result<Lloyd
         energy.push(e);
         max_move.push(step);
         pts = next;
+        hull = triangulate(&pts, Some(hull))?;
         if step < opts.tolerance {
             converged = true;
             break;
         }
     }
-    energy.push(lloyd_energy(&spherical_voronoi(&pts)?));
+    energy.push(lloyd_step(&pts, &hull).0);
     Ok(LloydResult {
         points: pts,
         energy,
@@ -79,7 +98,34 @@ pub fn lloyd_relax(start: Vec<Vector3<f64>>, opts: LloydOptions) -> Result<Lloyd
 mod tests {
     use super::*;
     use crate::points::uniform_sphere;
+    use crate::voronoi::spherical_voronoi;
     use rand::SeedableRng;
+
+    #[test]
+    fn flipped_triangulations_relax_like_fresh_hulls() {
+        // Independent path: every step from a fresh hull and the cells'
+        // own area and moment formulas.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        let start = uniform_sphere(300, &mut rng);
+        let opts = LloydOptions {
+            tolerance: 0.0,
+            max_iterations: 40,
+        };
+        let fast = lloyd_relax(start.clone(), opts).unwrap();
+        let mut pts = start;
+        for k in 0..40 {
+            let cells = spherical_voronoi(&pts).unwrap();
+            let e = lloyd_energy(&cells);
+            assert!((e - fast.energy[k]).abs() < 1e-11, "iteration {k}: {e} vs {}", fast.energy[k]);
+            pts = cells.iter().map(|c| c.moment().normalize()).collect();
+        }
+        let worst = pts
+            .iter()
+            .zip(&fast.points)
+            .map(|(a, b)| (a - b).norm())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-10, "points differ by {worst}");
+    }
 
     #[test]
     fn lloyd_energy_is_non_increasing_and_converges() {

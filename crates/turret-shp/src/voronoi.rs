@@ -77,6 +77,43 @@ pub fn spherical_voronoi(pts: &[Vector3<f64>]) -> Result<Vec<Cell>, HullError> {
         .collect())
 }
 
+/// First moment `M_i = int_{V_i} x dA` of every Voronoi cell, straight from
+/// the Delaunay triangulation `hull` of `pts` (no cells built): each Voronoi
+/// edge, between the circumcentres of the two triangles on a Delaunay edge
+/// (a, b), adds `theta n / 2` to the cell on one side and subtracts it from
+/// the other (see [`Cell::moment`]); so each edge costs one `atan2`.
+pub fn cell_moments(pts: &[Vector3<f64>], hull: &Hull) -> Vec<Vector3<f64>> {
+    let centres: Vec<Vector3<f64>> = hull
+        .triangles
+        .iter()
+        .map(|t| {
+            (pts[t[1]] - pts[t[0]])
+                .cross(&(pts[t[2]] - pts[t[0]]))
+                .normalize()
+        })
+        .collect();
+    let mut m = vec![Vector3::zeros(); pts.len()];
+    for (f, t) in hull.triangles.iter().enumerate() {
+        for e in 0..3 {
+            let g = hull.neighbours[f][e];
+            if g < f {
+                continue;
+            }
+            // Around t[e] the ring runs from g to f, around t[e + 1] back.
+            let n = centres[g].cross(&centres[f]);
+            let norm = n.norm();
+            if norm == 0.0 {
+                continue;
+            }
+            let theta = norm.atan2(centres[g].dot(&centres[f]));
+            let half = n * (0.5 * theta / norm);
+            m[t[e]] += half;
+            m[t[(e + 1) % 3]] -= half;
+        }
+    }
+    m
+}
+
 /// For each vertex, its incident triangles in counter-clockwise order.
 fn vertex_rings(hull: &Hull, n: usize) -> Vec<Vec<usize>> {
     let mut first = vec![usize::MAX; n];
@@ -121,6 +158,18 @@ mod tests {
             let m: Vector3<f64> = cells.iter().map(Cell::moment).sum();
             assert!(m.norm() < 1e-9, "moment {m}");
             assert!(cells.iter().all(|c| c.area() > 0.0));
+        }
+    }
+
+    #[test]
+    fn moments_from_the_triangulation_match_the_cells() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for pts in [fibonacci_sphere(150), uniform_sphere(150, &mut rng)] {
+            let cells = spherical_voronoi(&pts).unwrap();
+            let fast = cell_moments(&pts, &sphere_hull(&pts).unwrap());
+            for (c, m) in cells.iter().zip(&fast) {
+                assert!((c.moment() - m).norm() < 1e-13, "{} vs {m}", c.moment());
+            }
         }
     }
 
