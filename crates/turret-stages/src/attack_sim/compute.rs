@@ -6,6 +6,7 @@
 //! and the repulsion exposure of every drone in the engagements at the max
 //! distance (the measurement behind the write-up's explanation).
 
+use turret_numeric::stats::median;
 use turret_pipeline::prelude::*;
 use turret_sim::distance_grid::{SuccessProfile, distances, success_profile};
 use turret_sim::exposure::{Exposure, repulsion_exposure};
@@ -50,11 +51,60 @@ pub struct ScalingRun {
     pub clear_s: Option<f64>,
 }
 
-/// One engagement's repulsion exposure, drone by drone.
+/// One engagement's repulsion exposure, drone by drone, and its summary.
 pub struct ExposureRun {
     pub setup: Setup,
     pub outcome: Outcome,
     pub drones: Vec<Exposure>,
+    pub summary: ExposureSummary,
+}
+
+/// One engagement's exposure in a few numbers: how many drones were shot
+/// and, over the shot ones, the median and largest time in the cone, the
+/// median and largest warning time and the median ratio of the range at
+/// first entry to the range at the kill (NaN when none was shot).
+pub struct ExposureSummary {
+    pub shot: usize,
+    /// Drones already in the cone at t = 0.
+    pub in_cone_at_start: usize,
+    pub median_time_in_cone_s: f64,
+    pub max_time_in_cone_s: f64,
+    pub median_warning_s: f64,
+    pub max_warning_s: f64,
+    pub median_entry_over_kill_range: f64,
+}
+
+impl ExposureSummary {
+    pub fn of(drones: &[Exposure]) -> Self {
+        let shot: Vec<&Exposure> = drones.iter().filter(|x| x.shot.is_some()).collect();
+        let over_shot = |f: &dyn Fn(&Exposure) -> Option<f64>| -> Vec<f64> {
+            shot.iter().filter_map(|x| f(x)).collect()
+        };
+        let in_cone = over_shot(&|x| Some(x.time_in_cone));
+        let warning = over_shot(&Exposure::warning_time);
+        let range_ratio = over_shot(&|x| Some(x.first_in_cone?.1 / x.shot?.1));
+        Self {
+            shot: shot.len(),
+            in_cone_at_start: drones
+                .iter()
+                .filter(|x| x.first_in_cone.is_some_and(|c| c.0 == 0.0))
+                .count(),
+            median_time_in_cone_s: median(&in_cone),
+            max_time_in_cone_s: max_or_nan(&in_cone),
+            median_warning_s: median(&warning),
+            max_warning_s: max_or_nan(&warning),
+            median_entry_over_kill_range: median(&range_ratio),
+        }
+    }
+}
+
+/// The largest of `xs`, NaN for none.
+fn max_or_nan(xs: &[f64]) -> f64 {
+    if xs.is_empty() {
+        f64::NAN
+    } else {
+        xs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    }
 }
 
 /// Every formation x strategy x xi cell (shared with `attack-sim-sensitivity`).
@@ -196,6 +246,7 @@ fn exposures(
         ExposureRun {
             setup,
             outcome,
+            summary: ExposureSummary::of(&drones),
             drones,
         }
     })

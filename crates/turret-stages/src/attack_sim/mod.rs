@@ -39,8 +39,8 @@ impl Stage for AttackSim {
     }
 
     fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
-        tables::write(r, out)?;
+        tables::write(p, r, out)?;
         figures::draw(p, r, out)?;
-        recording::record(r, out)
+        recording::record(p, r, out)
     }
 }

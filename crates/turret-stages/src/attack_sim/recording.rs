@@ -12,10 +12,11 @@ use turret_sim::{SearchResult, Strategy};
 
 use super::compute::Results;
 use super::mcap_log::{self, BARREL};
+use super::params::Params;
 
 /// The MCAP log of each recorded engagement, and the rerun recording: the
 /// engagements in 3D and the sweep curves.
-pub fn record(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub fn record(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     for e in &r.recorded {
         let stem = format!("{}-{}", e.setup.formation.name(), e.setup.strategy.name());
         mcap_log::write(

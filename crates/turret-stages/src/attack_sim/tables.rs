@@ -2,15 +2,15 @@
 //! `model`, `discontinuities` (with the grids in `distance_grid`) and
 //! `repulsion_exposure` (with `repulsion_exposure_summary`) and `scaling`.
 
-use turret_numeric::stats::median;
 use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
 use turret_sim::distance_grid::SuccessProfile;
 use turret_sim::exposure::Exposure;
 
-use super::compute::{ExposureRun, Results, ScalingRun};
+use super::compute::{ExposureRun, ExposureSummary, Results, ScalingRun};
+use super::params::Params;
 
-pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("max_distance", &mut max_distance_table(&r.sweep)?)?;
     out.write_table("engagements", &mut engagements_table(&r.sweep)?)?;
     out.write_table(
@@ -127,28 +127,10 @@ fn exposure_table(runs: &[ExposureRun]) -> anyhow::Result<DataFrame> {
     )?)
 }
 
-/// Per engagement: how many drones were shot, and over the shot ones the
-/// median and largest time in the cone, the median warning time and the
-/// median ratio of the range at first entry to the range at the kill.
+/// Per engagement: its [`super::compute::ExposureSummary`].
 fn exposure_summary_table(runs: &[ExposureRun]) -> anyhow::Result<DataFrame> {
-    let shot = |e: &ExposureRun| -> Vec<Exposure> {
-        e.drones
-            .iter()
-            .filter(|x| x.shot.is_some())
-            .copied()
-            .collect()
-    };
-    let stat = |f: &dyn Fn(&Exposure) -> Option<f64>, agg: fn(&[f64]) -> f64| {
-        runs.iter()
-            .map(|e| {
-                let xs: Vec<f64> = shot(e).iter().filter_map(f).collect();
-                if xs.is_empty() { f64::NAN } else { agg(&xs) }
-            })
-            .collect::<Vec<_>>()
-    };
-    let max = |xs: &[f64]| xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let in_cone = |x: &Exposure| Some(x.time_in_cone);
-    let range_ratio = |x: &Exposure| Some(x.first_in_cone?.1 / x.shot?.1);
+    let stat =
+        |f: fn(&ExposureSummary) -> f64| runs.iter().map(|e| f(&e.summary)).collect::<Vec<_>>();
     Ok(df!(
         "formation" => runs.iter().map(|e| e.setup.formation.name()).collect::<Vec<_>>(),
         "strategy" => runs.iter().map(|e| e.setup.strategy.name()).collect::<Vec<_>>(),
@@ -156,12 +138,12 @@ fn exposure_summary_table(runs: &[ExposureRun]) -> anyhow::Result<DataFrame> {
         "d_m" => runs.iter().map(|e| e.setup.distance).collect::<Vec<_>>(),
         "outcome" => runs.iter().map(|e| e.outcome.name()).collect::<Vec<_>>(),
         "drones" => runs.iter().map(|e| e.drones.len() as u32).collect::<Vec<_>>(),
-        "shot" => runs.iter().map(|e| shot(e).len() as u32).collect::<Vec<_>>(),
-        "in_cone_at_start" => runs.iter().map(|e| e.drones.iter().filter(|x| x.first_in_cone.is_some_and(|c| c.0 == 0.0)).count() as u32).collect::<Vec<_>>(),
-        "median_time_in_cone_s" => stat(&in_cone, median),
-        "max_time_in_cone_s" => stat(&in_cone, max),
-        "median_warning_s" => stat(&Exposure::warning_time, median),
-        "max_warning_s" => stat(&Exposure::warning_time, max),
-        "median_entry_over_kill_range" => stat(&range_ratio, median),
+        "shot" => runs.iter().map(|e| e.summary.shot as u32).collect::<Vec<_>>(),
+        "in_cone_at_start" => runs.iter().map(|e| e.summary.in_cone_at_start as u32).collect::<Vec<_>>(),
+        "median_time_in_cone_s" => stat(|s| s.median_time_in_cone_s),
+        "max_time_in_cone_s" => stat(|s| s.max_time_in_cone_s),
+        "median_warning_s" => stat(|s| s.median_warning_s),
+        "max_warning_s" => stat(|s| s.max_warning_s),
+        "median_entry_over_kill_range" => stat(|s| s.median_entry_over_kill_range),
     )?)
 }

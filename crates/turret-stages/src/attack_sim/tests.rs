@@ -361,3 +361,34 @@ fn clear_time_is_the_closest_all_killed_trial_beyond_the_max_distance() {
         None
     );
 }
+
+#[test]
+fn the_exposure_summary_reads_only_the_shot_drones() {
+    use turret_sim::exposure::Exposure;
+    let drone = |k, first_in_cone, time_in_cone, shot| Exposure {
+        drone: k,
+        first_in_cone,
+        time_in_cone,
+        shot,
+    };
+    let drones = [
+        // in the cone from the start, shot at t = 2 s, 10 m out (entered 40 m out)
+        drone(0, Some((0.0, 40.0)), 1.5, Some((2.0, 10.0))),
+        // shot without ever entering the cone: counts for time in cone only
+        drone(1, None, 0.0, Some((3.0, 12.0))),
+        // entered at 1 s, 30 m out, shot at 5 s, 15 m out
+        drone(2, Some((1.0, 30.0)), 3.5, Some((5.0, 15.0))),
+        // never shot: ignored by every statistic but counted at the start
+        drone(3, Some((0.0, 50.0)), 9.0, None),
+    ];
+    let s = compute::ExposureSummary::of(&drones);
+    assert_eq!((s.shot, s.in_cone_at_start), (3, 2));
+    assert_eq!(s.median_time_in_cone_s, 1.5); // of 1.5, 0.0, 3.5
+    assert_eq!(s.max_time_in_cone_s, 3.5);
+    assert_eq!(s.median_warning_s, 3.0); // of 2 and 4
+    assert_eq!(s.max_warning_s, 4.0);
+    assert_eq!(s.median_entry_over_kill_range, 3.0); // of 4 and 2
+    let none = compute::ExposureSummary::of(&drones[3..]);
+    assert_eq!((none.shot, none.in_cone_at_start), (0, 1));
+    assert!(none.median_time_in_cone_s.is_nan() && none.max_warning_s.is_nan());
+}

@@ -60,6 +60,8 @@ pub struct Results {
     pub effects: Vec<Effect>,
     /// (setting, distance) of the all-five settings nearest the default.
     pub nearest: Vec<(usize, f64)>,
+    /// Each run's [`analysis::distance_to_default`], in `runs` order.
+    pub distances_to_default: Vec<f64>,
 }
 
 /// The ids of attack-sim's claims (judged on a placeholder sweep: only the ids are read).
@@ -105,16 +107,27 @@ pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
     let factors = p
         .factor_list()
         .map_err(|e| anyhow!("{}: {}", e.field, e.rule))?;
+    Ok(analysed(p, runs, factors))
+}
+
+/// The judged runs (the default first) with everything read off them.
+pub fn analysed(p: &Params, runs: Vec<SettingRun>, factors: Vec<Factor>) -> Results {
     let shares = analysis::shares(&runs, &p.findings, &p.analysis);
     let effects = analysis::effects(&runs, &factors, &p.findings, &p.analysis);
     let nearest = analysis::nearest_all_hold(&runs, &factors, p.analysis.nearest);
-    Ok(Results {
+    let default = &runs[0].setting.values;
+    let distances_to_default = runs
+        .iter()
+        .map(|x| analysis::distance_to_default(&factors, default, &x.setting.values))
+        .collect();
+    Results {
+        distances_to_default,
         runs,
         factors,
         shares,
         effects,
         nearest,
-    })
+    }
 }
 
 fn judge(p: &Params, setting: Setting, cell: SettingCell) -> anyhow::Result<SettingRun> {

@@ -12,6 +12,7 @@ use turret_pipeline::prelude::*;
 use super::analysis::{JOINT, decisive, outcomes};
 use super::compute::Results;
 use super::design::{Factor, Value};
+use super::params::Params;
 
 const HOLDS: RGBColor = RGBColor(46, 160, 67);
 const FAILS: RGBColor = RGBColor(214, 39, 40);
@@ -157,8 +158,8 @@ impl Figure for HoldsMap {
 }
 
 /// One figure per finding and one for the joint verdict.
-pub fn draw(findings: &[String], r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
-    for (finding, holds) in outcomes(&r.runs, findings) {
+pub fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    for (finding, holds) in outcomes(&r.runs, &p.findings) {
         if let Some(fig) = HoldsMap::new(r, &finding, &holds) {
             let name = if finding == JOINT {
                 "fig-all".to_string()

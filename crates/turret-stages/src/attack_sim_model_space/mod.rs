@@ -46,9 +46,9 @@ impl Stage for AttackSimModelSpace {
     }
 
     fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
-        tables::write(&p.findings, r, out)?;
-        figures::draw(&p.findings, r, out)?;
-        recording::record(r, out)
+        tables::write(p, r, out)?;
+        figures::draw(p, r, out)?;
+        recording::record(p, r, out)
     }
 
     fn sharding(params: Arc<Params>) -> Option<Sharding> {

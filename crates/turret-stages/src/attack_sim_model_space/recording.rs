@@ -13,12 +13,13 @@ use turret_pipeline::prelude::*;
 use turret_sim::{Formation, Strategy};
 
 use super::compute::{Results, SettingRun};
+use super::params::Params;
 use crate::attack_sim::claims::curve;
 use crate::attack_sim_sensitivity::settings::Search;
 
 const COLORS: [(u8, u8, u8); 3] = [(31, 119, 180), (255, 127, 14), (44, 160, 44)];
 
-pub fn record(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub fn record(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     let rec = out.recording()?;
     rec.log_static("summary", &rerun::TextDocument::from_markdown(summary(r)))?;
     for run in &r.runs {

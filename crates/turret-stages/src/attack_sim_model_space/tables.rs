@@ -6,12 +6,12 @@
 
 use turret_pipeline::prelude::*;
 
-use super::analysis::distance_to_default;
 use super::compute::{Results, SettingRun};
 use super::design::{Factor, Value};
+use super::params::Params;
 
-pub fn write(findings: &[String], r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
-    out.write_table("settings", &mut settings_table(findings, r)?)?;
+pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    out.write_table("settings", &mut settings_table(&p.findings, r)?)?;
     out.write_table("verdicts", &mut verdicts_table(&r.runs)?)?;
     out.write_table("effects", &mut effects_table(r)?)?;
     out.write_table("shares", &mut shares_table(r)?)?;
@@ -49,7 +49,6 @@ fn factor_column(f: &Factor, j: usize, runs: &[SettingRun]) -> Column {
 
 fn settings_table(findings: &[String], r: &Results) -> anyhow::Result<DataFrame> {
     let runs = &r.runs;
-    let default = &runs[0].setting.values;
     let mut cols = vec![
         Column::new(
             "setting".into(),
@@ -73,9 +72,7 @@ fn settings_table(findings: &[String], r: &Results) -> anyhow::Result<DataFrame>
     );
     cols.push(Column::new(
         "distance_to_default".into(),
-        runs.iter()
-            .map(|x| distance_to_default(&r.factors, default, &x.setting.values))
-            .collect::<Vec<_>>(),
+        &r.distances_to_default,
     ));
     for (k, f) in findings.iter().enumerate() {
         cols.push(Column::new(

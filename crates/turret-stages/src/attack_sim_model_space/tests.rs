@@ -467,13 +467,7 @@ fn the_stage_claims_follow_the_declared_criterion() {
         vec![x > 17.0, x > 11.5, x > 11.5, x > 11.5, x > 11.5]
     });
     let factors = p.factor_list().unwrap();
-    let r = Results {
-        shares: analysis::shares(&runs, &p.findings, &p.analysis),
-        effects: analysis::effects(&runs, &factors, &p.findings, &p.analysis),
-        nearest: analysis::nearest_all_hold(&runs, &factors, 5),
-        runs,
-        factors,
-    };
+    let r = compute::analysed(&p, runs, factors);
     let c = AttackSimModelSpace::claims(&p, &r);
     let verdict = |id: &str| match &c[id] {
         Reproduced::HoldsAt { holds, value, .. } => (*holds, *value),

@@ -6,8 +6,20 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use super::compute::Results;
+use super::params::Params;
 use super::settings::SettingRun;
 use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
+use turret_pipeline::outputs::Outputs;
+
+/// `fig-claim-robustness`.
+pub fn draw(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    out.figure(
+        "fig-claim-robustness",
+        (1400, 600),
+        &RobustnessMap::new(&r.runs),
+    )
+}
 
 pub struct RobustnessMap {
     pub claims: Vec<String>,

@@ -44,14 +44,10 @@ impl Stage for AttackSimSensitivity {
         claims::claims(r)
     }
 
-    fn outputs(&self, _p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
-        tables::write(r, out)?;
-        out.figure(
-            "fig-claim-robustness",
-            (1400, 600),
-            &figures::RobustnessMap::new(&r.runs),
-        )?;
-        recording::record(r, out)
+    fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+        tables::write(p, r, out)?;
+        figures::draw(p, r, out)?;
+        recording::record(p, r, out)
     }
 
     fn sharding(params: Arc<Params>) -> Option<Sharding> {

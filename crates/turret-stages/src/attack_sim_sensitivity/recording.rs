@@ -6,8 +6,9 @@ use turret_pipeline::prelude::*;
 
 use super::claims::robustness_verdicts;
 use super::compute::Results;
+use super::params::Params;
 
-pub fn record(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub fn record(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     let runs = &r.runs;
     let verdicts = robustness_verdicts(runs);
     let mut md = String::from("# attack-sim claims under each setting\n\n| setting |");

@@ -5,9 +5,10 @@ use turret_pipeline::prelude::*;
 
 use super::compute::Results;
 use super::monotonicity::{DefinitionVerdict, GridCell};
+use super::params::Params;
 use super::settings::{Search, SettingRun};
 
-pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("sensitivity", &mut sensitivity_table(&r.runs)?)?;
     out.write_table("claim_robustness", &mut robustness_table(&r.runs)?)?;
     out.write_table("monotonicity", &mut summary_table(&r.cells)?)?;

@@ -23,7 +23,7 @@ fn decade_bound(x: f64) -> f64 {
 pub(super) fn max_error(rows: &[SpacingRow], spacing: &str, turret: Option<&str>) -> f64 {
     rows.iter()
         .filter(|r| r.spacing == spacing && turret.is_none_or(|t| r.turret == t))
-        .map(|r| (r.formula_length - r.simulated_length).abs())
+        .map(|r| r.abs_error)
         .fold(0.0, f64::max)
 }
 
@@ -225,10 +225,7 @@ fn bounded_by_two_pi(p: &Params, r: &Results) -> Reproduced {
 
 /// Largest |LP optimum - (2 pi - alpha_opt)| over n.
 fn lp_optimum(lp: &[LpRow]) -> Reproduced {
-    let lp_err = lp
-        .iter()
-        .map(|r| (r.lp_optimum - r.doubling_length).abs())
-        .fold(0.0, f64::max);
+    let lp_err = lp.iter().map(|r| r.difference.abs()).fold(0.0, f64::max);
     Reproduced::Value(lp_err)
 }
 

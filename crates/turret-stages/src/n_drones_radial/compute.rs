@@ -192,6 +192,8 @@ pub struct LpRow {
     pub dual_bound: f64,
     pub exact_at_lp_angles: f64,
     pub doubling_length: f64,
+    /// LP optimum - (2 pi - alpha_opt).
+    pub difference: f64,
     pub alpha_opt: f64,
     pub angles: Vec<f64>,
     pub doubling_angles: Vec<f64>,
@@ -222,6 +224,7 @@ pub fn lp_spacings(p: &Params) -> anyhow::Result<Vec<LpRow>> {
                 dual_bound: lp.dual_value,
                 exact_at_lp_angles: lp.exact_value,
                 doubling_length: doubling_length_formula(n),
+                difference: lp.value - doubling_length_formula(n),
                 alpha_opt: alpha_opt(n),
                 angles: lp.angles,
                 doubling_angles,
@@ -244,6 +247,29 @@ pub struct SpacingRow {
     /// Our own closed form where it differs from the printed one.
     pub derived_length: Option<f64>,
     pub simulated_length: f64,
+    /// |formula - run|.
+    pub abs_error: f64,
+}
+
+impl SpacingRow {
+    /// The run of `turret` on `spacing` at `n` beside `(formula, its length)`.
+    fn new(
+        (n, spacing, turret): (usize, &'static str, &'static str),
+        (formula, formula_length): (&'static str, f64),
+        derived_length: Option<f64>,
+        simulated_length: f64,
+    ) -> Self {
+        Self {
+            n,
+            spacing,
+            turret,
+            formula,
+            formula_length,
+            derived_length,
+            simulated_length,
+            abs_error: (formula_length - simulated_length).abs(),
+        }
+    }
 }
 
 /// The placements the stage studies, by name.
@@ -265,35 +291,32 @@ pub fn spacing_runs(p: &Params, lp: &[LpRow]) -> Vec<SpacingRow> {
         let greedy = |a: &[f64]| greedy_path(a, rule, p.tie_tolerance).length();
         if n <= p.spacing_n_max {
             let s = greedy_exploit_spacing(n, eps);
-            rows.push(SpacingRow {
-                n,
-                spacing: "greedy-exploit",
-                turret: "greedy",
-                formula: "2pi(1-2^-n)-eps",
-                formula_length: greedy_exploit_greedy_length_formula(n, eps),
-                derived_length: None,
-                simulated_length: greedy(&s),
-            });
-            rows.push(SpacingRow {
-                n,
-                spacing: "greedy-exploit",
-                turret: "optimal",
-                formula: "pi(1+2^(1-n))-eps",
-                formula_length: greedy_exploit_optimal_length_formula(n, eps),
-                derived_length: Some(greedy_exploit_optimal_length_derived(n, eps)),
-                simulated_length: optimal_length(&s),
-            });
+            rows.push(SpacingRow::new(
+                (n, "greedy-exploit", "greedy"),
+                (
+                    "2pi(1-2^-n)-eps",
+                    greedy_exploit_greedy_length_formula(n, eps),
+                ),
+                None,
+                greedy(&s),
+            ));
+            rows.push(SpacingRow::new(
+                (n, "greedy-exploit", "optimal"),
+                (
+                    "pi(1+2^(1-n))-eps",
+                    greedy_exploit_optimal_length_formula(n, eps),
+                ),
+                Some(greedy_exploit_optimal_length_derived(n, eps)),
+                optimal_length(&s),
+            ));
             let d = doubling_spacing(n);
             for (turret, len) in [("greedy", greedy(&d)), ("optimal", optimal_length(&d))] {
-                rows.push(SpacingRow {
-                    n,
-                    spacing: "doubling",
-                    turret,
-                    formula: "2pi-alpha_opt",
-                    formula_length: doubling_length_formula(n),
-                    derived_length: None,
-                    simulated_length: len,
-                });
+                rows.push(SpacingRow::new(
+                    (n, "doubling", turret),
+                    ("2pi-alpha_opt", doubling_length_formula(n)),
+                    None,
+                    len,
+                ));
             }
         }
         if let Some(r) = lp.iter().find(|r| r.n == n) {
@@ -301,15 +324,12 @@ pub fn spacing_runs(p: &Params, lp: &[LpRow]) -> Vec<SpacingRow> {
                 ("greedy", greedy(&r.angles)),
                 ("optimal", optimal_length(&r.angles)),
             ] {
-                rows.push(SpacingRow {
-                    n,
-                    spacing: "lp",
-                    turret,
-                    formula: "LP optimum",
-                    formula_length: r.lp_optimum,
-                    derived_length: None,
-                    simulated_length: len,
-                });
+                rows.push(SpacingRow::new(
+                    (n, "lp", turret),
+                    ("LP optimum", r.lp_optimum),
+                    None,
+                    len,
+                ));
             }
         }
     }

@@ -10,8 +10,9 @@ use turret_pipeline::prelude::*;
 
 use super::compute::Results;
 use super::compute::{LpRow, SpacingRow, Summary, Trial};
+use super::params::Params;
 
-pub fn draw(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub fn draw(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     let mc = MonteCarloFigure {
         trials: &r.trials,
         summary: &r.summary,

@@ -5,8 +5,9 @@ use turret_pipeline::prelude::*;
 
 use super::compute::Results;
 use super::compute::{LpRow, SpacingRow, Summary, Trial};
+use super::params::Params;
 
-pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("trials", &mut trials_table(&r.trials)?)?;
     out.write_table("summary", &mut summary_table(&r.summary)?)?;
     out.write_table("spacings", &mut spacings_table(&r.spacings)?)?;
@@ -75,7 +76,7 @@ fn spacings_table(rows: &[SpacingRow]) -> anyhow::Result<DataFrame> {
         "formula_length" => rows.iter().map(|r| r.formula_length).collect::<Vec<_>>(),
         "derived_length" => rows.iter().map(|r| r.derived_length).collect::<Vec<_>>(),
         "simulated_length" => rows.iter().map(|r| r.simulated_length).collect::<Vec<_>>(),
-        "abs_error" => rows.iter().map(|r| (r.formula_length - r.simulated_length).abs()).collect::<Vec<_>>(),
+        "abs_error" => rows.iter().map(|r| r.abs_error).collect::<Vec<_>>(),
     )?)
 }
 
@@ -86,7 +87,7 @@ fn lp_table(rows: &[LpRow]) -> anyhow::Result<DataFrame> {
         "dual_bound" => rows.iter().map(|r| r.dual_bound).collect::<Vec<_>>(),
         "exact_at_lp_angles" => rows.iter().map(|r| r.exact_at_lp_angles).collect::<Vec<_>>(),
         "two_pi_minus_alpha_opt" => rows.iter().map(|r| r.doubling_length).collect::<Vec<_>>(),
-        "difference" => rows.iter().map(|r| r.lp_optimum - r.doubling_length).collect::<Vec<_>>(),
+        "difference" => rows.iter().map(|r| r.difference).collect::<Vec<_>>(),
         "alpha_opt" => rows.iter().map(|r| r.alpha_opt).collect::<Vec<_>>(),
         "angles" => rows.iter().map(|r| join(&r.angles)).collect::<Vec<_>>(),
         "doubling_angles" => rows.iter().map(|r| join(&r.doubling_angles)).collect::<Vec<_>>(),

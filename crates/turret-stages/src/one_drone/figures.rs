@@ -11,6 +11,12 @@ use super::compute::Results;
 use super::params::Params;
 use super::recording::{BROWN, PURPLE};
 use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
+use turret_pipeline::outputs::Outputs;
+
+/// `fig-safety-regions`.
+pub(super) fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    out.figure("fig-safety-regions", (800, 800), &SafetyRegions::new(p, r))
+}
 
 pub(super) struct SafetyRegions {
     v: f64,

@@ -42,11 +42,7 @@ impl Stage for OneDrone {
 
     fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
         tables::write(p, r, out)?;
-        recording::record_fig2(p, r, out)?;
-        out.figure(
-            "fig-safety-regions",
-            (800, 800),
-            &figures::SafetyRegions::new(p, r),
-        )
+        figures::draw(p, r, out)?;
+        recording::record(p, r, out)
     }
 }

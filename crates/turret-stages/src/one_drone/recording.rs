@@ -28,7 +28,7 @@ fn pt(p: Vector2<f64>) -> [f32; 2] {
     [p.x as f32, p.y as f32]
 }
 
-pub(super) fn record_fig2(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub(super) fn record(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     let v = p.v;
     // One view for Fig. 2, the stage description beside it.
     out.blueprint(rerun::blueprint::Horizontal::new([

@@ -112,6 +112,8 @@ pub struct JacobianCheck {
     pub sigma_gap: f64,
     /// Brent minima of sigma_min along tilt: (joint state, sigma_min).
     pub minima: Vec<(JointState, f64)>,
+    /// Each minimum's tilt offset from the nearest singular tilt (0 or pi), rad.
+    pub minima_offsets: Vec<f64>,
     pub expected_minima: usize,
     pub n_at_zero: usize,
     pub n_at_pi: usize,
@@ -247,10 +249,11 @@ fn jacobian_check(p: &Params) -> anyhow::Result<JacobianCheck> {
         .map(|(s, c)| (s.sigma_min - c).abs())
         .fold(0.0, f64::max);
     let minima = refine_singular_tilts(&g).map_err(|e| anyhow::anyhow!("Brent along tilt: {e}"))?;
-    let worst_tilt = minima
+    let minima_offsets: Vec<f64> = minima
         .iter()
         .map(|(q, _)| distance_to_singular_tilt(q.tilt))
-        .fold(0.0, f64::max);
+        .collect();
+    let worst_tilt = minima_offsets.iter().copied().fold(0.0, f64::max);
     let worst_sigma = minima
         .iter()
         .map(|(q, c)| c / q.extension)
@@ -286,6 +289,7 @@ fn jacobian_check(p: &Params) -> anyhow::Result<JacobianCheck> {
         mismatches,
         sigma_gap,
         minima,
+        minima_offsets,
         expected_minima,
         n_at_zero,
         n_at_pi,

@@ -9,6 +9,16 @@ use nalgebra::Vector3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
+use turret_pipeline::outputs::Outputs;
+
+/// `fig-safety-regions-3d`.
+pub(super) fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    out.figure(
+        "fig-safety-regions-3d",
+        (1200, 1000),
+        &CrossSections::new(p, r),
+    )
+}
 
 const RED: RGBColor = RGBColor(235, 120, 110);
 const BLUE: RGBColor = RGBColor(120, 150, 235);

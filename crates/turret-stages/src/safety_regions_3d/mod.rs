@@ -36,11 +36,7 @@ impl Stage for SafetyRegions3d {
 
     fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
         tables::write(p, r, out)?;
-        recording::log_all(p, r, out)?;
-        out.figure(
-            "fig-safety-regions-3d",
-            (1200, 1000),
-            &figures::CrossSections::new(p, r),
-        )
+        figures::draw(p, r, out)?;
+        recording::record(p, r, out)
     }
 }

@@ -65,7 +65,7 @@ fn log_turret(
     log_wire(rec, &format!("{panel}/turret"), &model, [30, 30, 30], 0.05)
 }
 
-pub(super) fn log_all(p: &Params, res: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub(super) fn record(p: &Params, res: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     let (r, runs) = (&res.regions, &res.runs);
     let rec = out.recording()?;
     let len = p.display_half_length_m;

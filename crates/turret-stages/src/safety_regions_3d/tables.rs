@@ -3,7 +3,6 @@
 
 use nalgebra::Vector3;
 use turret_pipeline::prelude::*;
-use turret_theory::regions_3d::kinematics::distance_to_singular_tilt;
 
 use super::compute::Results;
 use super::compute::{JacobianCheck, NamedRun, SweepRow};
@@ -82,7 +81,7 @@ fn minima_table(j: &JacobianCheck) -> anyhow::Result<DataFrame> {
         "extension" => minima.iter().map(|(q, _)| q.extension).collect::<Vec<_>>(),
         "tilt_found" => minima.iter().map(|(q, _)| q.tilt).collect::<Vec<_>>(),
         "sigma_min" => minima.iter().map(|(_, c)| *c).collect::<Vec<_>>(),
-        "distance_to_singular_tilt" => minima.iter().map(|(q, _)| distance_to_singular_tilt(q.tilt)).collect::<Vec<_>>(),
+        "distance_to_singular_tilt" => &j.minima_offsets,
     )?)
 }
 

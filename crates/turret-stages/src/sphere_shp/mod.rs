@@ -47,7 +47,7 @@ impl Stage for SphereShp {
     }
 
     fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
-        tables::write(r, out)?;
+        tables::write(p, r, out)?;
         figures::draw(p, r, out)?;
         recording::record(p, r, out)
     }

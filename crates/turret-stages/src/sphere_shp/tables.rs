@@ -6,9 +6,10 @@ use turret_pipeline::prelude::*;
 use super::compute::Results;
 use super::compute::{Row, StartRow, hexagonal_constant};
 use super::growth::Fit;
+use super::params::Params;
 use super::state_space::{CapRow, OffSphereRow};
 
-pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("sweep", &mut sweep_table(&r.rows)?)?;
     // Wall-clock times differ between runs and machines, so they are kept out
     // of the deterministic sweep table.

@@ -10,6 +10,13 @@ use turret_terrain::{Dem, GridPoint, LocalFrame};
 
 use super::compute::Results;
 use super::params::Params;
+use turret_pipeline::outputs::Outputs;
+
+/// `fig-terrain-masking`, `figure_pixels` square.
+pub(super) fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    let px = p.figure_pixels as u32;
+    out.figure("fig-terrain-masking", (px, px), &Inset::new(p, r)?)
+}
 
 /// Layout of the chart inside the figure (pixels).
 const CAPTION_PX: u32 = 40;

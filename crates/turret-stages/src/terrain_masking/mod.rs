@@ -48,8 +48,7 @@ impl Stage for TerrainMasking {
 
     fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
         tables::write(p, r, out)?;
-        recording::record_inset(p, r, out)?;
-        let px = p.figure_pixels as u32;
-        out.figure("fig-terrain-masking", (px, px), &figures::Inset::new(p, r)?)
+        figures::draw(p, r, out)?;
+        recording::record(p, r, out)
     }
 }

@@ -15,7 +15,7 @@ use super::params::Params;
 /// look flat; the view's name says so.
 const VERTICAL_EXAGGERATION: f32 = 3.0;
 
-pub(super) fn record_inset(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub(super) fn record(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     // The 3D terrain takes most of the width; the About text and the colour
     // key share a narrow column beside it.
     out.blueprint(

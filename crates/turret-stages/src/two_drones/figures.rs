@@ -8,9 +8,24 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use turret_theory::two_drones::strategies::{Family, Optimum};
 
-use super::compute::{Engagement, RMaxRow};
+use super::compute::{Engagement, RMaxRow, Results};
 use super::params::Params;
 use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
+use turret_pipeline::outputs::Outputs;
+
+/// `fig-r-max` and `fig-optimal-paths`.
+pub(super) fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    out.figure(
+        "fig-r-max",
+        (1000, 650),
+        &RMaxFigure::new(p, &r.rows, r.hybrid_limit, &r.transition_peak),
+    )?;
+    out.figure(
+        "fig-optimal-paths",
+        (1000, 1000),
+        &PathsFigure::new(p, &r.engagements),
+    )
+}
 
 /// Colours per family (hybrid, transition and tangent as in the paper).
 pub(super) fn family_color(f: Family) -> RGBColor {

@@ -44,18 +44,9 @@ impl Stage for TwoDrones {
     }
 
     fn outputs(&self, p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
-        tables::write(r, out)?;
-        out.figure(
-            "fig-r-max",
-            (1000, 650),
-            &figures::RMaxFigure::new(p, &r.rows, r.hybrid_limit, &r.transition_peak),
-        )?;
-        out.figure(
-            "fig-optimal-paths",
-            (1000, 1000),
-            &figures::PathsFigure::new(p, &r.engagements),
-        )?;
-        recording::record(p, &r.rows, &r.engagements, out)
+        tables::write(p, r, out)?;
+        figures::draw(p, r, out)?;
+        recording::record(p, r, out)
     }
 
     fn sharding(params: Arc<Params>) -> Option<Sharding> {

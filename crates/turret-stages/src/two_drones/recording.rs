@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 use rerun::{Color, LineStrips2D, Points2D, Scalars, TextLog};
 use turret_theory::two_drones::strategies::Family;
 
-use super::compute::{Engagement, RMaxRow};
+use super::compute::Results;
 use super::figures::family_color;
 use super::params::Params;
 use turret_pipeline::prelude::*;
@@ -26,12 +26,8 @@ fn circle(cx: f64, cy: f64, r: f64) -> Vec<[f32; 2]> {
         .collect()
 }
 
-pub(super) fn record(
-    p: &Params,
-    rows: &[RMaxRow],
-    es: &[Engagement],
-    out: &mut Outputs,
-) -> anyhow::Result<()> {
+pub(super) fn record(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+    let (rows, es) = (&r.rows, &r.engagements);
     use rerun::blueprint::{Grid, Spatial2DView, Vertical};
     // Fig. 5: the r_max curves on top, the four optimal engagements below.
     let panels = es.iter().enumerate().map(|(k, e)| {

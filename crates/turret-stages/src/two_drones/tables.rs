@@ -7,9 +7,10 @@ use turret_theory::two_drones::strategies::Family;
 
 use super::compute::Results;
 use super::compute::{Engagement, Further, Placement, RMaxRow, StayAliveRow};
+use super::params::Params;
 use turret_theory::two_drones::comparison::StartScan;
 
-pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("r_max", &mut r_max_table(&r.rows)?)?;
     out.write_table("stay_alive", &mut stay_alive_table(&r.stay_alive)?)?;
     out.write_table("paths", &mut paths_table(&r.engagements)?)?;
