@@ -1,5 +1,5 @@
 //! Strong heuristic for the shortest Hamiltonian path with a fixed start and a
-//! free end: iterated local search over 2-opt and Or-opt moves.
+//! free end: iterated Lin-Kernighan-style local search.
 //!
 //! The open path is solved as a closed tour through one extra *phantom*
 //! vertex, as the paper does with Concorde (Sec. III-A, after Jonker and
@@ -12,21 +12,23 @@
 //! tour at the phantom returns the path, and both path ends stay free to move
 //! (a 2-opt move through the phantom edge is a change of the end vertex).
 //!
-//! Local search: 2-opt and Or-opt (segments of 1-3 vertices, both
-//! orientations) on candidate neighbour lists with a work queue of "dirty"
+//! Start: the greedy-edge path ([`greedy`]). Local search ([`three_opt`]):
+//! sequential 2- and 3-opt moves on candidate neighbour lists, chained
+//! Lin-Kernighan style up to `lk_depth` moves, with a work queue of "dirty"
 //! vertices (don't-look bits). Perturbation: a segment-local double bridge
-//! (swap two consecutive tour segments of random length below a window),
-//! kept when the re-optimised tour is no longer. All randomness comes from a
-//! seeded ChaCha8 stream, so results are reproducible for a seed.
+//! (three consecutive tour segments of random length within a window
+//! reordered, which no sequential 3-opt move undoes), kept when the
+//! re-optimised tour is no longer. All randomness comes from a seeded
+//! ChaCha8 stream, so results are reproducible for a seed.
 
 use crate::exact::exact_shp;
 use crate::metric::{Instance, MAX_DISTANCE};
-use crate::nn::nearest_neighbour;
 use crate::path::ShpPath;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::VecDeque;
 
+mod greedy;
 mod three_opt;
 
 /// Knobs of the iterated local search.
@@ -36,24 +38,21 @@ pub struct HeuristicOptions {
     pub neighbours: usize,
     /// Number of double-bridge perturbations.
     pub kicks: usize,
-    /// Largest total length (in tour positions) of the two swapped segments.
+    /// Largest total length (in tour positions) of the three reordered segments.
     pub kick_window: usize,
+    /// Most moves in one Lin-Kernighan chain (1: plain 3-opt).
+    pub lk_depth: usize,
     pub seed: u64,
-    /// Extra candidates: the nearest this many in each (pan, tilt) quadrant.
-    pub quadrant_neighbours: usize,
-    /// Sequential 3-opt moves (else 2-opt only) besides Or-opt.
-    pub three_opt: bool,
 }
 
 impl Default for HeuristicOptions {
     fn default() -> Self {
         HeuristicOptions {
-            neighbours: 10,
+            neighbours: 6,
             kicks: 2000,
             kick_window: 50,
+            lk_depth: 12,
             seed: 0,
-            quadrant_neighbours: 0,
-            three_opt: false,
         }
     }
 }
@@ -63,34 +62,33 @@ const BIG: f64 = 4.0 * MAX_DISTANCE;
 /// Smallest gain counted as an improvement.
 const EPS: f64 = 1e-12;
 
-/// Heuristic SHP from `start`, seeded with the nearest-neighbour path.
+/// Heuristic SHP from `start`, from the greedy-edge path.
 pub fn heuristic_shp(inst: &Instance, start: usize, opts: &HeuristicOptions) -> ShpPath {
     let n = inst.len();
     if n <= 4 {
         return exact_shp(inst, start);
     }
-    let init = nearest_neighbour(inst, start);
-    let mut search = Search::new(inst, start, &init.order, opts);
-    search.local_search();
+    let cand = candidates(inst, opts.neighbours);
+    let init = greedy::greedy_path(inst, start, &cand);
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
-    let (mut saved_order, mut saved_pos) = (search.order.clone(), search.pos.clone());
-    for _ in 0..opts.kicks {
-        saved_order.copy_from_slice(&search.order);
-        saved_pos.copy_from_slice(&search.pos);
-        let before = search.length;
-        if three_opt::flag("XK4") {
-            search.double_bridge4(&mut rng, opts.kick_window);
-        } else {
-            search.double_bridge(&mut rng, opts.kick_window);
-        }
-        search.local_search();
-        if search.length > before {
-            search.order.copy_from_slice(&saved_order);
-            search.pos.copy_from_slice(&saved_pos);
-            search.length = before;
-        }
-    }
-    search.into_path()
+    Search::new(inst, start, &init, cand, opts.lk_depth).iterate(
+        &mut rng,
+        opts.kicks,
+        opts.kick_window,
+    )
+}
+
+/// The `k` nearest neighbours of every vertex with their distances, and an
+/// empty list for the phantom.
+fn candidates(inst: &Instance, k: usize) -> Vec<Vec<(usize, f64)>> {
+    let mut cand: Vec<Vec<(usize, f64)>> = inst
+        .neighbour_lists(k)
+        .into_iter()
+        .enumerate()
+        .map(|(i, l)| l.into_iter().map(|j| (j, inst.dist(i, j))).collect())
+        .collect();
+    cand.push(vec![]);
+    cand
 }
 
 struct Search<'a> {
@@ -104,24 +102,28 @@ struct Search<'a> {
     length: f64,
     queue: VecDeque<usize>,
     queued: Vec<bool>,
-    three_opt: bool,
+    /// Most moves in one Lin-Kernighan chain.
+    lk_depth: usize,
+    /// The 2-opt exchanges of the current chain, to undo it.
+    journal: Vec<[usize; 4]>,
+    chain_removed: Vec<(usize, usize)>,
+    chain_added: Vec<(usize, usize)>,
 }
 
 impl<'a> Search<'a> {
-    fn new(inst: &'a Instance, start: usize, path: &[usize], opts: &HeuristicOptions) -> Self {
+    fn new(
+        inst: &'a Instance,
+        start: usize,
+        path: &[usize],
+        cand: Vec<Vec<(usize, f64)>>,
+        lk_depth: usize,
+    ) -> Self {
         let n = inst.len();
         let phantom = n;
         let mut order = vec![phantom];
         order.extend_from_slice(path);
         let mut pos = vec![0; n + 1];
         order.iter().enumerate().for_each(|(i, &v)| pos[v] = i);
-        let mut cand: Vec<Vec<(usize, f64)>> = inst
-            .quadrant_neighbour_lists(opts.neighbours, opts.quadrant_neighbours)
-            .into_iter()
-            .enumerate()
-            .map(|(i, l)| l.into_iter().map(|j| (j, inst.dist(i, j))).collect())
-            .collect();
-        cand.push(vec![]);
         let mut s = Search {
             inst,
             start,
@@ -132,7 +134,10 @@ impl<'a> Search<'a> {
             length: 0.0,
             queue: VecDeque::new(),
             queued: vec![false; n + 1],
-            three_opt: opts.three_opt,
+            lk_depth,
+            journal: vec![],
+            chain_removed: vec![],
+            chain_added: vec![],
         };
         s.length = (0..=n)
             .map(|i| s.cost(s.order[i], s.order[(i + 1) % (n + 1)]))
@@ -219,195 +224,41 @@ impl<'a> Search<'a> {
         }
     }
 
+    /// Local search, then `kicks` double-bridge kicks, each kept when the
+    /// re-optimised tour is no longer; the path of the final tour.
+    fn iterate(mut self, rng: &mut ChaCha8Rng, kicks: usize, window: usize) -> ShpPath {
+        self.local_search();
+        let (mut saved_order, mut saved_pos) = (self.order.clone(), self.pos.clone());
+        for _ in 0..kicks {
+            saved_order.copy_from_slice(&self.order);
+            saved_pos.copy_from_slice(&self.pos);
+            let before = self.length;
+            self.double_bridge(rng, window);
+            self.local_search();
+            if self.length > before {
+                self.order.copy_from_slice(&saved_order);
+                self.pos.copy_from_slice(&saved_pos);
+                self.length = before;
+            }
+        }
+        self.into_path()
+    }
+
     fn local_search(&mut self) {
         while let Some(a) = self.queue.pop_front() {
             self.queued[a] = false;
-            let better = if self.three_opt {
-                self.improve_3opt(a)
-            } else {
-                self.improve_2opt(a)
-            };
-            if better || self.improve_or_opt(a) {
+            if self.improve_3opt(a) {
                 self.push(a);
             }
         }
     }
 
-    fn improve_2opt(&mut self, a: usize) -> bool {
-        for forward in [true, false] {
-            let b = if forward { self.succ(a) } else { self.pred(a) };
-            let d_ab = self.cost(a, b);
-            for idx in 0..self.cand[a].len() {
-                let (c, d_ac) = self.cand[a][idx];
-                let g1 = d_ab - d_ac;
-                if g1 <= EPS {
-                    break;
-                }
-                let d = if forward { self.succ(c) } else { self.pred(c) };
-                if c == b || d == a {
-                    continue;
-                }
-                let gain = g1 + self.cost(c, d) - self.cost(b, d);
-                if gain > EPS {
-                    self.move2(a, b, c, d);
-                    self.length -= gain;
-                    [a, b, c, d].into_iter().for_each(|v| self.push(v));
-                    return true;
-                }
-            }
-        }
-        false
-    }
-
-    /// Tries to move a segment of 1-3 vertices that starts or ends at `a`.
-    fn improve_or_opt(&mut self, a: usize) -> bool {
-        for seg_len in 1..=3 {
-            if self.size() < seg_len + 4 {
-                break;
-            }
-            for a_is_first in [true, false] {
-                let (mut f, mut l) = (a, a);
-                for _ in 1..seg_len {
-                    if a_is_first {
-                        l = self.succ(l)
-                    } else {
-                        f = self.pred(f)
-                    }
-                }
-                if (f == self.phantom || l == self.phantom) && seg_len > 1 {
-                    continue;
-                }
-                if self.try_segment(f, l, seg_len) {
-                    return true;
-                }
-                if seg_len == 1 {
-                    break;
-                }
-            }
-        }
-        false
-    }
-
-    fn in_segment(&self, v: usize, f: usize, seg_len: usize) -> bool {
-        self.offset(self.pos[f], self.pos[v]) < seg_len
-    }
-
-    /// Best first insertion of the forward segment f..l elsewhere in the tour.
-    fn try_segment(&mut self, f: usize, l: usize, seg_len: usize) -> bool {
-        let (p, q) = (self.pred(f), self.succ(l));
-        let g0 = self.cost(p, f) + self.cost(l, q) - self.cost(p, q);
-        if g0 <= EPS {
-            return false;
-        }
-        for end in [f, l] {
-            for idx in 0..self.cand[end].len() {
-                let (c, d_ec) = self.cand[end][idx];
-                let g1 = g0 - d_ec;
-                if g1 <= EPS {
-                    break;
-                }
-                if self.in_segment(c, f, seg_len) {
-                    continue;
-                }
-                for (x, y) in [(c, self.succ(c)), (self.pred(c), c)] {
-                    if y == p || self.in_segment(x, f, seg_len) || self.in_segment(y, f, seg_len) {
-                        continue;
-                    }
-                    // Which segment end meets x decides the orientation.
-                    let f_meets_x = (end == f) == (x == c);
-                    let added = if f_meets_x {
-                        self.cost(x, f) + self.cost(l, y)
-                    } else {
-                        self.cost(x, l) + self.cost(f, y)
-                    };
-                    let gain = g0 + self.cost(x, y) - added;
-                    if gain > EPS {
-                        self.or_move(f, l, p, q, x, y, f_meets_x);
-                        self.length -= gain;
-                        [f, l, p, q, x, y].into_iter().for_each(|v| self.push(v));
-                        return true;
-                    }
-                }
-            }
-        }
-        false
-    }
-
-    /// Moves segment f..l (between p and q) into edge (x, y), as two or three
-    /// 2-opt exchanges: first reversed (x-l..f-y), then flipped if needed.
-    #[allow(clippy::too_many_arguments)]
-    fn or_move(
-        &mut self,
-        f: usize,
-        l: usize,
-        p: usize,
-        q: usize,
-        x: usize,
-        y: usize,
-        f_meets_x: bool,
-    ) {
-        self.move2(p, f, x, y);
-        if x != q {
-            self.move2(p, x, q, l);
-        }
-        if f_meets_x && f != l {
-            self.move2(x, l, f, y);
-        }
-    }
-
-    /// Swaps two consecutive tour segments (a segment-local double bridge).
-    fn double_bridge(&mut self, rng: &mut ChaCha8Rng, window: usize) {
-        let size = self.size();
-        let w = window.min(size - 1).max(2);
-        let i = rng.random_range(0..size);
-        let o1 = rng.random_range(1..w);
-        let o2 = rng.random_range(o1 + 1..=w);
-        let at = |k: usize| (i + k) % size;
-        let ends = [at(0), at(1), at(o1), at(o1 + 1), at(o2), at(o2 + 1)];
-        let ends = ends.map(|k| self.order[k]);
-        let old: [f64; 3] = [
-            self.cost(ends[0], ends[1]),
-            self.cost(ends[2], ends[3]),
-            self.cost(ends[4], ends[5]),
-        ];
-        let seg_b: Vec<usize> = (1..=o1).map(|k| self.order[at(k)]).collect();
-        let seg_c: Vec<usize> = (o1 + 1..=o2).map(|k| self.order[at(k)]).collect();
-        for (k, v) in seg_c.into_iter().chain(seg_b).enumerate() {
-            let slot = at(k + 1);
-            self.order[slot] = v;
-            self.pos[v] = slot;
-        }
-        // A C B D: new edges a_end-c_start, c_end-b_start, b_end-d_start.
-        let new =
-            self.cost(ends[0], ends[3]) + self.cost(ends[4], ends[1]) + self.cost(ends[2], ends[5]);
-        self.length += new - old.iter().sum::<f64>();
-        ends.into_iter().for_each(|v| self.push(v));
-    }
-
     /// Reorders three consecutive tour segments B C D as D C B, each kept in
     /// its direction: a double bridge (two alternating cycles of two
     /// exchanges each), which no sequential 3-opt move undoes.
-    fn double_bridge4(&mut self, rng: &mut ChaCha8Rng, window: usize) {
+    fn double_bridge(&mut self, rng: &mut ChaCha8Rng, window: usize) {
         let size = self.size();
-        if three_opt::flag("XNEAR") {
-            let v = rng.random_range(0..size - 1);
-            let k = self.cand[v].len();
-            if k >= 3 {
-                let mut pick = [0usize; 3];
-                let mut idx: Vec<usize> = (0..k).collect();
-                for slot in &mut pick {
-                    let r = rng.random_range(0..idx.len());
-                    *slot = self.cand[v][idx.swap_remove(r)].0;
-                }
-                let mut offs = pick.map(|x| (self.pos[x] + size - self.pos[v]) % size);
-                offs.sort_unstable();
-                return self.double_bridge_at(self.pos[v], offs[0], offs[1], offs[2]);
-            }
-        }
-        let mut w = window.min(size - 1).max(3);
-        if three_opt::flag("XGLOBAL") && rng.random_range(0..10) == 0 {
-            w = size - 1;
-        }
+        let w = window.min(size - 1).max(3);
         let i = rng.random_range(0..size);
         let o1 = rng.random_range(1..w - 1);
         let o2 = rng.random_range(o1 + 1..w);
@@ -465,6 +316,7 @@ mod tests {
     use super::*;
     use crate::exact::exact_shp;
     use crate::metric::Metric;
+    use crate::nn::nearest_neighbour;
     use crate::points::{fibonacci_sphere, uniform_sphere};
 
     #[test]
@@ -519,20 +371,37 @@ mod tests {
     #[test]
     fn tracked_length_matches_recomputed_length() {
         let inst = Instance::new(fibonacci_sphere(120), Metric::PanTilt);
-        let opts = HeuristicOptions {
-            neighbours: 8,
-            ..Default::default()
-        };
-        let mut s = Search::new(&inst, 3, &nearest_neighbour(&inst, 3).order, &opts);
+        let nn = nearest_neighbour(&inst, 3).order;
+        let mut s = Search::new(&inst, 3, &nn, candidates(&inst, 8), 12);
         s.local_search();
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         for _ in 0..50 {
+            let before = s.length;
             s.double_bridge(&mut rng, 30);
+            // A kick changes four edges, and the tracked length with them.
+            assert!((s.length - tour_length(&s)).abs() < 1e-9);
+            assert_ne!(s.length, before);
             s.local_search();
+            assert!((s.length - tour_length(&s)).abs() < 1e-9, "{}", s.length);
         }
-        let exact: f64 = (0..s.size())
+    }
+
+    fn tour_length(s: &Search) -> f64 {
+        (0..s.size())
             .map(|i| s.cost(s.order[i], s.order[(i + 1) % s.size()]))
-            .sum();
-        assert!((s.length - exact).abs() < 1e-9, "{} vs {exact}", s.length);
+            .sum()
+    }
+
+    #[test]
+    fn double_bridge_reorders_three_segments_in_place() {
+        let inst = Instance::new(fibonacci_sphere(20), Metric::Geodesic);
+        let path: Vec<usize> = (0..20).collect();
+        let mut s = Search::new(&inst, 0, &path, candidates(&inst, 5), 1);
+        // Tour: phantom 0 1 .. 19. After position 2: B = 2 3, C = 4, D = 5 6 7.
+        s.double_bridge_at(2, 2, 3, 6);
+        let want = [20, 0, 1, 5, 6, 7, 4, 2, 3, 8];
+        assert_eq!(&s.order[..10], &want);
+        assert!(s.order.iter().enumerate().all(|(i, &v)| s.pos[v] == i));
+        assert!((s.length - tour_length(&s)).abs() < 1e-12);
     }
 }

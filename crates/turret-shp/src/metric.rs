@@ -42,9 +42,13 @@ pub fn pan_tilt_angles(u: &Vector3<f64>) -> (f64, f64) {
 
 /// Size of the shorter turn between two angles, in `[0, pi]`; written with
 /// `|a - b|` so that it is exactly symmetric in floating point.
+#[inline]
 pub fn angle_between(a: f64, b: f64) -> f64 {
-    let d = (a - b).abs() % std::f64::consts::TAU;
-    d.min(std::f64::consts::TAU - d)
+    use std::f64::consts::TAU;
+    let d = (a - b).abs();
+    // `d % TAU` is `d` itself below TAU (always so for angles in [-pi, pi]).
+    let d = if d < TAU { d } else { d % TAU };
+    d.min(TAU - d)
 }
 
 /// Slew distance of a pan-tilt turret whose axes move independently at equal rate.
@@ -65,13 +69,24 @@ impl Metric {
 }
 
 /// A point set together with its metric: the vertex set of an SHP instance.
-/// Distances are cached in a dense matrix below [`DENSE_LIMIT`] points and
-/// computed on the fly above it (5,000 points would need 200 MB).
+/// Geodesic distances are cached in a dense matrix below [`DENSE_LIMIT`]
+/// points (an `acos` costs more than a lookup) and computed on the fly
+/// above it (5,000 points would need 200 MB); pan-tilt distances are
+/// computed on the fly from each point's cached (pan, tilt), which is as
+/// cheap as a lookup in a matrix that does not fit in the cache, and gives
+/// the same bits as [`pan_tilt`].
 #[derive(Debug, Clone)]
 pub struct Instance {
     pub points: Vec<Vector3<f64>>,
     pub metric: Metric,
-    dense: Option<Vec<f64>>,
+    store: Store,
+}
+
+#[derive(Debug, Clone)]
+enum Store {
+    Dense(Vec<f64>),
+    Angles(Vec<(f64, f64)>),
+    Points,
 }
 
 /// Largest point count whose distance matrix is cached.
@@ -80,21 +95,25 @@ pub const DENSE_LIMIT: usize = 2500;
 impl Instance {
     pub fn new(points: Vec<Vector3<f64>>, metric: Metric) -> Self {
         let n = points.len();
-        let dense = (n <= DENSE_LIMIT).then(|| {
-            let mut m = vec![0.0; n * n];
-            for i in 0..n {
-                for j in (i + 1)..n {
-                    let d = metric.distance(&points[i], &points[j]);
-                    m[i * n + j] = d;
-                    m[j * n + i] = d;
+        let store = match metric {
+            Metric::PanTilt => Store::Angles(points.iter().map(pan_tilt_angles).collect()),
+            Metric::Geodesic if n <= DENSE_LIMIT => {
+                let mut m = vec![0.0; n * n];
+                for i in 0..n {
+                    for j in (i + 1)..n {
+                        let d = metric.distance(&points[i], &points[j]);
+                        m[i * n + j] = d;
+                        m[j * n + i] = d;
+                    }
                 }
+                Store::Dense(m)
             }
-            m
-        });
+            Metric::Geodesic => Store::Points,
+        };
         Instance {
             points,
             metric,
-            dense,
+            store,
         }
     }
 
@@ -108,9 +127,13 @@ impl Instance {
 
     #[inline]
     pub fn dist(&self, i: usize, j: usize) -> f64 {
-        match &self.dense {
-            Some(m) => m[i * self.points.len() + j],
-            None => self.metric.distance(&self.points[i], &self.points[j]),
+        match &self.store {
+            Store::Dense(m) => m[i * self.points.len() + j],
+            Store::Angles(a) => {
+                let ((pi, ti), (pj, tj)) = (a[i], a[j]);
+                angle_between(pi, pj).max((tj - ti).abs())
+            }
+            Store::Points => self.metric.distance(&self.points[i], &self.points[j]),
         }
     }
 
@@ -126,50 +149,46 @@ impl Instance {
     /// difference exceeds the k-th best distance found: O(n sqrt(k n)) for
     /// spread-out points instead of O(n^2).
     pub fn neighbour_lists(&self, k: usize) -> Vec<Vec<usize>> {
-        self.quadrant_neighbour_lists(k, 0)
-    }
-
-    /// Quadrant candidate lists: the `k` nearest other points of every point
-    /// together with the `q` nearest in each quadrant of (pan, tilt) around
-    /// it (pan difference wrapped, either sign; tilt above or below), sorted
-    /// by distance (ties by index). Nearest-only lists can all lie on one
-    /// side of a point (under pan-tilt the nearest points of a point often
-    /// share its tilt row or its pan column), and a tour then lacks the
-    /// edges that leave that side; the quadrants supply them.
-    pub fn quadrant_neighbour_lists(&self, k: usize, q: usize) -> Vec<Vec<usize>> {
         let n = self.len();
         let k = k.min(n.saturating_sub(1));
-        let (pan, tilt): (Vec<f64>, Vec<f64>) = self.points.iter().map(pan_tilt_angles).unzip();
+        let tilt: Vec<f64> = self
+            .points
+            .iter()
+            .map(|p| p.z.clamp(-1.0, 1.0).asin())
+            .collect();
         let mut by_tilt: Vec<usize> = (0..n).collect();
         by_tilt.sort_by(|&a, &b| tilt[a].total_cmp(&tilt[b]).then(a.cmp(&b)));
         let mut rank = vec![0; n];
         by_tilt.iter().enumerate().for_each(|(r, &i)| rank[i] = r);
         (0..n)
             .map(|i| {
-                let mut nearest = Nearest::new(k);
-                let mut quads = [(); 4].map(|_| Nearest::new(q));
-                for (up, dir) in [(true, 1isize), (false, -1)] {
+                let mut best: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
+                let kth = |best: &Vec<(f64, usize)>| {
+                    if best.len() < k {
+                        f64::INFINITY
+                    } else {
+                        best[k - 1].0
+                    }
+                };
+                for dir in [1isize, -1] {
                     let mut r = rank[i] as isize + dir;
                     while (0..n as isize).contains(&r) {
                         let j = by_tilt[r as usize];
-                        let east = wrapped_difference(pan[j], pan[i]) >= 0.0;
-                        let (qa, qb) = (2 * up as usize, 2 * up as usize + 1);
-                        let reach = nearest.kth().max(quads[qa].kth()).max(quads[qb].kth());
-                        // Both metrics are at least the tilt difference (slack for rounding).
-                        if (tilt[j] - tilt[i]).abs() > reach + 1e-12 {
+                        // Slack: the tilt bound holds exactly, the distance has rounding.
+                        if (tilt[j] - tilt[i]).abs() > kth(&best) + 1e-12 {
                             break;
                         }
                         let cand = (self.dist(i, j), j);
-                        nearest.offer(cand);
-                        quads[2 * up as usize + east as usize].offer(cand);
+                        let at = best
+                            .partition_point(|b| b.0 < cand.0 || (b.0 == cand.0 && b.1 < cand.1));
+                        if at < k {
+                            best.insert(at, cand);
+                            best.truncate(k);
+                        }
                         r += dir;
                     }
                 }
-                let mut all: Vec<(f64, usize)> = nearest.best;
-                quads.into_iter().for_each(|qd| all.extend(qd.best));
-                all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                all.dedup_by_key(|c| c.1);
-                all.into_iter().map(|(_, j)| j).collect()
+                best.into_iter().map(|(_, j)| j).collect()
             })
             .collect()
     }
@@ -177,52 +196,9 @@ impl Instance {
     /// A key that orders `j` by distance from `i` (cheaper than the distance).
     #[inline]
     pub(crate) fn rank_key(&self, i: usize, j: usize) -> f64 {
-        match (&self.dense, self.metric) {
-            (None, Metric::Geodesic) => -self.points[i].dot(&self.points[j]),
+        match self.store {
+            Store::Points => -self.points[i].dot(&self.points[j]),
             _ => self.dist(i, j),
-        }
-    }
-}
-
-/// `a - b` wrapped to `(-pi, pi]`.
-fn wrapped_difference(a: f64, b: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let d = (a - b).rem_euclid(TAU);
-    if d > PI { d - TAU } else { d }
-}
-
-/// The `k` smallest (distance, index) pairs offered, closest first.
-struct Nearest {
-    k: usize,
-    best: Vec<(f64, usize)>,
-}
-
-impl Nearest {
-    fn new(k: usize) -> Self {
-        Nearest {
-            k,
-            best: Vec::with_capacity(k + 1),
-        }
-    }
-
-    /// The k-th smallest distance so far (infinite until k were offered).
-    fn kth(&self) -> f64 {
-        if self.k == 0 {
-            0.0
-        } else if self.best.len() < self.k {
-            f64::INFINITY
-        } else {
-            self.best[self.k - 1].0
-        }
-    }
-
-    fn offer(&mut self, cand: (f64, usize)) {
-        let at = self
-            .best
-            .partition_point(|b| b.0 < cand.0 || (b.0 == cand.0 && b.1 < cand.1));
-        if at < self.k {
-            self.best.insert(at, cand);
-            self.best.truncate(self.k);
         }
     }
 }
@@ -266,7 +242,7 @@ mod tests {
     }
 
     #[test]
-    fn dense_and_on_the_fly_distances_agree() {
+    fn cached_and_direct_distances_agree() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
         let pts = uniform_sphere(30, &mut rng);
         let inst = Instance::new(pts.clone(), Metric::PanTilt);

@@ -116,12 +116,13 @@ mod tests {
         let pts = vec![at(0.0, 0.0), at(30.0, 10.0), at(-30.0, 5.0), at(90.0, 0.0)];
         let inst = Instance::new(pts.clone(), Metric::PanTilt);
         assert_eq!(nearest_neighbour(&inst, 0).order[1], 2);
-        // Now A is one rounding error nearer than B in pan (0.1 + 0.2
-        // degrees is not 0.3 in floating point): still a tie, still B.
-        let (a, b) = (at(0.1 + 0.2 + 29.7, 10.0), at(-30.0, 5.0));
+        // Now A is a rounding error nearer than B (1e-14 rad, what the
+        // order of floating-point operations can change): still a tie,
+        // still B, whichever index it has.
+        let (a, b) = (at(30.0 - 1e-12, 10.0), at(-30.0, 5.0));
         let da = Metric::PanTilt.distance(&pts[0], &a);
         let db = Metric::PanTilt.distance(&pts[0], &b);
-        assert!(da != db && (da - db).abs() < 1e-12, "{da} vs {db}");
+        assert!(da < db && db - da < 1e-12, "{da} vs {db}");
         for (a_first, want) in [(true, 2), (false, 1)] {
             let mut p = vec![pts[0]];
             if a_first {

@@ -334,13 +334,7 @@ fn solve(
     let nn = nearest_neighbour(&inst, START);
     let t_nn = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let opts = HeuristicOptions {
-        neighbours: p.heuristic_neighbours,
-        kicks: p.heuristic_min_kicks.max(p.heuristic_kicks_per_point * n),
-        kick_window: p.kick_window,
-        seed: heuristic_seed,
-    };
-    let heuristic = heuristic_shp(&inst, START, &opts);
+    let heuristic = heuristic_shp(&inst, START, &heuristic_options(p, n, heuristic_seed));
     let t_shp = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let (shp, lower_bound, exact) = if n <= p.exact_max_n {
@@ -371,6 +365,17 @@ fn solve(
     }
 }
 
+/// The heuristic's knobs for an instance of `n` points.
+fn heuristic_options(p: &Params, n: usize, seed: u64) -> HeuristicOptions {
+    HeuristicOptions {
+        neighbours: p.heuristic_neighbours,
+        kicks: p.heuristic_min_kicks.max(p.heuristic_kicks_per_point * n),
+        kick_window: p.kick_window,
+        lk_depth: p.heuristic_lk_depth,
+        seed,
+    }
+}
+
 /// NN and SHP from one start point of a Fibonacci set.
 pub struct StartRow {
     pub n: usize,
@@ -396,13 +401,7 @@ fn start_sensitivity(p: &Params, ctx: &ComputeContext) -> Vec<StartRow> {
         let shp = if n <= p.exact_max_n {
             exact_shp(&inst, start).length
         } else {
-            let opts = HeuristicOptions {
-                neighbours: p.heuristic_neighbours,
-                kicks: p.heuristic_min_kicks.max(p.heuristic_kicks_per_point * n),
-                kick_window: p.kick_window,
-                seed: start as u64,
-            };
-            heuristic_shp(&inst, start, &opts).length
+            heuristic_shp(&inst, start, &heuristic_options(p, n, start as u64)).length
         };
         StartRow { n, start, nn, shp }
     })

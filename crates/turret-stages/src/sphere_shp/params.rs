@@ -54,6 +54,8 @@ pub struct Params {
     pub heuristic_kicks_per_point: usize,
     pub heuristic_min_kicks: usize,
     pub kick_window: usize,
+    /// Most moves in one Lin-Kernighan chain of the heuristic.
+    pub heuristic_lk_depth: usize,
     pub bound_neighbours: usize,
     pub bound_max_iterations: usize,
     pub bound_patience: usize,
@@ -120,6 +122,7 @@ impl Validate for Params {
         }
         ensure_count("heuristic_neighbours", self.heuristic_neighbours, 3, 100)?;
         ensure_count("kick_window", self.kick_window, 3, 10_000)?;
+        ensure_count("heuristic_lk_depth", self.heuristic_lk_depth, 1, 1_000)?;
         ensure_count("bound_neighbours", self.bound_neighbours, 3, 100)?;
         ensure_count(
             "bound_max_iterations",

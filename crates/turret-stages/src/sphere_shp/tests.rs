@@ -23,6 +23,7 @@ fn quick() -> Params {
         heuristic_kicks_per_point: 5,
         heuristic_min_kicks: 200,
         kick_window: 50,
+        heuristic_lk_depth: 12,
         bound_neighbours: 10,
         bound_max_iterations: 1000,
         bound_patience: 10,
