@@ -79,6 +79,8 @@ pub struct Params {
     pub cap_fractions: Vec<f64>,
     /// Sizes at which the caps are compared with the whole sphere.
     pub upper_limit_n: Vec<usize>,
+    /// Band of (cap / sphere SHP ratio) / sqrt(f) - 1 (claim `confined-shorter`).
+    pub confined_excess_band: [f64; 2],
 }
 
 impl Validate for Params {
@@ -217,6 +219,10 @@ impl Params {
         for &n in &self.upper_limit_n {
             ensure_count("upper_limit_n", n, 2, 100_000)?;
         }
+        let [lo, hi] = self.confined_excess_band;
+        ensure_finite("confined_excess_band", lo)?;
+        ensure_finite("confined_excess_band", hi)?;
+        ensure_ordered("confined_excess_band", lo, hi)?;
         Ok(())
     }
 

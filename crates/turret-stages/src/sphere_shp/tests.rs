@@ -39,6 +39,7 @@ fn quick() -> Params {
         off_sphere_radii: [0.2, 50.0],
         cap_fractions: vec![0.5, 0.25],
         upper_limit_n: vec![50, 100, 200],
+        confined_excess_band: [-0.02, 0.05],
     }
 }
 
@@ -65,6 +66,8 @@ fn bad_params_name_their_field() {
         ("upper_limit_n", |p| p.upper_limit_n = vec![]),
         ("upper_limit_n", |p| p.upper_limit_n = vec![50, 1]),
         ("upper_limit_n", |p| p.upper_limit_n = vec![10; 21]),
+        ("confined_excess_band", |p| p.confined_excess_band = [0.05, -0.02]),
+        ("confined_excess_band", |p| p.confined_excess_band = [f64::NAN, 0.05]),
     ];
     turret_pipeline::testing::assert_rejects_each(&quick(), cases);
 }
