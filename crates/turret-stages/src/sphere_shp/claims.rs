@@ -29,7 +29,7 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             "off-sphere-same-path",
             Reproduced::Value(max_off_sphere_change(&r.off_sphere)),
         ),
-        ("confined-shorter", confined_shorter(&r.caps, &r.off_sphere)),
+        ("confined-shorter", confined_shorter(p, r)),
         ("sqrt-3d-pan-tilt", sqrt_3d(&r.pan_tilt_fit, shp)),
     ])
 }
@@ -92,10 +92,39 @@ fn max_off_sphere_change(rows: &[OffSphereRow]) -> f64 {
 /// in the TOML).
 const ROUNDING_RAD: f64 = 1e-9;
 
-/// Every cap's SHP is shorter than the whole sphere's at the same n (the
-/// chosen reading); the literal reading, "drones off the sphere", is that
-/// moving them along their rays makes no path longer.
-fn confined_shorter(caps: &[CapRow], off: &[OffSphereRow]) -> Reproduced {
+/// Every cap's SHP ratio to the whole sphere's lies within the declared band
+/// of sqrt(f) (the chosen reading); the weaker reading is that every ratio
+/// is below 1; the literal one, "drones off the sphere", is that moving them
+/// along their rays makes no path longer (a consistency check, true by
+/// construction of the metrics).
+fn confined_shorter(p: &Params, r: &Results) -> Reproduced {
+    let (caps, off) = (&r.caps, &r.off_sphere);
+    let [lo, hi] = p.confined_excess_band;
+    let worst = caps
+        .iter()
+        .map(CapRow::excess)
+        .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+        .unwrap_or(f64::NAN);
+    let inside = !caps.is_empty() && caps.iter().all(|c| (lo..=hi).contains(&c.excess()));
+    let fits: Vec<String> = r
+        .cap_fits
+        .iter()
+        .map(|f| {
+            format!(
+                "f {}: excess {:+.4} {:+.3}/sqrt(n) (R^2 {:.2}, {} sizes)",
+                f.fraction, f.limit, f.slope, f.r2, f.count
+            )
+        })
+        .collect();
+    let band = Reproduced::holds_at(
+        inside,
+        worst,
+        format!(
+            "(cap SHP / sphere SHP) / sqrt(f) - 1 in [{lo}, {hi}] for {} cases, largest in size {worst:+.4}; finite-size fits: {}",
+            caps.len(),
+            fits.join("; ")
+        ),
+    );
     let longest = caps
         .iter()
         .map(CapRow::ratio)
@@ -112,12 +141,15 @@ fn confined_shorter(caps: &[CapRow], off: &[OffSphereRow]) -> Reproduced {
             )
         })
         .collect();
-    let detail = format!(
-        "SHP through a cap / through the whole sphere, {} cases, largest {longest:.4}: {}",
-        caps.len(),
-        cases.join("; ")
+    let shorter = Reproduced::holds_at(
+        !caps.is_empty() && longest < 1.0,
+        longest,
+        format!(
+            "SHP through a cap / through the whole sphere, {} cases, largest {longest:.4}: {}",
+            caps.len(),
+            cases.join("; ")
+        ),
     );
-    let shorter = Reproduced::holds_at(!caps.is_empty() && longest < 1.0, longest, detail);
     let most_longer = off
         .iter()
         .map(OffSphereRow::difference)
@@ -126,13 +158,16 @@ fn confined_shorter(caps: &[CapRow], off: &[OffSphereRow]) -> Reproduced {
         !off.is_empty() && most_longer <= ROUNDING_RAD,
         most_longer,
         format!(
-            "{} NN and SHP paths re-measured through drones at random distances: longest by {most_longer:.3e} rad",
+            "consistency check, true by construction: {} NN and SHP paths re-measured through drones at random distances: longest by {most_longer:.3e} rad",
             off.len()
         ),
     );
-    shorter.under_reading(
-        "the sphere of directions is the largest state space: drones confined to a cap of it have a shorter SHP",
-        [("literal: drones off the sphere (at other distances) make the path no longer", literal)],
+    band.under_reading(
+        "the sphere of directions is the largest state space: confining n drones to a cap of fraction f shortens the SHP by the even-spacing factor sqrt(f), within the declared band",
+        [
+            ("weaker: the cap's SHP is shorter than the sphere's (ratio below 1)", shorter),
+            ("literal: drones off the sphere (at other distances) make the path no longer (a consistency check)", literal),
+        ],
     )
 }
 

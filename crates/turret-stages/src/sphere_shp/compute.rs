@@ -20,7 +20,7 @@ use turret_shp::{Instance, Metric, ShpPath};
 
 use super::growth::{self, Fit};
 use super::params::{Params, PointSet};
-use super::state_space::{self, CapRow, OffSphereRow};
+use super::state_space::{self, CapFit, CapRow, OffSphereRow};
 
 pub struct Results {
     /// One solved instance per (point set, n), point sets in params order.
@@ -35,6 +35,8 @@ pub struct Results {
     pub off_sphere: Vec<OffSphereRow>,
     /// SHP through a cap of the sphere vs the whole sphere (table `state_space`).
     pub caps: Vec<CapRow>,
+    /// The finite-size fits of the caps' excess over sqrt(f) (table `confined_fit`).
+    pub cap_fits: Vec<CapFit>,
     /// The solves behind `caps`, in cell order, each with its cap fraction
     /// (1 = the whole sphere): the tours the recording shows.
     pub cap_rows: Vec<(f64, Row)>,
@@ -178,6 +180,7 @@ pub fn reduce(
     .ok_or_else(|| anyhow::anyhow!("pan-tilt sweep: fewer than 3 fit sizes"))?;
     let off_sphere = state_space::off_sphere(p, &rows, &mut ctx.rng(OFF_SPHERE_STREAM));
     let caps = state_space::caps(&cap_rows)?;
+    let cap_fits = state_space::cap_fits(&caps);
     let cells = rows
         .iter()
         .map(|r| {
@@ -195,6 +198,7 @@ pub fn reduce(
         pan_tilt_fit,
         off_sphere,
         caps,
+        cap_fits,
         cap_rows,
         cells,
         figure_sets,

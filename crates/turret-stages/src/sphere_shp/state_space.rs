@@ -5,6 +5,7 @@
 //! drones spread over all of it. The math is in `turret_shp::state_space`.
 
 use rand::RngExt;
+use turret_numeric::stats;
 use rand_chacha::ChaCha8Rng;
 use turret_shp::state_space::{path_length_through, radially_moved};
 
@@ -74,6 +75,52 @@ impl CapRow {
     pub fn spacing_ratio(&self) -> f64 {
         self.fraction.sqrt()
     }
+    /// How far the ratio lies above the even-spacing expectation, relative.
+    pub fn excess(&self) -> f64 {
+        self.ratio() / self.spacing_ratio() - 1.0
+    }
+}
+
+/// The finite-size law of one cap fraction's excess over sqrt(f): the
+/// least-squares fit `excess = limit + slope / sqrt(n)` over `upper_limit_n`.
+/// A rim effect decays as 1/sqrt(n) (the rim's share of the points), so a
+/// limit near 0 says the excess is a finite-size effect.
+#[derive(Debug, Clone)]
+pub struct CapFit {
+    pub fraction: f64,
+    pub count: usize,
+    pub limit: f64,
+    pub slope: f64,
+    pub r2: f64,
+}
+
+/// One fit per cap fraction (in the order the fractions first appear), for
+/// fractions with at least 3 sizes.
+pub fn cap_fits(caps: &[CapRow]) -> Vec<CapFit> {
+    let mut fractions: Vec<f64> = vec![];
+    for c in caps {
+        if !fractions.contains(&c.fraction) {
+            fractions.push(c.fraction);
+        }
+    }
+    fractions
+        .into_iter()
+        .filter_map(|f| {
+            let rows: Vec<&CapRow> = caps.iter().filter(|c| c.fraction == f).collect();
+            (rows.len() >= 3).then(|| {
+                let x: Vec<f64> = rows.iter().map(|c| 1.0 / (c.n as f64).sqrt()).collect();
+                let y: Vec<f64> = rows.iter().map(|c| c.excess()).collect();
+                let (slope, limit, r2) = stats::least_squares(&x, &y);
+                CapFit {
+                    fraction: f,
+                    count: rows.len(),
+                    limit,
+                    slope,
+                    r2,
+                }
+            })
+        })
+        .collect()
 }
 
 /// The cap solves (per n: the whole sphere, fraction 1, then each cap) paired

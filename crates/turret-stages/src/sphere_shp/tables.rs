@@ -1,5 +1,6 @@
 //! Tables `sweep`, `timings`, `fit`, `lloyd_energy`, `nn_start_sensitivity`,
-//! and those of the extra claims: `pan_tilt_sweep`, `off_sphere`, `state_space`.
+//! and those of the extra claims: `pan_tilt_sweep`, `off_sphere`, `state_space`,
+//! `confined_fit`.
 
 use turret_pipeline::prelude::*;
 
@@ -7,7 +8,7 @@ use super::compute::Results;
 use super::compute::{Row, StartRow, hexagonal_constant};
 use super::growth::Fit;
 use super::params::Params;
-use super::state_space::{CapRow, OffSphereRow};
+use super::state_space::{CapFit, CapRow, OffSphereRow};
 
 pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("sweep", &mut sweep_table(&r.rows)?)?;
@@ -20,6 +21,7 @@ pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> 
     out.write_table("pan_tilt_sweep", &mut pan_tilt_table(&r.pan_tilt_rows)?)?;
     out.write_table("off_sphere", &mut off_sphere_table(&r.off_sphere)?)?;
     out.write_table("state_space", &mut state_space_table(&r.caps)?)?;
+    out.write_table("confined_fit", &mut confined_fit_table(&r.cap_fits)?)?;
     out.write_table("lloyd_energy", &mut lloyd_table(&r.rows)?)?;
     // NN excess from several start points (the paper does not say where its
     // paths start), to show how much of the scatter the start explains.
@@ -149,5 +151,17 @@ fn state_space_table(rows: &[CapRow]) -> anyhow::Result<DataFrame> {
         "sphere_gap" => col(|r| r.sphere_gap),
         "ratio" => col(CapRow::ratio),
         "sqrt_fraction" => col(CapRow::spacing_ratio),
+        "excess" => col(CapRow::excess),
+    )?)
+}
+
+fn confined_fit_table(fits: &[CapFit]) -> anyhow::Result<DataFrame> {
+    let col = |f: fn(&CapFit) -> f64| fits.iter().map(f).collect::<Vec<f64>>();
+    Ok(df!(
+        "fraction" => col(|f| f.fraction),
+        "count" => fits.iter().map(|f| f.count as u32).collect::<Vec<_>>(),
+        "excess_limit" => col(|f| f.limit),
+        "excess_slope" => col(|f| f.slope),
+        "r2" => col(|f| f.r2),
     )?)
 }
