@@ -43,6 +43,10 @@ pub struct LowerBound {
     /// The plain spanning-tree bound (penalties zero).
     pub mst: f64,
     pub iterations: usize,
+    /// The vertex penalties `pi` at which `value` was reached (zeros for
+    /// n <= 2): branch and cut eliminates edges with them
+    /// ([`crate::elimination`]).
+    pub penalties: Vec<f64>,
 }
 
 /// Cost of a phantom edge to a non-start vertex (any constant works here;
@@ -64,6 +68,7 @@ pub fn held_karp_bound(
             value: v,
             mst: v,
             iterations: 0,
+            penalties: vec![0.0; n],
         };
     }
     let edges = candidate_edges(inst, opts.neighbours);
@@ -113,6 +118,7 @@ pub fn held_karp_bound(
         value,
         mst,
         iterations,
+        penalties: best.1,
     }
 }
 
