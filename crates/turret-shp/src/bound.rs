@@ -154,11 +154,24 @@ fn close_one_tree(start: usize, pi: &[f64], tree_cost: f64, deg: &mut [u32]) -> 
 
 /// Exact 1-tree by Prim on the complete graph, O(n^2).
 fn one_tree_dense(inst: &Instance, start: usize, pi: &[f64]) -> (f64, Vec<u32>) {
+    let (cost, parent) = minimum_spanning_tree(inst, pi);
+    let mut deg = vec![0u32; pi.len()];
+    for (v, &p) in parent.iter().enumerate().skip(1) {
+        deg[v] += 1;
+        deg[p] += 1;
+    }
+    let w = close_one_tree(start, pi, cost, &mut deg);
+    (w, deg)
+}
+
+/// Minimum spanning tree of the complete graph under `d(i, j) + pi_i + pi_j`
+/// by Prim from vertex 0, O(n^2): its cost (summed in the order the vertices
+/// join) and `parent[v]` for `v > 0` (`parent[0] = 0`).
+pub(crate) fn minimum_spanning_tree(inst: &Instance, pi: &[f64]) -> (f64, Vec<usize>) {
     let n = inst.len();
     let mut in_tree = vec![false; n];
     let mut key = vec![f64::INFINITY; n];
     let mut link = vec![usize::MAX; n];
-    let mut deg = vec![0u32; n];
     let mut cost = 0.0;
     key[0] = 0.0;
     for _ in 0..n {
@@ -169,8 +182,6 @@ fn one_tree_dense(inst: &Instance, start: usize, pi: &[f64]) -> (f64, Vec<u32>) 
         in_tree[u] = true;
         if link[u] != usize::MAX {
             cost += key[u];
-            deg[u] += 1;
-            deg[link[u]] += 1;
         }
         for v in 0..n {
             if !in_tree[v] {
@@ -182,8 +193,8 @@ fn one_tree_dense(inst: &Instance, start: usize, pi: &[f64]) -> (f64, Vec<u32>) 
             }
         }
     }
-    let w = close_one_tree(start, pi, cost, &mut deg);
-    (w, deg)
+    link[0] = 0;
+    (cost, link)
 }
 
 /// 1-tree by Kruskal on the candidate graph; None if that graph is disconnected.

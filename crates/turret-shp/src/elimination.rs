@@ -18,6 +18,7 @@
 //! and still be exact over the complete graph. Any `pi` gives valid bounds;
 //! the ascent's best penalties make them tight, and most edges go.
 
+use crate::bound::minimum_spanning_tree;
 use crate::metric::Instance;
 
 /// The edges that survive, and the 1-tree bound they were judged with.
@@ -37,8 +38,7 @@ pub fn surviving_edges(inst: &Instance, start: usize, pi: &[f64], cutoff: f64) -
     let n = inst.len();
     assert!(n >= 2 && pi.len() == n && start < n);
     let cost = |i: usize, j: usize| inst.dist(i, j) + pi[i] + pi[j];
-    let parent = prim(n, cost);
-    let mst: f64 = (1..n).map(|v| cost(v, parent[v])).sum();
+    let (mst, parent) = minimum_spanning_tree(inst, pi);
     let cheapest_end = (0..n)
         .filter(|&v| v != start)
         .map(|v| pi[v])
@@ -62,30 +62,6 @@ pub fn surviving_edges(inst: &Instance, start: usize, pi: &[f64], cutoff: f64) -
         ends,
         one_tree,
     }
-}
-
-/// Minimum spanning tree of the complete graph on `0..n` by Prim, O(n^2),
-/// rooted at 0: `parent[v]` for `v > 0` (`parent[0] = 0`).
-fn prim(n: usize, cost: impl Fn(usize, usize) -> f64) -> Vec<usize> {
-    let mut in_tree = vec![false; n];
-    let mut key = vec![f64::INFINITY; n];
-    let mut parent = vec![0; n];
-    key[0] = 0.0;
-    for _ in 0..n {
-        let u = (0..n)
-            .filter(|&v| !in_tree[v])
-            .min_by(|&a, &b| key[a].total_cmp(&key[b]).then(a.cmp(&b)))
-            .expect("a vertex is left");
-        in_tree[u] = true;
-        for v in (0..n).filter(|&v| !in_tree[v]) {
-            let c = cost(u, v);
-            if c < key[v] {
-                key[v] = c;
-                parent[v] = u;
-            }
-        }
-    }
-    parent
 }
 
 fn adjacency(parent: &[usize]) -> Vec<Vec<usize>> {

@@ -8,6 +8,7 @@ use turret_shp::ShpPath;
 
 use super::compute::{LloydTrace, Row};
 use super::params::PointSet;
+use super::proof::Proof;
 
 #[derive(Debug, Serialize, Deserialize)]
 pub struct RowCell {
@@ -16,10 +17,11 @@ pub struct RowCell {
     shp: (Vec<usize>, f64),
     heuristic_length: f64,
     lower_bound: f64,
-    exact: bool,
+    proven_bound: f64,
+    proof: Proof,
     /// Lloyd's (energy, max move, converged), for relaxed sets.
     lloyd: Option<(Vec<f64>, Vec<f64>, bool)>,
-    seconds: [f64; 3],
+    seconds: [f64; 4],
 }
 
 fn path(p: ShpPath) -> (Vec<usize>, f64) {
@@ -38,7 +40,8 @@ impl From<Row> for RowCell {
             shp: path(r.shp),
             heuristic_length: r.heuristic_length,
             lower_bound: r.lower_bound,
-            exact: r.exact,
+            proven_bound: r.proven_bound,
+            proof: r.proof,
             lloyd: r.lloyd.map(|l| (l.energy, l.max_move, l.converged)),
             seconds: r.seconds,
         }
@@ -60,7 +63,8 @@ impl RowCell {
             shp: unpath(self.shp),
             heuristic_length: self.heuristic_length,
             lower_bound: self.lower_bound,
-            exact: self.exact,
+            proven_bound: self.proven_bound,
+            proof: self.proof,
             lloyd: self.lloyd.map(|(energy, max_move, converged)| LloydTrace {
                 energy,
                 max_move,

@@ -1,7 +1,9 @@
 //! The claims of `sphere-shp`: the sqrt(n) law of the Fibonacci SHP and NN
 //! lengths (judged by the bootstrap interval of the log-log slope), the NN
-//! excess band, the two halves of "the sphere is an upper limit", and the
-//! Conclusions' sqrt(n) law in 3D under the pan-tilt metric.
+//! excess band, the two halves of "the sphere is an upper limit", the
+//! Conclusions' sqrt(n) law in 3D under the pan-tilt metric, and the proven
+//! optima: for which n they are proven, NN never optimal above small n, and
+//! the paper's phantom-point reading of the optimal tour.
 
 use turret_numeric::stats::Quartiles;
 use turret_pipeline::prelude::*;
@@ -11,6 +13,7 @@ use super::compute::Results;
 use super::compute::Row;
 use super::growth::Fit;
 use super::params::{Params, PointSet};
+use super::proof::{PhantomRow, Proof};
 use super::state_space::{CapRow, OffSphereRow};
 
 pub fn claims(p: &Params, r: &Results) -> Claims {
@@ -31,6 +34,15 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
         ),
         ("confined-shorter", confined_shorter(&r.caps, &r.off_sphere)),
         ("sqrt-3d-pan-tilt", sqrt_3d(&r.pan_tilt_fit, shp)),
+        (
+            "shp-proven-optimal",
+            proven_optimal(p, &r.rows, r.proven_up_to),
+        ),
+        ("nn-not-optimal", nn_not_optimal(p, &r.rows)),
+        (
+            "phantom-point-rule",
+            Reproduced::Value(phantom_rule_difference(&r.phantom_rule)),
+        ),
     ])
 }
 
@@ -137,29 +149,143 @@ fn confined_shorter(caps: &[CapRow], off: &[OffSphereRow]) -> Reproduced {
 }
 
 /// The NN excess over the SHP on Fibonacci sets lies in the paper's band
-/// (its interquartile range does, above `nn_excess_min_n`).
+/// (its interquartile range does, above `nn_excess_min_n`): over the proven
+/// optimum where there is one, else over the best path found (the chosen
+/// reading); the other reading keeps only the proven sizes.
 fn nn_excess(p: &Params, rows: &[Row]) -> Reproduced {
+    let all = nn_excess_over(p, rows, false);
+    all.under_reading(
+        "over the optimum where proven, over the best path found elsewhere (every size n >= nn_excess_min_n)",
+        [(
+            "only the sizes n >= nn_excess_min_n with a proven optimum",
+            nn_excess_over(p, rows, true),
+        )],
+    )
+}
+
+fn nn_excess_over(p: &Params, rows: &[Row], proven_only: bool) -> Reproduced {
     let band = p.nn_excess_band;
     let summary = |set: PointSet| {
-        let mut x: Vec<f64> = rows
+        let kept: Vec<&Row> = rows
             .iter()
             .filter(|r| r.point_set == set && r.n >= p.nn_excess_min_n)
-            .map(Row::nn_excess_percent)
+            .filter(|r| !proven_only || r.exact())
             .collect();
+        let mut x: Vec<f64> = kept.iter().map(|r| r.nn_excess_percent()).collect();
         x.sort_by(f64::total_cmp);
-        (!x.is_empty()).then(|| Quartiles::of(&x))
+        let proven = kept.iter().filter(|r| r.exact()).count();
+        (!x.is_empty()).then(|| (Quartiles::of(&x), x.len(), proven))
     };
-    let fib = summary(PointSet::Fibonacci).expect("validated: enough n above nn_excess_min_n");
+    let Some((fib, count, proven)) = summary(PointSet::Fibonacci) else {
+        return Reproduced::holds(
+            false,
+            format!(
+                "no Fibonacci size n >= {} with a proven optimum",
+                p.nn_excess_min_n
+            ),
+        );
+    };
     let holds = fib.q1 >= band[0] && fib.q3 <= band[1];
     let mut detail = format!(
-        "Fibonacci, n >= {}: NN excess median {:.2} %, interquartile range [{:.2}, {:.2}] %, full range [{:.2}, {:.2}] % (band [{}, {}] %)",
+        "Fibonacci, n >= {}, {count} sizes ({proven} over a proven optimum): NN excess median {:.2} %, interquartile range [{:.2}, {:.2}] %, full range [{:.2}, {:.2}] % (band [{}, {}] %)",
         p.nn_excess_min_n, fib.median, fib.q1, fib.q3, fib.min, fib.max, band[0], band[1]
     );
-    if let Some(l) = summary(PointSet::Lloyd) {
+    if let Some((l, count, proven)) = summary(PointSet::Lloyd) {
         detail += &format!(
-            "; Lloyd: median {:.2} %, IQR [{:.2}, {:.2}] %, range [{:.2}, {:.2}] %",
+            "; Lloyd, {count} sizes ({proven} proven): median {:.2} %, IQR [{:.2}, {:.2}] %, range [{:.2}, {:.2}] %",
             l.median, l.q1, l.q3, l.min, l.max
         );
     }
     Reproduced::holds(holds, detail)
+}
+
+/// Every Fibonacci sweep size up to `proven_up_to` is proven optimal; the
+/// value is the largest n up to which every swept size is.
+pub(super) fn proven_optimal(p: &Params, rows: &[Row], up_to: usize) -> Reproduced {
+    let fib: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.point_set == PointSet::Fibonacci)
+        .collect();
+    let unproven: Vec<usize> = fib
+        .iter()
+        .filter(|r| r.n <= p.proven_up_to && !r.exact())
+        .map(|r| r.n)
+        .collect();
+    let dp = fib.iter().filter(|r| r.proof == Proof::Dp).count();
+    let hk = fib.iter().filter(|r| r.proof == Proof::HeldKarp).count();
+    let bc: Vec<&&Row> = fib
+        .iter()
+        .filter(|r| matches!(r.proof, Proof::BranchCut { .. }))
+        .collect();
+    let most = bc
+        .iter()
+        .max_by_key(|r| (r.proof.nodes(), r.n))
+        .map_or(String::new(), |r| {
+            format!(", at most {} LP relaxations (n = {})", r.proof.nodes(), r.n)
+        });
+    let failed: Vec<String> = fib
+        .iter()
+        .filter(|r| !r.exact() && r.proof != Proof::Untried)
+        .map(|r| format!("{} ({})", r.n, r.proof.as_str()))
+        .collect();
+    let untried = fib.iter().filter(|r| r.proof == Proof::Untried).count();
+    let detail = format!(
+        "Fibonacci: proven at every swept n up to {up_to} ({dp} sizes by the DP, {hk} by the Held-Karp bound meeting the heuristic, {} by branch and cut, within a relative {:e}{most}); required up to {}{}; searched but not proven: {}; {untried} larger sizes not searched (above branch_cut_max_n = {})",
+        bc.len(),
+        p.branch_cut_tolerance,
+        p.proven_up_to,
+        if unproven.is_empty() {
+            String::new()
+        } else {
+            format!(", MISSING at n = {unproven:?}")
+        },
+        if failed.is_empty() {
+            "none".to_string()
+        } else {
+            failed.join(", ")
+        },
+        p.branch_cut_max_n
+    );
+    Reproduced::holds_at(unproven.is_empty(), up_to as f64, detail)
+}
+
+/// NN is longer than the proven optimum at every proven Fibonacci size from
+/// `nn_excess_min_n` on; the value is the smallest such excess (percent).
+pub(super) fn nn_not_optimal(p: &Params, rows: &[Row]) -> Reproduced {
+    let proven: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.point_set == PointSet::Fibonacci && r.exact())
+        .collect();
+    let optimal_at = |r: &&&Row| r.nn.length <= r.shp.length * (1.0 + p.branch_cut_tolerance);
+    let large: Vec<&&Row> = proven.iter().filter(|r| r.n >= p.nn_excess_min_n).collect();
+    let least = large
+        .iter()
+        .min_by(|a, b| a.nn_excess_percent().total_cmp(&b.nn_excess_percent()));
+    let nn_optimal: Vec<usize> = proven.iter().filter(optimal_at).map(|r| r.n).collect();
+    let holds = !large.is_empty() && !large.iter().any(optimal_at);
+    let detail = format!(
+        "{} proven Fibonacci sizes n >= {}: NN longer at {} of them{}; NN optimal at n = {:?} (all proven sizes)",
+        large.len(),
+        p.nn_excess_min_n,
+        large.iter().filter(|r| !optimal_at(r)).count(),
+        least.map_or(String::new(), |r| format!(
+            ", least by {:.2} % (n = {})",
+            r.nn_excess_percent(),
+            r.n
+        )),
+        nn_optimal
+    );
+    Reproduced::holds_at(
+        holds,
+        least.map_or(f64::NAN, |r| r.nn_excess_percent()),
+        detail,
+    )
+}
+
+/// Largest difference between the rule's reading and the optimum.
+fn phantom_rule_difference(rows: &[PhantomRow]) -> f64 {
+    if rows.is_empty() {
+        return f64::NAN;
+    }
+    rows.iter().map(|r| r.difference).fold(0.0, f64::max)
 }

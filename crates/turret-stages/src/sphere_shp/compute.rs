@@ -1,8 +1,9 @@
 //! Everything `sphere-shp` computes: for each point set and n, the points
-//! (Lloyd-relaxed where asked), the NN path, the SHP (exact DP for small n,
-//! iterated local search with a Held-Karp lower bound above), the growth-law
-//! fits, the NN excess from several start points, and the Voronoi cells the
-//! figure and the recording draw.
+//! (Lloyd-relaxed where asked), the NN path, the SHP (exact DP for small n;
+//! above, iterated local search with a Held-Karp lower bound, proven optimal
+//! by branch and cut up to `branch_cut_max_n`), the growth-law fits, the NN
+//! excess from several start points, the phantom-point reading of the
+//! optima, and the Voronoi cells the figure and the recording draw.
 
 use nalgebra::Vector3;
 use rand::RngExt;
@@ -20,6 +21,7 @@ use turret_shp::{Instance, Metric, ShpPath};
 
 use super::growth::{self, Fit};
 use super::params::{Params, PointSet};
+use super::proof::{self, PhantomRow, Proof};
 use super::state_space::{self, CapRow, OffSphereRow};
 
 pub struct Results {
@@ -43,6 +45,10 @@ pub struct Results {
     pub cells: Vec<Option<Cells>>,
     /// The `figure_n`-point sets of Fig. 7 with their cells, in params order.
     pub figure_sets: Vec<FigureSet>,
+    /// The phantom-point rule on every proven Fibonacci optimum.
+    pub phantom_rule: Vec<PhantomRow>,
+    /// Every Fibonacci SHP of the sweep is proven optimal up to this n (0: none).
+    pub proven_up_to: usize,
 }
 
 /// One point set of Fig. 7: `figure_n` points and their Voronoi cells.
@@ -116,7 +122,19 @@ pub fn solve_instance(p: &Params, index: usize, ctx: &ComputeContext) -> anyhow:
         Job::Sweep(set, n) => {
             let mut rng = ctx.rng(lloyd_stream(n));
             let (points, lloyd) = point_set(p, set, n, &mut rng)?;
-            Ok(solve(p, set, points, lloyd, p.metric.metric(), rng))
+            let prove_up_to = match set {
+                PointSet::Fibonacci => p.branch_cut_max_n,
+                PointSet::Lloyd => p.lloyd_branch_cut_max_n,
+            };
+            Ok(solve(
+                p,
+                set,
+                points,
+                lloyd,
+                p.metric.metric(),
+                rng,
+                prove_up_to,
+            ))
         }
         Job::PanTilt(n) => {
             let rng = ctx.rng(PAN_TILT_STREAMS + n as u64);
@@ -128,6 +146,7 @@ pub fn solve_instance(p: &Params, index: usize, ctx: &ComputeContext) -> anyhow:
                 None,
                 Metric::PanTilt,
                 rng,
+                0,
             ))
         }
         Job::Cap { fraction, n } => {
@@ -140,6 +159,7 @@ pub fn solve_instance(p: &Params, index: usize, ctx: &ComputeContext) -> anyhow:
                 None,
                 p.metric.metric(),
                 rng,
+                0,
             ))
         }
     }
@@ -188,6 +208,8 @@ pub fn reduce(
         .collect::<anyhow::Result<Vec<_>>>()?;
     let figure_sets = figure_sets(p, ctx, &rows, &cells)?;
     Ok(Results {
+        phantom_rule: proof::phantom_rule(&rows, p.metric.metric()),
+        proven_up_to: proof::proven_up_to(&rows),
         start_sensitivity: start_sensitivity(p, ctx),
         rows,
         pan_tilt_rows,
@@ -267,16 +289,42 @@ pub struct Row {
     pub nn: ShpPath,
     pub shp: ShpPath,
     pub heuristic_length: f64,
+    /// The Held-Karp 1-tree bound.
     pub lower_bound: f64,
-    pub exact: bool,
+    /// The best proven lower bound: the optimum (within the proof's
+    /// tolerance) where exact, else the better of branch and cut's and
+    /// Held-Karp's.
+    pub proven_bound: f64,
+    pub proof: Proof,
     pub lloyd: Option<LloydTrace>,
-    pub seconds: [f64; 3],
+    /// NN, heuristic, Held-Karp bound (or DP), branch and cut.
+    pub seconds: [f64; 4],
 }
 
 impl Row {
-    pub fn gap(&self) -> f64 {
-        (self.shp.length - self.lower_bound) / self.lower_bound
+    /// True when `shp` is proven optimal.
+    pub fn exact(&self) -> bool {
+        self.proof.is_exact()
     }
+    /// Certified relative gap of the SHP over the best proven bound (0
+    /// within the proof's tolerance where exact).
+    pub fn gap(&self) -> f64 {
+        (self.shp.length - self.proven_bound) / self.proven_bound
+    }
+    /// The optimum, where proven.
+    pub fn optimum(&self) -> Option<f64> {
+        self.exact().then_some(self.shp.length)
+    }
+    /// How far the heuristic is above the optimum (relative), where proven.
+    pub fn heuristic_excess(&self) -> Option<f64> {
+        self.optimum().map(|o| (self.heuristic_length - o) / o)
+    }
+    /// How far the optimum is above the Held-Karp bound (relative), where proven.
+    pub fn bound_gap(&self) -> Option<f64> {
+        self.optimum()
+            .map(|o| (o - self.lower_bound) / self.lower_bound)
+    }
+    /// NN excess over the SHP: over the optimum where proven.
     pub fn nn_excess_percent(&self) -> f64 {
         100.0 * (self.nn.length / self.shp.length - 1.0)
     }
@@ -318,7 +366,8 @@ fn lloyd_stream(n: usize) -> u64 {
 }
 
 /// NN, SHP and the bound (or the exact optimum) of one point set; the
-/// heuristic seed is the next draw of `rng`.
+/// heuristic seed is the next draw of `rng`. Sizes above the DP's up to
+/// `prove_up_to` are proven by branch and cut.
 fn solve(
     p: &Params,
     set: PointSet,
@@ -326,6 +375,7 @@ fn solve(
     lloyd: Option<LloydTrace>,
     metric: Metric,
     mut rng: rand_chacha::ChaCha8Rng,
+    prove_up_to: usize,
 ) -> Row {
     let n = points.len();
     let heuristic_seed: u64 = rng.random();
@@ -343,31 +393,39 @@ fn solve(
     let heuristic = heuristic_shp(&inst, START, &opts);
     let t_shp = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let (shp, lower_bound, exact) = if n <= p.exact_max_n {
-        let x = exact_shp(&inst, START);
-        let len = x.length;
-        (x, len, true)
-    } else {
-        let b = BoundOptions {
-            neighbours: p.bound_neighbours,
-            max_iterations: p.bound_max_iterations,
-            patience: p.bound_patience,
-        };
-        let lb = held_karp_bound(&inst, START, heuristic.length, &b).value;
-        (heuristic.clone(), lb.min(heuristic.length), false)
+    let b = BoundOptions {
+        neighbours: p.bound_neighbours,
+        max_iterations: p.bound_max_iterations,
+        patience: p.bound_patience,
     };
+    let held_karp = held_karp_bound(&inst, START, heuristic.length, &b);
+    let dp = (n <= p.exact_max_n).then(|| exact_shp(&inst, START));
     let t_lb = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let proved = match dp {
+        Some(x) => proof::Proved {
+            proven_bound: x.length,
+            shp: x,
+            proof: Proof::Dp,
+        },
+        None => proof::branch_cut(p, &inst, &heuristic, &held_karp, prove_up_to),
+    };
+    let t_bc = t.elapsed().as_secs_f64();
+    // The bound is valid: where it tops the optimum, by a few ulps of
+    // rounding in its 1-tree sums, it is the optimum.
+    let lower_bound = held_karp.value.min(proved.shp.length);
     Row {
         point_set: set,
         n,
         points: inst.points.clone(),
         nn,
         heuristic_length: heuristic.length,
-        shp,
+        shp: proved.shp,
         lower_bound,
-        exact,
+        proven_bound: proved.proven_bound,
+        proof: proved.proof,
         lloyd,
-        seconds: [t_nn, t_shp, t_lb],
+        seconds: [t_nn, t_shp, t_lb, t_bc],
     }
 }
 

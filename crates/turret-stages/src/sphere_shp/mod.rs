@@ -3,7 +3,9 @@
 //! defeat them is a shortest Hamiltonian path (SHP) with a fixed start (point
 //! 0, the first target) and a free end. Sweeps n on Fibonacci and Lloyd point
 //! sets, compares the nearest-neighbour (NN) path with the SHP (exact DP for
-//! small n, iterated local search with a certified Held-Karp gap above),
+//! small n, branch and cut on the subtour LP proving the optimum up to
+//! `branch_cut_max_n`, iterated local search with a certified Held-Karp gap
+//! above),
 //! fits L = a sqrt(n) + b and the log-log slope, and checks the paper's
 //! sqrt(n) law and its "NN is 7-10 % longer" finding. The math lives in
 //! `turret-shp`.
@@ -15,6 +17,7 @@ mod figures;
 mod growth;
 mod moves;
 mod params;
+mod proof;
 mod recording;
 mod state_space;
 mod tables;

@@ -57,6 +57,16 @@ pub struct Params {
     pub bound_neighbours: usize,
     pub bound_max_iterations: usize,
     pub bound_patience: usize,
+    /// Fibonacci sweep sizes above `exact_max_n` up to this are solved by branch and cut.
+    pub branch_cut_max_n: usize,
+    /// The same for the Lloyd sets (near-hexagonal, so the LP branches more).
+    pub lloyd_branch_cut_max_n: usize,
+    /// LP relaxations per size before branch and cut gives up.
+    pub branch_cut_node_limit: usize,
+    /// Relative gap within which branch and cut closes a node (the proof's tolerance).
+    pub branch_cut_tolerance: f64,
+    /// Claim `shp-proven-optimal`: every Fibonacci sweep size up to this is proven.
+    pub proven_up_to: usize,
     pub fit_min_n: usize,
     pub nn_excess_min_n: usize,
     pub nn_excess_band: [f64; 2],
@@ -128,6 +138,7 @@ impl Validate for Params {
             1_000_000,
         )?;
         ensure_count("bound_patience", self.bound_patience, 1, 1_000_000)?;
+        self.validate_branch_cut()?;
         ensure_count("fit_min_n", self.fit_min_n, self.n_min.max(3), 100_000)?;
         let fit_points = self.fit_sizes().len();
         if fit_points < 3 {
@@ -190,6 +201,44 @@ fn ensure_open_unit(field: &str, x: f64) -> Result<(), Invalid> {
 }
 
 impl Params {
+    /// The rules of the branch-and-cut params and of the claim resting on them.
+    fn validate_branch_cut(&self) -> Result<(), Invalid> {
+        ensure_count("branch_cut_max_n", self.branch_cut_max_n, 0, 5_000)?;
+        ensure_count(
+            "lloyd_branch_cut_max_n",
+            self.lloyd_branch_cut_max_n,
+            0,
+            5_000,
+        )?;
+        ensure_count(
+            "branch_cut_node_limit",
+            self.branch_cut_node_limit,
+            1,
+            1_000_000,
+        )?;
+        ensure_positive("branch_cut_tolerance", self.branch_cut_tolerance)?;
+        if self.branch_cut_tolerance > 1e-3 {
+            return Err(Invalid::new(
+                "branch_cut_tolerance",
+                format!(
+                    "must be at most 1e-3 (a relative gap called exact), got {}",
+                    self.branch_cut_tolerance
+                ),
+            ));
+        }
+        let provable = self.branch_cut_max_n.max(self.exact_max_n);
+        if self.proven_up_to > provable {
+            return Err(Invalid::new(
+                "proven_up_to",
+                format!(
+                    "must be at most branch_cut_max_n (or exact_max_n), {provable}: larger sizes are never proven, got {}",
+                    self.proven_up_to
+                ),
+            ));
+        }
+        ensure_count("proven_up_to", self.proven_up_to, 2, 100_000)
+    }
+
     /// The rules of the params the state-space and slope-interval claims add.
     fn validate_claim_params(&self) -> Result<(), Invalid> {
         ensure_count(

@@ -1,11 +1,13 @@
 //! Tables `sweep`, `timings`, `fit`, `lloyd_energy`, `nn_start_sensitivity`,
-//! and those of the extra claims: `pan_tilt_sweep`, `off_sphere`, `state_space`.
+//! and those of the extra claims: `pan_tilt_sweep`, `off_sphere`,
+//! `state_space`, and the proofs': `branch_cut`, `phantom_rule`.
 
 use turret_pipeline::prelude::*;
 
 use super::compute::Results;
 use super::compute::{Row, StartRow, hexagonal_constant};
 use super::growth::Fit;
+use super::proof::PhantomRow;
 use super::state_space::{CapRow, OffSphereRow};
 
 pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
@@ -20,6 +22,8 @@ pub fn write(r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("off_sphere", &mut off_sphere_table(&r.off_sphere)?)?;
     out.write_table("state_space", &mut state_space_table(&r.caps)?)?;
     out.write_table("lloyd_energy", &mut lloyd_table(&r.rows)?)?;
+    out.write_table("branch_cut", &mut branch_cut_table(&r.rows)?)?;
+    out.write_table("phantom_rule", &mut phantom_rule_table(&r.phantom_rule)?)?;
     // NN excess from several start points (the paper does not say where its
     // paths start), to show how much of the scatter the start explains.
     out.write_table(
@@ -47,9 +51,13 @@ fn sweep_table(rows: &[Row]) -> anyhow::Result<DataFrame> {
         "shp_length" => col(|r| r.shp.length),
         "heuristic_length" => col(|r| r.heuristic_length),
         "lower_bound" => col(|r| r.lower_bound),
-        "gap" => col(Row::gap),
+        "exact" => rows.iter().map(Row::exact).collect::<Vec<_>>(),
+        "proof" => rows.iter().map(|r| r.proof.as_str()).collect::<Vec<_>>(),
+        "optimum" => rows.iter().map(Row::optimum).collect::<Vec<_>>(),
+        "heuristic_excess" => rows.iter().map(Row::heuristic_excess).collect::<Vec<_>>(),
+        "bound_gap" => rows.iter().map(Row::bound_gap).collect::<Vec<_>>(),
+        "optimality_gap" => col(Row::gap),
         "nn_excess_pct" => col(Row::nn_excess_percent),
-        "exact" => rows.iter().map(|r| r.exact).collect::<Vec<_>>(),
         "lloyd_iterations" => rows.iter().map(|r| r.lloyd.as_ref().map(|l| l.max_move.len() as u32)).collect::<Vec<_>>(),
         "lloyd_converged" => rows.iter().map(|r| r.lloyd.as_ref().map(|l| l.converged)).collect::<Vec<_>>(),
         "lloyd_energy_non_increasing" => rows
@@ -65,7 +73,8 @@ fn timings_table(rows: &[Row]) -> anyhow::Result<DataFrame> {
         "n" => rows.iter().map(|r| r.n as u32).collect::<Vec<_>>(),
         "nn_seconds" => rows.iter().map(|r| r.seconds[0]).collect::<Vec<_>>(),
         "heuristic_seconds" => rows.iter().map(|r| r.seconds[1]).collect::<Vec<_>>(),
-        "exact_or_bound_seconds" => rows.iter().map(|r| r.seconds[2]).collect::<Vec<_>>(),
+        "bound_or_dp_seconds" => rows.iter().map(|r| r.seconds[2]).collect::<Vec<_>>(),
+        "branch_cut_seconds" => rows.iter().map(|r| r.seconds[3]).collect::<Vec<_>>(),
     )?)
 }
 
@@ -123,7 +132,32 @@ fn pan_tilt_table(rows: &[Row]) -> anyhow::Result<DataFrame> {
         "shp_length" => col(|r| r.shp.length),
         "lower_bound" => col(|r| r.lower_bound),
         "gap" => col(Row::gap),
-        "exact" => rows.iter().map(|r| r.exact).collect::<Vec<_>>(),
+        "exact" => rows.iter().map(Row::exact).collect::<Vec<_>>(),
+    )?)
+}
+
+/// What each sweep size's proof took (table `branch_cut`).
+fn branch_cut_table(rows: &[Row]) -> anyhow::Result<DataFrame> {
+    Ok(df!(
+        "point_set" => rows.iter().map(|r| r.point_set.as_str()).collect::<Vec<_>>(),
+        "n" => rows.iter().map(|r| r.n as u32).collect::<Vec<_>>(),
+        "proof" => rows.iter().map(|r| r.proof.as_str()).collect::<Vec<_>>(),
+        "nodes" => rows.iter().map(|r| r.proof.nodes() as u32).collect::<Vec<_>>(),
+        "cuts" => rows.iter().map(|r| r.proof.size().0 as u32).collect::<Vec<_>>(),
+        "columns" => rows.iter().map(|r| r.proof.size().1 as u32).collect::<Vec<_>>(),
+        "held_karp_bound" => rows.iter().map(|r| r.lower_bound).collect::<Vec<_>>(),
+        "proven_bound" => rows.iter().map(|r| r.proven_bound).collect::<Vec<_>>(),
+        "shp_length" => rows.iter().map(|r| r.shp.length).collect::<Vec<_>>(),
+    )?)
+}
+
+/// The phantom-point rule on the proven Fibonacci optima (claim `phantom-point-rule`).
+fn phantom_rule_table(rows: &[PhantomRow]) -> anyhow::Result<DataFrame> {
+    Ok(df!(
+        "n" => rows.iter().map(|r| r.n as u32).collect::<Vec<_>>(),
+        "first_move" => rows.iter().map(|r| r.first_move).collect::<Vec<_>>(),
+        "other_first_move" => rows.iter().map(|r| r.other_first_move).collect::<Vec<_>>(),
+        "rule_minus_optimum" => rows.iter().map(|r| r.difference).collect::<Vec<_>>(),
     )?)
 }
 

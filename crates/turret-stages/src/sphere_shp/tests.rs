@@ -26,6 +26,11 @@ fn quick() -> Params {
         bound_neighbours: 10,
         bound_max_iterations: 1000,
         bound_patience: 10,
+        branch_cut_max_n: 300,
+        lloyd_branch_cut_max_n: 100,
+        branch_cut_node_limit: 1000,
+        branch_cut_tolerance: 1e-9,
+        proven_up_to: 218,
         fit_min_n: 50,
         nn_excess_min_n: 50,
         nn_excess_band: [7.0, 10.0],
@@ -50,6 +55,17 @@ fn bad_params_name_their_field() {
         ("n_max", |p| p.n_max = 10),
         ("lloyd_tolerance", |p| p.lloyd_tolerance = f64::NAN),
         ("exact_max_n", |p| p.exact_max_n = 20),
+        ("branch_cut_max_n", |p| p.branch_cut_max_n = 10_000),
+        ("lloyd_branch_cut_max_n", |p| {
+            p.lloyd_branch_cut_max_n = 10_000
+        }),
+        ("branch_cut_node_limit", |p| p.branch_cut_node_limit = 0),
+        ("branch_cut_tolerance", |p| {
+            p.branch_cut_tolerance = f64::NAN
+        }),
+        ("branch_cut_tolerance", |p| p.branch_cut_tolerance = 0.0),
+        ("branch_cut_tolerance", |p| p.branch_cut_tolerance = 0.01),
+        ("proven_up_to", |p| p.proven_up_to = 301),
         ("fit_min_n", |p| p.fit_min_n = 190),
         ("nn_excess_band", |p| p.nn_excess_band = [10.0, 7.0]),
         ("bootstrap_resamples", |p| p.bootstrap_resamples = 10),
@@ -115,9 +131,10 @@ fn synthetic_rows(p: &Params, k: f64) -> Vec<Row> {
                 shp: path(l),
                 heuristic_length: l,
                 lower_bound: l,
-                exact: false,
+                proven_bound: l,
+                proof: proof::Proof::Untried,
                 lloyd: None,
-                seconds: [0.0; 3],
+                seconds: [0.0; 4],
             }
         })
         .collect()
@@ -287,4 +304,114 @@ fn recording_holds_the_pan_tilt_and_cap_tours_at_their_sizes() {
     ] {
         assert!(at.contains_key(e), "{e} missing");
     }
+}
+
+/// Every Fibonacci sweep size of the full profile up to `proven_up_to` is
+/// proven optimal within a quarter of the node limit. The limit counts LP
+/// relaxations, not seconds, so this holds on any machine; the margin says
+/// the shipped limit is not a knife edge.
+#[test]
+fn full_profile_fibonacci_sizes_are_proven_well_within_the_node_limit() {
+    let (p, _) = shipped(Profile::Full, "shp-proven-optimal");
+    let cfg = StageConfig::load(&turret_pipeline::testing::stage_file::<SphereShp>()).unwrap();
+    let ctx = turret_pipeline::compute::ComputeContext::new(
+        "sphere-shp",
+        Profile::Full,
+        cfg.seed,
+        Default::default(),
+    );
+    let jobs = instances(&p);
+    let mut checked = 0;
+    for (index, job) in jobs.iter().enumerate() {
+        let Job::Sweep(PointSet::Fibonacci, n) = *job else {
+            continue;
+        };
+        if n <= p.exact_max_n || n > p.proven_up_to {
+            continue;
+        }
+        let row = compute::solve_instance(&p, index, &ctx).unwrap();
+        assert!(row.exact(), "n = {n}: {:?}", row.proof);
+        assert!(
+            4 * row.proof.nodes() <= p.branch_cut_node_limit,
+            "n = {n}: {} nodes of {}",
+            row.proof.nodes(),
+            p.branch_cut_node_limit
+        );
+        assert!(row.shp.length <= row.heuristic_length && row.lower_bound <= row.shp.length);
+        checked += 1;
+    }
+    assert!(checked >= 30, "{checked} sizes");
+}
+
+/// Rows proven optimal by branch and cut, the NN path `nn_factor` times the SHP.
+fn proven_rows(p: &Params, nn_factor: impl Fn(usize) -> f64) -> Vec<Row> {
+    synthetic_rows(p, 0.5)
+        .into_iter()
+        .map(|mut r| {
+            r.proof = proof::Proof::BranchCut {
+                nodes: 1,
+                cuts: 0,
+                columns: 0,
+            };
+            r.nn.length = nn_factor(r.n) * r.shp.length;
+            r
+        })
+        .collect()
+}
+
+#[test]
+fn nn_not_optimal_fails_when_nn_finds_the_optimum_at_one_large_size() {
+    let (p, spec) = shipped(Profile::Full, "nn-not-optimal");
+    let status = |rows: &[Row]| {
+        judge(
+            "sphere-shp",
+            &spec,
+            Profile::Full,
+            &claims::nn_not_optimal(&p, rows),
+        )
+        .unwrap()
+        .status
+    };
+    assert_eq!(status(&proven_rows(&p, |_| 1.08)), Status::Holds);
+    let one_tie = proven_rows(&p, |n| if n == p.fit_sizes()[3] { 1.0 } else { 1.08 });
+    assert_eq!(status(&one_tie), Status::Fails);
+    // Heuristic rows prove nothing: with no proven size the claim fails.
+    let mut unproven = proven_rows(&p, |_| 1.08);
+    unproven
+        .iter_mut()
+        .for_each(|r| r.proof = proof::Proof::Untried);
+    assert_eq!(status(&unproven), Status::Fails);
+}
+
+#[test]
+fn shp_proven_optimal_names_the_sizes_it_misses() {
+    let (p, spec) = shipped(Profile::Full, "shp-proven-optimal");
+    let mut rows = proven_rows(&p, |_| 1.08);
+    let all = proof::proven_up_to(&rows);
+    let verdict = |rows: &[Row], up_to| {
+        judge(
+            "sphere-shp",
+            &spec,
+            Profile::Full,
+            &claims::proven_optimal(&p, rows, up_to),
+        )
+        .unwrap()
+    };
+    assert_eq!(verdict(&rows, all).status, Status::Holds);
+    let missed = rows.iter().position(|r| r.n > 100).unwrap();
+    rows[missed].proof = proof::Proof::NodeLimit {
+        nodes: 1000,
+        cuts: 5,
+        columns: 50,
+    };
+    let n = rows[missed].n;
+    let up_to = proof::proven_up_to(&rows);
+    assert!(up_to < n);
+    let v = verdict(&rows, up_to);
+    assert_eq!(v.status, Status::Fails);
+    assert!(
+        v.reproduced.contains(&format!("MISSING at n = [{n}]")),
+        "{}",
+        v.reproduced
+    );
 }

@@ -1,5 +1,8 @@
 //! `fig-nn-vs-shp` (like Fig. 8): NN and SHP length vs n with the sqrt(n)
-//! fit and the hexagonal reference, and the NN excess against the paper's band.
+//! fit and the hexagonal reference, and the NN excess against the paper's
+//! band. Filled markers are proven optima (hollow: heuristic, within its
+//! bound), and a line marks the largest n up to which every Fibonacci SHP is
+//! proven optimal.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -14,6 +17,8 @@ use super::colour;
 pub struct LengthsFigure<'a> {
     pub rows: &'a [Row],
     pub fits: &'a [Fit],
+    /// Every Fibonacci SHP is proven optimal up to this n.
+    pub proven_up_to: usize,
     pub p: &'a Params,
 }
 
@@ -46,10 +51,9 @@ impl Figure for LengthsFigure<'_> {
         for &set in &sets {
             for path in ["nn", "shp"] {
                 let c = colour(set, path);
-                let pts: Vec<(f64, f64)> = self
-                    .rows
+                let rows: Vec<&Row> = self.rows.iter().filter(|r| r.point_set == set).collect();
+                let pts: Vec<(f64, f64)> = rows
                     .iter()
-                    .filter(|r| r.point_set == set)
                     .map(|r| {
                         (
                             r.n as f64,
@@ -74,9 +78,25 @@ impl Figure for LengthsFigure<'_> {
                         PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
                     });
                 chart
-                    .draw_series(pts.iter().map(|&q| Circle::new(q, 2, c.filled())))
+                    .draw_series(pts.iter().zip(&rows).map(|(&q, r)| marker(q, c, r.exact())))
                     .map_err(plot_err)?;
             }
+        }
+        let proven_to = self.proven_up_to;
+        if proven_to > 0 {
+            let x = proven_to as f64;
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(x, 0.0), (x, l_max)],
+                    6,
+                    4,
+                    RED.stroke_width(1),
+                ))
+                .map_err(plot_err)?
+                .label(format!(
+                    "Fibonacci SHP proven optimal for every n <= {proven_to} (filled markers)"
+                ))
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
         }
         let curve = |f: &dyn Fn(f64) -> f64| -> Vec<(f64, f64)> {
             (0..=200)
@@ -154,12 +174,14 @@ impl Figure for LengthsFigure<'_> {
             });
         for &set in &sets {
             let c = colour(set, "nn");
-            let pts: Vec<(f64, f64)> = self
-                .rows
+            let rows: Vec<&Row> = self.rows.iter().filter(|r| r.point_set == set).collect();
+            let pts: Vec<(f64, f64)> = rows
                 .iter()
-                .filter(|r| r.point_set == set)
                 .map(|r| (r.n as f64, r.nn_excess_percent()))
                 .collect();
+            lower
+                .draw_series(pts.iter().zip(&rows).map(|(&q, r)| marker(q, c, r.exact())))
+                .map_err(plot_err)?;
             lower
                 .draw_series(LineSeries::new(pts, c.stroke_width(2)))
                 .map_err(plot_err)?
@@ -171,4 +193,14 @@ impl Figure for LengthsFigure<'_> {
         turret_pipeline::figure::draw_legend(&mut lower, SeriesLabelPosition::UpperRight, 16)?;
         Ok(())
     }
+}
+
+/// A filled circle for a proven optimum, a hollow one otherwise.
+fn marker(at: (f64, f64), c: RGBColor, proven: bool) -> Circle<(f64, f64), i32> {
+    let style = if proven {
+        c.filled()
+    } else {
+        c.stroke_width(1)
+    };
+    Circle::new(at, if proven { 2 } else { 3 }, style)
 }

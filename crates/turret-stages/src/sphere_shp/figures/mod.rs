@@ -38,6 +38,7 @@ pub fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
         &lengths::LengthsFigure {
             rows: &r.rows,
             fits: &r.fits,
+            proven_up_to: r.proven_up_to,
             p,
         },
     )?;
