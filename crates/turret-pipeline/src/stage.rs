@@ -20,7 +20,7 @@ use sha2::{Digest, Sha256};
 use crate::cells::Sharding;
 use crate::claims::Reproduced;
 use crate::compute::ComputeContext;
-use crate::config::{Profile, StageConfig};
+use crate::config::{Profile, StageConfig, merge};
 use crate::error::InputError;
 use crate::outputs::Outputs;
 use crate::validate::{Invalid, Validate};
@@ -45,6 +45,13 @@ pub trait Stage: Default + Send + Sync + 'static {
     const NAME: &'static str;
     /// One line for `turret list` and the report.
     const TITLE: &'static str;
+    /// A stage built on another stage's params (a member of the family whose
+    /// library that stage is) names it: the params then get that stage's own
+    /// `[params]` under `base`, read from `pipelines/<BASE_STAGE>.toml` under
+    /// the same profile, with this stage's `[params.base]` merged over them as
+    /// a profile merges. A member states only how its base differs, and a
+    /// change to the base stage's TOML reaches it (and its params hash).
+    const BASE_STAGE: Option<&'static str> = None;
     /// Reads and checks the files the params name (paths relative to the
     /// repo root `root`) and keeps what they hold in the params, before any
     /// stage runs: a bad file is then bad input (exit 2), never a half-run
@@ -107,7 +114,7 @@ impl<S: Stage> DynStage for S {
         S::TITLE
     }
     fn prepare(&self, config: StageConfig, profile: Profile) -> Result<PreparedStage, InputError> {
-        let mut params: S::Params = typed_params(&config, profile)?;
+        let mut params: S::Params = typed_params(&config, profile, S::BASE_STAGE)?;
         S::load_inputs(&mut params, &config.root()).map_err(|inv| {
             InputError::in_file(
                 &config.path,
@@ -141,10 +148,43 @@ impl<S: Stage> DynStage for S {
     }
 }
 
+/// The stage's `[params]` under `profile` with, for a stage built on
+/// `base_stage` ([`Stage::BASE_STAGE`]), that stage's params (same profile)
+/// under `base` and the stage's own `[params.base]` merged over them.
+pub fn params_table(
+    config: &StageConfig,
+    profile: Profile,
+    base_stage: Option<&str>,
+) -> Result<toml::Table, InputError> {
+    let mut params = config.params_for(profile);
+    let Some(base_stage) = base_stage else {
+        return Ok(params);
+    };
+    let path = config
+        .root()
+        .join("pipelines")
+        .join(format!("{base_stage}.toml"));
+    let mut base = StageConfig::load(&path)?.params_for(profile);
+    match params.remove("base") {
+        None => {}
+        Some(toml::Value::Table(own)) => merge(&mut base, &own),
+        Some(_) => {
+            return Err(InputError::in_file(
+                &config.path,
+                Some("params.base".to_string()),
+                format!("must be a table of {base_stage} params to change"),
+            ));
+        }
+    }
+    params.insert("base".to_string(), toml::Value::Table(base));
+    Ok(params)
+}
+
 /// Deserialises the merged params into the stage's type and validates them.
 fn typed_params<P: DeserializeOwned + Validate>(
     config: &StageConfig,
     profile: Profile,
+    base_stage: Option<&str>,
 ) -> Result<P, InputError> {
     if !config.declares(profile) {
         return Err(InputError::in_file(
@@ -156,7 +196,15 @@ fn typed_params<P: DeserializeOwned + Validate>(
             ),
         ));
     }
-    let merged = toml::Value::Table(config.params_for(profile));
+    let merged = toml::Value::Table(params_table(config, profile, base_stage)?);
+    // A broken base param may come from the base stage's own file.
+    let rule = |field: &str, rule: String| match base_stage {
+        Some(b) if field.starts_with("params.base") => format!(
+            "{rule} (profile {}; params.base is pipelines/{b}.toml's params with this file's [params.base] merged over them)",
+            profile.as_str()
+        ),
+        _ => format!("{rule} (profile {})", profile.as_str()),
+    };
     let params: P = serde_path_to_error::deserialize(merged).map_err(|e| {
         let path = e.path().to_string();
         let field = if path == "." {
@@ -164,15 +212,13 @@ fn typed_params<P: DeserializeOwned + Validate>(
         } else {
             format!("params.{path}")
         };
-        let rule = format!("{} (profile {})", e.inner(), profile.as_str());
+        let rule = rule(&field, e.inner().to_string());
         InputError::in_file(&config.path, Some(field), rule)
     })?;
     params.validate().map_err(|inv| {
-        InputError::in_file(
-            &config.path,
-            Some(format!("params.{}", inv.field)),
-            format!("{} (profile {})", inv.rule, profile.as_str()),
-        )
+        let field = format!("params.{}", inv.field);
+        let rule = rule(&field, inv.rule);
+        InputError::in_file(&config.path, Some(field), rule)
     })?;
     Ok(params)
 }
@@ -266,5 +312,99 @@ mod tests {
         std::fs::write(dir.path().join("data.txt"), "abcd").unwrap();
         let b = prepare(dir.path()).unwrap();
         assert_ne!(a.params_hash, b.params_hash);
+    }
+
+    /// A member of a family: its `base` is the base stage's params.
+    #[derive(Debug, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct MemberParams {
+        c: i64,
+        base: BaseParams,
+    }
+    #[derive(Debug, PartialEq, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct BaseParams {
+        a: i64,
+        b: i64,
+    }
+    impl Validate for MemberParams {
+        fn validate(&self) -> Result<(), Invalid> {
+            Ok(())
+        }
+    }
+    #[derive(Default)]
+    struct Member;
+    impl Stage for Member {
+        type Params = MemberParams;
+        type Results = ();
+        const NAME: &'static str = "member";
+        const TITLE: &'static str = "a member of the fam family";
+        const BASE_STAGE: Option<&'static str> = Some("fam");
+        fn compute(&self, _: &MemberParams, _: &ComputeContext) -> anyhow::Result<()> {
+            Ok(())
+        }
+        fn claims(_: &MemberParams, _: &()) -> Claims {
+            Claims::new()
+        }
+        fn outputs(&self, _: &MemberParams, _: &(), _: &mut Outputs) -> anyhow::Result<()> {
+            Ok(())
+        }
+    }
+
+    fn member(root: &Path, text: &str, profile: Profile) -> Result<PreparedStage, InputError> {
+        let cfg = StageConfig::parse(&root.join("pipelines").join("member.toml"), text).unwrap();
+        Member.prepare(cfg, profile)
+    }
+
+    #[test]
+    fn a_member_reads_its_base_stage_under_the_same_profile_with_its_changes() {
+        let dir = tempfile::tempdir().unwrap();
+        let pipelines = dir.path().join("pipelines");
+        std::fs::create_dir(&pipelines).unwrap();
+        let own =
+            "seed = 1\n[params]\nc = 1\n[params.base]\na = 10\n[profiles.quick.base]\nb = 30\n";
+        // No base stage file: bad input naming it.
+        let e = member(dir.path(), own, Profile::Full)
+            .err()
+            .expect("no fam.toml");
+        assert!(e.file.unwrap().ends_with("pipelines/fam.toml"));
+
+        let fam = pipelines.join("fam.toml");
+        std::fs::write(
+            &fam,
+            "seed = 1\n[params]\na = 1\nb = 2\n[profiles.quick]\nb = 3\n",
+        )
+        .unwrap();
+        let base = |p: &PreparedStage| -> BaseParams {
+            serde_json::from_value(p.params_json["base"].clone()).unwrap()
+        };
+        let full = member(dir.path(), own, Profile::Full).unwrap();
+        assert_eq!(base(&full), BaseParams { a: 10, b: 2 });
+        // Quick: the base's quick profile, then the member's own quick changes.
+        let quick = member(dir.path(), own, Profile::Quick).unwrap();
+        assert_eq!(base(&quick), BaseParams { a: 10, b: 30 });
+        let plain = member(dir.path(), "seed = 1\n[params]\nc = 1\n", Profile::Quick).unwrap();
+        assert_eq!(base(&plain), BaseParams { a: 1, b: 3 });
+        // The base stage's TOML is part of the member's hash.
+        std::fs::write(&fam, "seed = 1\n[params]\na = 1\nb = 4\n").unwrap();
+        let moved = member(dir.path(), own, Profile::Full).unwrap();
+        assert_ne!(moved.params_hash, full.params_hash);
+        // A base that is no table, and a change of no base param, are bad input.
+        let e = member(
+            dir.path(),
+            "seed = 1\n[params]\nc = 1\nbase = 3\n",
+            Profile::Full,
+        )
+        .err()
+        .expect("base = 3");
+        assert_eq!(e.field.as_deref(), Some("params.base"));
+        let e = member(
+            dir.path(),
+            "seed = 1\n[params]\nc = 1\nbase = { z = 1 }\n",
+            Profile::Full,
+        )
+        .err()
+        .expect("unknown base param");
+        assert!(e.field.unwrap().starts_with("params.base"), "{}", e.rule);
     }
 }

@@ -9,7 +9,7 @@ use indicatif::{MultiProgress, ProgressDrawTarget};
 use crate::compute::ComputeContext;
 use crate::config::{Profile, StageConfig};
 use crate::outputs::Outputs;
-use crate::stage::{Claims, DynStage, Stage};
+use crate::stage::{Claims, DynStage, Stage, params_table};
 use crate::validate::Validate;
 
 /// The checkout the tests run in: `TURRET_ROOT` if set, else found from the
@@ -39,10 +39,17 @@ pub fn stage_file<S: Stage>() -> PathBuf {
 
 /// The quick-profile params of the shipped TOML (not yet validated).
 pub fn quick_params<S: Stage>() -> S::Params {
+    params_for::<S>(Profile::Quick)
+}
+
+/// The params of the shipped TOML under `profile` (not yet validated), with
+/// the base stage's params for a stage built on one ([`Stage::BASE_STAGE`]).
+pub fn params_for<S: Stage>(profile: Profile) -> S::Params {
     let cfg = StageConfig::load(&stage_file::<S>()).expect("stage TOML loads");
-    toml::Value::Table(cfg.params_for(Profile::Quick))
+    let table = params_table(&cfg, profile, S::BASE_STAGE).expect("base stage TOML loads");
+    toml::Value::Table(table)
         .try_into()
-        .expect("quick params deserialise")
+        .expect("params deserialise")
 }
 
 /// A quiet compute context for the shipped TOML's seed and the quick profile.

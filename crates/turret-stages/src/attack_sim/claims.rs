@@ -1,8 +1,8 @@
 //! The qualitative claims, judged on the sweep with the thresholds declared
 //! in the TOML (`claim_*` params) before any sweep was run. [`evaluate`] is
-//! pure and takes the sweep alone, so the sensitivity stage judges each of
-//! its settings with the same code; [`evaluate_benefits`] does the same for
-//! the findings added later.
+//! pure and takes the sweep alone, so the family's other stages judge each
+//! of their settings with the same code ([`super::verdicts`]);
+//! [`evaluate_benefits`] does the same for the findings added later.
 
 use turret_numeric::stats::{log_log_least_squares, mean, median};
 use turret_sim::distance_grid::{SuccessProfile, curve_jumps};
@@ -204,18 +204,29 @@ pub fn judge(
     all
 }
 
-/// Every claim of the TOML on `results`, by id, in the TOML's order.
+/// A claim judged on a sweep alone.
+type SweepClaim = fn(&Params, &[SearchResult]) -> Reproduced;
+
+/// The Fig. 9 findings, judged on a sweep alone: (claim id, its judge), in
+/// the TOML's order. The ids are the model-space stage's findings.
+const FIG9: [(&str, SweepClaim); 5] = [
+    ("direct-cylinder-flat", flat),
+    ("direct-plane-hurt", |p, r| hurt(p, r, Formation::Plane)),
+    ("direct-half-cylinder-hurt", |p, r| {
+        hurt(p, r, Formation::HalfCylinder)
+    }),
+    ("indirect-beats-direct", beats),
+    ("indirect-cylinder-gains", gains),
+];
+
+/// The ids of the Fig. 9 findings [`evaluate`] judges, in its order.
+pub const FINDINGS: [&str; 5] = [FIG9[0].0, FIG9[1].0, FIG9[2].0, FIG9[3].0, FIG9[4].0];
+
+/// The Fig. 9 findings on `results`, by id, in the TOML's order.
 pub fn evaluate(p: &Params, results: &[SearchResult]) -> Vec<(&'static str, Reproduced)> {
-    vec![
-        ("direct-cylinder-flat", flat(p, results)),
-        ("direct-plane-hurt", hurt(p, results, Formation::Plane)),
-        (
-            "direct-half-cylinder-hurt",
-            hurt(p, results, Formation::HalfCylinder),
-        ),
-        ("indirect-beats-direct", beats(p, results)),
-        ("indirect-cylinder-gains", gains(p, results)),
-    ]
+    FIG9.iter()
+        .map(|(id, judge)| (*id, judge(p, results)))
+        .collect()
 }
 
 // --- Sec. III-C/D findings added for the ledger (issue 12) -----------------

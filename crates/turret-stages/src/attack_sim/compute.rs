@@ -14,6 +14,7 @@ use turret_sim::search::Job;
 use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setup, SimConfig};
 
 use super::params::Params;
+use super::sweep::cases;
 
 pub struct Results {
     pub sweep: Vec<SearchResult>,
@@ -105,11 +106,6 @@ fn max_or_nan(xs: &[f64]) -> f64 {
     } else {
         xs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
     }
-}
-
-/// Every formation x strategy x xi cell (shared with `attack-sim-sensitivity`).
-pub fn cases(p: &Params) -> Vec<Case> {
-    turret_sim::grid(&p.formation_list(), &p.xis)
 }
 
 pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {

@@ -3,7 +3,16 @@
 //! formation x strategy x repulsion weight xi, with the max start distance of
 //! each cell found by the paper's out-after-success / in-after-failure search.
 //! The model lives in `turret-sim`; see `paper/attack-sim.md`.
+//!
+//! The stage is also the library of its family (`attack-sim-sensitivity`,
+//! `attack-sim-model-space`), which rerun its sweep under other settings of
+//! its params and judge its claims there: [`base`] (the params as a member
+//! reads them, and settings as changes of them), [`sweep`] (the sweep of a
+//! setting and its summaries), [`claims`] (the claims and the ids of the
+//! Fig. 9 findings) and [`verdicts`] (claims under a setting, as the tables
+//! keep them).
 
+pub(crate) mod base;
 pub(crate) mod claims;
 mod compute;
 mod figures;
@@ -11,13 +20,15 @@ mod mcap_log;
 mod params;
 mod recording;
 mod scaling_figure;
+pub(crate) mod sweep;
 mod tables;
 #[cfg(test)]
 mod tests;
+pub(crate) mod verdicts;
 
 use turret_pipeline::prelude::*;
 
-pub use compute::{Results, cases, discontinuity_grids};
+pub use compute::{Results, discontinuity_grids};
 pub use params::Params;
 
 #[derive(Default)]

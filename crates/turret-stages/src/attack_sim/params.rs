@@ -9,7 +9,7 @@ use turret_sim::{Formation, SimConfig};
 
 use turret_pipeline::prelude::*;
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
     pub formations: Vec<String>,
@@ -83,15 +83,12 @@ pub struct Params {
     /// The grid runs from `d_min_m` to this multiple of the cell's search max.
     pub discontinuity_extent: f64,
     /// `[n, rows]` formation sizes of the survivability-against-n searches
-    /// (the Conclusions' O(sqrt n)); empty skips them. Absent from the
-    /// sensitivity and model-space bases, which do not judge that claim.
-    #[serde(default)]
+    /// (the Conclusions' O(sqrt n)); empty skips them. The family's other
+    /// stages do not run them.
     pub scaling_drones: Vec<[usize; 2]>,
     /// The repulsion weight of those searches.
-    #[serde(default)]
     pub scaling_xi: f64,
     /// The largest ln(max distance)-on-ln(n) slope the claim allows.
-    #[serde(default)]
     pub claim_scaling_max_slope: f64,
 }
 

@@ -392,3 +392,21 @@ fn the_exposure_summary_reads_only_the_shot_drones() {
     assert_eq!((none.shot, none.in_cone_at_start), (0, 1));
     assert!(none.median_time_in_cone_s.is_nan() && none.max_warning_s.is_nan());
 }
+
+#[test]
+fn the_fig9_findings_are_declared_claims_judged_in_their_order() {
+    let cfg = turret_pipeline::config::StageConfig::load(&pipeline_file("attack-sim")).unwrap();
+    let declared: Vec<&str> = cfg.claims.iter().map(|c| c.id.as_str()).collect();
+    for id in claims::FINDINGS {
+        assert!(
+            declared.contains(&id),
+            "{id} is not a claim of attack-sim.toml"
+        );
+    }
+    let p = params();
+    let judged: Vec<&str> = evaluate(&p, &sweep(|_, _, _| 10.0))
+        .into_iter()
+        .map(|(id, _)| id)
+        .collect();
+    assert_eq!(judged, claims::FINDINGS);
+}

@@ -9,15 +9,12 @@
 
 use anyhow::{anyhow, ensure};
 use turret_pipeline::prelude::*;
-use turret_sim::{Case, SearchResult};
 
 use super::analysis::{self, Effect, Share};
 use super::design::{Factor, Setting};
 use super::params::Params;
-use crate::attack_sim::Params as BaseParams;
-use crate::attack_sim::{cases, claims::evaluate};
-use crate::attack_sim_sensitivity::compute::{searches_of, summarise, sweep_params, verdicts};
-use crate::attack_sim_sensitivity::settings::Search;
+use crate::attack_sim::sweep::{SearchSummary, summaries_of, summarise, sweep};
+use crate::attack_sim::verdicts::findings;
 
 /// One cell: one setting's searches as (max distance, trials), in case order;
 /// empty for a degenerate setting.
@@ -29,7 +26,7 @@ pub struct SettingCell {
 /// One setting, run and judged.
 pub struct SettingRun {
     pub setting: Setting,
-    pub results: Vec<Search>,
+    pub results: Vec<SearchSummary>,
     /// (finding, holds, detail) for each of `findings`, in that order; empty
     /// for a degenerate setting.
     pub verdicts: Vec<(String, bool, String)>,
@@ -64,22 +61,6 @@ pub struct Results {
     pub distances_to_default: Vec<f64>,
 }
 
-/// The ids of attack-sim's claims (judged on a placeholder sweep: only the ids are read).
-pub fn finding_ids(base: &BaseParams) -> Vec<&'static str> {
-    let placeholder: Vec<SearchResult> = cases(base)
-        .into_iter()
-        .map(|case: Case| SearchResult {
-            case,
-            max_distance: 10.0,
-            trials: Vec::new(),
-        })
-        .collect();
-    evaluate(base, &placeholder)
-        .into_iter()
-        .map(|(id, _)| id)
-        .collect()
-}
-
 /// Cell `index`: setting `index`'s sweep (nothing for a degenerate one).
 pub fn setting_cell(p: &Params, index: usize, seed: u64) -> anyhow::Result<SettingCell> {
     let s = p
@@ -88,7 +69,7 @@ pub fn setting_cell(p: &Params, index: usize, seed: u64) -> anyhow::Result<Setti
     if s.degenerate.is_some() {
         return Ok(SettingCell { searches: vec![] });
     }
-    let searches = summarise(&sweep_params(&s.params, seed))
+    let searches = summarise(&sweep(&s.params, seed))
         .into_iter()
         .map(|x| (x.max_distance, x.trials))
         .collect();
@@ -143,8 +124,8 @@ fn judge(p: &Params, setting: Setting, cell: SettingCell) -> anyhow::Result<Sett
             verdicts: vec![],
         });
     }
-    let results = searches_of(&setting.params, &setting.index.to_string(), cell.searches)?;
-    let all = verdicts(&setting.params, &results);
+    let results = summaries_of(&setting.params, &setting.index.to_string(), cell.searches)?;
+    let all = findings(&setting.params, &results);
     let verdicts = p
         .findings
         .iter()

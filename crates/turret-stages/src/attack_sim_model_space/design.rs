@@ -5,8 +5,8 @@
 //! or a list of levels (`{ levels = [...] }`), each either a value of the
 //! attack-sim param the factor is named after, or, for a factor that is no
 //! param (e.g. `swarm`), a table of params set together. A *setting* is the
-//! attack-sim base with every factor at one value, merged the way a profile
-//! is (the sensitivity stage's override, reused).
+//! attack-sim base with every factor at one value ([`Base::with`]: the
+//! changes merged into the base the way a profile is).
 //!
 //! The design is a Latin hypercube over the continuous factors (each range
 //! cut into `n` equal strata, every stratum used once, a uniform point inside
@@ -23,7 +23,7 @@ use rand_chacha::ChaCha8Rng;
 use turret_pipeline::validate::{Invalid, Validate};
 
 use crate::attack_sim::Params as BaseParams;
-use crate::attack_sim_sensitivity::settings::{base_table, override_params, value_text};
+use crate::attack_sim::base::{Base, value_text};
 
 /// One unstated choice and the values it may take.
 #[derive(Debug, Clone, PartialEq)]
@@ -108,8 +108,7 @@ impl Factor {
 
 /// Reads `[factors]`: every entry is `{ range = [lo, hi], scale = ... }` or
 /// `{ levels = [...] }`, checked against the base's params.
-pub fn factors(base: &BaseParams, table: &toml::Table) -> Result<Vec<Factor>, Invalid> {
-    let base_t = base_table(base)?;
+pub fn factors(base: &Base, table: &toml::Table) -> Result<Vec<Factor>, Invalid> {
     let mut out = Vec::with_capacity(table.len());
     for (name, spec) in table {
         let field = format!("factors.{name}");
@@ -129,15 +128,16 @@ pub fn factors(base: &BaseParams, table: &toml::Table) -> Result<Vec<Factor>, In
             ));
         }
         let factor = match (spec.get("range"), spec.get("levels")) {
-            (Some(range), None) => range_factor(&base_t, name, range, spec.get("scale"))?,
-            (None, Some(levels)) => levels_factor(&base_t, name, levels)?,
+            (Some(range), None) => range_factor(base, name, range, spec.get("scale"))?,
+            (None, Some(levels)) => levels_factor(base, name, levels)?,
             _ => return Err(Invalid::new(field, "needs exactly one of range or levels")),
         };
         // Every value of the factor must give a valid attack-sim run on the
         // base (a setting that breaks only the hold-height rule in
         // combination is degenerate, see `degenerate`).
         for value in probe_values(&factor) {
-            let p = override_params(&base_t, &factor.overrides(value))
+            let p = base
+                .with(&factor.overrides(value))
                 .map_err(|e| Invalid::new(&field, format!("value {}: {e}", factor.text(value))))?;
             if degenerate(&p).is_none() {
                 p.validate().map_err(|e| {
@@ -191,13 +191,13 @@ fn probe_values(f: &Factor) -> Vec<Value> {
 }
 
 fn range_factor(
-    base: &toml::Table,
+    base: &Base,
     name: &str,
     range: &toml::Value,
     scale: Option<&toml::Value>,
 ) -> Result<Factor, Invalid> {
     let field = format!("factors.{name}");
-    if !matches!(base.get(name), Some(toml::Value::Float(_))) {
+    if !matches!(base.value(name), Some(serde_json::Value::Number(x)) if x.is_f64()) {
         return Err(Invalid::new(
             field,
             "a range needs a real-valued attack-sim param of that name (unknown factor)",
@@ -233,7 +233,7 @@ fn toml_f64(v: &toml::Value) -> Option<f64> {
     v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
 }
 
-fn levels_factor(base: &toml::Table, name: &str, levels: &toml::Value) -> Result<Factor, Invalid> {
+fn levels_factor(base: &Base, name: &str, levels: &toml::Value) -> Result<Factor, Invalid> {
     let field = format!("factors.{name}");
     let Some(levels) = levels.as_array() else {
         return Err(Invalid::new(field, "levels must be a list"));
@@ -241,14 +241,14 @@ fn levels_factor(base: &toml::Table, name: &str, levels: &toml::Value) -> Result
     if levels.len() < 2 {
         return Err(Invalid::new(field, "needs at least 2 levels"));
     }
-    let is_param = base.contains_key(name);
+    let is_param = base.value(name).is_some();
     let mut tables = Vec::with_capacity(levels.len());
     let mut labels = Vec::with_capacity(levels.len());
     for v in levels {
         let t = match (is_param, v) {
             (true, _) => toml::Table::from_iter([(name.to_string(), v.clone())]),
             (false, toml::Value::Table(t)) => {
-                if let Some(bad) = t.keys().find(|k| !base.contains_key(*k)) {
+                if let Some(bad) = t.keys().find(|k| base.value(k).is_none()) {
                     return Err(Invalid::new(
                         &field,
                         format!("level sets {bad:?}, not an attack-sim param"),
@@ -359,33 +359,25 @@ impl Setting {
 }
 
 /// Each factor's value in the base: the param's own value for a range, the
-/// level that matches the base for levels (if one does).
-pub fn base_values(base: &BaseParams, factors: &[Factor]) -> Result<Vec<Option<Value>>, Invalid> {
-    let t = base_table(base)?;
-    Ok(factors
+/// level that leaves the base as it is for levels (if one does).
+pub fn base_values(base: &Base, factors: &[Factor]) -> Vec<Option<Value>> {
+    factors
         .iter()
         .map(|f| match f {
-            Factor::Range { name, .. } => t.get(name).and_then(toml_f64).map(Value::Number),
-            Factor::Levels { levels, .. } => {
-                let typed = |l: &toml::Table| {
-                    override_params(&t, l)
-                        .ok()
-                        .and_then(|p| base_table(&p).ok())
-                };
-                levels
-                    .iter()
-                    .position(|l| {
-                        typed(l).is_some_and(|lt| l.keys().all(|k| lt.get(k) == t.get(k)))
-                    })
-                    .map(Value::Level)
+            Factor::Range { name, .. } => {
+                base.value(name).and_then(|x| x.as_f64()).map(Value::Number)
             }
+            Factor::Levels { levels, .. } => levels
+                .iter()
+                .position(|l| base.with(l).is_ok_and(|p| &p == base.params()))
+                .map(Value::Level),
         })
-        .collect())
+        .collect()
 }
 
 /// Setting `index` (0 = the default) of the design `values` (from [`sample`]).
 pub fn setting(
-    base: &BaseParams,
+    base: &Base,
     factors: &[Factor],
     values: &[Vec<Value>],
     index: usize,
@@ -393,9 +385,9 @@ pub fn setting(
     if index == 0 {
         return Ok(Setting {
             index,
-            values: base_values(base, factors)?,
-            params: base.clone(),
-            degenerate: degenerate(base),
+            values: base_values(base, factors),
+            params: base.params().clone(),
+            degenerate: degenerate(base.params()),
         });
     }
     let row = values
@@ -405,7 +397,8 @@ pub fn setting(
     for (f, &v) in factors.iter().zip(row) {
         overrides.extend(f.overrides(v));
     }
-    let params = override_params(&base_table(base)?, &overrides)
+    let params = base
+        .with(&overrides)
         .map_err(|e| Invalid::new("factors", format!("setting {index}: {e}")))?;
     let degenerate = degenerate(&params);
     if degenerate.is_none() {

@@ -25,6 +25,8 @@ use std::sync::Arc;
 
 use turret_pipeline::prelude::*;
 
+use crate::attack_sim::AttackSim;
+
 pub use compute::Results;
 pub use params::Params;
 
@@ -36,6 +38,7 @@ impl Stage for AttackSimModelSpace {
     type Results = Results;
     const NAME: &'static str = "attack-sim-model-space";
     const TITLE: &'static str = "Attack-sim model space: where in the simulator's unstated choices the Fig. 9 findings hold";
+    const BASE_STAGE: Option<&'static str> = Some(AttackSim::NAME);
 
     fn compute(&self, p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         compute_all(self, p, ctx)

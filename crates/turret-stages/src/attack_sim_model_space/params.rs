@@ -1,13 +1,15 @@
-//! Params of `attack-sim-model-space`: the attack-sim base (`[params.base]`,
-//! kept equal to `pipelines/attack-sim.toml` apart from the sweep's
-//! resolution by a test), the model space (`[params.factors]`), the design's
-//! size and seed, the findings judged in every setting (attack-sim claim ids,
-//! judged by attack-sim's own code and thresholds) and the analysis knobs.
+//! Params of `attack-sim-model-space`: the attack-sim base
+//! (`pipelines/attack-sim.toml` itself, with the few changes of
+//! `[params.base]`: a coarser quick sweep), the model space
+//! (`[params.factors]`), the design's size and seed, the findings judged in
+//! every setting (ids of attack-sim's Fig. 9 findings, judged by
+//! attack-sim's own code and thresholds) and the analysis knobs.
 
 use turret_pipeline::prelude::*;
 
 use super::design::{self, Factor, Setting, Value};
-use crate::attack_sim::Params as BaseParams;
+use crate::attack_sim::base::Base;
+use crate::attack_sim::claims::FINDINGS;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -39,7 +41,7 @@ pub struct Analysis {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
-    pub base: BaseParams,
+    pub base: Base,
     /// The attack-sim claims judged in every setting (the paper's Fig. 9 findings).
     pub findings: Vec<String>,
     /// `<factor> = { range = [lo, hi] (, scale = "log") }` or `{ levels = [...] }`.
@@ -80,16 +82,23 @@ impl Params {
 impl Validate for Params {
     fn validate(&self) -> Result<(), Invalid> {
         self.base
+            .params()
             .validate()
             .map_err(|e| Invalid::new(format!("base.{}", e.field), e.rule))?;
         ensure_count("design.settings", self.design.settings, 1, MAX_SETTINGS)?;
         ensure_nonempty("findings", &self.findings)?;
         ensure_len("findings", &self.findings, 100)?;
-        let known = super::compute::finding_ids(&self.base);
-        if let Some(bad) = self.findings.iter().find(|f| !known.contains(&f.as_str())) {
+        if let Some(bad) = self
+            .findings
+            .iter()
+            .find(|f| !FINDINGS.contains(&f.as_str()))
+        {
             return Err(Invalid::new(
                 "findings",
-                format!("{bad:?} is not an attack-sim claim ({})", known.join(", ")),
+                format!(
+                    "{bad:?} is not one of attack-sim's Fig. 9 findings ({})",
+                    FINDINGS.join(", ")
+                ),
             ));
         }
         if self.factors.is_empty() {

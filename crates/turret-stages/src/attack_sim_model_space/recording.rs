@@ -15,7 +15,7 @@ use turret_sim::{Formation, Strategy};
 use super::compute::{Results, SettingRun};
 use super::params::Params;
 use crate::attack_sim::claims::curve;
-use crate::attack_sim_sensitivity::settings::Search;
+use crate::attack_sim::sweep::SearchSummary;
 
 const COLORS: [(u8, u8, u8); 3] = [(31, 119, 180), (255, 127, 14), (44, 160, 44)];
 
@@ -63,10 +63,10 @@ pub fn record(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()>
 fn log_curves(
     rec: &rerun::RecordingStream,
     root: &str,
-    results: &[Search],
+    results: &[SearchSummary],
     strategy: Strategy,
 ) -> anyhow::Result<()> {
-    let for_claims: Vec<_> = results.iter().map(Search::for_claims).collect();
+    let for_claims: Vec<_> = results.iter().map(SearchSummary::for_claims).collect();
     let strips: Vec<Vec<[f32; 2]>> = Formation::ALL
         .iter()
         .map(|&f| {

@@ -9,6 +9,7 @@ use turret_pipeline::prelude::*;
 use super::compute::{Results, SettingRun};
 use super::design::{Factor, Value};
 use super::params::Params;
+use crate::attack_sim::sweep::SearchSummary;
 
 pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("settings", &mut settings_table(&p.findings, r)?)?;
@@ -136,7 +137,7 @@ fn shares_table(r: &Results) -> anyhow::Result<DataFrame> {
 }
 
 fn sweeps_table(runs: &[SettingRun]) -> anyhow::Result<DataFrame> {
-    let rows: Vec<(usize, &crate::attack_sim_sensitivity::settings::Search)> = runs
+    let rows: Vec<(usize, &SearchSummary)> = runs
         .iter()
         .flat_map(|r| r.results.iter().map(move |x| (r.setting.index, x)))
         .collect();

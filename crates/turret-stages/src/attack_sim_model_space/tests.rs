@@ -2,59 +2,57 @@ use super::analysis::{self, JOINT};
 use super::compute::{SettingCell, SettingRun, reduce, setting_cell};
 use super::design::{self, Factor, Setting, Value};
 use super::*;
-use turret_pipeline::testing::pipeline_file;
+use crate::attack_sim::AttackSim;
+use turret_pipeline::config::{Profile, StageConfig};
+use turret_pipeline::testing::{params_for, stage_file};
 
-fn doc(stage: &str) -> toml::Table {
-    let text = std::fs::read_to_string(pipeline_file(stage)).unwrap();
-    text.parse().unwrap()
-}
-
-fn params_table() -> toml::Table {
-    doc("attack-sim-model-space")["params"]
-        .as_table()
-        .unwrap()
-        .clone()
+/// The params table of the shipped TOML under `profile` (the base included).
+fn params_table(profile: Profile) -> toml::Table {
+    let cfg = StageConfig::load(&stage_file::<AttackSimModelSpace>()).unwrap();
+    turret_pipeline::stage::params_table(&cfg, profile, AttackSimModelSpace::BASE_STAGE).unwrap()
 }
 
 fn params() -> Params {
-    toml::Value::Table(params_table()).try_into().unwrap()
+    params_for::<AttackSimModelSpace>(Profile::Full)
 }
 
-/// The shipped params with `key = value` (TOML) merged into `[params]`.
+/// The shipped params with `key = value` (TOML) merged in.
 fn params_with(text: &str) -> Params {
-    let mut t = params_table();
+    let mut t = params_table(Profile::Full);
     let o: toml::Table = text.parse().unwrap();
     turret_pipeline::config::merge(&mut t, &o);
     toml::Value::Table(t).try_into().unwrap()
 }
 
 #[test]
-fn the_base_is_the_attack_sim_default() {
-    let mut ours = params_table()["base"].as_table().unwrap().clone();
-    let mut theirs = doc("attack-sim")["params"].as_table().unwrap().clone();
-    // The alternative-cone table of attack-sim is replaced by the cone factor.
-    ours.remove("alt_repulsion_cone_deg");
-    theirs.remove("alt_repulsion_cone_deg");
-    // The drone-count searches and their claim are attack-sim's own.
-    for key in ["scaling_drones", "scaling_xi", "claim_scaling_max_slope"] {
-        theirs.remove(key);
-    }
-    assert_eq!(ours, theirs);
+fn the_base_is_attack_sims_own_params() {
+    // Full (and study): attack-sim's params as they are; quick: attack-sim's
+    // quick ones on a coarser sweep (fewer xis, a coarser search).
+    let theirs = params_for::<AttackSim>(Profile::Full);
+    assert_eq!(params().base.params(), &theirs);
+    let study = params_for::<AttackSimModelSpace>(Profile::Study);
+    assert_eq!(study.base.params(), &theirs);
+    let quick = params_for::<AttackSimModelSpace>(Profile::Quick);
+    assert_eq!(
+        quick.base.params(),
+        &crate::attack_sim::Params {
+            xis: vec![0.0, 0.2, 0.8],
+            step_min_m: 4.0,
+            record_xi: 0.2,
+            discontinuity_xis: vec![0.0, 0.8],
+            ..params_for::<AttackSim>(Profile::Quick)
+        }
+    );
 }
 
 #[test]
 fn the_shipped_params_and_every_profile_validate() {
-    let cfg = turret_pipeline::config::StageConfig::load(&pipeline_file("attack-sim-model-space"))
-        .unwrap();
-    use turret_pipeline::config::Profile;
     for (profile, n) in [
         (Profile::Quick, 20),
         (Profile::Full, 200),
         (Profile::Study, 2000),
     ] {
-        let p: Params = toml::Value::Table(cfg.params_for(profile))
-            .try_into()
-            .unwrap();
+        let p: Params = params_for::<AttackSimModelSpace>(profile);
         p.validate().unwrap();
         assert_eq!(p.design.settings, n, "{profile:?}");
     }
@@ -126,7 +124,7 @@ fn a_setting_is_the_base_with_its_factor_values() {
     assert_eq!(all.len(), 31);
     assert!(all[0].is_default());
     let json = |x: &crate::attack_sim::Params| serde_json::to_value(x).unwrap();
-    let base = json(&p.base);
+    let base = json(p.base.params());
     assert_eq!(json(&all[0].params), base);
     let factor_params: Vec<String> = [
         "full_effort",
@@ -215,7 +213,7 @@ fn a_drone_that_cannot_hold_height_is_degenerate_and_not_run() {
                 SettingCell { searches: vec![] }
             } else {
                 SettingCell {
-                    searches: crate::attack_sim::cases(&s.params)
+                    searches: crate::attack_sim::sweep::cases(&s.params)
                         .iter()
                         .map(|_| (20.0, 3))
                         .collect(),

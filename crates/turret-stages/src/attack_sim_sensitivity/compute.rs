@@ -10,15 +10,16 @@
 use anyhow::{anyhow, ensure};
 use turret_pipeline::prelude::*;
 use turret_sim::distance_grid::{SuccessProfile, success_profile};
-use turret_sim::search::Job;
 use turret_sim::{Case, SearchResult, SimConfig};
 
 use super::monotonicity::{self, DefinitionVerdict, GridCell};
 use super::params::Params;
-use super::settings::{ReadingVerdict, Search, Setting, SettingRun, Verdict};
+use super::settings::{Setting, SettingRun};
 use crate::attack_sim::Params as BaseParams;
-use crate::attack_sim::claims::{evaluate, judge as judge_claims};
-use crate::attack_sim::{cases, discontinuity_grids};
+use crate::attack_sim::claims::judge as judge_claims;
+use crate::attack_sim::discontinuity_grids;
+use crate::attack_sim::sweep::{SearchSummary, summaries_of, summarise, sweep};
+use crate::attack_sim::verdicts::{reading_verdicts, verdict};
 
 pub struct Results {
     /// One sweep per setting, the default first.
@@ -52,7 +53,7 @@ pub fn setting_cell(p: &Params, index: usize, seed: u64) -> anyhow::Result<Setti
         .into_iter()
         .nth(index)
         .ok_or_else(|| anyhow!("no setting {index}"))?;
-    let results = sweep_setting(&setting, seed);
+    let results = sweep(&setting.params, seed);
     let searches = summarise(&results);
     let grids = monotonicity::grid_outcomes(p, &setting, &searches, seed);
     let known: Vec<(Case, &[(f64, bool)])> = if grids.is_empty() {
@@ -114,10 +115,10 @@ fn prefix_on(outcomes: &[(f64, bool)], grid: &[f64]) -> Option<Vec<(f64, bool)>>
 fn profiles_of(
     params: &BaseParams,
     label: &str,
-    results: &[Search],
+    results: &[SearchSummary],
     outcomes: Vec<Vec<(f64, bool)>>,
 ) -> anyhow::Result<Vec<SuccessProfile>> {
-    let for_claims: Vec<SearchResult> = results.iter().map(Search::for_claims).collect();
+    let for_claims: Vec<SearchResult> = results.iter().map(SearchSummary::for_claims).collect();
     let grids = discontinuity_grids(params, &for_claims);
     ensure!(
         grids.len() == outcomes.len(),
@@ -139,7 +140,7 @@ pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
     let mut grid = Vec::new();
     for (setting, cell) in paired(all, cells, "settings")? {
         let label = setting.label();
-        let results = searches_of(&setting.params, &label, cell.searches)?;
+        let results = summaries_of(&setting.params, &label, cell.searches)?;
         let profiles = profiles_of(&setting.params, &label, &results, cell.discontinuities)?;
         let run = judge(setting, results, &profiles);
         let expected = if monotonicity::has_grid(p, &run.setting.label()) {
@@ -164,64 +165,15 @@ pub fn reduce(p: &Params, cells: Vec<SettingCell>) -> anyhow::Result<Results> {
     })
 }
 
-/// A cell's stored (max distance, trials) back into the searches of the
-/// sweep under `params`, in case order; `label` names the setting in the error.
-pub fn searches_of(
-    params: &BaseParams,
-    label: &str,
-    searches: Vec<(f64, usize)>,
-) -> anyhow::Result<Vec<Search>> {
-    let cases = cases(params);
-    ensure!(
-        cases.len() == searches.len(),
-        "setting {label}: {} searches for {} cases",
-        searches.len(),
-        cases.len()
-    );
-    Ok(cases
-        .into_iter()
-        .zip(searches)
-        .map(|(case, (max_distance, trials))| Search {
-            case,
-            max_distance,
-            trials,
-        })
-        .collect())
-}
-
-/// One setting's attack-sim sweep (searches in parallel, in case order).
-pub fn sweep_setting(setting: &Setting, seed: u64) -> Vec<SearchResult> {
-    sweep_params(&setting.params, seed)
-}
-
-/// The attack-sim sweep under `params` (searches in parallel, in case order).
-pub fn sweep_params(params: &BaseParams, seed: u64) -> Vec<SearchResult> {
-    let cfg = params.sim_config(seed);
-    let jobs: Vec<Job> = cases(params).into_iter().map(|c| (&cfg, c)).collect();
-    // Only outcomes and distances are used; the event lists are dropped.
-    turret_sim::sweep(&jobs, false, &|| ())
-}
-
-pub fn summarise(results: &[SearchResult]) -> Vec<Search> {
-    results
-        .iter()
-        .map(|r| Search {
-            case: r.case,
-            max_distance: r.max_distance,
-            trials: r.trials.len(),
-        })
-        .collect()
-}
-
 /// A setting's searches and discontinuity grids judged with every
 /// attack-sim claim.
-fn judge(setting: Setting, results: Vec<Search>, profiles: &[SuccessProfile]) -> SettingRun {
-    let for_claims: Vec<SearchResult> = results.iter().map(Search::for_claims).collect();
+fn judge(setting: Setting, results: Vec<SearchSummary>, profiles: &[SuccessProfile]) -> SettingRun {
+    let for_claims: Vec<SearchResult> = results.iter().map(SearchSummary::for_claims).collect();
     let mut verdicts = Vec::new();
     let mut readings = Vec::new();
     for (id, v) in judge_claims(&setting.params, &for_claims, profiles) {
         readings.extend(reading_verdicts(id, &v));
-        verdicts.push(flatten(id, v));
+        verdicts.push(verdict(id, v));
     }
     SettingRun {
         setting,
@@ -229,48 +181,4 @@ fn judge(setting: Setting, results: Vec<Search>, profiles: &[SuccessProfile]) ->
         verdicts,
         readings,
     }
-}
-
-/// The five sweep-only findings of Fig. 9 on `results`, as (claim id,
-/// holds, detail), in attack-sim's order (attack-sim's own code and
-/// thresholds; the model-space stage judges its settings with this).
-pub fn verdicts(params: &BaseParams, results: &[Search]) -> Vec<Verdict> {
-    let for_claims: Vec<SearchResult> = results.iter().map(Search::for_claims).collect();
-    evaluate(params, &for_claims)
-        .into_iter()
-        .map(|(id, v)| flatten(id, v))
-        .collect()
-}
-
-/// A verdict as (claim id, holds, detail). A claim judged under readings
-/// holds as its chosen reading does; the detail names every reading.
-fn flatten(id: &'static str, v: Reproduced) -> Verdict {
-    match v {
-        Reproduced::Holds { holds, detail } | Reproduced::HoldsAt { holds, detail, .. } => {
-            (id, holds, detail)
-        }
-        Reproduced::Read(r) => {
-            let (_, holds, detail) = flatten(id, r.result);
-            let word = |h: bool| if h { "holds" } else { "fails" };
-            let mut parts = vec![format!("{}: {} {detail}", r.chosen, word(holds))];
-            for (name, x) in r.others {
-                let (_, h, d) = flatten(id, x);
-                parts.push(format!("{name}: {} {d}", word(h)));
-            }
-            (id, holds, parts.join("; "))
-        }
-        other => (id, false, format!("unexpected {other:?}")),
-    }
-}
-
-/// Every reading of a claim judged under readings, chosen first (none for
-/// a claim without readings).
-fn reading_verdicts(id: &'static str, v: &Reproduced) -> Vec<ReadingVerdict> {
-    let Reproduced::Read(r) = v else {
-        return Vec::new();
-    };
-    std::iter::once((&r.chosen, &r.result))
-        .chain(r.others.iter().map(|(n, x)| (n, x)))
-        .map(|(name, x)| (id, name.clone(), flatten(id, x.clone()).1))
-        .collect()
 }

@@ -3,19 +3,20 @@
 //! (any attack-sim param listed in `[params.choices]`: drone top speed,
 //! thrust-to-weight, tilt, kill tolerance, target rule, formation height,
 //! indirect end phase, repulsion cone) is varied one at a time around the
-//! `attack-sim` defaults; the whole max-start-distance sweep is rerun per
-//! setting and every `attack-sim` claim is judged again with the same code and
-//! thresholds (`attack_sim::claims::evaluate`). A grid of start distances
+//! `attack-sim` defaults (its own TOML: this stage is a member of its
+//! family); the whole max-start-distance sweep is rerun per setting and
+//! every `attack-sim` claim is judged again with the same code and
+//! thresholds (`attack_sim::claims::judge`). A grid of start distances
 //! checks whether success is monotone in d. See
 //! `paper/attack-sim-sensitivity.md`.
 
 mod claims;
-pub(crate) mod compute;
+mod compute;
 mod figures;
 mod monotonicity;
 mod params;
 mod recording;
-pub(crate) mod settings;
+mod settings;
 mod tables;
 #[cfg(test)]
 mod tests;
@@ -23,6 +24,8 @@ mod tests;
 use std::sync::Arc;
 
 use turret_pipeline::prelude::*;
+
+use crate::attack_sim::AttackSim;
 
 pub use compute::Results;
 pub use params::Params;
@@ -35,6 +38,7 @@ impl Stage for AttackSimSensitivity {
     type Results = Results;
     const NAME: &'static str = "attack-sim-sensitivity";
     const TITLE: &'static str = "Attack-sim robustness: one-at-a-time sweep of the unstated modelling choices, monotonicity in d";
+    const BASE_STAGE: Option<&'static str> = Some(AttackSim::NAME);
 
     fn compute(&self, p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         compute_all(self, p, ctx)

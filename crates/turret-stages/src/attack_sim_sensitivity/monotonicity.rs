@@ -18,8 +18,9 @@ use turret_sim::distance_grid::{SuccessProfile, success_profile};
 use turret_sim::{Case, SearchResult};
 
 use super::params::Params;
-use super::settings::{Search, Setting, SettingRun};
+use super::settings::{Setting, SettingRun};
 use crate::attack_sim::claims;
+use crate::attack_sim::sweep::SearchSummary;
 
 /// One cell's grid: its success profile (flips and monotonicity come from
 /// `turret_sim::distance_grid`, as in attack-sim's discontinuity count) and
@@ -71,7 +72,7 @@ impl GridCell {
 /// The grid of start distances for a cell whose search found `search_max`.
 pub fn distances(p: &Params, search_max: f64) -> Vec<f64> {
     let m = &p.monotonicity;
-    let d_min = p.base.d_min_m;
+    let d_min = p.base.params().d_min_m;
     let end = (m.extent * search_max).max(d_min + m.min_span_m);
     let n = ((end - d_min) / m.step_m).floor() as usize;
     (0..=n).map(|k| d_min + k as f64 * m.step_m).collect()
@@ -84,7 +85,7 @@ pub fn has_grid(p: &Params, label: &str) -> bool {
 
 /// The searches of a grid setting that get a grid: those at a grid xi, in
 /// sweep order.
-pub fn grid_searches<'a>(p: &Params, searches: &'a [Search]) -> Vec<&'a Search> {
+pub fn grid_searches<'a>(p: &Params, searches: &'a [SearchSummary]) -> Vec<&'a SearchSummary> {
     searches
         .iter()
         .filter(|r| {
@@ -101,7 +102,7 @@ pub fn grid_searches<'a>(p: &Params, searches: &'a [Search]) -> Vec<&'a Search> 
 pub fn grid_outcomes(
     p: &Params,
     setting: &Setting,
-    searches: &[Search],
+    searches: &[SearchSummary],
     seed: u64,
 ) -> Vec<Vec<(f64, bool)>> {
     if !has_grid(p, &setting.label()) {
@@ -160,7 +161,7 @@ pub fn definition_verdicts(p: &Params, cells: &[GridCell]) -> Vec<DefinitionVerd
                     trials: Vec::new(),
                 })
                 .collect();
-            for (id, v) in claims::evaluate(&p.base, &results) {
+            for (id, v) in claims::evaluate(p.base.params(), &results) {
                 if let Reproduced::Holds { holds, detail } = v {
                     out.push((setting.clone(), definition, id, holds, detail));
                 }

@@ -1,12 +1,12 @@
 //! Params of `attack-sim-sensitivity`: the `attack-sim` params as the base
-//! (`[params.base]`, kept equal to `pipelines/attack-sim.toml` by a test), the
-//! values each unstated choice takes (`[params.choices]`, any attack-sim
-//! param), and the monotonicity check.
+//! (`pipelines/attack-sim.toml` itself, with the few changes of
+//! `[params.base]`), the values each unstated choice takes
+//! (`[params.choices]`, any attack-sim param), and the monotonicity check.
 
 use turret_pipeline::prelude::*;
 
 use super::settings::{Setting, settings};
-use crate::attack_sim::Params as BaseParams;
+use crate::attack_sim::base::Base;
 
 /// Success on a grid of start distances, for a few settings.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -26,7 +26,7 @@ pub struct Monotonicity {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
-    pub base: BaseParams,
+    pub base: Base,
     /// `<attack-sim param> = [values]`, varied one at a time around the base,
     /// in this order.
     pub choices: toml::Table,
@@ -43,6 +43,7 @@ impl Params {
 impl Validate for Params {
     fn validate(&self) -> Result<(), Invalid> {
         self.base
+            .params()
             .validate()
             .map_err(|e| Invalid::new(format!("base.{}", e.field), e.rule))?;
         let all = self.settings()?;
@@ -77,7 +78,7 @@ impl Validate for Params {
         if let Some(&bad) = m
             .xis
             .iter()
-            .find(|&&x| !self.base.xis.iter().any(|&y| (x - y).abs() < 1e-9))
+            .find(|&&x| !self.base.params().xis.iter().any(|&y| (x - y).abs() < 1e-9))
         {
             return Err(Invalid::new(
                 "monotonicity.xis",

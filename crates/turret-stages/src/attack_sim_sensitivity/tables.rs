@@ -6,7 +6,8 @@ use turret_pipeline::prelude::*;
 use super::compute::Results;
 use super::monotonicity::{DefinitionVerdict, GridCell};
 use super::params::Params;
-use super::settings::{Search, SettingRun};
+use super::settings::SettingRun;
+use crate::attack_sim::sweep::SearchSummary;
 
 pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("sensitivity", &mut sensitivity_table(&r.runs)?)?;
@@ -25,7 +26,7 @@ pub fn degenerate(xi: f64) -> bool {
 }
 
 fn sensitivity_table(runs: &[SettingRun]) -> anyhow::Result<DataFrame> {
-    let rows: Vec<(&SettingRun, &Search)> = runs
+    let rows: Vec<(&SettingRun, &SearchSummary)> = runs
         .iter()
         .flat_map(|r| r.results.iter().map(move |x| (r, x)))
         .collect();

@@ -2,46 +2,51 @@ use turret_sim::distance_grid::SuccessProfile;
 use turret_sim::{Case, Formation, Strategy};
 
 use super::claims::{robustness_verdict, robustness_verdicts};
-use super::compute::{discontinuity_outcomes, sweep_params, sweep_setting};
+use super::compute::discontinuity_outcomes;
 use super::monotonicity::{GridCell, distances};
 use super::settings::{Setting, SettingRun};
 use super::tables::degenerate;
 use super::*;
-use turret_pipeline::testing::pipeline_file;
+use crate::attack_sim::AttackSim;
+use crate::attack_sim::sweep::sweep;
+use turret_pipeline::config::Profile;
+use turret_pipeline::testing::params_for;
 
-fn params_table(stage: &str) -> toml::Table {
-    let text = std::fs::read_to_string(pipeline_file(stage)).unwrap();
-    let doc: toml::Table = text.parse().unwrap();
-    doc["params"].as_table().unwrap().clone()
+/// The full-profile params of the shipped TOML.
+fn params() -> Params {
+    params_for::<AttackSimSensitivity>(Profile::Full)
 }
 
-fn params() -> Params {
-    toml::Value::Table(params_table("attack-sim-sensitivity"))
-        .try_into()
-        .unwrap()
+/// `p` with its base changed by `overrides` (TOML).
+fn rebased(mut p: Params, overrides: &str) -> Params {
+    p.base = p.base.changed(&overrides.parse().unwrap()).unwrap();
+    p
 }
 
 #[test]
-fn the_base_is_the_attack_sim_default() {
-    let mut ours = params_table("attack-sim-sensitivity")["base"]
-        .as_table()
-        .unwrap()
-        .clone();
-    let mut theirs = params_table("attack-sim");
-    // The alternative-cone table of attack-sim is replaced by the cone choice.
-    ours.remove("alt_repulsion_cone_deg");
-    theirs.remove("alt_repulsion_cone_deg");
-    // The drone-count searches and their claim are attack-sim's own.
-    for key in ["scaling_drones", "scaling_xi", "claim_scaling_max_slope"] {
-        theirs.remove(key);
-    }
-    assert_eq!(ours, theirs);
+fn the_base_is_attack_sims_own_params() {
+    // Full: attack-sim's params as they are; quick: attack-sim's quick ones
+    // with the one change the TOML lists (a coarser search).
+    assert_eq!(
+        params().base.params(),
+        &params_for::<AttackSim>(Profile::Full)
+    );
+    let quick = params_for::<AttackSimSensitivity>(Profile::Quick);
+    let theirs = params_for::<AttackSim>(Profile::Quick);
+    assert_eq!(quick.base.params().step_min_m, 4.0);
+    assert_eq!(
+        quick.base.params(),
+        &crate::attack_sim::Params {
+            step_min_m: 4.0,
+            ..theirs
+        }
+    );
 }
 
 /// Each setting differs from the base in exactly its own choice.
 fn assert_one_change_each(p: &Params, all: &[Setting]) {
     let json = |x: &crate::attack_sim::Params| serde_json::to_value(x).unwrap();
-    let base = json(&p.base);
+    let base = json(p.base.params());
     assert_eq!(all[0].label(), "default");
     assert_eq!(json(&all[0].params), base);
     for s in &all[1..] {
@@ -91,13 +96,9 @@ fn every_setting_changes_exactly_one_choice() {
 fn a_new_choice_is_one_line_of_toml() {
     // Any attack-sim param can be varied: add it with its values, and the
     // sweep gains one setting per non-base value.
-    let mut t = params_table("attack-sim-sensitivity");
+    let mut p = params();
     let line: toml::Table = "separation_weight = [0.0, 1.0, 2.5]".parse().unwrap();
-    let choices = t["choices"].as_table_mut().unwrap();
-    for (k, v) in line {
-        choices.insert(k, v);
-    }
-    let p: Params = toml::Value::Table(t).try_into().unwrap();
+    p.choices.extend(line);
     p.validate().unwrap();
     let all = p.settings().unwrap();
     assert_eq!(all.len(), params().settings().unwrap().len() + 2);
@@ -139,8 +140,7 @@ fn bad_choices_are_rejected_by_name() {
     let mut p = params();
     p.monotonicity.settings = vec!["kill_tolerance_deg=3".into()];
     assert_eq!(p.validate().unwrap_err().field, "monotonicity.settings");
-    let mut p = params();
-    p.base.dt_s = 0.0;
+    let p = rebased(params(), "dt_s = 0.0");
     assert_eq!(p.validate().unwrap_err().field, "base.dt_s");
 }
 
@@ -183,12 +183,12 @@ fn flips_and_the_two_maxima() {
 fn the_grid_covers_the_search_answer() {
     let p = params();
     let g = distances(&p, 60.0);
-    assert_eq!(g[0], p.base.d_min_m);
+    assert_eq!(g[0], p.base.params().d_min_m);
     assert!(*g.last().unwrap() >= 60.0 * p.monotonicity.extent - p.monotonicity.step_m);
     let short = distances(&p, 0.0);
     assert!(
         *short.last().unwrap()
-            >= p.base.d_min_m + p.monotonicity.min_span_m - p.monotonicity.step_m
+            >= p.base.params().d_min_m + p.monotonicity.min_span_m - p.monotonicity.step_m
     );
 }
 
@@ -239,7 +239,7 @@ fn the_sweep_is_identical_for_one_and_two_threads() {
             .num_threads(threads)
             .build()
             .unwrap();
-        pool.install(|| all.iter().map(|s| sweep_setting(s, 1)).collect::<Vec<_>>())
+        pool.install(|| all.iter().map(|s| sweep(&s.params, 1)).collect::<Vec<_>>())
     };
     let (one, two) = (run(1), run(2));
     assert_eq!(one.len(), 3);
@@ -254,33 +254,39 @@ fn the_sweep_is_identical_for_one_and_two_threads() {
 /// A small sweep for the tests that simulate: the plane at two xis, four
 /// drones, a coarse search and coarse discontinuity grids.
 fn small_params() -> Params {
-    let mut p = params();
-    p.base.formations = vec!["plane".into()];
-    p.base.xis = vec![0.0, 0.8];
-    p.base.n_drones = 4;
-    p.base.rows = 2;
-    p.base.step_min_m = 8.0;
-    p.base.max_trials = 4;
-    p.base.discontinuity_xis = vec![0.0, 0.8];
-    p.base.discontinuity_step_m = 4.0;
-    p
+    rebased(
+        params(),
+        r#"
+        formations = ["plane"]
+        xis = [0.0, 0.8]
+        n_drones = 4
+        rows = 2
+        step_min_m = 8.0
+        max_trials = 4
+        record_xi = 0.0
+        discontinuity_xis = [0.0, 0.8]
+        discontinuity_step_m = 4.0
+        scaling_drones = []
+        "#,
+    )
 }
 
 #[test]
 fn discontinuity_grids_read_off_a_longer_grid_equal_fresh_ones() {
     let p = small_params();
-    let sweep = sweep_params(&p.base, 1);
-    let fresh = discontinuity_outcomes(&p.base, &sweep, &[], 1);
+    let base = p.base.params();
+    let sweep = sweep(base, 1);
+    let fresh = discontinuity_outcomes(base, &sweep, &[], 1);
     assert_eq!(fresh.len(), 4, "plane x 2 strategies x 2 xis");
     // A known grid of the same cases that reaches 12 m further, simulated
     // independently; reading the prefix must give the fresh outcomes.
-    let cfg = p.base.sim_config(1);
+    let cfg = base.sim_config(1);
     let longer: Vec<(Case, Vec<(f64, bool)>)> =
-        crate::attack_sim::discontinuity_grids(&p.base, &sweep)
+        crate::attack_sim::discontinuity_grids(base, &sweep)
             .into_iter()
             .map(|(case, grid)| {
                 let end = grid.last().unwrap() + 12.0;
-                let d = turret_sim::distance_grid::distances(p.base.d_min_m, end, 4.0);
+                let d = turret_sim::distance_grid::distances(base.d_min_m, end, 4.0);
                 (
                     case,
                     turret_sim::distance_grid::success_profile(&cfg, case, &d).outcomes,
@@ -289,7 +295,7 @@ fn discontinuity_grids_read_off_a_longer_grid_equal_fresh_ones() {
             .collect();
     let known: Vec<(Case, &[(f64, bool)])> =
         longer.iter().map(|(c, o)| (*c, o.as_slice())).collect();
-    assert_eq!(discontinuity_outcomes(&p.base, &sweep, &known, 1), fresh);
+    assert_eq!(discontinuity_outcomes(base, &sweep, &known, 1), fresh);
     // It is really read: a known grid with every outcome inverted inverts them.
     let inverted: Vec<(Case, Vec<(f64, bool)>)> = longer
         .iter()
@@ -297,7 +303,7 @@ fn discontinuity_grids_read_off_a_longer_grid_equal_fresh_ones() {
         .collect();
     let known: Vec<(Case, &[(f64, bool)])> =
         inverted.iter().map(|(c, o)| (*c, o.as_slice())).collect();
-    let read = discontinuity_outcomes(&p.base, &sweep, &known, 1);
+    let read = discontinuity_outcomes(base, &sweep, &known, 1);
     for (r, f) in read.iter().zip(&fresh) {
         assert!(r.iter().zip(f).all(|(a, b)| a.0 == b.0 && a.1 != b.1));
     }
@@ -308,7 +314,7 @@ fn discontinuity_grids_read_off_a_longer_grid_equal_fresh_ones() {
         .collect();
     let known: Vec<(Case, &[(f64, bool)])> =
         shifted.iter().map(|(c, o)| (*c, o.as_slice())).collect();
-    assert_eq!(discontinuity_outcomes(&p.base, &sweep, &known, 1), fresh);
+    assert_eq!(discontinuity_outcomes(base, &sweep, &known, 1), fresh);
 }
 
 #[test]
