@@ -16,9 +16,11 @@ stage name profile="full":
 view name:
     cargo run --locked -p turret-cli --bin turret -- view {{name}}
 
-# Print the claim ledger; fails on an undocumented deviation.
-check:
-    cargo run --locked -p turret-cli --bin turret -- check
+# Print the claim ledger by kind and class; fails on a deviation without a
+# class or a cause the run cannot fill (`just check --require-all` also on a
+# row that was not run, as CI does; `--wide` prints every column).
+check *args:
+    cargo run --locked -p turret-cli --bin turret -- check {{args}}
 
 # Re-render results/REPORT.md from paper/*.md and the existing results.
 report:

@@ -4,6 +4,8 @@
 //! ones rounded to one decimal place finer than the claim's tolerance) and the
 //! typed values at 12 significant digits (below 1e-12, as that bound): far below any tolerance, so a drift
 //! shows, yet above the last-ulp differences a libm or a thread count can make.
+//! Each row shows the claim's kind, and a non-passing row its class (quick
+//! rows the TOML declares quick cannot resolve are pinned as `unresolved`).
 //! A claim with readings lists each reading under it.
 
 use std::path::Path;
@@ -44,9 +46,14 @@ fn typed(v: Option<f64>) -> String {
 }
 
 fn row(c: &turret_pipeline::claims::ClaimResult) -> String {
+    let class = c
+        .class
+        .map(|k| format!(", {}", k.as_str()))
+        .unwrap_or_default();
     let mut s = format!(
-        "{} | published {} | reproduced {} | {} | typed {} -> {}",
+        "{} | {} | published {} | reproduced {} | {}{class} | typed {} -> {}",
         c.claim_id,
+        c.kind.as_str(),
         c.published,
         c.reproduced,
         c.status.as_str(),

@@ -1,7 +1,8 @@
 //! `turret`: the command line of turret-repro.
 //!
 //! `reproduce` runs stages and writes the ledger and report; `check` re-reads
-//! the ledger and fails on an undocumented deviation; `list`, `stage`,
+//! the ledger, shows it by kind and class, and fails on a deviation without a
+//! class or a cause the run cannot fill; `list`, `stage`,
 //! `report` and `view` are the small conveniences around them; `merge` and
 //! `slurm` (module [`cluster`]) run a stage split into shards. Exit codes:
 //! 0 success, 1 a failed stage or check, 2 bad input.
@@ -91,12 +92,20 @@ enum Command {
     },
     /// List the stages and the claims each checks.
     List,
-    /// Print the claim ledger; exit 1 on any undocumented deviation or failure.
+    /// Print the claim ledger by kind and class; exit 1 on a failure without
+    /// a class, a stale class, or a cause that does not fill from the run.
     Check {
         /// Check only these stages (repeatable or comma-separated), e.g. a
         /// results dir that holds one stage's study run.
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
+        /// Also fail on any row that was not run (a missing external tool).
+        #[arg(long)]
+        require_all: bool,
+        /// Print the whole ledger as one table, every column in full
+        /// (default: grouped rows fitting 100 columns).
+        #[arg(long)]
+        wide: bool,
     },
     /// Re-render results/REPORT.md from paper/*.md and the existing results.
     Report,
@@ -169,7 +178,11 @@ fn run(command: Command, paths: &Paths) -> Result<ExitCode, PipelineError> {
             reproduce(paths, &opts)
         }
         Command::List => list(paths),
-        Command::Check { only } => check_cmd(paths, &only),
+        Command::Check {
+            only,
+            require_all,
+            wide,
+        } => check_cmd(paths, &only, check::Strictness { require_all }, wide),
         Command::Report => {
             runner::write_ledger_and_report(paths, &registry())?;
             println!("wrote {}", paths.out.join("REPORT.md").display());
@@ -208,7 +221,12 @@ fn list(paths: &Paths) -> Result<ExitCode, PipelineError> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn check_cmd(paths: &Paths, only: &[String]) -> Result<ExitCode, PipelineError> {
+fn check_cmd(
+    paths: &Paths,
+    only: &[String],
+    strict: check::Strictness,
+    wide: bool,
+) -> Result<ExitCode, PipelineError> {
     let stages = runner::resolve(&registry(), only)?;
     if !paths.out.join("claims.parquet").exists() {
         return Err(InputError::new(format!(
@@ -219,32 +237,21 @@ fn check_cmd(paths: &Paths, only: &[String]) -> Result<ExitCode, PipelineError> 
     }
     let mut claims = check::read_ledger(&paths.out)?;
     let mut declared = check::Declared::load(paths, &registry())?;
+    let sources = check::run_sources(&paths.out)?;
     if !only.is_empty() {
         let names: Vec<&str> = stages.iter().map(|s| s.name()).collect();
         claims.retain(|c| names.contains(&c.stage.as_str()));
         declared.require_only(&names);
     }
-    println!("{}", check::format_table(&claims));
-    let problems = check::problems(&claims, &declared);
-    let known = claims
-        .iter()
-        .filter(|c| !c.status.is_success() && c.known_deviation.is_some())
-        .count();
-    let under = check::under_reading_notes(&claims);
-    if !under.is_empty() {
-        println!(
-            "\n{} claim(s) pass only under a chosen reading (counted as passing):",
-            under.len()
-        );
-        for n in &under {
-            println!("  {n}");
-        }
+    if wide {
+        println!("{}", check::format_table(&claims));
+    } else {
+        println!("{}", check::format_grouped(&claims, check::WIDTH));
     }
+    let problems = check::problems(&claims, &declared, &sources, strict);
     if problems.is_empty() {
         println!(
-            "\n{} claims: all reproduce or hold ({} of them only under a chosen reading), or deviate with a documented reason ({known} known deviation(s)).",
-            claims.len(),
-            under.len()
+            "\ncheck passed: every row passes or declares its class, and every cause fills from this run."
         );
         Ok(ExitCode::SUCCESS)
     } else {

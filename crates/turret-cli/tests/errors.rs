@@ -250,6 +250,152 @@ fn check_without_results_says_what_to_do() {
     assert_input_error(&sb.turret(&["check"]), &["turret reproduce"]);
 }
 
+/// The ledger's kinds, classes and causes end to end through the binary.
+mod ledger {
+    use super::*;
+
+    /// `one-drone/gamma-max` turned into a deviation (a test fixture: the
+    /// published value is moved off the computed one) with `extra` lines.
+    fn deviating_gamma(sb: &Sandbox, extra: &str) {
+        sb.edit(|t| {
+            t.replacen("published = 4.49", "published = 4.6", 1)
+                .replacen(
+                    "kind = \"paper-value\"\n",
+                    &format!("kind = \"paper-value\"\n{extra}\n"),
+                    1,
+                )
+        });
+    }
+
+    fn said(o: &Output) -> String {
+        format!(
+            "{}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        )
+    }
+
+    #[test]
+    fn an_unknown_kind_or_class_is_bad_input_naming_the_file_and_field() {
+        let sb = Sandbox::new();
+        sb.edit(|t| t.replacen("kind = \"paper-value\"", "kind = \"paper-ish\"", 1));
+        assert_input_error(
+            &sb.reproduce(),
+            &[
+                "one-drone.toml",
+                "claims[0].kind",
+                "unknown kind `paper-ish`",
+            ],
+        );
+        let sb = Sandbox::new();
+        deviating_gamma(
+            &sb,
+            "class = \"paper-disagrees\"\ncause = \"x\"\nevidence = [\"summary:value\"]",
+        );
+        assert_input_error(
+            &sb.reproduce(),
+            &[
+                "one-drone.toml",
+                "claims[0].class",
+                "unknown class `paper-disagrees`",
+            ],
+        );
+        assert!(!sb.root().join("results").join(STAGE).exists());
+    }
+
+    #[test]
+    fn a_cause_that_does_not_resolve_or_types_a_result_fails_check_naming_the_claim() {
+        let sb = Sandbox::new();
+        let evidence = "evidence = [\"summary:value\"]";
+        deviating_gamma(
+            &sb,
+            &format!(
+                "class = \"paper-differs\"\ncause = \"the root is {{{{value}}}} ({{{{cell summary value quantity=gamma_max .3}}}})\"\n{evidence}"
+            ),
+        );
+        assert!(sb.reproduce().status.success());
+        let ok = sb.turret(&["check", "--only", STAGE]);
+        assert_eq!(ok.status.code(), Some(0), "{}", said(&ok));
+        assert!(
+            said(&ok).contains("the root is 4.4934 (4.493)"),
+            "{}",
+            said(&ok)
+        );
+
+        let sb = Sandbox::new();
+        deviating_gamma(
+            &sb,
+            &format!(
+                "class = \"paper-differs\"\ncause = \"the root is {{{{cell summary no_such_column quantity=gamma_max}}}}\"\n{evidence}"
+            ),
+        );
+        assert!(sb.reproduce().status.success());
+        let bad = sb.turret(&["check", "--only", STAGE]);
+        assert_eq!(bad.status.code(), Some(1), "{}", said(&bad));
+        let stderr = String::from_utf8_lossy(&bad.stderr);
+        assert!(
+            stderr.contains("one-drone/gamma-max: its cause does not resolve")
+                && stderr.contains("no column `no_such_column`"),
+            "{stderr}"
+        );
+
+        let sb = Sandbox::new();
+        deviating_gamma(
+            &sb,
+            &format!("class = \"paper-differs\"\ncause = \"the root is 4.4934\"\n{evidence}"),
+        );
+        assert!(sb.reproduce().status.success());
+        let typed = sb.turret(&["check", "--only", STAGE]);
+        assert_eq!(typed.status.code(), Some(1), "{}", said(&typed));
+        assert!(
+            String::from_utf8_lossy(&typed.stderr).contains(
+                "one-drone/gamma-max: pipelines/one-drone.toml `cause` types `4.4934` by hand"
+            ),
+            "{}",
+            said(&typed)
+        );
+    }
+
+    #[test]
+    fn splat_absent_gives_not_run_and_require_all_then_fails() {
+        let sb = Sandbox::new();
+        sb.edit_stage("terrain-masking", |t| {
+            set_param(t, "splat_program", "\"no-such-splat-binary\"")
+        });
+        let run = sb.turret(&[
+            "reproduce",
+            "--profile",
+            "quick",
+            "--only",
+            "terrain-masking",
+        ]);
+        assert!(run.status.success(), "{}", said(&run));
+        let check = sb.turret(&["check", "--only", "terrain-masking"]);
+        assert_eq!(check.status.code(), Some(0), "{}", said(&check));
+        let out = String::from_utf8_lossy(&check.stdout);
+        assert!(out.contains("1 not run"), "{out}");
+        assert!(
+            out.contains("not run (1)\n  terrain-masking/splat-agreement"),
+            "{out}"
+        );
+        assert!(out.contains("tools/splat-install.sh"), "{out}");
+        let strict = sb.turret(&["check", "--only", "terrain-masking", "--require-all"]);
+        assert_eq!(strict.status.code(), Some(1), "{}", said(&strict));
+        assert!(
+            String::from_utf8_lossy(&strict.stderr)
+                .contains("terrain-masking/splat-agreement was not run"),
+            "{}",
+            said(&strict)
+        );
+        let ledger = std::fs::read_to_string(sb.root().join("results/claims.csv")).unwrap();
+        let row = ledger
+            .lines()
+            .find(|l| l.starts_with("terrain-masking/splat-agreement,"))
+            .unwrap();
+        assert!(row.contains(",not-run,") && !row.contains("fails"), "{row}");
+    }
+}
+
 /// `terrain-masking` reads its DEM before any stage runs: each broken file,
 /// site, height or count exits 2 naming the stage file, the field and (for a
 /// file) the DEM, and nothing is run.

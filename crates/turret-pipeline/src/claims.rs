@@ -8,25 +8,74 @@
 use serde::{Deserialize, Serialize};
 
 use crate::config::Profile;
+pub use crate::verdict::{Class, Kind, PublishedSource};
 
-/// A claim as declared in `pipelines/<stage>.toml`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A claim as declared in `pipelines/<stage>.toml` (parsed and validated by
+/// [`crate::config`], which names the file and field of a bad entry).
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ClaimSpec {
     /// Short id, unique within the stage (the ledger shows `<stage>/<id>`).
     pub id: String,
     pub statement: String,
     /// A number for a quantitative claim, a sentence for a qualitative one.
     pub published: Published,
-    #[serde(default)]
     pub unit: String,
     /// Absolute tolerance of a quantitative claim: the paper's printed precision.
-    #[serde(default)]
     pub tolerance: Option<f64>,
     pub paper_ref: String,
-    /// Why this claim does not reproduce, when it honestly does not.
-    #[serde(default)]
-    pub known_deviation: Option<KnownDeviation>,
+    pub kind: Kind,
+    pub published_source: PublishedSource,
+    /// Why the claim does not pass, when it honestly does not: its class, a
+    /// cause whose numbers are placeholders the run fills, and the evidence.
+    pub deviation: Option<Deviation>,
+    /// Declared when the quick profile cannot resolve the claim: quick's
+    /// status is then `unresolved`, whatever its coarse run found.
+    pub quick_unresolved: Option<Explanation>,
+}
+
+impl ClaimSpec {
+    /// A claim with no deviation declared (tests and examples).
+    pub fn new(id: &str, published: Published, tolerance: Option<f64>, kind: Kind) -> ClaimSpec {
+        ClaimSpec {
+            id: id.into(),
+            statement: "s".into(),
+            published,
+            unit: String::new(),
+            tolerance,
+            paper_ref: "none".into(),
+            kind,
+            published_source: PublishedSource::Paper,
+            deviation: None,
+            quick_unresolved: None,
+        }
+    }
+
+    /// Every cause this claim declares, with the TOML field it sits in.
+    pub fn causes(&self) -> Vec<(&'static str, &str)> {
+        let mut v = Vec::new();
+        if let Some(d) = &self.deviation {
+            v.push(("cause", d.why.cause.as_str()));
+        }
+        if let Some(q) = &self.quick_unresolved {
+            v.push(("quick_unresolved.cause", q.cause.as_str()));
+        }
+        v
+    }
+}
+
+/// A declared deviation: the class and why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Deviation {
+    pub class: Class,
+    pub why: Explanation,
+}
+
+/// A cause (with `{{...}}` placeholders, see [`crate::cause`]) and the
+/// evidence it rests on (`<table>:<column>` or `readings:<stage>/<claim>`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Explanation {
+    pub cause: String,
+    pub evidence: Vec<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -42,47 +91,6 @@ impl Published {
         match self {
             Published::Number(x) => Some(*x),
             Published::Text(_) => None,
-        }
-    }
-}
-
-/// Why a claim deviates: one text for every profile, or a text per profile
-/// (`known_deviation = { quick = "..." }`) when it deviates in one only.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum KnownDeviation {
-    Always(String),
-    ByProfile {
-        #[serde(default)]
-        quick: Option<String>,
-        #[serde(default)]
-        full: Option<String>,
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        study: Option<String>,
-    },
-}
-
-impl KnownDeviation {
-    /// The text that applies to `profile`, if any.
-    pub fn for_profile(&self, profile: Profile) -> Option<&str> {
-        match (self, profile) {
-            (KnownDeviation::Always(s), _) => Some(s),
-            (KnownDeviation::ByProfile { quick, .. }, Profile::Quick) => quick.as_deref(),
-            (KnownDeviation::ByProfile { full, .. }, Profile::Full) => full.as_deref(),
-            (KnownDeviation::ByProfile { study, .. }, Profile::Study) => study.as_deref(),
-        }
-    }
-
-    /// Every text given (for the "must give a reason" rule).
-    pub fn texts(&self) -> Vec<&str> {
-        match self {
-            KnownDeviation::Always(s) => vec![s],
-            KnownDeviation::ByProfile { quick, full, study } => quick
-                .iter()
-                .chain(full)
-                .chain(study)
-                .map(String::as_str)
-                .collect(),
         }
     }
 }
@@ -116,6 +124,12 @@ pub enum Reproduced {
     /// A verdict that rests on an interpretation of the paper's words: the
     /// chosen reading's result, and the other readings computed too.
     Read(Box<Readings>),
+    /// Not computed: an external tool or input is missing. `reason` says
+    /// which and how to get it (it becomes the row's cause).
+    NotRun { reason: String },
+    /// Computed, but this run's resolution cannot decide it (a margin within
+    /// one search step); `detail` says what would, and becomes the cause.
+    Unresolved { value: Option<f64>, detail: String },
 }
 
 /// Which ends of a [`Reproduced::Interval`] a claim constrains.
@@ -167,6 +181,13 @@ impl Reproduced {
         }
     }
 
+    /// Not run, with the missing tool and how to get it.
+    pub fn not_run(reason: impl Into<String>) -> Self {
+        Reproduced::NotRun {
+            reason: reason.into(),
+        }
+    }
+
     /// This result is the one under reading `chosen`; `others` are the same
     /// claim under the other readings (the paper-literal one first). Each is
     /// judged against the same published value and tolerance.
@@ -194,16 +215,23 @@ pub enum Status {
     /// Holds under the chosen reading, not under at least one other.
     HoldsUnderReading,
     Fails,
+    /// This profile cannot decide the claim (the stage says so, or the TOML
+    /// declares that quick cannot resolve it).
+    Unresolved,
+    /// An external tool or input was missing, so nothing was judged.
+    NotRun,
 }
 
 impl Status {
-    const ALL: [Status; 6] = [
+    pub const ALL: [Status; 8] = [
         Status::Reproduced,
         Status::ReproducedUnderReading,
         Status::Deviates,
         Status::Holds,
         Status::HoldsUnderReading,
         Status::Fails,
+        Status::Unresolved,
+        Status::NotRun,
     ];
     pub fn as_str(self) -> &'static str {
         match self {
@@ -213,6 +241,8 @@ impl Status {
             Status::Holds => "holds",
             Status::HoldsUnderReading => "holds-under-reading",
             Status::Fails => "fails",
+            Status::Unresolved => "unresolved",
+            Status::NotRun => "not-run",
         }
     }
     pub fn parse(s: &str) -> Option<Self> {
@@ -280,23 +310,40 @@ pub struct ClaimResult {
     #[serde(default)]
     pub readings: Vec<ReadingResult>,
     pub paper_ref: String,
-    pub known_deviation: Option<String>,
+    pub kind: Kind,
+    pub published_source: PublishedSource,
+    /// Why the row does not pass (None for a passing row, and for a failing
+    /// one that declares no reason: a check problem).
+    pub class: Option<Class>,
+    /// The cause as declared (placeholders intact) or as the run reported it
+    /// (a missing tool, a resolution the stage could not reach).
+    pub cause_template: String,
+    /// The cause with its placeholders filled from this run (filled when the
+    /// ledger is written; see [`crate::cause`]).
+    #[serde(default)]
+    pub cause: String,
+    /// What the cause rests on: `<stage>/<table>:<column>` or
+    /// `readings:<stage>/<claim>`.
+    pub evidence: Vec<String>,
 }
 
 impl ClaimResult {
-    /// `check`'s verdict on this row: an unexplained deviation fails, and so
-    /// does an explanation that no longer applies (the text must be updated).
+    /// `check`'s verdict on this row's status and class: a failure without a
+    /// class fails, and so does a class on a row that now passes (the text
+    /// must be updated). Causes and evidence are checked in [`crate::check`].
     pub fn check_problem(&self) -> Option<String> {
-        match (self.status.is_success(), &self.known_deviation) {
+        let stage = &self.stage;
+        match (self.status.is_success(), self.class) {
             (false, None) => Some(format!(
-                "{} {} with no known_deviation",
+                "{} {} with no class: declare class, cause and evidence in pipelines/{stage}.toml",
                 self.claim_id,
                 self.status.as_str()
             )),
-            (true, Some(_)) => Some(format!(
-                "{} now {} but still carries a known_deviation: update the TOML and paper text",
+            (true, Some(class)) => Some(format!(
+                "{} now {} but still declares class `{}`: update pipelines/{stage}.toml and the write-up",
                 self.claim_id,
-                self.status.as_str()
+                self.status.as_str(),
+                class.as_str()
             )),
             _ => None,
         }
@@ -322,6 +369,10 @@ fn judge_plain(
     got: &Reproduced,
 ) -> Result<(String, Option<f64>, Status), String> {
     match (&spec.published, got) {
+        (_, Reproduced::NotRun { reason }) => Ok((reason.clone(), None, Status::NotRun)),
+        (_, Reproduced::Unresolved { value, detail }) => {
+            Ok((detail.clone(), *value, Status::Unresolved))
+        }
         (Published::Number(p), Reproduced::Value(x)) => {
             let tol = spec
                 .tolerance
@@ -421,7 +472,7 @@ fn judge_readings(
 }
 
 /// Compares a reported value with its claim; a kind mismatch is an error.
-/// `profile` picks the known deviation that applies.
+/// `profile` decides whether the claim's quick declaration applies.
 pub fn judge(
     stage: &str,
     spec: &ClaimSpec,
@@ -442,6 +493,7 @@ pub fn judge(
         Published::Number(p) => format!("{p}"),
         Published::Text(t) => t.clone(),
     };
+    let (status, class, cause_template, evidence) = classify(spec, profile, status, &reproduced);
     Ok(ClaimResult {
         claim_id: format!("{stage}/{}", spec.id),
         stage: stage.to_string(),
@@ -456,12 +508,50 @@ pub fn judge(
         reading,
         readings,
         paper_ref: spec.paper_ref.clone(),
-        known_deviation: spec
-            .known_deviation
-            .as_ref()
-            .and_then(|k| k.for_profile(profile))
-            .map(str::to_string),
+        kind: spec.kind,
+        published_source: spec.published_source,
+        class,
+        cause_template,
+        cause: String::new(),
+        evidence,
     })
+}
+
+/// The row's final status, class, cause and evidence. A run that could not
+/// judge (not run, or unresolved by the stage) explains itself; in quick, a
+/// claim declared `quick_unresolved` is unresolved whatever its coarse run
+/// found; otherwise the TOML's deviation applies (to a passing row too, so
+/// that check can flag it as stale).
+fn classify(
+    spec: &ClaimSpec,
+    profile: Profile,
+    status: Status,
+    shown: &str,
+) -> (Status, Option<Class>, String, Vec<String>) {
+    match status {
+        Status::NotRun => (status, Some(Class::NotRun), shown.to_string(), Vec::new()),
+        Status::Unresolved => (
+            status,
+            Some(Class::Unresolved),
+            shown.to_string(),
+            Vec::new(),
+        ),
+        _ => match (&spec.quick_unresolved, &spec.deviation) {
+            (Some(q), _) if profile == Profile::Quick => (
+                Status::Unresolved,
+                Some(Class::Unresolved),
+                q.cause.clone(),
+                q.evidence.clone(),
+            ),
+            (_, Some(d)) => (
+                status,
+                Some(d.class),
+                d.why.cause.clone(),
+                d.why.evidence.clone(),
+            ),
+            _ => (status, None, String::new(), Vec::new()),
+        },
+    }
 }
 
 #[cfg(test)]
@@ -470,13 +560,15 @@ mod tests {
 
     fn spec(published: Published, tolerance: Option<f64>) -> ClaimSpec {
         ClaimSpec {
-            id: "x".into(),
-            statement: "s".into(),
-            published,
             unit: "rad".into(),
-            tolerance,
-            paper_ref: "II".into(),
-            known_deviation: None,
+            ..ClaimSpec::new("x", published, tolerance, Kind::PaperValue)
+        }
+    }
+
+    fn why(cause: &str) -> Explanation {
+        Explanation {
+            cause: cause.into(),
+            evidence: vec!["t:c".into()],
         }
     }
 
@@ -516,16 +608,100 @@ mod tests {
     }
 
     #[test]
-    fn check_flags_unexplained_and_stale_deviations() {
-        let s = spec(Published::Number(1.0), Some(0.1));
-        let mut r = judge("st", &s, Profile::Full, &Reproduced::Value(2.0)).unwrap();
-        assert!(r.check_problem().is_some());
-        r.known_deviation = Some("model differs".into());
+    fn check_flags_unclassified_and_stale_deviations() {
+        let mut s = spec(Published::Number(1.0), Some(0.1));
+        let r = judge("st", &s, Profile::Full, &Reproduced::Value(2.0)).unwrap();
+        assert_eq!((r.status, r.class), (Status::Deviates, None));
+        assert!(r.check_problem().unwrap().contains("with no class"));
+        s.deviation = Some(Deviation {
+            class: Class::PaperDiffers,
+            why: why("model differs"),
+        });
+        let r = judge("st", &s, Profile::Full, &Reproduced::Value(2.0)).unwrap();
+        assert_eq!(r.class, Some(Class::PaperDiffers));
+        assert_eq!(
+            (r.cause_template.as_str(), r.evidence.len()),
+            ("model differs", 1)
+        );
         assert!(r.check_problem().is_none());
-        let mut ok = judge("st", &s, Profile::Full, &Reproduced::Value(1.0)).unwrap();
-        assert!(ok.check_problem().is_none());
-        ok.known_deviation = Some("stale".into());
-        assert!(ok.check_problem().is_some());
+        let ok = judge("st", &s, Profile::Full, &Reproduced::Value(1.0)).unwrap();
+        assert_eq!(ok.status, Status::Reproduced);
+        assert!(
+            ok.check_problem()
+                .unwrap()
+                .contains("still declares class `paper-differs`")
+        );
+    }
+
+    #[test]
+    fn every_status_is_reached() {
+        let num = spec(Published::Number(1.0), Some(0.1));
+        let txt = spec(Published::Text("holds".into()), None);
+        let st =
+            |s: &ClaimSpec, got: Reproduced| judge("st", s, Profile::Full, &got).unwrap().status;
+        let reached = [
+            st(&num, Reproduced::Value(1.0)),
+            st(
+                &num,
+                Reproduced::Value(1.0).under_reading("a", [("b", Reproduced::Value(3.0))]),
+            ),
+            st(&num, Reproduced::Value(3.0)),
+            st(&txt, Reproduced::holds(true, "y")),
+            st(
+                &txt,
+                Reproduced::holds(true, "y")
+                    .under_reading("a", [("b", Reproduced::holds(false, "n"))]),
+            ),
+            st(&txt, Reproduced::holds(false, "n")),
+            st(
+                &txt,
+                Reproduced::Unresolved {
+                    value: Some(0.5),
+                    detail: "one step".into(),
+                },
+            ),
+            st(
+                &num,
+                Reproduced::not_run("tool x missing; install it with y"),
+            ),
+        ];
+        assert_eq!(reached, Status::ALL);
+        for s in Status::ALL {
+            assert_eq!(Status::parse(s.as_str()), Some(s));
+        }
+    }
+
+    #[test]
+    fn a_run_that_cannot_judge_explains_itself() {
+        let mut s = spec(Published::Text("agrees with tool x".into()), None);
+        s.deviation = Some(Deviation {
+            class: Class::PaperDiffers,
+            why: why("differs when it runs"),
+        });
+        let r = judge(
+            "st",
+            &s,
+            Profile::Full,
+            &Reproduced::not_run("x is not on PATH"),
+        )
+        .unwrap();
+        assert_eq!((r.status, r.class), (Status::NotRun, Some(Class::NotRun)));
+        assert_eq!(r.cause_template, "x is not on PATH");
+        assert!(r.check_problem().is_none() && !r.status.is_success());
+        let u = Reproduced::Unresolved {
+            value: Some(0.5),
+            detail: "gain of one step".into(),
+        };
+        let r = judge("st", &s, Profile::Full, &u).unwrap();
+        assert_eq!(
+            (r.status, r.class),
+            (Status::Unresolved, Some(Class::Unresolved))
+        );
+        assert_eq!(
+            (r.cause_template.as_str(), r.reproduced_value),
+            ("gain of one step", Some(0.5))
+        );
+        assert!(r.check_problem().is_none());
     }
 
     #[test]
@@ -613,18 +789,20 @@ mod tests {
     }
 
     #[test]
-    fn known_deviation_may_apply_to_one_profile() {
+    fn quick_unresolved_makes_quick_unresolved_whatever_it_found_and_leaves_full_alone() {
         let mut s = spec(Published::Number(1.0), Some(0.1));
-        s.known_deviation = Some(KnownDeviation::ByProfile {
-            quick: Some("short sample".into()),
-            full: None,
-            study: None,
-        });
-        let q = judge("st", &s, Profile::Quick, &Reproduced::Value(2.0)).unwrap();
-        assert_eq!(q.known_deviation.as_deref(), Some("short sample"));
-        assert!(q.check_problem().is_none());
+        s.quick_unresolved = Some(why("only seven sizes"));
+        for got in [2.0, 1.0] {
+            let q = judge("st", &s, Profile::Quick, &Reproduced::Value(got)).unwrap();
+            assert_eq!(
+                (q.status, q.class),
+                (Status::Unresolved, Some(Class::Unresolved))
+            );
+            assert_eq!(q.cause_template, "only seven sizes");
+            assert!(q.check_problem().is_none());
+        }
         let f = judge("st", &s, Profile::Full, &Reproduced::Value(1.0)).unwrap();
-        assert_eq!(f.known_deviation, None);
+        assert_eq!((f.status, f.class), (Status::Reproduced, None));
         assert!(f.check_problem().is_none());
         let f_bad = judge("st", &s, Profile::Full, &Reproduced::Value(2.0)).unwrap();
         assert!(f_bad.check_problem().is_some());

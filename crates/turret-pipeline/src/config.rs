@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::claims::{ClaimSpec, Published};
+use crate::claims::{ClaimSpec, Class, Deviation, Explanation, Kind, Published, PublishedSource};
 use crate::error::InputError;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -55,7 +55,37 @@ struct RawStageFile {
     #[serde(default)]
     profiles: RawProfiles,
     #[serde(default)]
-    claims: Vec<ClaimSpec>,
+    claims: Vec<RawClaim>,
+}
+
+/// A `[[claims]]` entry as written; [`StageConfig::parse`] turns it into a
+/// [`ClaimSpec`], naming the field of any bad value.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawClaim {
+    id: String,
+    statement: String,
+    published: Published,
+    #[serde(default)]
+    unit: String,
+    #[serde(default)]
+    tolerance: Option<f64>,
+    paper_ref: String,
+    kind: Option<String>,
+    published_source: Option<String>,
+    class: Option<String>,
+    cause: Option<String>,
+    #[serde(default)]
+    evidence: Vec<String>,
+    quick_unresolved: Option<RawExplanation>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawExplanation {
+    cause: String,
+    #[serde(default)]
+    evidence: Vec<String>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -91,6 +121,12 @@ impl StageConfig {
 
     pub fn parse(path: &Path, text: &str) -> Result<Self, InputError> {
         let raw: RawStageFile = toml::from_str(text).map_err(|e| toml_error(path, &e))?;
+        let claims = raw
+            .claims
+            .into_iter()
+            .enumerate()
+            .map(|(i, c)| claim_spec(path, i, c))
+            .collect::<Result<Vec<_>, _>>()?;
         let cfg = StageConfig {
             path: path.to_path_buf(),
             seed: raw.seed,
@@ -98,7 +134,7 @@ impl StageConfig {
             quick: raw.profiles.quick,
             full: raw.profiles.full,
             study: raw.profiles.study,
-            claims: raw.claims,
+            claims,
         };
         cfg.check_claims()?;
         Ok(cfg)
@@ -195,20 +231,109 @@ impl StageConfig {
                 }
                 (Published::Text(_), None) => {}
             }
-            let empty = c.known_deviation.as_ref().is_some_and(|k| {
-                let texts = k.texts();
-                texts.is_empty() || texts.iter().any(|t| t.trim().is_empty())
-            });
-            if empty {
-                return Err(InputError::in_file(
-                    &self.path,
-                    field("known_deviation"),
-                    "must give a reason (a text, or `{ quick = \"...\", full = \"...\" }` naming at least one profile)",
-                ));
-            }
         }
         Ok(())
     }
+}
+
+/// Checks one raw claim's kind, published source, class, cause and evidence.
+fn claim_spec(path: &Path, i: usize, c: RawClaim) -> Result<ClaimSpec, InputError> {
+    let err =
+        |f: &str, rule: String| InputError::in_file(path, Some(format!("claims[{i}].{f}")), rule);
+    let kind = match c.kind.as_deref() {
+        None => {
+            return Err(err(
+                "kind",
+                format!("missing (one of {})", Kind::expected()),
+            ));
+        }
+        Some(k) => Kind::parse(k).ok_or_else(|| {
+            err(
+                "kind",
+                format!("unknown kind `{k}` (expected {})", Kind::expected()),
+            )
+        })?,
+    };
+    let published_source = match c.published_source.as_deref() {
+        None => PublishedSource::Paper,
+        Some(p) => PublishedSource::parse(p).ok_or_else(|| {
+            err(
+                "published_source",
+                format!(
+                    "unknown source `{p}` (expected {})",
+                    PublishedSource::expected()
+                ),
+            )
+        })?,
+    };
+    let explanation = |field: &str, cause: String, evidence: Vec<String>, need_evidence: bool| {
+        if cause.trim().is_empty() {
+            return Err(err(field, "must give a cause".into()));
+        }
+        crate::cause::parse(&cause).map_err(|e| err(field, e))?;
+        let ev_field = field.replace("cause", "evidence");
+        if need_evidence && evidence.is_empty() {
+            return Err(err(
+                &ev_field,
+                "must name the evidence (`TABLE:COLUMN` or `readings:STAGE/CLAIM`)".into(),
+            ));
+        }
+        for e in &evidence {
+            crate::cause::parse_evidence(e).map_err(|m| err(&ev_field, m))?;
+        }
+        Ok(Explanation { cause, evidence })
+    };
+    let deviation = match (c.class, c.cause) {
+        (None, None) if c.evidence.is_empty() => None,
+        (None, _) => {
+            return Err(err("class", "a cause or evidence needs a class".into()));
+        }
+        (Some(_), None) => return Err(err("cause", "a class needs a cause".into())),
+        (Some(class), Some(cause)) => {
+            let declarable: Vec<Class> = Class::ALL
+                .iter()
+                .copied()
+                .filter(|c| c.declarable())
+                .collect();
+            let expected = declarable
+                .iter()
+                .map(|c| format!("`{}`", c.as_str()))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let class = Class::parse(&class).ok_or_else(|| {
+                err(
+                    "class",
+                    format!("unknown class `{class}` (expected {expected})"),
+                )
+            })?;
+            if !class.declarable() {
+                return Err(err(
+                    "class",
+                    format!(
+                        "`not-run` is set by the run when a tool is missing, not declared (expected {expected})"
+                    ),
+                ));
+            }
+            let why = explanation("cause", cause, c.evidence, class != Class::Unexplained)?;
+            Some(Deviation { class, why })
+        }
+    };
+    let quick_unresolved = c
+        .quick_unresolved
+        .map(|q| explanation("quick_unresolved.cause", q.cause, q.evidence, false))
+        .transpose()?;
+    Ok(ClaimSpec {
+        id: c.id,
+        statement: c.statement,
+        published: c.published,
+        unit: c.unit,
+        tolerance: c.tolerance,
+        paper_ref: c.paper_ref,
+        kind,
+        published_source,
+        deviation,
+        quick_unresolved,
+    })
 }
 
 /// Merges `overrides` into `base` as a profile does: nested tables merge key
@@ -261,6 +386,7 @@ published = 4.49
 unit = "rad"
 tolerance = 0.005
 paper_ref = "II-A"
+kind = "paper-value"
 "#;
 
     #[test]
@@ -304,22 +430,88 @@ paper_ref = "II-A"
         assert!(err.to_string().contains("bogus"), "{err}");
     }
 
+    fn with(extra: &str) -> Result<StageConfig, InputError> {
+        let text = GOOD.replace(
+            "kind = \"paper-value\"",
+            &format!("kind = \"paper-value\"\n{extra}"),
+        );
+        StageConfig::parse(Path::new("x.toml"), &text)
+    }
+
+    fn field_of(extra: &str) -> String {
+        let e = with(extra).unwrap_err();
+        assert!(e.to_string().contains("x.toml"), "{e}");
+        e.field.unwrap_or_default()
+    }
+
     #[test]
-    fn known_deviation_per_profile_parses_and_needs_a_reason() {
-        let scoped = GOOD.replace(
-            "paper_ref = \"II-A\"",
-            "paper_ref = \"II-A\"\nknown_deviation = { quick = \"short sample\" }",
+    fn a_deviation_parses_with_class_cause_and_evidence() {
+        let cfg = with(
+            "class = \"model-dependent\"\ncause = \"the thrust policy decides ({{value}})\"\n\
+             evidence = [\"sweep:xi\", \"readings:x/y\"]\npublished_source = \"derived\"\n\
+             quick_unresolved = { cause = \"seven sizes\" }",
+        )
+        .unwrap();
+        let c = &cfg.claims[0];
+        assert_eq!(c.kind, Kind::PaperValue);
+        assert_eq!(c.published_source, PublishedSource::Derived);
+        let d = c.deviation.as_ref().unwrap();
+        assert_eq!((d.class, d.why.evidence.len()), (Class::ModelDependent, 2));
+        assert_eq!(c.quick_unresolved.as_ref().unwrap().cause, "seven sizes");
+        // An unexplained row need not name evidence.
+        assert!(with("class = \"unexplained\"\ncause = \"not shown\"").is_ok());
+    }
+
+    #[test]
+    fn unknown_or_missing_kinds_and_classes_name_the_field() {
+        assert_eq!(
+            field_of("class = \"bogus\"\ncause = \"x\"\nevidence = [\"t:c\"]"),
+            "claims[0].class"
         );
-        let cfg = StageConfig::parse(Path::new("x.toml"), &scoped).unwrap();
-        let k = cfg.claims[0].known_deviation.as_ref().unwrap();
-        assert_eq!(k.for_profile(Profile::Quick), Some("short sample"));
-        assert_eq!(k.for_profile(Profile::Full), None);
-        let empty = GOOD.replace(
-            "paper_ref = \"II-A\"",
-            "paper_ref = \"II-A\"\nknown_deviation = {}",
+        assert_eq!(
+            field_of("class = \"not-run\"\ncause = \"x\"\nevidence = [\"t:c\"]"),
+            "claims[0].class"
         );
-        let err = StageConfig::parse(Path::new("x.toml"), &empty).unwrap_err();
-        assert_eq!(err.field.as_deref(), Some("claims[0].known_deviation"));
+        assert_eq!(
+            field_of("published_source = \"folklore\""),
+            "claims[0].published_source"
+        );
+        assert_eq!(field_of("class = \"paper-differs\""), "claims[0].cause");
+        assert_eq!(field_of("cause = \"why\""), "claims[0].class");
+        assert_eq!(
+            field_of("class = \"paper-differs\"\ncause = \"x\""),
+            "claims[0].evidence"
+        );
+        assert_eq!(
+            field_of("class = \"paper-differs\"\ncause = \" \"\nevidence = [\"t:c\"]"),
+            "claims[0].cause"
+        );
+        assert_eq!(
+            field_of("class = \"paper-differs\"\ncause = \"{{cell t}}\"\nevidence = [\"t:c\"]"),
+            "claims[0].cause"
+        );
+        assert_eq!(
+            field_of("class = \"paper-differs\"\ncause = \"x\"\nevidence = [\"no-colon\"]"),
+            "claims[0].evidence"
+        );
+        assert_eq!(
+            field_of("quick_unresolved = { cause = \"{{value\" }"),
+            "claims[0].quick_unresolved.cause"
+        );
+        let bad_kind = GOOD.replace("kind = \"paper-value\"", "kind = \"paper-ish\"");
+        let e = StageConfig::parse(Path::new("x.toml"), &bad_kind).unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("claims[0].kind"));
+        assert!(e.rule.contains("unknown kind `paper-ish`"), "{e}");
+        let no_kind = GOOD.replace("kind = \"paper-value\"\n", "");
+        let e = StageConfig::parse(Path::new("x.toml"), &no_kind).unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("claims[0].kind"));
+        // The old free-text field is gone.
+        let old = GOOD.replace(
+            "paper_ref = \"II-A\"",
+            "paper_ref = \"II-A\"\nknown_deviation = \"x\"",
+        );
+        let e = StageConfig::parse(Path::new("x.toml"), &old).unwrap_err();
+        assert!(e.to_string().contains("known_deviation"), "{e}");
     }
 
     #[test]

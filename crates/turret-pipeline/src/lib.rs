@@ -6,12 +6,15 @@
 //! `pipelines/<stage>.toml`, running stages with progress, writing their
 //! outputs atomically (polars tables, rerun recordings, plotters figures, a
 //! manifest), comparing reproduced values against the published ones in the
-//! claim ledger, and rendering `results/REPORT.md` from `paper/*.md`.
+//! claim ledger (each claim's kind, each non-passing row's class and its
+//! cause, filled from the run: [`verdict`], [`cause`]), and rendering
+//! `results/REPORT.md` from `paper/*.md`.
 //!
 //! It knows no stage by name: the stages live in `turret-stages`, whose
 //! registry the CLI hands to [`runner`] and [`report`]. The math lives in
 //! `turret-theory`, `turret-shp` and `turret-sim`.
 
+pub mod cause;
 pub mod cells;
 pub mod check;
 pub mod claims;
@@ -31,6 +34,7 @@ pub mod staging;
 pub mod tables;
 pub mod testing;
 pub mod validate;
+pub mod verdict;
 
 /// What a stage module needs, in one import.
 pub mod prelude {

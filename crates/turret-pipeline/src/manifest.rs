@@ -84,15 +84,12 @@ mod tests {
     /// freshly computed ones bit for bit (serde_json's float_roundtrip).
     #[test]
     fn claims_read_back_from_the_manifest_are_bit_identical() {
-        let spec = ClaimSpec {
-            id: "x".into(),
-            statement: "s".into(),
-            published: Published::Number(5.712_388_980_384_69),
-            unit: "v".into(),
-            tolerance: Some(1e-6),
-            paper_ref: "II-C".into(),
-            known_deviation: None,
-        };
+        let spec = ClaimSpec::new(
+            "x",
+            Published::Number(5.712_388_980_384_69),
+            Some(1e-6),
+            crate::claims::Kind::PaperValue,
+        );
         // Values whose shortest decimal form is long, where a float parser
         // without exact rounding is off by an ulp.
         let values = [

@@ -2,7 +2,7 @@
 //! `{{stage/claim}}` placeholder filled from the ledger, then per-stage links
 //! to figures, recordings and tables, then the whole ledger.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -10,18 +10,39 @@ use crate::claims::ClaimResult;
 use crate::manifest::Manifest;
 use crate::paths::Paths;
 use crate::stage::DynStage;
+use crate::verdict::{Group, Kind, Summary};
 
-/// The report over `manifests`, one section per stage of `registry`, in its order.
+/// The report over `manifests`, one section per stage of `registry`, in its
+/// order; `claims` are the ledger's rows with their causes filled.
 pub fn render(
     paths: &Paths,
     registry: &[&'static dyn DynStage],
     manifests: &[(Manifest, PathBuf)],
+    claims: &[ClaimResult],
 ) -> anyhow::Result<String> {
-    let claims: BTreeMap<&str, &ClaimResult> = manifests
-        .iter()
-        .flat_map(|(m, _)| m.claims.iter())
-        .map(|c| (c.claim_id.as_str(), c))
-        .collect();
+    let by_id: BTreeMap<&str, &ClaimResult> =
+        claims.iter().map(|c| (c.claim_id.as_str(), c)).collect();
+    let mut sections = Vec::new();
+    let mut anchored = BTreeSet::new();
+    for stage in registry {
+        let name = stage.name();
+        let md = paths.paper().join(format!("{name}.md"));
+        let mut sec = format!("<a id=\"{}\"></a>\n\n", stage_anchor(name));
+        if let Ok(text) = std::fs::read_to_string(&md) {
+            writeln!(
+                sec,
+                "{}\n",
+                fill_placeholders_anchored(&text, &by_id, &mut anchored)
+            )?;
+        } else {
+            writeln!(sec, "## {name}\n\n{}\n", stage.title())?;
+        }
+        match manifests.iter().find(|(m, _)| m.stage == name) {
+            Some((m, dir)) => write_outputs(&mut sec, m, dir, &paths.out)?,
+            None => writeln!(sec, "*Stage `{name}` has no results in this run.*\n")?,
+        }
+        sections.push(sec);
+    }
     let mut out = String::new();
     writeln!(out, "# turret-repro: reproduction report\n")?;
     writeln!(
@@ -30,52 +51,140 @@ pub fn render(
          Evasion of Drones Attacking an Automated Turret* (Biediger, Popov, Becker), with the values \
          this run computed filled in. The full ledger is at the end.\n"
     )?;
-    write_summary(&mut out, manifests)?;
-    for stage in registry {
-        let name = stage.name();
-        let md = paths.paper().join(format!("{name}.md"));
-        let manifest = manifests.iter().find(|(m, _)| m.stage == name);
-        if let Ok(text) = std::fs::read_to_string(&md) {
-            writeln!(out, "{}\n", fill_placeholders(&text, &claims))?;
+    let link = |c: &ClaimResult| {
+        let target = if anchored.contains(&c.claim_id) {
+            claim_anchor(&c.claim_id)
         } else {
-            writeln!(out, "## {name}\n\n{}\n", stage.title())?;
-        }
-        match manifest {
-            Some((m, dir)) => write_outputs(&mut out, m, dir, &paths.out)?,
-            None => writeln!(out, "*Stage `{name}` has no results in this run.*\n")?,
-        }
+            stage_anchor(&c.stage)
+        };
+        format!("[`{}`](#{target})", c.claim_id)
+    };
+    write_verdicts(&mut out, claims, &link)?;
+    write_stage_table(&mut out, manifests)?;
+    for sec in sections {
+        out.push_str(&sec);
     }
     writeln!(out, "## Claim ledger\n")?;
-    let all: Vec<&ClaimResult> = claims.values().copied().collect();
-    write_ledger(&mut out, &all)?;
+    write_ledger(&mut out, claims)?;
     Ok(out)
 }
 
-fn write_summary(out: &mut String, manifests: &[(Manifest, PathBuf)]) -> std::fmt::Result {
+fn stage_anchor(stage: &str) -> String {
+    format!("stage-{stage}")
+}
+
+fn claim_anchor(id: &str) -> String {
+    format!("claim-{}", id.replace('/', "-"))
+}
+
+/// The summary by kind and group (the table `turret check` prints as one
+/// line), then each group's claims, linked to where the write-up discusses
+/// them; the unexplained ones are the open questions.
+fn write_verdicts(
+    out: &mut String,
+    claims: &[ClaimResult],
+    link: &dyn Fn(&ClaimResult) -> String,
+) -> std::fmt::Result {
+    let s = Summary::of(claims);
+    writeln!(out, "## Verdicts\n")?;
+    writeln!(out, "{}.\n", s.line())?;
+    let groups = Group::SUMMARY_ORDER;
     writeln!(
         out,
-        "| stage | profile | claims | reproduced / holds | known deviations | wall time (s) |"
+        "| kind | {} | total |",
+        groups.map(|g| g.as_str()).join(" | ")
+    )?;
+    writeln!(out, "|---|{}---|", "---|".repeat(groups.len()))?;
+    for (k, kind) in Kind::ALL.iter().enumerate() {
+        let cells: Vec<String> = s.cells[k].iter().map(usize::to_string).collect();
+        writeln!(
+            out,
+            "| {} | {} | {} |",
+            kind.as_str(),
+            cells.join(" | "),
+            s.by_kind[k]
+        )?;
+    }
+    let totals: Vec<String> = s.by_group.iter().map(usize::to_string).collect();
+    writeln!(out, "| **all** | {} | {} |\n", totals.join(" | "), s.total)?;
+    for g in Group::ALL {
+        let rows: Vec<&ClaimResult> = claims.iter().filter(|c| Group::of(c) == *g).collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let title = match g {
+            Group::Unexplained => "Open questions (unexplained)".to_string(),
+            other => capitalise(other.as_str()),
+        };
+        writeln!(out, "**{title}** ({}):", rows.len())?;
+        if g.is_success() {
+            let links: Vec<String> = rows.iter().map(|c| link(c)).collect();
+            writeln!(out, "{}.\n", links.join(", "))?;
+        } else {
+            writeln!(out)?;
+            for c in rows {
+                writeln!(
+                    out,
+                    "- {} ({}): {}",
+                    link(c),
+                    c.status.as_str(),
+                    cell(&c.cause)
+                )?;
+            }
+            writeln!(out)?;
+        }
+    }
+    Ok(())
+}
+
+fn capitalise(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map(|f| f.to_uppercase().chain(c).collect())
+        .unwrap_or_default()
+}
+
+fn write_stage_table(out: &mut String, manifests: &[(Manifest, PathBuf)]) -> std::fmt::Result {
+    writeln!(
+        out,
+        "| stage | profile | claims | reproduced / holds | not passing | wall time (s) |"
     )?;
     writeln!(out, "|---|---|---|---|---|---|")?;
     for (m, _) in manifests {
         let ok = m.claims.iter().filter(|c| c.status.is_success()).count();
-        let known = m
-            .claims
-            .iter()
-            .filter(|c| !c.status.is_success() && c.known_deviation.is_some())
-            .count();
         writeln!(
             out,
-            "| `{}` | {} | {} | {} | {} | {:.1} |",
+            "| [`{}`](#{}) | {} | {} | {} | {} | {:.1} |",
             m.stage,
+            stage_anchor(&m.stage),
             m.profile,
             m.claims.len(),
             ok,
-            known,
+            m.claims.len() - ok,
             m.wall_time_s
         )?;
     }
     writeln!(out)
+}
+
+/// [`fill_placeholders`], with an anchor for each claim at its first
+/// placeholder (recorded in `anchored`).
+fn fill_placeholders_anchored(
+    text: &str,
+    claims: &BTreeMap<&str, &ClaimResult>,
+    anchored: &mut BTreeSet<String>,
+) -> String {
+    scan_placeholders(text, |id| match claims.get(id) {
+        Some(c) => {
+            let anchor = if anchored.insert(id.to_string()) {
+                format!("<a id=\"{}\"></a>", claim_anchor(id))
+            } else {
+                String::new()
+            };
+            format!("{anchor}{}", describe(c))
+        }
+        None => format!("*(claim `{id}` has no result in this run)*"),
+    })
 }
 
 /// Replaces `{{stage/id}}` with the reproduced value and its status.
@@ -115,15 +224,14 @@ fn scan_placeholders(text: &str, mut fill: impl FnMut(&str) -> String) -> String
 }
 
 fn describe(c: &ClaimResult) -> String {
-    let note = if c.known_deviation.is_some() && !c.status.is_success() {
-        ", a documented deviation"
-    } else {
-        ""
+    let note = match c.class {
+        Some(class) if !c.status.is_success() => format!(", {}", class.as_str()),
+        _ => String::new(),
     };
     let readings = readings_note(c);
     match c.tolerance {
         Some(t) => format!(
-            "**{} {}** ({}: published {} ± {t}{note}{readings})",
+            "**{} {}** ({}{note}: published {} ± {t}{readings})",
             c.reproduced,
             c.unit,
             c.status.as_str(),
@@ -131,8 +239,9 @@ fn describe(c: &ClaimResult) -> String {
         )
         .replace("  ", " "),
         None => format!(
-            "**{}** ({}{note}{readings})",
+            "**{}**{} ({}{readings})",
             c.status.as_str(),
+            note,
             c.reproduced
         ),
     }
@@ -212,28 +321,35 @@ fn write_outputs(out: &mut String, m: &Manifest, dir: &Path, results: &Path) -> 
     )
 }
 
-fn write_ledger(out: &mut String, claims: &[&ClaimResult]) -> std::fmt::Result {
+fn write_ledger(out: &mut String, claims: &[ClaimResult]) -> std::fmt::Result {
     writeln!(
         out,
-        "| claim | statement | published | reproduced | status | paper |"
+        "| claim | kind | statement | published | reproduced | status | class and cause | evidence | paper |"
     )?;
-    writeln!(out, "|---|---|---|---|---|---|")?;
+    writeln!(out, "|---|---|---|---|---|---|---|---|---|")?;
     for c in claims {
         let tol = c.tolerance.map(|t| format!(" ± {t}")).unwrap_or_default();
-        let status = match &c.known_deviation {
-            Some(r) if !c.status.is_success() => format!("{} (known: {})", c.status.as_str(), r),
-            _ => c.status.as_str().to_string(),
-        } + readings_note(c).as_str();
+        let source = match c.published_source {
+            crate::claims::PublishedSource::Derived => " (derived)",
+            crate::claims::PublishedSource::Paper => "",
+        };
+        let why = match c.class {
+            Some(class) if !c.status.is_success() => format!("{}: {}", class.as_str(), c.cause),
+            _ => String::new(),
+        };
         writeln!(
             out,
-            "| `{}` | {} | {}{} {} | {} | {} | {} |",
+            "| `{}` | {} | {} | {}{} {}{source} | {} | {} | {} | {} | {} |",
             c.claim_id,
+            c.kind.as_str(),
             cell(&c.statement),
             cell(&c.published),
             tol,
             c.unit,
             cell(&c.reproduced),
-            cell(&status),
+            cell(&(c.status.as_str().to_string() + readings_note(c).as_str())),
+            cell(&why),
+            cell(&c.evidence.join("; ")),
             cell(&c.paper_ref)
         )?;
     }
@@ -265,7 +381,12 @@ mod tests {
             reading: String::new(),
             readings: Vec::new(),
             paper_ref: "II-A".into(),
-            known_deviation: None,
+            kind: Kind::PaperValue,
+            published_source: crate::claims::PublishedSource::Paper,
+            class: None,
+            cause_template: String::new(),
+            cause: String::new(),
+            evidence: Vec::new(),
         };
         let map = BTreeMap::from([(c.claim_id.as_str(), &c)]);
         let s = fill_placeholders("g = {{one-drone/gamma-max}}; x = {{nope/x}}.", &map);
@@ -282,13 +403,13 @@ mod tests {
         use crate::claims::{ClaimSpec, Published, Reproduced, judge};
         use crate::config::Profile;
         let spec = ClaimSpec {
-            id: "r-perp".into(),
-            statement: "s".into(),
-            published: Published::Number(6.202),
             unit: "v".into(),
-            tolerance: Some(0.0005),
-            paper_ref: "II-C".into(),
-            known_deviation: None,
+            ..ClaimSpec::new(
+                "r-perp",
+                Published::Number(6.202),
+                Some(0.0005),
+                Kind::PaperValue,
+            )
         };
         let got = Reproduced::Value(6.20236).under_reading(
             "free leg",

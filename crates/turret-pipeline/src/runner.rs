@@ -333,17 +333,24 @@ pub fn write_ledger_and_report(
     registry: &[&'static dyn DynStage],
 ) -> Result<(), PipelineError> {
     let manifests = collect_ledger(paths, registry);
-    let claims: Vec<ClaimResult> = manifests
+    let mut claims: Vec<ClaimResult> = manifests
         .iter()
         .flat_map(|(m, _)| m.claims.clone())
         .collect();
     let staged = staging::tmp_dir(&paths.out, "ledger")?;
     let tmp = staged.path();
+    let mut readings = crate::check::readings_frame(&claims)?;
+    // Causes fill from the stage tables on disk and from the ledger itself.
+    let sources = crate::cause::RunSources::new(
+        paths.out.clone(),
+        crate::check::ledger_frame(&claims)?,
+        readings.clone(),
+    );
+    crate::check::fill_causes(&mut claims, &sources);
     let mut df = crate::check::ledger_frame(&claims)?;
     crate::tables::write_table(tmp, "claims", &mut df)?;
-    let mut readings = crate::check::readings_frame(&claims)?;
     crate::tables::write_table(tmp, "readings", &mut readings)?;
-    let text = report::render(paths, registry, &manifests)?;
+    let text = report::render(paths, registry, &manifests, &claims)?;
     std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
     for f in [
         "claims.parquet",
@@ -410,11 +417,13 @@ statement = "twice v"
 published = 2.0
 tolerance = 0.01
 paper_ref = "none"
+kind = "paper-value"
 [[claims]]
 id = "second"
 statement = "it holds"
 published = "holds"
 paper_ref = "none"
+kind = "paper-finding"
 "#;
 
     fn setup(profile: Profile) -> (tempfile::TempDir, Paths, PreparedStage) {
@@ -504,6 +513,8 @@ paper_ref = "none"
         let registry: [&'static dyn DynStage; 1] = [&DUMMY];
         write_ledger_and_report(&paths, &registry).unwrap();
         let ledger = read_ledger(&paths.out).unwrap();
+        let src = crate::check::run_sources(&paths.out).unwrap();
+        let problems = |l: &[ClaimResult], d: &Declared| problems(l, d, &src, Default::default());
         let clean = Declared::load(&paths, &registry).unwrap();
         assert_eq!(problems(&ledger, &clean), Vec::<String>::new());
 
@@ -522,7 +533,7 @@ paper_ref = "none"
 
         std::fs::write(paths.paper().join("dummy.md"), "v = {{dummy/first}}").unwrap();
         let third = format!(
-            "{TOML}[[claims]]\nid = \"third\"\nstatement = \"s\"\npublished = \"x\"\npaper_ref = \"none\"\n"
+            "{TOML}[[claims]]\nid = \"third\"\nstatement = \"s\"\npublished = \"x\"\npaper_ref = \"none\"\nkind = \"consistency\"\n"
         );
         std::fs::write(paths.stage_file("dummy"), third).unwrap();
         let unreported = Declared::load(&paths, &registry).unwrap();
@@ -532,6 +543,59 @@ paper_ref = "none"
             found[0].contains("dummy/third is declared")
                 && found[0].contains("no stage reported it"),
             "{found:?}"
+        );
+    }
+
+    #[test]
+    fn a_cause_fills_from_the_run_and_one_that_does_not_resolve_fails_check_naming_the_claim() {
+        use crate::check::{Declared, problems, read_ledger, run_sources};
+        let (_d, paths, _) = setup(Profile::Full);
+        std::fs::create_dir_all(paths.pipelines()).unwrap();
+        let deviating = |cause: &str| {
+            TOML.replace("published = 2.0", "published = 3.0").replace(
+                "kind = \"paper-value\"",
+                &format!(
+                    "kind = \"paper-value\"\nclass = \"paper-differs\"\ncause = \"{cause}\"\nevidence = [\"t:v\"]"
+                ),
+            )
+        };
+        let registry: [&'static dyn DynStage; 1] = [&DUMMY];
+        let run = |toml: &str| {
+            std::fs::write(paths.stage_file("dummy"), toml).unwrap();
+            let cfg = StageConfig::load(&paths.stage_file("dummy")).unwrap();
+            let p = Dummy.prepare(cfg, Profile::Full).unwrap();
+            run_prepared(&paths, &p, "abc", &MultiProgress::new()).unwrap();
+            write_ledger_and_report(&paths, &registry).unwrap();
+            let ledger = read_ledger(&paths.out).unwrap();
+            let src = run_sources(&paths.out).unwrap();
+            let declared = Declared::load(&paths, &registry).unwrap();
+            let found = problems(&ledger, &declared, &src, Default::default());
+            (ledger, found)
+        };
+        let (ledger, found) = run(&deviating(
+            "twice v is {{value}}, v is {{cell t v}} ({{param v}} declared)",
+        ));
+        assert_eq!(found, Vec::<String>::new());
+        assert_eq!(ledger[0].cause, "twice v is 2.000, v is 1 (1.0 declared)");
+        assert_eq!(ledger[0].evidence, ["dummy/t:v"]);
+        let report = std::fs::read_to_string(paths.out.join("REPORT.md")).unwrap();
+        assert!(report.contains("twice v is 2.000"), "{report}");
+        assert!(
+            report.contains("| paper-value | 0 | 0 | 1 | 0 | 0 | 0 | 0 | 1 |"),
+            "{report}"
+        );
+
+        let (ledger, found) = run(&deviating("v is {{cell t no_such_column}}"));
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert!(
+            found[0].starts_with("dummy/first: its cause does not resolve")
+                && found[0].contains("no column `no_such_column`"),
+            "{found:?}"
+        );
+        assert!(
+            ledger[0].cause.starts_with("[does not resolve"),
+            "{}",
+            ledger[0].cause
         );
     }
 

@@ -101,7 +101,10 @@ fn holds(v: &Reproduced) -> bool {
     match v {
         Reproduced::Holds { holds, .. } | Reproduced::HoldsAt { holds, .. } => *holds,
         Reproduced::Read(r) => holds(&r.result),
-        Reproduced::Value(_) | Reproduced::Interval { .. } => panic!("qualitative claims only"),
+        Reproduced::Value(_)
+        | Reproduced::Interval { .. }
+        | Reproduced::NotRun { .. }
+        | Reproduced::Unresolved { .. } => panic!("judged qualitative claims only"),
     }
 }
 

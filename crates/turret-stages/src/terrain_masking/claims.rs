@@ -55,7 +55,11 @@ fn masking_shortens(p: &Params, r: &Results) -> Reproduced {
 
 fn splat_agreement(r: &Results) -> Reproduced {
     let (version, heights) = match &r.splat {
-        SplatOutcome::NotRun(why) => return Reproduced::holds(false, why.clone()),
+        SplatOutcome::NotRun(why) => {
+            return Reproduced::not_run(format!(
+                "{why}; tools/splat-install.sh installs it (Debian's `splat` package, as root)"
+            ));
+        }
         SplatOutcome::Ran { version, heights } => (version, heights),
     };
     let pass = |i: usize| heights.iter().all(|s| s.meets_criterion()[i]);

@@ -18,15 +18,22 @@ fn loaded_params() -> Params {
 #[test]
 fn terrain_masking_stage_runs_on_quick_profile() {
     let run = run_quick::<TerrainMasking>();
-    for id in [
-        "masking-shortens-detection",
-        "splat-agreement",
-        "first-detected-still-reaches",
-    ] {
+    for id in ["masking-shortens-detection", "first-detected-still-reaches"] {
         assert!(
             matches!(run.claims.get(id), Some(Reproduced::Holds { .. })),
             "{id} not reported: {:?}",
             run.claims
+        );
+    }
+    // SPLAT! is judged where it is installed, and is "not run", saying how
+    // to get it, where it is not.
+    let splat = run.claims.get("splat-agreement");
+    if turret_terrain::splat::version(&quick_params().splat_program).is_ok() {
+        assert!(matches!(splat, Some(Reproduced::Holds { .. })), "{splat:?}");
+    } else {
+        assert!(
+            matches!(splat, Some(Reproduced::NotRun { reason }) if reason.contains("tools/splat-install.sh")),
+            "{splat:?}"
         );
     }
     run.assert_wrote(&[
