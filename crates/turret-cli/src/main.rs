@@ -2,8 +2,9 @@
 //!
 //! `reproduce` runs stages and writes the ledger and report; `check` re-reads
 //! the ledger and fails on an undocumented deviation; `list`, `stage`,
-//! `report` and `view` are the small conveniences around them; `merge` and
-//! `slurm` (module [`cluster`]) run a stage split into shards. Exit codes:
+//! `report` and `view` are the small conveniences around them; `serve`
+//! (module [`serve`]) shows the report's site and recordings in a browser;
+//! `merge` and `slurm` (module [`cluster`]) run a stage split into shards. Exit codes:
 //! 0 success, 1 a failed stage or check, 2 bad input.
 
 use std::path::PathBuf;
@@ -16,9 +17,11 @@ use turret_pipeline::config::StageConfig;
 use turret_pipeline::error::{InputError, PipelineError};
 use turret_pipeline::paths::{self, Paths};
 use turret_pipeline::runner::{self, Options, Outcome};
+use turret_pipeline::site;
 use turret_stages::registry;
 
 mod cluster;
+mod serve;
 
 #[derive(Parser)]
 #[command(
@@ -98,8 +101,19 @@ enum Command {
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
     },
-    /// Re-render results/REPORT.md from paper/*.md and the existing results.
+    /// Re-render results/REPORT.md and the site results/site/ from paper/*.md
+    /// and the existing results.
     Report,
+    /// Serve the site (results/site/) and the rerun web viewer on localhost,
+    /// so a stage page opens its recording in the browser; Ctrl-C stops.
+    Serve {
+        /// The site's port (default: a free one).
+        #[arg(long, default_value_t = 0)]
+        port: u16,
+        /// Serve the site without starting the rerun web viewer.
+        #[arg(long)]
+        no_viewer: bool,
+    },
     /// Open a stage's recording in the rerun viewer.
     View { name: String },
 }
@@ -172,8 +186,15 @@ fn run(command: Command, paths: &Paths) -> Result<ExitCode, PipelineError> {
         Command::Check { only } => check_cmd(paths, &only),
         Command::Report => {
             runner::write_ledger_and_report(paths, &registry())?;
-            println!("wrote {}", paths.out.join("REPORT.md").display());
+            println!(
+                "wrote {} and {}",
+                paths.out.join("REPORT.md").display(),
+                paths.out.join(site::DIR).join("index.html").display()
+            );
             Ok(ExitCode::SUCCESS)
+        }
+        Command::Serve { port, no_viewer } => {
+            serve::serve(paths, &serve::ServeArgs { port, no_viewer })
         }
         Command::View { name } => view(paths, &name),
     }
@@ -186,10 +207,11 @@ fn reproduce(paths: &Paths, opts: &Options) -> Result<ExitCode, PipelineError> {
         .filter(|(_, o)| matches!(o, Outcome::Ran { .. }))
         .count();
     println!(
-        "{ran} stage(s) ran, {} skipped; ledger {} and report {}",
+        "{ran} stage(s) ran, {} skipped; ledger {}, report {} and site {}",
         outcomes.len() - ran,
         paths.out.join("claims.csv").display(),
-        paths.out.join("REPORT.md").display()
+        paths.out.join("REPORT.md").display(),
+        paths.out.join(site::DIR).join("index.html").display()
     );
     Ok(ExitCode::SUCCESS)
 }

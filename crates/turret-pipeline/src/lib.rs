@@ -26,6 +26,7 @@ pub mod recording_content;
 pub mod report;
 pub mod runner;
 pub mod sharded;
+pub mod site;
 pub mod stage;
 pub mod staging;
 pub mod tables;

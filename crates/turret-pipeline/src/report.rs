@@ -97,7 +97,7 @@ pub fn placeholder_ids(text: &str) -> Vec<String> {
 }
 
 /// Copies `text`, replacing each `{{id}}` by `fill(id)`.
-fn scan_placeholders(text: &str, mut fill: impl FnMut(&str) -> String) -> String {
+pub(crate) fn scan_placeholders(text: &str, mut fill: impl FnMut(&str) -> String) -> String {
     let mut out = String::with_capacity(text.len());
     let mut rest = text;
     while let Some(start) = rest.find("{{") {

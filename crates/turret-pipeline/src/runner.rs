@@ -326,8 +326,8 @@ pub fn collect_ledger(
         .collect()
 }
 
-/// Writes `claims.parquet`/`.csv`, `readings.parquet`/`.csv` and `REPORT.md`
-/// (each via temp + rename).
+/// Writes `claims.parquet`/`.csv`, `readings.parquet`/`.csv`, `REPORT.md` and
+/// the site (each via temp + rename, all only once every one is rendered).
 pub fn write_ledger_and_report(
     paths: &Paths,
     registry: &[&'static dyn DynStage],
@@ -345,6 +345,7 @@ pub fn write_ledger_and_report(
     crate::tables::write_table(tmp, "readings", &mut readings)?;
     let text = report::render(paths, registry, &manifests)?;
     std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
+    crate::site::render(paths, registry, &manifests, &df, &tmp.join(crate::site::DIR))?;
     for f in [
         "claims.parquet",
         "claims.csv",
@@ -355,6 +356,7 @@ pub fn write_ledger_and_report(
         std::fs::rename(tmp.join(f), paths.out.join(f))
             .map_err(|e| anyhow!("installing {f}: {e}"))?;
     }
+    install(&tmp.join(crate::site::DIR), &paths.out.join(crate::site::DIR))?;
     Ok(()) // dropping `staged` removes the emptied dir
 }
 
