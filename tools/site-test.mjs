@@ -43,6 +43,9 @@ const isInternal = (u) => (served ? new URL(u).origin === new URL(base).origin :
 
 const browser = await chromium.launch(CHROMIUM);
 const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
+// A loaded 2-core machine renders the largest figures slowly.
+context.setDefaultTimeout(60000);
+context.setDefaultNavigationTimeout(90000);
 
 // The text of an internal resource (null if it does not resolve), cached.
 const bodies = new Map();
@@ -74,7 +77,16 @@ async function checkPage(name) {
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(e.message));
   page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()}`));
-  await page.goto(pageUrl(name), { waitUntil: 'load' });
+  const pending = new Set();
+  page.on('request', (r) => pending.add(r.url()));
+  page.on('requestfinished', (r) => pending.delete(r.url()));
+  page.on('requestfailed', (r) => pending.delete(r.url()));
+  try {
+    await page.goto(pageUrl(name), { waitUntil: 'load' });
+  } catch (e) {
+    check(false, `${name}: loads (${e.message.split('\n')[0]}; still loading: ${[...pending].join(', ')})`);
+    return page;
+  }
   await page.waitForTimeout(300); // the script's fetch of /serve.json, when served
   const images = await page.$$eval('img', (imgs) => imgs.map((i) => ({
     src: i.currentSrc || i.src, ok: i.complete && i.naturalWidth > 0,

@@ -9,7 +9,7 @@
 //! the system reports free; Ctrl-C (or SIGTERM) stops the viewer and the
 //! server and exits 0.
 
-use std::io::{BufRead as _, BufReader};
+use std::io::{BufRead as _, BufReader, Read as _, Write as _};
 use std::net::{SocketAddr, TcpListener, TcpStream};
 use std::os::unix::process::CommandExt as _;
 use std::path::{Component, Path, PathBuf};
@@ -19,7 +19,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, anyhow};
-use tiny_http::{Header, Method, Request, Response, Server};
 use turret_pipeline::error::{InputError, PipelineError};
 use turret_pipeline::paths::Paths;
 use turret_pipeline::site;
@@ -52,12 +51,9 @@ pub fn serve(paths: &Paths, args: &ServeArgs) -> Result<ExitCode, PipelineError>
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register(signal, Arc::clone(&stop)).context("handling Ctrl-C")?;
     }
-    let server = Server::http(("127.0.0.1", args.port))
-        .map_err(|e| anyhow!("cannot listen on 127.0.0.1:{}: {e}", args.port))?;
-    let addr = server
-        .server_addr()
-        .to_ip()
-        .ok_or_else(|| anyhow!("the server has no IP address"))?;
+    let listener = TcpListener::bind(("127.0.0.1", args.port))
+        .with_context(|| format!("listening on 127.0.0.1:{}", args.port))?;
+    let addr = listener.local_addr().context("the server's address")?;
     let viewer = if args.no_viewer {
         Viewer::Absent {
             why: "this server was started with --no-viewer; run `turret serve` without it to \
@@ -77,13 +73,21 @@ pub fn serve(paths: &Paths, args: &ServeArgs) -> Result<ExitCode, PipelineError>
         root: paths.out.clone(),
         serve_json: viewer.json(),
     });
+    // Non-blocking accept, so Ctrl-C is seen within a tenth of a second.
+    listener
+        .set_nonblocking(true)
+        .context("configuring the listener")?;
     while !stop.load(Ordering::Relaxed) {
-        match server.recv_timeout(Duration::from_millis(200)) {
-            Ok(Some(req)) => {
+        match listener.accept() {
+            Ok((stream, _)) => {
                 let state = Arc::clone(&state);
-                std::thread::spawn(move || state.handle(req));
+                std::thread::spawn(move || {
+                    let _ = stream.set_nonblocking(false).and_then(|()| state.handle(stream));
+                });
             }
-            Ok(None) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
+                std::thread::sleep(Duration::from_millis(100));
+            }
             Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
             Err(e) => return Err(anyhow!("serving: {e}").into()),
         }
@@ -238,29 +242,45 @@ struct State {
 }
 
 impl State {
-    fn handle(&self, req: Request) {
-        let _ = match self.respond(&req) {
-            Reply::File(path, kind) => match std::fs::File::open(&path) {
-                Ok(f) => req.respond(with_headers(Response::from_file(f), kind)),
-                Err(_) => req.respond(not_found()),
-            },
-            Reply::Json(body) => req.respond(with_headers(
-                Response::from_string(body),
-                "application/json",
-            )),
-            Reply::Redirect(to) => req.respond(
-                Response::empty(302).with_header(header("Location", &to)),
-            ),
-            Reply::NotFound => req.respond(not_found()),
-            Reply::BadMethod => req.respond(Response::empty(405)),
+    /// Answers the one request of a connection, then closes it.
+    fn handle(&self, mut stream: TcpStream) -> std::io::Result<()> {
+        stream.set_read_timeout(Some(Duration::from_secs(10)))?;
+        let Some((method, path)) = read_head(&mut stream)? else {
+            return write_head(&mut stream, "400 Bad Request", "text/plain", 0);
         };
+        let reply = self.respond(&method, &path);
+        let head_only = method == "HEAD";
+        match reply {
+            Reply::File(path, kind) => {
+                let Ok(mut f) = std::fs::File::open(&path) else {
+                    return not_found(&mut stream);
+                };
+                write_head(&mut stream, "200 OK", kind, f.metadata()?.len())?;
+                if !head_only {
+                    std::io::copy(&mut f, &mut stream)?;
+                }
+            }
+            Reply::Json(body) => {
+                write_head(&mut stream, "200 OK", "application/json", body.len() as u64)?;
+                if !head_only {
+                    stream.write_all(body.as_bytes())?;
+                }
+            }
+            Reply::Redirect(to) => write!(
+                stream,
+                "HTTP/1.1 302 Found\r\nLocation: {to}\r\nContent-Length: 0\r\nConnection: close\r\n\r\n"
+            )?,
+            Reply::NotFound => not_found(&mut stream)?,
+            Reply::BadMethod => write_head(&mut stream, "405 Method Not Allowed", "text/plain", 0)?,
+        }
+        stream.flush()
     }
 
-    fn respond(&self, req: &Request) -> Reply {
-        if !matches!(req.method(), Method::Get | Method::Head) {
+    fn respond(&self, method: &str, url: &str) -> Reply {
+        if method != "GET" && method != "HEAD" {
             return Reply::BadMethod;
         }
-        let path = req.url().split(['?', '#']).next().unwrap_or("/");
+        let path = url.split(['?', '#']).next().unwrap_or("/");
         let path = percent_encoding::percent_decode_str(path).decode_utf8_lossy();
         match path.as_ref() {
             "/" | "" => return Reply::Redirect(format!("/{}/index.html", site::DIR)),
@@ -293,6 +313,50 @@ impl State {
     }
 }
 
+/// The method and path of the request on `stream` (httparse reads the
+/// head), or `None` when it is not HTTP.
+fn read_head(stream: &mut TcpStream) -> std::io::Result<Option<(String, String)>> {
+    const MAX: usize = 64 * 1024;
+    let mut buf = Vec::with_capacity(2048);
+    let mut chunk = [0u8; 2048];
+    loop {
+        let n = stream.read(&mut chunk)?;
+        if n == 0 {
+            return Ok(None);
+        }
+        buf.extend_from_slice(&chunk[..n]);
+        let mut headers = [httparse::EMPTY_HEADER; 64];
+        let mut req = httparse::Request::new(&mut headers);
+        match req.parse(&buf) {
+            Ok(httparse::Status::Complete(_)) => {
+                return Ok(req
+                    .method
+                    .zip(req.path)
+                    .map(|(m, p)| (m.to_string(), p.to_string())));
+            }
+            Ok(httparse::Status::Partial) if buf.len() < MAX => {}
+            _ => return Ok(None),
+        }
+    }
+}
+
+/// A response head. Every connection carries one request and is closed
+/// after its answer, so no client can hold a thread with an idle
+/// keep-alive connection. Every answer may be read by the viewer, which
+/// runs on another port.
+fn write_head(stream: &mut TcpStream, status: &str, kind: &str, len: u64) -> std::io::Result<()> {
+    write!(
+        stream,
+        "HTTP/1.1 {status}\r\nContent-Type: {kind}\r\nContent-Length: {len}\r\n\
+         Access-Control-Allow-Origin: *\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n"
+    )
+}
+
+fn not_found(stream: &mut TcpStream) -> std::io::Result<()> {
+    write_head(stream, "404 Not Found", "text/plain", 9)?;
+    stream.write_all(b"not found")
+}
+
 enum Reply {
     File(PathBuf, &'static str),
     Json(String),
@@ -313,19 +377,4 @@ fn content_type(p: &Path) -> &'static str {
         "md" | "log" | "txt" => "text/plain; charset=utf-8",
         _ => "application/octet-stream",
     }
-}
-
-/// Every answer may be read by the viewer, which runs on another port.
-fn with_headers<R: std::io::Read>(r: Response<R>, kind: &str) -> Response<R> {
-    r.with_header(header("Content-Type", kind))
-        .with_header(header("Access-Control-Allow-Origin", "*"))
-        .with_header(header("Cache-Control", "no-cache"))
-}
-
-fn not_found() -> Response<std::io::Cursor<Vec<u8>>> {
-    Response::from_string("not found").with_status_code(404)
-}
-
-fn header(name: &str, value: &str) -> Header {
-    Header::from_bytes(name.as_bytes(), value.as_bytes()).expect("ASCII header")
 }
