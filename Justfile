@@ -20,9 +20,17 @@ view name:
 check:
     cargo run --locked -p turret-cli --bin turret -- check
 
-# Re-render results/REPORT.md from paper/*.md and the existing results.
+# Re-render results/REPORT.md and the site results/site/ from paper/*.md and the existing results.
 report:
     cargo run --locked -p turret-cli --bin turret -- report
+
+# Serve the site and the rerun web viewer on localhost; prints the URL, Ctrl-C stops.
+serve:
+    cargo run --locked -p turret-cli --bin turret -- serve
+
+# The site in headless Chromium, as files and served (setup: tools/screenshot-setup.sh).
+site-test:
+    tools/site-test.sh results
 
 # Criterion benchmarks of the math crates.
 bench:

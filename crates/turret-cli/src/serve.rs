@@ -63,7 +63,10 @@ pub fn serve(paths: &Paths, args: &ServeArgs) -> Result<ExitCode, PipelineError>
     } else {
         Viewer::start()
     };
-    println!("serving {} at http://{addr}/", paths.out.join(site::DIR).display());
+    println!(
+        "serving {} at http://{addr}/",
+        paths.out.join(site::DIR).display()
+    );
     match &viewer {
         Viewer::Running { url, .. } => println!("rerun {RERUN_VERSION} web viewer at {url}"),
         Viewer::Absent { why } => println!("no recording viewer: {why}"),
@@ -82,7 +85,9 @@ pub fn serve(paths: &Paths, args: &ServeArgs) -> Result<ExitCode, PipelineError>
             Ok((stream, _)) => {
                 let state = Arc::clone(&state);
                 std::thread::spawn(move || {
-                    let _ = stream.set_nonblocking(false).and_then(|()| state.handle(stream));
+                    let _ = stream
+                        .set_nonblocking(false)
+                        .and_then(|()| state.handle(stream));
                 });
             }
             Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
@@ -166,7 +171,7 @@ impl Viewer {
                 ));
             }
             if Instant::now() > deadline {
-                let _ = Viewer::Running {
+                Viewer::Running {
                     url: String::new(),
                     child,
                 }
@@ -187,7 +192,9 @@ impl Viewer {
     /// What `/serve.json` says.
     fn json(&self) -> String {
         match self {
-            Viewer::Running { url, .. } => serde_json::json!({ "viewer": url, "rerun": RERUN_VERSION }),
+            Viewer::Running { url, .. } => {
+                serde_json::json!({ "viewer": url, "rerun": RERUN_VERSION })
+            }
             Viewer::Absent { why } => serde_json::json!({ "viewer": null, "why": why }),
         }
         .to_string()

@@ -6,10 +6,11 @@
 //! `pipelines/<stage>.toml`, running stages with progress, writing their
 //! outputs atomically (polars tables, rerun recordings, plotters figures, a
 //! manifest), comparing reproduced values against the published ones in the
-//! claim ledger, and rendering `results/REPORT.md` from `paper/*.md`.
+//! claim ledger, and rendering `results/REPORT.md` and the website
+//! `results/site/` ([`site`]) from `paper/*.md`.
 //!
 //! It knows no stage by name: the stages live in `turret-stages`, whose
-//! registry the CLI hands to [`runner`] and [`report`]. The math lives in
+//! registry the CLI hands to [`runner`], [`report`] and [`site`]. The math lives in
 //! `turret-theory`, `turret-shp` and `turret-sim`.
 
 pub mod cells;

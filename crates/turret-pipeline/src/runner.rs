@@ -345,7 +345,8 @@ pub fn write_ledger_and_report(
     crate::tables::write_table(tmp, "readings", &mut readings)?;
     let text = report::render(paths, registry, &manifests)?;
     std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
-    crate::site::render(paths, registry, &manifests, &df, &tmp.join(crate::site::DIR))?;
+    let stages = crate::site::stage_names(registry);
+    crate::site::render(paths, &stages, &manifests, &df, &tmp.join(crate::site::DIR))?;
     for f in [
         "claims.parquet",
         "claims.csv",
@@ -356,7 +357,10 @@ pub fn write_ledger_and_report(
         std::fs::rename(tmp.join(f), paths.out.join(f))
             .map_err(|e| anyhow!("installing {f}: {e}"))?;
     }
-    install(&tmp.join(crate::site::DIR), &paths.out.join(crate::site::DIR))?;
+    install(
+        &tmp.join(crate::site::DIR),
+        &paths.out.join(crate::site::DIR),
+    )?;
     Ok(()) // dropping `staged` removes the emptied dir
 }
 

@@ -46,8 +46,11 @@ pub fn inline_value(id: &str, claim: Option<&ClaimResult>) -> String {
     s
 }
 
-/// Ledger columns the block shows in its own way, not as a plain field.
-const SHOWN_APART: [&str; 10] = [
+/// Ledger columns the block shows in its own way, or not at all (the cause
+/// as declared, before the run filled it).
+const SHOWN_APART: [&str; 12] = [
+    "evidence",
+    "cause_template",
     "claim_id",
     "stage",
     "statement",
@@ -96,6 +99,13 @@ pub fn block(ledger: &Ledger, row: &[String], claim: Option<&ClaimResult>) -> St
             "<dt>{}</dt><dd>{}</dd>\n",
             esc(&label(col)),
             esc(value)
+        ));
+    }
+    let evidence = ledger.get(row, "evidence");
+    if !evidence.is_empty() {
+        s.push_str(&format!(
+            "<dt>evidence</dt><dd>{}</dd>\n",
+            evidence_links(evidence)
         ));
     }
     s.push_str("</dl>\n");
@@ -147,6 +157,37 @@ pub fn readings_table(c: &ClaimResult, with_claim: bool) -> String {
     }
     s.push_str("</tbody></table>\n");
     s
+}
+
+/// The ledger's `evidence` (items joined by `; `, each `stage/table:column`
+/// or `readings:stage/claim`), each item linked to the table's preview or to
+/// the claim whose readings it names; anything else is shown as it is.
+pub fn evidence_links(evidence: &str) -> String {
+    evidence
+        .split("; ")
+        .map(|item| {
+            let href = match item.strip_prefix("readings:") {
+                Some(claim) => claim
+                    .split_once('/')
+                    .map(|(stage, _)| claim_href(stage, claim)),
+                None => item
+                    .split_once('/')
+                    .and_then(|(stage, rest)| Some((stage, rest.split_once(':')?.0)))
+                    .map(|(stage, table)| {
+                        format!(
+                            "{}#table-{}",
+                            super::html::page_of(stage),
+                            super::html::slug(table)
+                        )
+                    }),
+            };
+            match href {
+                Some(h) => format!("<a href=\"{}\"><code>{}</code></a>", esc(&h), esc(item)),
+                None => esc(item),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// A column name as a label (`known_deviation` -> `known deviation`).

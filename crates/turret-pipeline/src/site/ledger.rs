@@ -135,12 +135,26 @@ mod tests {
             l.values("status"),
             ["reproduced", "holds-under-reading", "deviates"]
         );
-        let all = ["fails", "holds", "deviates", "reproduced-under-reading", "reproduced", "holds-under-reading"];
+        let all = [
+            "fails",
+            "holds",
+            "deviates",
+            "reproduced-under-reading",
+            "reproduced",
+            "holds-under-reading",
+        ];
         let mut sorted = all.map(String::from).to_vec();
         sorted.sort_by_key(|s| status_rank(s));
         assert_eq!(
             sorted,
-            ["reproduced", "holds", "reproduced-under-reading", "holds-under-reading", "deviates", "fails"]
+            [
+                "reproduced",
+                "holds",
+                "reproduced-under-reading",
+                "holds-under-reading",
+                "deviates",
+                "fails"
+            ]
         );
         assert_eq!(l.of_stage("a").count(), 2);
         let t = l.crosstab("stage", "status");

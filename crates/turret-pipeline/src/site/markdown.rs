@@ -83,7 +83,8 @@ pub fn render(
         ids: BTreeSet::new(),
         problems: Vec::new(),
     };
-    let options = Options::ENABLE_TABLES | Options::ENABLE_FOOTNOTES | Options::ENABLE_STRIKETHROUGH;
+    let options =
+        Options::ENABLE_TABLES | Options::ENABLE_FOOTNOTES | Options::ENABLE_STRIKETHROUGH;
     for event in TextMergeStream::new(Parser::new_ext(text, options)) {
         r.event(event, embed)?;
     }
@@ -445,7 +446,10 @@ impl Target {
 }
 
 fn is_external(dest: &str) -> bool {
-    dest.contains("://") || dest.starts_with('#') || dest.starts_with("mailto:") || dest.starts_with('/')
+    dest.contains("://")
+        || dest.starts_with('#')
+        || dest.starts_with("mailto:")
+        || dest.starts_with('/')
 }
 
 /// `fig-x` for a code span `fig-x`, `fig-x.png` or `fig-x.svg` (lower-case
@@ -470,4 +474,3 @@ fn list(names: &BTreeSet<String>) -> String {
         names.iter().cloned().collect::<Vec<_>>().join(", ")
     }
 }
-

@@ -23,6 +23,8 @@ pub mod markdown;
 mod pages;
 mod preview;
 mod stage_page;
+#[cfg(test)]
+mod tests;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -45,13 +47,30 @@ pub const DIR: &str = "site";
 const CSS: &str = include_str!("assets/site.css");
 const JS: &str = include_str!("assets/site.js");
 
-/// Writes the whole site into `dest` (a fresh dir, created here), over the
-/// stages of `registry` in its order; `ledger` is the frame of
-/// `claims.parquet`. Fails, naming each, when a write-up names a figure,
-/// table or file the run did not write, or a stage's recording is missing.
+/// A stage as the site lists it: its name and title, in the registry's order.
+pub struct StageName<'a> {
+    pub name: &'a str,
+    pub title: &'a str,
+}
+
+/// The registry's stages, for [`render`].
+pub fn stage_names<'a>(registry: &[&'a dyn DynStage]) -> Vec<StageName<'a>> {
+    registry
+        .iter()
+        .map(|s| StageName {
+            name: s.name(),
+            title: s.title(),
+        })
+        .collect()
+}
+
+/// Writes the whole site into `dest` (a fresh dir, created here), one page
+/// per stage of `stages`; `ledger` is the frame of `claims.parquet`. Fails,
+/// naming each, when a write-up names a figure, table or file the run did
+/// not write, or a stage's recording is missing.
 pub fn render(
     paths: &Paths,
-    registry: &[&'static dyn DynStage],
+    stages: &[StageName],
     manifests: &[(Manifest, PathBuf)],
     ledger: &DataFrame,
     dest: &Path,
@@ -62,7 +81,7 @@ pub fn render(
         .flat_map(|(m, _)| m.claims.iter())
         .map(|c| (c.claim_id.as_str(), c))
         .collect();
-    let nav = nav(registry);
+    let nav = nav(stages);
     let write = |name: &str, title: &str, body: &str| {
         let p = dest.join(name);
         std::fs::write(&p, page(title, &nav, name, body))
@@ -74,8 +93,8 @@ pub fn render(
     std::fs::write(dest.join("assets/site.js"), JS).context("writing the site's script")?;
 
     let mut problems = Vec::new();
-    for stage in registry {
-        let name = stage.name();
+    for stage in stages {
+        let name = stage.name;
         let results = manifests
             .iter()
             .find(|(m, _)| m.stage == name)
@@ -83,7 +102,7 @@ pub fn render(
         let md = paths.paper().join(format!("{name}.md"));
         let input = StageInput {
             name,
-            title: stage.title(),
+            title: stage.title,
             writeup: std::fs::read_to_string(&md).ok().map(|t| (md.as_path(), t)),
             results,
         };
@@ -92,13 +111,10 @@ pub fn render(
         if let Some((m, dir)) = results {
             copy_figures(m, dir, &dest.join("fig").join(name))?;
         }
-        write(&page_of(name), &format!("{name}: {}", stage.title()), &body)?;
+        write(&page_of(name), &format!("{name}: {}", stage.title), &body)?;
     }
     if !problems.is_empty() {
-        bail!(
-            "the report's site was not written: {}",
-            problems.join("; ")
-        );
+        bail!("the report's site was not written: {}", problems.join("; "));
     }
     write(
         "index.html",
@@ -119,14 +135,14 @@ pub fn render(
 }
 
 /// Index, one entry per stage, readings, provenance.
-fn nav(registry: &[&'static dyn DynStage]) -> Vec<NavItem> {
+fn nav(stages: &[StageName]) -> Vec<NavItem> {
     let mut nav = vec![NavItem {
         href: "index.html".into(),
         label: "Summary and ledger".into(),
     }];
-    nav.extend(registry.iter().map(|s| NavItem {
-        href: page_of(s.name()),
-        label: s.name().into(),
+    nav.extend(stages.iter().map(|s| NavItem {
+        href: page_of(s.name),
+        label: s.name.into(),
     }));
     for (href, label) in [
         ("readings.html", "Readings"),

@@ -16,9 +16,16 @@ use super::ledger::{Ledger, passes};
 /// The ledger columns the index filters on, when the ledger has them.
 const FILTERS: [&str; 4] = ["stage", "kind", "status", "class"];
 
-/// Columns the index's table leaves out: the typed copies of the values, and
-/// the unit and tolerance, which it shows with the values.
-const NOT_LISTED: [&str; 4] = ["published_value", "reproduced_value", "unit", "tolerance"];
+/// Columns the index's table leaves out: the typed copies of the values, the
+/// unit and tolerance (shown with the values), and the cause as declared
+/// (the filled cause is shown).
+const NOT_LISTED: [&str; 5] = [
+    "published_value",
+    "reproduced_value",
+    "unit",
+    "tolerance",
+    "cause_template",
+];
 
 /// The index: what was reproduced, at a glance and claim by claim.
 pub fn index(ledger: &Ledger, manifests: &[(Manifest, PathBuf)]) -> String {
@@ -42,7 +49,11 @@ pub fn index(ledger: &Ledger, manifests: &[(Manifest, PathBuf)]) -> String {
     );
     s.push_str("<h2 id=\"summary\">Summary</h2>\n");
     if ledger.has("kind") {
-        let outcome = if ledger.has("class") { "class" } else { "status" };
+        let outcome = if ledger.has("class") {
+            "class"
+        } else {
+            "status"
+        };
         s.push_str(&crosstab(ledger, "kind", outcome));
     }
     s.push_str(&crosstab(ledger, "stage", "status"));
@@ -78,10 +89,7 @@ fn crosstab(ledger: &Ledger, rows: &str, cols: &str) -> String {
         let _ = write!(s, "<tr><th>{label}</th>");
         let mut total = 0;
         for cv in &col_values {
-            let n = counts
-                .get(&(rv.clone(), cv.clone()))
-                .copied()
-                .unwrap_or(0);
+            let n = counts.get(&(rv.clone(), cv.clone())).copied().unwrap_or(0);
             total += n;
             if n == 0 {
                 s.push_str("<td></td>");
@@ -172,7 +180,7 @@ fn ledger_table(ledger: &Ledger) -> String {
 }
 
 /// Long texts the index shows under the statement, not in columns of their own.
-const NOTES: [&str; 2] = ["cause", "known_deviation"];
+const NOTES: [&str; 3] = ["cause", "evidence", "known_deviation"];
 
 /// The index table's columns: the claim, whatever the ledger adds (kind,
 /// class, ...) in its order, with the long notes folded into the statement.
@@ -208,11 +216,15 @@ fn ledger_cell(ledger: &Ledger, row: &[String], column: &str) -> String {
             for note in NOTES {
                 let text = ledger.get(row, note);
                 if !text.is_empty() {
+                    let text = if note == "evidence" {
+                        claim::evidence_links(text)
+                    } else {
+                        esc(text)
+                    };
                     let _ = write!(
                         cell,
-                        "<span class=\"note\"><span class=\"label\">{}:</span> {}</span>",
+                        "<span class=\"note\"><span class=\"label\">{}:</span> {text}</span>",
                         esc(&claim::label(note)),
-                        esc(text)
                     );
                 }
             }

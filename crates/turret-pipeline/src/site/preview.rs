@@ -123,6 +123,9 @@ mod tests {
         let html = to_html(&p);
         assert!(html.contains("<th>x</th>"), "{html}");
         assert!(html.contains("<td>0.333333</td>"), "{html}");
-        assert!(html.contains("&lt;row 7&gt;") && !html.contains("row 8"), "{html}");
+        assert!(
+            html.contains("&lt;row 7&gt;") && !html.contains("row 8"),
+            "{html}"
+        );
     }
 }

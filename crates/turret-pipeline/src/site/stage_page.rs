@@ -306,14 +306,20 @@ fn files(s: &StageInput, outputs: &Outputs) -> String {
             f = esc(&f),
         );
     }
-    html.push_str("</ul>\n<p class=\"aside\">Tables and figures also as files: every table as \
+    html.push_str(
+        "</ul>\n<p class=\"aside\">Tables and figures also as files: every table as \
                    <code>.csv</code> and <code>.parquet</code>, every figure as <code>.png</code> \
-                   and <code>.svg</code>, beside the manifest.</p>\n");
+                   and <code>.svg</code>, beside the manifest.</p>\n",
+    );
     html
 }
 
 fn size_of(path: &Option<std::path::PathBuf>) -> String {
-    let Some(bytes) = path.as_ref().and_then(|p| std::fs::metadata(p).ok()).map(|m| m.len()) else {
+    let Some(bytes) = path
+        .as_ref()
+        .and_then(|p| std::fs::metadata(p).ok())
+        .map(|m| m.len())
+    else {
         return String::new();
     };
     match bytes {
