@@ -8,10 +8,11 @@
 //! manifest), comparing reproduced values against the published ones in the
 //! claim ledger (each claim's kind, each non-passing row's class and its
 //! cause, filled from the run: [`verdict`], [`cause`]), and rendering
-//! `results/REPORT.md` from `paper/*.md`.
+//! `results/REPORT.md` and the website `results/site/` ([`site`]) from
+//! `paper/*.md`.
 //!
 //! It knows no stage by name: the stages live in `turret-stages`, whose
-//! registry the CLI hands to [`runner`] and [`report`]. The math lives in
+//! registry the CLI hands to [`runner`], [`report`] and [`site`]. The math lives in
 //! `turret-theory`, `turret-shp` and `turret-sim`.
 
 pub mod cause;
@@ -29,6 +30,7 @@ pub mod recording_content;
 pub mod report;
 pub mod runner;
 pub mod sharded;
+pub mod site;
 pub mod stage;
 pub mod staging;
 pub mod tables;

@@ -326,8 +326,8 @@ pub fn collect_ledger(
         .collect()
 }
 
-/// Writes `claims.parquet`/`.csv`, `readings.parquet`/`.csv` and `REPORT.md`
-/// (each via temp + rename).
+/// Writes `claims.parquet`/`.csv`, `readings.parquet`/`.csv`, `REPORT.md` and
+/// the site (each via temp + rename, all only once every one is rendered).
 pub fn write_ledger_and_report(
     paths: &Paths,
     registry: &[&'static dyn DynStage],
@@ -352,6 +352,8 @@ pub fn write_ledger_and_report(
     crate::tables::write_table(tmp, "readings", &mut readings)?;
     let text = report::render(paths, registry, &manifests, &claims)?;
     std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
+    let stages = crate::site::stage_names(registry);
+    crate::site::render(paths, &stages, &manifests, &df, &tmp.join(crate::site::DIR))?;
     for f in [
         "claims.parquet",
         "claims.csv",
@@ -362,6 +364,10 @@ pub fn write_ledger_and_report(
         std::fs::rename(tmp.join(f), paths.out.join(f))
             .map_err(|e| anyhow!("installing {f}: {e}"))?;
     }
+    install(
+        &tmp.join(crate::site::DIR),
+        &paths.out.join(crate::site::DIR),
+    )?;
     Ok(()) // dropping `staged` removes the emptied dir
 }
 
