@@ -1,9 +1,11 @@
 //! `turret`: the command line of turret-repro.
 //!
 //! `reproduce` runs stages and writes the ledger and report; `check` re-reads
-//! the ledger and fails on an undocumented deviation; `list`, `stage`,
-//! `report` and `view` are the small conveniences around them; `merge` and
-//! `slurm` (module [`cluster`]) run a stage split into shards. Exit codes:
+//! the ledger, shows it by kind and class, and fails on a deviation without a
+//! class or a cause the run cannot fill; `list`, `stage`,
+//! `report` and `view` are the small conveniences around them; `serve`
+//! (module [`serve`]) shows the report's site and recordings in a browser;
+//! `merge` and `slurm` (module [`cluster`]) run a stage split into shards. Exit codes:
 //! 0 success, 1 a failed stage or check, 2 bad input.
 
 use std::path::PathBuf;
@@ -16,9 +18,11 @@ use turret_pipeline::config::StageConfig;
 use turret_pipeline::error::{InputError, PipelineError};
 use turret_pipeline::paths::{self, Paths};
 use turret_pipeline::runner::{self, Options, Outcome};
+use turret_pipeline::site;
 use turret_stages::registry;
 
 mod cluster;
+mod serve;
 
 #[derive(Parser)]
 #[command(
@@ -91,15 +95,34 @@ enum Command {
     },
     /// List the stages and the claims each checks.
     List,
-    /// Print the claim ledger; exit 1 on any undocumented deviation or failure.
+    /// Print the claim ledger by kind and class; exit 1 on a failure without
+    /// a class, a stale class, or a cause that does not fill from the run.
     Check {
         /// Check only these stages (repeatable or comma-separated), e.g. a
         /// results dir that holds one stage's study run.
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
+        /// Also fail on any row that was not run (a missing external tool).
+        #[arg(long)]
+        require_all: bool,
+        /// Print the whole ledger as one table, every column in full
+        /// (default: grouped rows fitting 100 columns).
+        #[arg(long)]
+        wide: bool,
     },
-    /// Re-render results/REPORT.md from paper/*.md and the existing results.
+    /// Re-render results/REPORT.md and the site results/site/ from paper/*.md
+    /// and the existing results.
     Report,
+    /// Serve the site (results/site/) and the rerun web viewer on localhost,
+    /// so a stage page opens its recording in the browser; Ctrl-C stops.
+    Serve {
+        /// The site's port (default: a free one).
+        #[arg(long, default_value_t = 0)]
+        port: u16,
+        /// Serve the site without starting the rerun web viewer.
+        #[arg(long)]
+        no_viewer: bool,
+    },
     /// Open a stage's recording in the rerun viewer.
     View { name: String },
 }
@@ -169,11 +192,22 @@ fn run(command: Command, paths: &Paths) -> Result<ExitCode, PipelineError> {
             reproduce(paths, &opts)
         }
         Command::List => list(paths),
-        Command::Check { only } => check_cmd(paths, &only),
+        Command::Check {
+            only,
+            require_all,
+            wide,
+        } => check_cmd(paths, &only, check::Strictness { require_all }, wide),
         Command::Report => {
             runner::write_ledger_and_report(paths, &registry())?;
-            println!("wrote {}", paths.out.join("REPORT.md").display());
+            println!(
+                "wrote {} and {}",
+                paths.out.join("REPORT.md").display(),
+                paths.out.join(site::DIR).join("index.html").display()
+            );
             Ok(ExitCode::SUCCESS)
+        }
+        Command::Serve { port, no_viewer } => {
+            serve::serve(paths, &serve::ServeArgs { port, no_viewer })
         }
         Command::View { name } => view(paths, &name),
     }
@@ -186,10 +220,11 @@ fn reproduce(paths: &Paths, opts: &Options) -> Result<ExitCode, PipelineError> {
         .filter(|(_, o)| matches!(o, Outcome::Ran { .. }))
         .count();
     println!(
-        "{ran} stage(s) ran, {} skipped; ledger {} and report {}",
+        "{ran} stage(s) ran, {} skipped; ledger {}, report {} and site {}",
         outcomes.len() - ran,
         paths.out.join("claims.csv").display(),
-        paths.out.join("REPORT.md").display()
+        paths.out.join("REPORT.md").display(),
+        paths.out.join(site::DIR).join("index.html").display()
     );
     Ok(ExitCode::SUCCESS)
 }
@@ -208,7 +243,12 @@ fn list(paths: &Paths) -> Result<ExitCode, PipelineError> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn check_cmd(paths: &Paths, only: &[String]) -> Result<ExitCode, PipelineError> {
+fn check_cmd(
+    paths: &Paths,
+    only: &[String],
+    strict: check::Strictness,
+    wide: bool,
+) -> Result<ExitCode, PipelineError> {
     let stages = runner::resolve(&registry(), only)?;
     if !paths.out.join("claims.parquet").exists() {
         return Err(InputError::new(format!(
@@ -219,32 +259,21 @@ fn check_cmd(paths: &Paths, only: &[String]) -> Result<ExitCode, PipelineError> 
     }
     let mut claims = check::read_ledger(&paths.out)?;
     let mut declared = check::Declared::load(paths, &registry())?;
+    let sources = check::run_sources(&paths.out)?;
     if !only.is_empty() {
         let names: Vec<&str> = stages.iter().map(|s| s.name()).collect();
         claims.retain(|c| names.contains(&c.stage.as_str()));
         declared.require_only(&names);
     }
-    println!("{}", check::format_table(&claims));
-    let problems = check::problems(&claims, &declared);
-    let known = claims
-        .iter()
-        .filter(|c| !c.status.is_success() && c.known_deviation.is_some())
-        .count();
-    let under = check::under_reading_notes(&claims);
-    if !under.is_empty() {
-        println!(
-            "\n{} claim(s) pass only under a chosen reading (counted as passing):",
-            under.len()
-        );
-        for n in &under {
-            println!("  {n}");
-        }
+    if wide {
+        println!("{}", check::format_table(&claims));
+    } else {
+        println!("{}", check::format_grouped(&claims, check::WIDTH));
     }
+    let problems = check::problems(&claims, &declared, &sources, strict);
     if problems.is_empty() {
         println!(
-            "\n{} claims: all reproduce or hold ({} of them only under a chosen reading), or deviate with a documented reason ({known} known deviation(s)).",
-            claims.len(),
-            under.len()
+            "\ncheck passed: every row passes or declares its class, and every cause fills from this run."
         );
         Ok(ExitCode::SUCCESS)
     } else {
