@@ -16,11 +16,13 @@ use nalgebra::Vector3;
 use crate::config::SimConfig;
 use crate::drone::{Command, DroneModel, DroneState, TimeStep};
 use crate::formation::{Formation, start_positions};
-use crate::prefilter;
+use crate::prefilter::Radius;
 use crate::repulsion::{GunRepulsion, desired_net_force};
 use crate::separation::{CloseDrones, separation_among};
-use crate::strategy::{Phase, Strategy, direct_goal_from_bearing, goal_direction, phase};
-use crate::turret::{Sweep, Turret, TurretState};
+use crate::strategy::{
+    Phase, Strategy, direct_goal_from_bearing, entry_radius, goal_direction_within, phase,
+};
+use crate::turret::{Aim, SlewLimits, Sweep, Turret, TurretState};
 
 /// What is simulated: formation, strategy, repulsion weight and start distance.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -110,8 +112,13 @@ pub struct Engagement<'a> {
     model: DroneModel,
     time_step: TimeStep,
     turret: Turret,
+    /// The turret's slew prefilter for this engagement's time step.
+    slew: SlewLimits,
     repulsion: GunRepulsion,
     safety_radius: f64,
+    /// The spiral's entry radius and the hit radius, as prefilter radii.
+    entry: Radius,
+    hit: Radius,
     horizon: f64,
     pub time: f64,
     pub turret_state: TurretState,
@@ -138,9 +145,9 @@ struct Scratch {
     /// Desired net force and motor command of each live drone (by live rank).
     desired: Vec<Vector3<f64>>,
     commands: Vec<Command>,
-    /// The turret state whose barrel direction is `gun`.
+    /// The turret state whose aim is `gun`.
     gun_of: TurretState,
-    gun: Vector3<f64>,
+    gun: Aim,
     /// This step's barrel directions before and after the slew.
     step_aims: Option<(Vector3<f64>, Vector3<f64>)>,
     sweep: Sweep,
@@ -156,22 +163,27 @@ impl Scratch {
             desired: Vec::with_capacity(n),
             commands: Vec::with_capacity(n),
             gun_of: *turret,
-            gun: turret.aim(),
+            gun: Aim::of(turret),
             step_aims: None,
             sweep: Sweep::default(),
         }
     }
 
-    /// The barrel direction of `s`, recomputed only when the state changed
-    /// (compared bit for bit, so a sign of zero is never mixed up).
-    fn gun(&mut self, s: &TurretState) -> Vector3<f64> {
+    /// The aim of `s`, recomputed only when the state changed (compared
+    /// bit for bit, so a sign of zero is never mixed up).
+    fn aim(&mut self, s: &TurretState) -> Aim {
         let same = s.pan.to_bits() == self.gun_of.pan.to_bits()
             && s.tilt.to_bits() == self.gun_of.tilt.to_bits();
         if !same {
             self.gun_of = *s;
-            self.gun = s.aim();
+            self.gun = Aim::of(s);
         }
         self.gun
+    }
+
+    /// The barrel direction of `s` (see [`Scratch::aim`]).
+    fn gun(&mut self, s: &TurretState) -> Vector3<f64> {
+        self.aim(s).dir
     }
 }
 
@@ -181,7 +193,8 @@ struct Steering<'c> {
     cfg: &'c SimConfig,
     setup: Setup,
     repulsion: GunRepulsion,
-    safety_radius: f64,
+    /// The spiral's entry radius (indirect attack).
+    entry: Radius,
     gun: Vector3<f64>,
 }
 
@@ -204,7 +217,7 @@ impl Steering<'_> {
             _ => None,
         };
         let to_goal = direct.unwrap_or_else(|| {
-            goal_direction(strategy, &p, &self.gun, &cfg.indirect, self.safety_radius)
+            goal_direction_within(strategy, &p, &self.gun, &cfg.indirect, &self.entry)
         });
         let radius = cfg.drone.separation_radius;
         let neighbours = if near.len() == 0 {
@@ -241,6 +254,8 @@ impl<'a> Engagement<'a> {
             time_step: model.time_step(e.dt),
             repulsion: GunRepulsion::new(cfg.repulsion.cone),
             safety_radius: cfg.safety_radius(),
+            entry: entry_radius(&cfg.indirect, cfg.safety_radius()),
+            hit: Radius::new(e.hit_radius),
             horizon: e.horizon_min + e.horizon_transits * setup.distance / cfg.drone.top_speed,
             time: 0.0,
             turret_state,
@@ -249,6 +264,7 @@ impl<'a> Engagement<'a> {
             scratch: Scratch::new(drones.len(), &turret_state),
             drones,
             model,
+            slew: turret.slew_limits(e.dt),
             turret,
             kills: 0,
             aim_path: 0.0,
@@ -329,7 +345,7 @@ impl<'a> Engagement<'a> {
             cfg: self.cfg,
             setup: self.setup,
             repulsion: self.repulsion,
-            safety_radius: self.safety_radius,
+            entry: self.entry,
             gun: self.scratch.gun(&self.turret_state),
         };
         let Scratch {
@@ -360,11 +376,12 @@ impl<'a> Engagement<'a> {
     }
 
     fn first_hit(&mut self) -> Option<Outcome> {
-        let r = self.cfg.engagement.hit_radius;
+        let hit = &self.hit;
         let drones = &self.drones;
         let drone = self.scratch.live.iter().copied().find(|&i| {
             let p = &drones[i].position;
-            prefilter::longer_than(p.norm_squared(), r).map_or_else(|| p.norm() <= r, |l| !l)
+            hit.longer(p.norm_squared())
+                .map_or_else(|| p.norm() <= hit.r, |l| !l)
         })?;
         self.events.push(Event {
             time: self.time,
@@ -388,9 +405,14 @@ impl<'a> Engagement<'a> {
                 .select_target(&self.turret_state, after, &self.alive);
         }
         if let Some(t) = self.target {
-            let next = self
-                .turret
-                .slew_towards(&self.turret_state, &self.drones[t].position, dt);
+            let aim = self.scratch.aim(&self.turret_state);
+            let next = self.turret.slew_towards_from(
+                &self.turret_state,
+                &aim,
+                &self.slew,
+                &self.drones[t].position,
+                dt,
+            );
             let gun = self.scratch.gun(&self.turret_state);
             let next_gun = self.scratch.gun(&next);
             self.scratch.step_aims = Some((gun, next_gun));

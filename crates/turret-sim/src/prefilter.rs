@@ -18,16 +18,46 @@ pub const MARGIN: f64 = 1e-9;
 /// `r >= 0`; `None` when too close to call (or `r` is negative or not finite).
 #[inline]
 pub fn longer_than(sq: f64, r: f64) -> Option<bool> {
-    if !(0.0..f64::INFINITY).contains(&r) {
-        return None;
+    Radius::new(r).longer(sq)
+}
+
+/// A radius with the two squares [`longer_than`] compares against, computed
+/// once: the loop compares many lengths with the same few radii (hit,
+/// separation, spiral entry), and the range check and products would
+/// otherwise be redone for every drone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Radius {
+    /// The radius itself, for the exact test the caller falls back to.
+    pub r: f64,
+    /// `r^2 (1 + MARGIN)`: a square above it is certainly longer.
+    above: f64,
+    /// `r^2 (1 - MARGIN)`: a square below it is certainly shorter.
+    below: f64,
+}
+
+impl Radius {
+    pub fn new(r: f64) -> Self {
+        // A negative or non-finite radius is never certain: NaN thresholds
+        // make both comparisons false.
+        let (above, below) = if (0.0..f64::INFINITY).contains(&r) {
+            let r2 = r * r;
+            (r2 * (1.0 + MARGIN), r2 * (1.0 - MARGIN))
+        } else {
+            (f64::NAN, f64::NAN)
+        };
+        Self { r, above, below }
     }
-    let r2 = r * r;
-    if sq > r2 * (1.0 + MARGIN) {
-        Some(true)
-    } else if sq < r2 * (1.0 - MARGIN) {
-        Some(false)
-    } else {
-        None
+
+    /// [`longer_than`]`(sq, self.r)`.
+    #[inline]
+    pub fn longer(&self, sq: f64) -> Option<bool> {
+        if sq > self.above {
+            Some(true)
+        } else if sq < self.below {
+            Some(false)
+        } else {
+            None
+        }
     }
 }
 

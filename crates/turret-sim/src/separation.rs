@@ -30,12 +30,13 @@ pub fn separation_among(
     radius: f64,
 ) -> Vector3<f64> {
     let mut force = Vector3::zeros();
+    let reach = prefilter::Radius::new(radius);
     for j in others {
         if j == i {
             continue;
         }
         let away = positions[i] - positions[j];
-        if prefilter::longer_than(away.norm_squared(), radius) == Some(true) {
+        if reach.longer(away.norm_squared()) == Some(true) {
             continue;
         }
         let dist = away.norm();
@@ -180,6 +181,7 @@ impl CloseDrones {
         // Farther apart than this along the axis means farther apart in space.
         let reach = radius + SEARCH_MARGIN;
         let mut nearest_sq = reach * reach;
+        let within = prefilter::Radius::new(radius);
         let sorted = &self.sorted;
         for (u, &(key, a)) in sorted.iter().enumerate() {
             for &(other, b) in &sorted[u + 1..] {
@@ -189,7 +191,7 @@ impl CloseDrones {
                 }
                 let gap = (positions[live[a]] - positions[live[b]]).norm_squared();
                 nearest_sq = nearest_sq.min(gap);
-                if prefilter::longer_than(gap, radius) != Some(true) {
+                if within.longer(gap) != Some(true) {
                     self.pairs.push((a.min(b), a.max(b)));
                 }
             }

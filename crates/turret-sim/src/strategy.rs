@@ -11,7 +11,7 @@
 use nalgebra::Vector3;
 
 use crate::config::IndirectConfig;
-use crate::prefilter;
+use crate::prefilter::Radius;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Strategy {
@@ -50,9 +50,25 @@ pub fn phase(
     cfg: &IndirectConfig,
     safety_radius: f64,
 ) -> Phase {
+    phase_within(strategy, p, cfg, &entry_radius(cfg, safety_radius))
+}
+
+/// The radius of the pan axis's cylinder inside which the spiral begins.
+pub fn entry_radius(cfg: &IndirectConfig, safety_radius: f64) -> Radius {
+    Radius::new(cfg.entry_fraction * safety_radius)
+}
+
+/// [`phase`] with the entry radius ([`entry_radius`]) computed once.
+#[inline]
+pub fn phase_within(
+    strategy: Strategy,
+    p: &Vector3<f64>,
+    cfg: &IndirectConfig,
+    entry: &Radius,
+) -> Phase {
     match strategy {
         Strategy::Direct => Phase::Dive,
-        Strategy::Indirect if outside(p, cfg.entry_fraction * safety_radius) => Phase::Approach,
+        Strategy::Indirect if outside(p, entry) => Phase::Approach,
         Strategy::Indirect if p.z > cfg.dive_height => Phase::Spiral,
         Strategy::Indirect => Phase::Dive,
     }
@@ -60,8 +76,10 @@ pub fn phase(
 
 /// `hypot(p.x, p.y) > radius`: farther from the pan axis than `radius`.
 #[inline]
-fn outside(p: &Vector3<f64>, radius: f64) -> bool {
-    prefilter::longer_than(p.x * p.x + p.y * p.y, radius).unwrap_or_else(|| p.x.hypot(p.y) > radius)
+fn outside(p: &Vector3<f64>, radius: &Radius) -> bool {
+    radius
+        .longer(p.x * p.x + p.y * p.y)
+        .unwrap_or_else(|| p.x.hypot(p.y) > radius.r)
 }
 
 /// The goal point of a drone at `p` on `phase`, the gun pointing along unit `gun`.
@@ -93,7 +111,19 @@ pub fn goal_direction(
     cfg: &IndirectConfig,
     safety_radius: f64,
 ) -> Vector3<f64> {
-    let target = goal(phase(strategy, p, cfg, safety_radius), p, gun, cfg);
+    goal_direction_within(strategy, p, gun, cfg, &entry_radius(cfg, safety_radius))
+}
+
+/// [`goal_direction`] with the entry radius ([`entry_radius`]) computed once.
+#[inline]
+pub fn goal_direction_within(
+    strategy: Strategy,
+    p: &Vector3<f64>,
+    gun: &Vector3<f64>,
+    cfg: &IndirectConfig,
+    entry: &Radius,
+) -> Vector3<f64> {
+    let target = goal(phase_within(strategy, p, cfg, entry), p, gun, cfg);
     (target - p)
         .try_normalize(1e-12)
         .unwrap_or_else(Vector3::zeros)

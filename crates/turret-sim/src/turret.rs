@@ -45,6 +45,77 @@ impl TurretState {
     }
 }
 
+/// The barrel direction of a turret state with the sines and cosines it is
+/// made of, which the slew's prefilter ([`SlewLimits`]) reads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aim {
+    /// [`TurretState::aim`], bit for bit.
+    pub dir: Vector3<f64>,
+    cos_pan: f64,
+    sin_pan: f64,
+    cos_tilt: f64,
+    sin_tilt: f64,
+}
+
+impl Aim {
+    pub fn of(s: &TurretState) -> Self {
+        let (cos_pan, sin_pan) = (s.pan.cos(), s.pan.sin());
+        let (cos_tilt, sin_tilt) = (s.tilt.cos(), s.tilt.sin());
+        // The products of `aim_vector`, in its order.
+        let dir = Vector3::new(cos_tilt * cos_pan, cos_tilt * sin_pan, sin_tilt);
+        Self {
+            dir,
+            cos_pan,
+            sin_pan,
+            cos_tilt,
+            sin_tilt,
+        }
+    }
+}
+
+/// Which way an axis offset certainly lies beyond the offset at which the
+/// slew saturates (the axis then turns at its full rate, or heads for it
+/// under an acceleration limit, whatever the exact offset): the sign of the
+/// offset, or `None` when that is not certain.
+type Sign = Option<f64>;
+
+/// The offsets beyond which each axis's slew saturates, for one time step,
+/// with the cosines and sines the prefilter compares against. The slew then
+/// needs no `atan2` for that axis: only the sign of its offset matters, and
+/// a dot and a cross product decide it when the margin is wide.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlewLimits {
+    pan: Option<Threshold>,
+    tilt: Option<Threshold>,
+}
+
+/// An angle `t` (padded) with `cos^2 t` and `sin^2 t` (padded the safe way).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Threshold {
+    /// The padded angle itself.
+    angle: f64,
+    /// `cos^2(angle)`, shrunk: `dot^2` below it (dot >= 0) means certainly beyond.
+    cos_sq: f64,
+    /// `sin^2(angle)`, grown: `cross^2` above it means certainly beyond.
+    sin_sq: f64,
+}
+
+impl Threshold {
+    /// Offsets larger than `t` in magnitude saturate; `None` if the test
+    /// cannot be made (a threshold of a quarter turn or more).
+    fn new(t: f64) -> Option<Self> {
+        // The computed offset differs from the true angle by far less than
+        // this padding (rounding of atan2, the subtraction and the wrap at
+        // pan angles below 1e4 rad).
+        let angle = t * (1.0 + 1e-6) + 1e-9;
+        (angle.is_finite() && angle < 1.5).then(|| Self {
+            angle,
+            cos_sq: angle.cos().powi(2) * (1.0 - 1e-9),
+            sin_sq: angle.sin().powi(2) * (1.0 + 1e-9),
+        })
+    }
+}
+
 /// The turret with its limits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Turret {
@@ -166,9 +237,60 @@ impl Turret {
     /// brakes in time to stop on the target.
     pub fn slew_towards(&self, s: &TurretState, p: &Vector3<f64>, dt: f64) -> TurretState {
         let (dp, dtilt) = self.offsets_to(s, p);
+        self.slew_by(s, (Offset::Exact(dp), Offset::Exact(dtilt)), dt)
+    }
+
+    /// The offsets from `s` at which each axis's slew saturates in a step of
+    /// `dt`: its rate times `dt`, or, under an acceleration limit, the
+    /// offset from which the braking law asks for the full rate. `None` for
+    /// both axes when the barrel may swing over the top (the turned-round
+    /// pointing is chosen by comparing exact slew times).
+    pub fn slew_limits(&self, dt: f64) -> SlewLimits {
+        let (_, hi) = self.tilt_range();
+        let saturating = |rate: f64, accel: Option<f64>| {
+            let at_rate = rate * dt;
+            let t = accel.map_or(at_rate, |a| at_rate.max(rate * (rate + a * dt) / (2.0 * a)));
+            Threshold::new(t).filter(|_| hi <= FRAC_PI_2 && dt > 0.0)
+        };
+        let accel = self.config.slew_acceleration;
+        SlewLimits {
+            pan: saturating(self.config.pan_rate, accel.map(|a| a.0)),
+            tilt: saturating(self.config.tilt_rate, accel.map(|a| a.1)),
+        }
+    }
+
+    /// [`Turret::slew_towards`] from `s`, whose aim is `aim`, with the
+    /// saturation test of `limits` (from [`Turret::slew_limits`] for this
+    /// `dt`) in front of each axis's `atan2`: the same state, bit for bit.
+    pub fn slew_towards_from(
+        &self,
+        s: &TurretState,
+        aim: &Aim,
+        limits: &SlewLimits,
+        p: &Vector3<f64>,
+        dt: f64,
+    ) -> TurretState {
+        use Offset::{Beyond, Exact};
+        let offsets = match limits.beyond(s, aim, p, self.tilt_range()) {
+            (Some(pan), Some(tilt)) => (Beyond(pan), Beyond(tilt)),
+            (Some(pan), None) => {
+                let tilt = p.z.atan2(p.x.hypot(p.y));
+                (Beyond(pan), Exact(self.clamp_tilt(tilt) - s.tilt))
+            }
+            (None, Some(tilt)) => (Exact(wrap_angle(p.y.atan2(p.x) - s.pan)), Beyond(tilt)),
+            (None, None) => {
+                let (dp, dtilt) = self.offsets_to(s, p);
+                (Exact(dp), Exact(dtilt))
+            }
+        };
+        self.slew_by(s, offsets, dt)
+    }
+
+    /// The slew for the axis offsets `(pan, tilt)`.
+    fn slew_by(&self, s: &TurretState, (pan, tilt): (Offset, Offset), dt: f64) -> TurretState {
         let Some((pan_accel, tilt_accel)) = self.config.slew_acceleration else {
-            let pan_step = dp.clamp(-self.config.pan_rate * dt, self.config.pan_rate * dt);
-            let tilt_step = dtilt.clamp(-self.config.tilt_rate * dt, self.config.tilt_rate * dt);
+            let pan_step = pan.rate_step(self.config.pan_rate, dt);
+            let tilt_step = tilt.rate_step(self.config.tilt_rate, dt);
             let tilt = self.clamp_tilt(s.tilt + tilt_step);
             return TurretState {
                 pan: s.pan + pan_step,
@@ -177,8 +299,8 @@ impl Turret {
                 tilt_speed: (tilt - s.tilt) / dt,
             };
         };
-        let pan_speed = braked_speed(dp, s.pan_speed, self.config.pan_rate, pan_accel, dt);
-        let tilt_speed = braked_speed(dtilt, s.tilt_speed, self.config.tilt_rate, tilt_accel, dt);
+        let pan_speed = pan.braked_speed(s.pan_speed, self.config.pan_rate, pan_accel, dt);
+        let tilt_speed = tilt.braked_speed(s.tilt_speed, self.config.tilt_rate, tilt_accel, dt);
         let tilt = self.clamp_tilt(s.tilt + tilt_speed * dt);
         TurretState {
             pan: s.pan + pan_speed * dt,
@@ -262,6 +384,82 @@ fn braked_speed(error: f64, speed: f64, rate: f64, accel: f64, dt: f64) -> f64 {
     let stoppable = (half_step * half_step + 2.0 * accel * error.abs()).sqrt() - half_step;
     let wanted = error.signum() * rate.min(stoppable).min(error.abs() / dt);
     speed + (wanted - speed).clamp(-accel * dt, accel * dt)
+}
+
+/// An axis offset as the slew uses it.
+#[derive(Debug, Clone, Copy)]
+enum Offset {
+    /// The offset, rad.
+    Exact(f64),
+    /// An offset of this sign (1 or -1) certainly beyond saturation.
+    Beyond(f64),
+}
+
+impl Offset {
+    /// The step of a rate-limited axis: the offset clamped to the rate
+    /// times `dt` (a saturated offset gives the bound itself, as the clamp does).
+    fn rate_step(self, rate: f64, dt: f64) -> f64 {
+        match self {
+            Offset::Exact(d) => d.clamp(-rate * dt, rate * dt),
+            Offset::Beyond(sign) if sign > 0.0 => rate * dt,
+            Offset::Beyond(_) => -rate * dt,
+        }
+    }
+
+    /// [`braked_speed`]; beyond saturation the wanted speed is the full rate
+    /// (both other terms of its `min` exceed it).
+    fn braked_speed(self, speed: f64, rate: f64, accel: f64, dt: f64) -> f64 {
+        match self {
+            Offset::Exact(d) => braked_speed(d, speed, rate, accel, dt),
+            Offset::Beyond(sign) => speed + (sign * rate - speed).clamp(-accel * dt, accel * dt),
+        }
+    }
+}
+
+impl SlewLimits {
+    /// Whether each axis offset from `s` (aim `aim`) toward `p` certainly
+    /// saturates, and its sign. `range` is the elevation range (at most a
+    /// quarter turn up, or the limits are `None`).
+    #[inline]
+    fn beyond(
+        &self,
+        s: &TurretState,
+        aim: &Aim,
+        p: &Vector3<f64>,
+        range: (f64, f64),
+    ) -> (Sign, Sign) {
+        // Pan far beyond 1e4 rad would need a wider padding; never reached.
+        if s.pan.abs() > 1e4 {
+            return (None, None);
+        }
+        let h_sq = p.x * p.x + p.y * p.y;
+        let pan = self.pan.and_then(|t| {
+            // dot = h cos(d), cross = h sin(d) for the pan offset d.
+            let dot = aim.cos_pan * p.x + aim.sin_pan * p.y;
+            let cross = aim.cos_pan * p.y - aim.sin_pan * p.x;
+            let far = dot < 0.0 || dot * dot < h_sq * t.cos_sq;
+            // Away from the wrap at half a turn (|sin d| > 1e-6), the sign
+            // of the cross product is the sign of the wrapped offset.
+            let signed = cross * cross > h_sq * 1e-12;
+            (far && signed).then_some(cross.signum())
+        });
+        let tilt = self.tilt.and_then(|t| {
+            // In the vertical plane through p: (h, z) against the gun's
+            // (cos tilt, sin tilt); c = |p| sin(elevation - tilt).
+            let h = h_sq.sqrt();
+            let c = aim.cos_tilt * p.z - aim.sin_tilt * h;
+            let far = c * c > (h_sq + p.z * p.z) * t.sin_sq;
+            // The elevation limit must not stop the axis short of the threshold.
+            let (lo, hi) = range;
+            let room = if c > 0.0 {
+                hi - s.tilt > t.angle
+            } else {
+                s.tilt - lo > t.angle
+            };
+            (far && room).then_some(c.signum())
+        });
+        (pan, tilt)
+    }
 }
 
 /// The barrel's motion over one step for the kill test of every drone: the
@@ -578,6 +776,81 @@ mod tests {
         let expected = 1.5 / w + 40f64.to_radians() / t.config.tilt_rate;
         assert!((t.tour_time(&s, &more) - expected).abs() < 1e-12);
         assert_eq!(t.tour_time(&s, &[]), 0.0);
+    }
+
+    #[test]
+    fn the_prefiltered_slew_is_the_exact_slew_bit_for_bit() {
+        // Random gun states and targets, dense near the saturation offsets
+        // (the rate step, and under an acceleration limit the braking
+        // offset) and near half a turn, for each slew model: the slew with
+        // the saturation prefilter must give the exact slew's state, and
+        // the prefilter must decide most far targets.
+        use rand::{RngExt, SeedableRng};
+        let dt = 0.01;
+        let models = [
+            TurretConfig::default(),
+            TurretConfig {
+                slew_acceleration: Some((200f64.to_radians(), 600f64.to_radians())),
+                ..TurretConfig::default()
+            },
+            TurretConfig {
+                tilt_limits: Some((-25f64.to_radians(), 85f64.to_radians())),
+                ..TurretConfig::default()
+            },
+            TurretConfig {
+                tilt_limits: Some((-FRAC_PI_2, PI)),
+                ..TurretConfig::default()
+            },
+        ];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for cfg in models {
+            let t = Turret::new(&cfg);
+            let limits = t.slew_limits(dt);
+            let (lo, hi) = t.tilt_range();
+            let sat = [t.config.pan_rate * dt, 0.58, 0.19, PI];
+            let mut decided = 0;
+            for k in 0..100_000 {
+                let tilt = rng.random_range(lo..hi.min(FRAC_PI_2));
+                let s = TurretState {
+                    pan: rng.random_range(-40.0..40.0),
+                    tilt,
+                    pan_speed: rng.random_range(-2.0..2.0),
+                    tilt_speed: rng.random_range(-2.0..2.0),
+                };
+                // Offsets spread widely, or within 1e-7 of a threshold.
+                let mut offset = |range: f64| {
+                    if k % 2 == 0 {
+                        rng.random_range(-range..range)
+                    } else {
+                        let edge = sat[rng.random_range(0..sat.len())];
+                        let sign = if rng.random_range(0.0..1.0) < 0.5 {
+                            -1.0
+                        } else {
+                            1.0
+                        };
+                        sign * (edge + rng.random_range(-1e-7..1e-7))
+                    }
+                };
+                let pan = s.pan + offset(PI);
+                let elevation = (s.tilt + offset(1.2)).clamp(-1.5, 1.5);
+                let p = aim_vector(pan, elevation) * rng.random_range(0.5..200.0);
+                let exact = t.slew_towards(&s, &p, dt);
+                let fast = t.slew_towards_from(&s, &Aim::of(&s), &limits, &p, dt);
+                let bits =
+                    |x: &TurretState| [x.pan, x.tilt, x.pan_speed, x.tilt_speed].map(f64::to_bits);
+                assert_eq!(bits(&exact), bits(&fast), "{cfg:?} {s:?} {p:?}");
+                decided += usize::from(limits.beyond(&s, &Aim::of(&s), &p, (lo, hi)).0.is_some());
+            }
+            let over = hi > FRAC_PI_2;
+            assert!(
+                over == (decided == 0) && (over || decided > 30_000),
+                "{decided} pan offsets decided"
+            );
+        }
+        assert_eq!(
+            Aim::of(&TurretState::at(0.7, -0.2)).dir,
+            aim_vector(0.7, -0.2)
+        );
     }
 
     #[test]
