@@ -29,15 +29,30 @@ impl CostFunction for Vector<'_> {
     }
 }
 
-/// Root of `f` in `[lo, hi]`; `f(lo)` and `f(hi)` must differ in sign.
-/// Brent's method also converges onto a jump of sign, which matters here:
-/// the engagement margin is only piecewise continuous in r.
+/// Root of a continuous `f` in `[lo, hi]`; `f(lo)` and `f(hi)` must differ
+/// in sign. The answer is argmin's best iterate, the one with the smallest
+/// `|f|`; for a function that jumps across zero use [`find_crossing`].
 pub fn find_root(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64, tol: f64) -> Option<f64> {
+    brent_run(f, lo, hi, tol).map(|(best, _)| best)
+}
+
+/// Where `f` changes sign in `[lo, hi]` when it may jump across zero (the
+/// two-drone engagement margin is only piecewise continuous in r). Brent's
+/// bracket still closes onto the jump, so the answer is its final iterate,
+/// not the iterate with the smallest `|f|`: at a jump `|f|` stays large on
+/// both sides, and the smallest one seen may lie anywhere in the first bracket.
+pub fn find_crossing(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64, tol: f64) -> Option<f64> {
+    brent_run(f, lo, hi, tol).map(|(_, last)| last)
+}
+
+/// BrentRoot on `[lo, hi]`: (best iterate, final iterate).
+fn brent_run(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64, tol: f64) -> Option<(f64, f64)> {
     let res = Executor::new(Scalar(f), BrentRoot::new(lo, hi, tol))
         .configure(|s| s.max_iters(200))
         .run()
         .ok()?;
-    res.state().get_best_param().copied()
+    let state = res.state();
+    Some((*state.get_best_param()?, *state.get_param()?))
 }
 
 /// Local minimum of `f` in `[lo, hi]` (Brent's parabolic/golden search).
@@ -121,6 +136,23 @@ mod tests {
         let r = brent_root(|x| x * x - 2.0, 0.0, 3.0);
         assert!((r - 2f64.sqrt()).abs() < 1e-13);
         assert_eq!(brent_root(|x| x - 3.0, 0.0, 3.0), 3.0);
+    }
+
+    /// A jump of sign where |f| is large on both sides and small far away:
+    /// the crossing is the jump, not the end of the bracket with the smallest |f|.
+    #[test]
+    fn find_crossing_converges_onto_a_jump() {
+        let f = |x: f64| {
+            if x < 0.37 {
+                1.0
+            } else {
+                -1.0 + 0.9 * (x - 0.37) / 0.63
+            }
+        };
+        let r = find_crossing(&f, 0.0, 1.0, 1e-12).unwrap();
+        assert!((r - 0.37).abs() < 1e-10, "{r}");
+        // The iterate with the smallest |f| is the bracket's end, far off.
+        assert!((find_root(&f, 0.0, 1.0, 1e-12).unwrap() - 0.37).abs() > 0.1);
     }
 
     #[test]

@@ -61,6 +61,8 @@ pub struct Params {
     pub general_reaction: ReactionParam,
     /// Upper end of the bracket for r, in units of v.
     pub r_hi: f64,
+    /// Drone 2 headings on the free-leg search's grid over [-pi/2, pi/2].
+    pub free_leg_headings: usize,
     /// alpha1 grid step on [0, pi].
     pub alpha_step: f64,
     /// Extra `[from, to, step]` alpha1 samples.
@@ -97,6 +99,7 @@ impl Validate for Params {
                 format!("must exceed 2 (in units of v), got {}", self.r_hi),
             ));
         }
+        ensure_count("free_leg_headings", self.free_leg_headings, 8, 100_000)?;
         ensure_range("alpha_step", self.alpha_step, 1e-6, PI)?;
         for (i, w) in self.refine.iter().enumerate() {
             ensure_range(&format!("refine[{i}][0]"), w[0], 0.0, PI)?;
@@ -189,6 +192,7 @@ impl Params {
                 SurvivorParam::InvoluteOneWay => SurvivorTest::InvoluteOneWay,
             },
             r_hi: self.r_hi * self.v,
+            free_leg_headings: self.free_leg_headings,
         }
     }
     pub fn reaction(&self) -> Reaction {

@@ -17,6 +17,11 @@ use super::search::find_root;
 use nalgebra::Vector2;
 use std::f64::consts::PI;
 
+/// Relative size of the discriminant below which a leg still touches the
+/// safety circle (see [`Leg::safe_time`]): a thousand times the rounding of
+/// an exactly tangent leg, far below any distance the stage reports.
+const GRAZE: f64 = 1e-12;
+
 /// A straight leg: start point and heading (angle of the velocity from the x axis).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Leg {
@@ -45,7 +50,15 @@ impl Leg {
         p0.y.atan2(p0.x) + swept
     }
 
-    /// First time the leg enters the safety circle, if it ever does.
+    /// First time the leg enters (or touches) the safety circle, if it ever does.
+    ///
+    /// A tangent leg only touches the circle: its discriminant is zero in
+    /// exact arithmetic, but `b^2` and `c` are each rounded at about
+    /// `1e-16 |p0|^2`, so in floating point it comes out as a tiny number of
+    /// either sign, and a plain `disc < 0` test would let the same leg reach
+    /// safety at one radius and miss it at the next. A leg whose discriminant
+    /// is within `GRAZE |p0|^2` of zero (a closest approach within about
+    /// `GRAZE |p0|^2 / (2 v)` of the circle) counts as touching it.
     pub fn safe_time(&self, v: f64) -> Option<f64> {
         let u = Vector2::new(self.heading.cos(), self.heading.sin());
         // |p0 + v t u|^2 = v^2  ->  (v t)^2 + 2 (p0.u)(v t) + |p0|^2 - v^2 = 0
@@ -55,10 +68,10 @@ impl Leg {
             return Some(0.0);
         }
         let disc = b * b - c;
-        if disc < 0.0 || b >= 0.0 {
+        if disc < -GRAZE * self.start.norm_squared() || b >= 0.0 {
             return None;
         }
-        Some((-b - disc.sqrt()) / v)
+        Some((-b - disc.max(0.0).sqrt()) / v)
     }
 
     /// Time at which an aim starting at 0 and turning `turn` sweeps over this
@@ -207,6 +220,29 @@ mod tests {
                 .kill_time(1.0, 1.0)
                 .is_none()
         );
+    }
+
+    /// A leg to a tangent point touches the safety circle after the tangent
+    /// length sqrt(r^2 - v^2) / v, whatever the rounding of its heading: the
+    /// graze test must not let it miss the circle at some radii.
+    #[test]
+    fn a_tangent_leg_touches_the_safety_circle_at_every_radius() {
+        use crate::two_drones::strategies::tangent_heading;
+        let v = 1.0;
+        for i in 0..400 {
+            let r = 1.5 + 0.0173 * i as f64;
+            for (bearing, side) in [(-3.09, 1.0), (0.7, -1.0), (2.2, 1.0), (PI, -1.0)] {
+                let leg = Leg::from_polar(r, bearing, tangent_heading(v, r, bearing, side));
+                let t = leg
+                    .safe_time(v)
+                    .unwrap_or_else(|| panic!("r {r} bearing {bearing}"));
+                assert!((t - (r * r - v * v).sqrt() / v).abs() < 1e-5, "r {r}: {t}");
+            }
+        }
+        // A leg that passes 1e-6 v outside the circle still misses it.
+        let r: f64 = 5.0;
+        let heading = PI - ((v * (1.0 + 1e-6)) / r).asin();
+        assert!(Leg::from_polar(r, 0.0, heading).safe_time(v).is_none());
     }
 
     #[test]

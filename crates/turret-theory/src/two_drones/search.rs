@@ -1,7 +1,7 @@
 //! The r_max search of the two-drone strategies on top of the shared argmin
 //! wrappers in [`crate::numeric`].
 
-pub use crate::numeric::{find_root, minimise_1d, nelder_mead};
+pub use crate::numeric::{find_crossing, find_root, minimise_1d, nelder_mead};
 
 /// The largest start radius at which the drones still win, given a margin
 /// that is positive for a win and negative for a loss, searched in
@@ -9,8 +9,9 @@ pub use crate::numeric::{find_root, minimise_1d, nelder_mead};
 /// must be a loss). The margin need not be monotone in r -- for some fixed
 /// plans a win reappears below a losing band -- so the bracket is found by
 /// stepping down from `r_hi` in steps of `v / 4` to the first win, and the
-/// crossing inside it is then located by BrentRoot. Returns `None` when no win
-/// is found.
+/// crossing inside it is then located by BrentRoot ([`find_crossing`]: the
+/// margin jumps where the drone killed first changes). Returns `None` when
+/// no win is found.
 pub fn largest_winning_radius(margin: &dyn Fn(f64) -> f64, v: f64, r_hi: f64) -> Option<f64> {
     let floor = v * (1.0 + 1e-9);
     let mut hi = r_hi;
@@ -20,7 +21,7 @@ pub fn largest_winning_radius(margin: &dyn Fn(f64) -> f64, v: f64, r_hi: f64) ->
     while hi > floor {
         let lo = (hi - 0.25 * v).max(floor);
         if margin(lo) > 0.0 {
-            return find_root(margin, lo, hi, 1e-11);
+            return find_crossing(margin, lo, hi, 1e-11);
         }
         hi = lo;
     }

@@ -42,6 +42,13 @@ pub struct Readings {
     pub survivor: SurvivorTest,
     /// Upper end of the search bracket in r (must be a loss).
     pub r_hi: f64,
+    /// Drone 2 headings on the free-leg family's grid over `[-pi/2, pi/2]`
+    /// (inward radial +- pi/2) before Brent refines the best one. Near
+    /// alpha1 = pi the basin of the best heading is narrow (about 0.018 rad
+    /// wide at alpha1 = 3.14: the drones start 2 (pi - alpha1) apart and the
+    /// decoy dies just before drone 2 reaches the circle), so the grid must
+    /// be finer than the narrowest basin it is meant to find.
+    pub free_leg_headings: usize,
 }
 
 impl Default for Readings {
@@ -51,6 +58,7 @@ impl Default for Readings {
             first_target: FirstTarget::Drone1,
             survivor: SurvivorTest::Involute,
             r_hi: 12.0,
+            free_leg_headings: 360,
         }
     }
 }
@@ -216,18 +224,19 @@ impl Family {
         let x = match self {
             Family::Radial | Family::Tangent | Family::Hybrid => vec![],
             Family::TangentFreeLeg => {
-                // Coarse look for the basin, then Brent's minimiser inside it.
+                // A grid finer than the narrowest basin (see
+                // `Readings::free_leg_headings`), then Brent's minimiser
+                // within one step of the best grid heading.
                 let neg = |o: f64| -self.r_max_at(rd, alpha1, &[o]);
-                let n = 24;
-                let grid: Vec<f64> = (0..=n)
-                    .map(|k| -FRAC_PI_2 + PI * k as f64 / n as f64)
-                    .collect();
-                let k = (0..=n)
-                    .min_by(|&i, &j| neg(grid[i]).total_cmp(&neg(grid[j])))
-                    .unwrap();
+                let n = rd.free_leg_headings.max(2);
                 let h = PI / n as f64;
-                let (o, _) = minimise_1d(&neg, grid[k] - h, grid[k] + h, 1e-9);
-                vec![if neg(o) <= neg(grid[k]) { o } else { grid[k] }]
+                let (k, best) = (0..=n)
+                    .map(|k| (k, neg(-FRAC_PI_2 + h * k as f64)))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .unwrap();
+                let centre = -FRAC_PI_2 + h * k as f64;
+                let (o, f) = minimise_1d(&neg, centre - h, centre + h, 1e-9);
+                vec![if f <= best { o } else { centre }]
             }
             Family::Transition => {
                 let neg = |p: &[f64]| -self.r_max_at(rd, alpha1, p);
@@ -288,7 +297,7 @@ mod tests {
     fn radial_family_matches_its_closed_form() {
         // Opposite placement below pi/2: the turret covers alpha1 + pi;
         // mirror placement above: 2 pi - alpha1. r_max = v (1 + cover).
-        for &a in &[0.3, 1.0, FRAC_PI_2, 2.0, 2.8] {
+        for &a in &[0.3, 1.0, FRAC_PI_2, 2.0, 2.8, PI] {
             let cover = if a < FRAC_PI_2 { PI + a } else { 2.0 * PI - a };
             let o = Family::Radial.optimum(&rd(), a);
             assert!(
@@ -368,6 +377,27 @@ mod tests {
         assert!(free > lit + 0.05, "{free} vs {lit}");
     }
 
+    /// The free-leg search against the closed form on all of [pi/2, pi],
+    /// including the samples next to pi where its basin is narrowest (3.09,
+    /// 3.10, 3.14). Near pi the drones start almost together and the decoy
+    /// dies just before drone 2 touches the circle: a tangent leg that the
+    /// floating-point circle test let miss, or a heading grid coarser than
+    /// the basin, made the search fall back to drone 1's lone escape radius.
+    #[test]
+    fn free_leg_search_reaches_the_continued_involute_up_to_pi() {
+        let rd = Readings {
+            first_target: FirstTarget::Nearest,
+            r_hi: 8.0,
+            ..Readings::default()
+        };
+        let grid = (0..=15).map(|i| FRAC_PI_2 + (PI - FRAC_PI_2) * i as f64 / 15.0);
+        for a in grid.chain([3.09, 3.10, 3.14]) {
+            let r = Family::TangentFreeLeg.optimum(&rd, a).r_max;
+            let closed = continued_involute_r_max(1.0, a);
+            assert!((r - closed).abs() < 1e-6, "alpha1 {a}: {r} vs {closed}");
+        }
+    }
+
     /// Closed-form check of the tangent family: from pi/2 on, its r_max is
     /// the continued-involute radius of drone 2 (r_perp at pi/2); the
     /// transition family reaches it from alpha1 ~ 1.46 on.
@@ -387,7 +417,7 @@ mod tests {
             let closed = continued_involute_r_max(1.0, a);
             assert!((r - closed).abs() < 1e-6, "alpha1 {a}: {r} vs {closed}");
         }
-        // Below the transition peak drone 1 cannot keep the turret busy long enough.
+        // Below ~1.46 drone 1 cannot keep the turret busy long enough.
         let t = Family::Transition.optimum(&rd, 1.45).r_max;
         assert!(t < continued_involute_r_max(1.0, 1.45) - 1e-3);
     }
