@@ -400,9 +400,11 @@ impl<'a> Engagement<'a> {
             let after = &mut self.scratch.after;
             after.clear();
             after.extend(self.drones.iter().map(|d| d.position));
-            self.target = self
-                .turret
-                .select_target(&self.turret_state, after, &self.alive);
+            let aim = self.scratch.aim(&self.turret_state);
+            let after = &self.scratch.after;
+            self.target =
+                self.turret
+                    .select_target_from(&self.turret_state, &aim, after, &self.alive);
         }
         if let Some(t) = self.target {
             let aim = self.scratch.aim(&self.turret_state);

@@ -203,14 +203,78 @@ impl Turret {
             TargetRule::Geodesic => aim.dot(&p.normalize()).clamp(-1.0, 1.0).acos(),
             TargetRule::Range => p.norm(),
         };
-        let mut best: Option<(usize, f64)> = None;
-        for (i, p) in positions.iter().enumerate().filter(|(i, _)| alive[*i]) {
-            let c = cost(p);
-            if best.is_none_or(|(_, b)| c < b) {
-                best = Some((i, c));
+        first_least(live(positions, alive).map(|(i, p)| (i, false, p)), cost)
+    }
+
+    /// [`Turret::select_target`] from `s`, whose aim is `aim`: the same
+    /// drone, with fewer exact costs. Under the pan-tilt-time rule a lower
+    /// bound of each drone's slew time (from a dot and a cross product, no
+    /// `atan2`) rules out the drones that cannot beat the drone with the
+    /// least bound; under the geodesic rule the cosines rule out the drones
+    /// whose `acos` cannot tie the smallest. A drone is skipped only when
+    /// its exact cost is certainly larger than one already known, so the
+    /// first least drone is the same.
+    pub fn select_target_from(
+        &self,
+        s: &TurretState,
+        aim: &Aim,
+        positions: &[Vector3<f64>],
+        alive: &[bool],
+    ) -> Option<usize> {
+        match self.config.target_rule {
+            TargetRule::PanTiltTime if self.tilt_range().1 <= FRAC_PI_2 && s.pan.abs() <= 1e4 => {
+                let bounds: Vec<(usize, f64)> = live(positions, alive)
+                    .map(|(i, p)| (i, self.slew_time_bound(aim, p)))
+                    .collect();
+                let least = bounds.iter().min_by(|a, b| a.1.total_cmp(&b.1));
+                let cap = least.map_or(f64::NAN, |&(i, _)| self.pan_tilt_time(s, &positions[i]));
+                let candidates = bounds.iter().map(|&(i, b)| (i, b > cap, &positions[i]));
+                first_least(candidates, |p| self.pan_tilt_time(s, p))
             }
+            TargetRule::Geodesic => {
+                let aim = aim.dir;
+                let cosines: Vec<(usize, f64)> = live(positions, alive)
+                    .map(|(i, p)| (i, aim.dot(&p.normalize()).clamp(-1.0, 1.0)))
+                    .collect();
+                let largest = cosines
+                    .iter()
+                    .map(|c| c.1)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                // acos falls at least as fast as its argument: a cosine
+                // 1e-9 below the largest gives an angle 1e-9 above its angle.
+                let candidates = cosines.iter().map(|&(i, c)| (i, c < largest - 1e-9, c));
+                first_least(candidates, f64::acos)
+            }
+            _ => self.select_target(s, positions, alive),
         }
-        best.map(|(i, _)| i)
+    }
+
+    /// A lower bound of [`Turret::pan_tilt_time`] from the state whose aim
+    /// is `aim` to `p`, not over the top: a pan offset `d` is at least
+    /// `|sin d|`, and at least `pi - (pi / 2) |sin d|` when `cos d < 0`; the
+    /// elevation offset is at least the sine of it (without tilt limits,
+    /// which could stop the axis short). Padded below for rounding.
+    fn slew_time_bound(&self, aim: &Aim, p: &Vector3<f64>) -> f64 {
+        let h_sq = p.x * p.x + p.y * p.y;
+        let (h, r) = (h_sq.sqrt(), (h_sq + p.z * p.z).sqrt());
+        let pan = if h > 0.0 {
+            let dot = aim.cos_pan * p.x + aim.sin_pan * p.y;
+            let sin = (aim.cos_pan * p.y - aim.sin_pan * p.x).abs() / h;
+            if dot >= 0.0 {
+                sin
+            } else {
+                PI - FRAC_PI_2 * sin
+            }
+        } else {
+            0.0
+        };
+        let tilt = if r > 0.0 && self.config.tilt_limits.is_none() {
+            (aim.cos_tilt * p.z - aim.sin_tilt * h).abs() / r
+        } else {
+            0.0
+        };
+        let padded = |angle: f64| (angle * (1.0 - 1e-9) - 1e-9).max(0.0);
+        (padded(pan) / self.config.pan_rate).max(padded(tilt) / self.config.tilt_rate)
     }
 
     /// The time the gun needs to point at every drone of `drones` in turn,
@@ -369,6 +433,36 @@ impl Turret {
         };
         ((turned / width).ceil() as usize).clamp(1, 64)
     }
+}
+
+/// The live drones of `positions`, with their indices.
+fn live<'a>(
+    positions: &'a [Vector3<f64>],
+    alive: &'a [bool],
+) -> impl Iterator<Item = (usize, &'a Vector3<f64>)> {
+    positions.iter().enumerate().filter(|(i, _)| alive[*i])
+}
+
+/// The first of `drones` (index, may be skipped, what `cost` reads) whose cost is least (a
+/// later drone must be strictly cheaper to replace it; a NaN cost never
+/// replaces one). A drone may be marked to skip only if its cost is
+/// certainly larger than another drone's: that cannot change the answer
+/// (the first drone is never skipped, so a NaN there still sticks).
+fn first_least<T>(
+    drones: impl Iterator<Item = (usize, bool, T)>,
+    cost: impl Fn(T) -> f64,
+) -> Option<usize> {
+    let mut best: Option<(usize, f64)> = None;
+    for (i, skip, x) in drones {
+        if skip && best.is_some() {
+            continue;
+        }
+        let c = cost(x);
+        if best.is_none_or(|(_, b)| c < b) {
+            best = Some((i, c));
+        }
+    }
+    best.map(|(i, _)| i)
 }
 
 /// The speed of one axis after a step of `dt` toward an offset `error`, from
@@ -851,6 +945,62 @@ mod tests {
             Aim::of(&TurretState::at(0.7, -0.2)).dir,
             aim_vector(0.7, -0.2)
         );
+    }
+
+    #[test]
+    fn the_pruned_target_choice_is_the_exact_one() {
+        // Random gun states and drone sets, with exact ties (repeated
+        // drones, a drone on the barrel's far side) and drones dead: the
+        // pruned choice must be the reference rule's, for every rule and
+        // with or without tilt limits and over the top.
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut too_high = 0;
+        for rule in [
+            TargetRule::PanTiltTime,
+            TargetRule::Geodesic,
+            TargetRule::Range,
+        ] {
+            for limits in [None, Some((-0.4, 1.4)), Some((-FRAC_PI_2, PI))] {
+                let t = Turret::new(&TurretConfig {
+                    target_rule: rule,
+                    tilt_limits: limits,
+                    ..TurretConfig::default()
+                });
+                for _ in 0..3000 {
+                    let s =
+                        TurretState::at(rng.random_range(-9.0..9.0), rng.random_range(-0.4..1.4));
+                    let n = rng.random_range(1..30);
+                    let mut drones: Vec<Vector3<f64>> = (0..n)
+                        .map(|_| {
+                            let (pan, tilt) =
+                                (rng.random_range(-PI..PI), rng.random_range(-1.5..1.5));
+                            aim_vector(pan, tilt) * rng.random_range(1.0..100.0)
+                        })
+                        .collect();
+                    let copy = drones[rng.random_range(0..n)];
+                    drones.push(copy);
+                    drones.push(aim_vector(s.pan + PI, -s.tilt) * 10.0);
+                    drones.push(s.aim() * 20.0);
+                    let alive: Vec<bool> = drones
+                        .iter()
+                        .map(|_| rng.random_range(0.0..1.0) < 0.8)
+                        .collect();
+                    let exact = t.select_target(&s, &drones, &alive);
+                    let fast = t.select_target_from(&s, &Aim::of(&s), &drones, &alive);
+                    assert_eq!(exact, fast, "{rule:?} {limits:?} {s:?}");
+                    // The bound serves only where the barrel cannot go over the top.
+                    if t.tilt_range().1 <= FRAC_PI_2 {
+                        let aim = Aim::of(&s);
+                        too_high += drones
+                            .iter()
+                            .filter(|p| t.slew_time_bound(&aim, p) > t.pan_tilt_time(&s, p))
+                            .count();
+                    }
+                }
+            }
+        }
+        assert_eq!(too_high, 0, "a bound above the exact slew time");
     }
 
     #[test]
