@@ -16,13 +16,23 @@ stage name profile="full":
 view name:
     cargo run --locked -p turret-cli --bin turret -- view {{name}}
 
-# Print the claim ledger; fails on an undocumented deviation.
-check:
-    cargo run --locked -p turret-cli --bin turret -- check
+# Print the claim ledger by kind and class; fails on a deviation without a
+# class or a cause the run cannot fill (`just check --require-all` also on a
+# row that was not run, as CI does; `--wide` prints every column).
+check *args:
+    cargo run --locked -p turret-cli --bin turret -- check {{args}}
 
-# Re-render results/REPORT.md from paper/*.md and the existing results.
+# Re-render results/REPORT.md and the site results/site/ from paper/*.md and the existing results.
 report:
     cargo run --locked -p turret-cli --bin turret -- report
+
+# Serve the site and the rerun web viewer on localhost; prints the URL, Ctrl-C stops.
+serve:
+    cargo run --locked -p turret-cli --bin turret -- serve
+
+# The site in headless Chromium, as files and served (setup: tools/screenshot-setup.sh).
+site-test:
+    tools/site-test.sh results
 
 # Criterion benchmarks of the math crates.
 bench:
