@@ -27,13 +27,12 @@ turret="${CARGO_TARGET_DIR:-target}/debug/turret"
 log="$shots/serve.log"
 setsid "$turret" serve --out "$results" >"$log" 2>&1 &
 pid=$!
-url=""
 for _ in $(seq 1 150); do
-  url=$(grep -o 'http://127\.0\.0\.1:[0-9]*/' "$log" | head -1 || true)
   grep -q "Ctrl-C stops" "$log" && break
   kill -0 "$pid" 2>/dev/null || break
   sleep 0.2
 done
+url=$(grep -o 'http://127\.0\.0\.1:[0-9]*/' "$log" | head -1 || true)
 if [ -z "$url" ] || ! grep -q "Ctrl-C stops" "$log"; then
   echo "FAILED turret serve did not start:"; cat "$log"
   kill -- -"$pid" 2>/dev/null || true

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use polars::prelude::*;
 
 use super::*;
-use crate::claims::{ClaimSpec, Published, Reproduced, judge};
+use crate::claims::{ClaimSpec, Kind, Published, Reproduced, judge};
 use crate::config::Profile;
 
 const STAGE: &str = "alpha";
@@ -97,22 +97,20 @@ impl Fixture {
 
 fn manifest() -> Manifest {
     let number = ClaimSpec {
-        id: "x".into(),
         statement: "gamma_max is the root of tan g = g".into(),
-        published: Published::Number(4.49),
         unit: "rad".into(),
-        tolerance: Some(0.005),
         paper_ref: "II-A".into(),
-        known_deviation: None,
+        ..ClaimSpec::new("x", Published::Number(4.49), Some(0.005), Kind::PaperValue)
     };
     let finding = ClaimSpec {
-        id: "y".into(),
         statement: "the <tangent> beats the dive".into(),
-        published: Published::Text("holds".into()),
-        unit: String::new(),
-        tolerance: None,
         paper_ref: "II-A".into(),
-        known_deviation: None,
+        ..ClaimSpec::new(
+            "y",
+            Published::Text("holds".into()),
+            None,
+            Kind::PaperFinding,
+        )
     };
     let claims = vec![
         judge(STAGE, &number, Profile::Quick, &Reproduced::Value(4.4934)).unwrap(),
@@ -214,9 +212,11 @@ fn the_index_lists_every_claim_linked_to_its_block() {
     }
     assert_eq!(index.matches("<tr class=\"pass\"").count(), 2);
     assert!(index.contains("data-filter=\"stage\"") && index.contains("data-filter=\"status\""));
+    assert!(index.contains("data-filter=\"kind\"") && index.contains("data-filter=\"class\""));
+    // the summary by kind and class: both claims pass
     assert!(
-        !index.contains("data-filter=\"kind\""),
-        "no kind column, no kind filter"
+        index.contains("href=\"#kind=paper-value&amp;class=-\">1</a>"),
+        "{index}"
     );
     // summary by stage and status, each count a filter link
     assert!(
@@ -240,7 +240,7 @@ fn the_index_lists_every_claim_linked_to_its_block() {
 }
 
 #[test]
-fn kind_class_and_cause_columns_are_shown_and_filtered_when_the_ledger_has_them() {
+fn kind_class_cause_and_evidence_are_shown_summarised_and_filtered() {
     let f = Fixture::new(WRITEUP);
     let mut ledger = crate::check::ledger_frame(&f.manifest.claims).unwrap();
     ledger
