@@ -18,7 +18,12 @@ pub const SHARDABLE: [&str; 4] = [
 /// between any two runs, by file: compared by shape only (same rows).
 pub const TIMING_COLUMNS: [(&str, &[&str]); 1] = [(
     "sphere-shp/timings.csv",
-    &["nn_seconds", "heuristic_seconds", "exact_or_bound_seconds"],
+    &[
+        "nn_seconds",
+        "heuristic_seconds",
+        "bound_or_dp_seconds",
+        "branch_cut_seconds",
+    ],
 )];
 
 pub fn repo_root() -> PathBuf {
