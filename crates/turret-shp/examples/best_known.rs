@@ -3,7 +3,7 @@
 //! length per size. The independent side of the check is in
 //! `paper/sphere-shp.md` (LKH-3 runs on the same instances).
 //!
-//! `cargo run -p turret-shp --example best_known -- pan-tilt 52,100 200 8 [LK_DEPTH [NEIGHBOURS [WINDOW]]]`
+//! `cargo run -p turret-shp --example best_known -- pan-tilt 52,100 200 8 [LK_DEPTH [NEIGHBOURS [WINDOW [QUADRANT]]]]`
 //! prints, per n: the best length over the seeds, the seed that found it,
 //! the mean and the worst of the runs (the other knobs as the defaults of
 //! `HeuristicOptions` unless given).
@@ -36,10 +36,12 @@ fn main() {
     let per_point = parse(&args[3], "kicks per point");
     let seeds = parse(&args[4], "seeds") as u64;
     let defaults = HeuristicOptions::default();
-    let knob = |i: usize, what: &str, default: usize| args.get(i).map_or(default, |s| parse(s, what));
+    let knob =
+        |i: usize, what: &str, default: usize| args.get(i).map_or(default, |s| parse(s, what));
     let lk_depth = knob(5, "LK depth", defaults.lk_depth);
     let neighbours = knob(6, "neighbours", defaults.neighbours);
     let kick_window = knob(7, "kick window", defaults.kick_window);
+    let quadrant_neighbours = knob(8, "quadrant neighbours", defaults.quadrant_neighbours);
     println!("n,best_length,best_seed,mean_length,worst_length,runs,kicks,lengths");
     for n in sizes {
         let inst = Instance::new(fibonacci_sphere(n), metric);
@@ -53,6 +55,7 @@ fn main() {
                     lk_depth,
                     neighbours,
                     kick_window,
+                    quadrant_neighbours,
                 };
                 let p = heuristic_shp(&inst, 0, &opts);
                 assert!(p.is_hamiltonian_from(0, n));

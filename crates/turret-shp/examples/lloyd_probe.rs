@@ -22,6 +22,19 @@ fn main() {
         println!("old: energy {e:.12} sec {:.3}", t.elapsed().as_secs_f64());
     }
     let t = Instant::now();
-    let r = lloyd_relax(start, LloydOptions { tolerance: tol, max_iterations: iters }).unwrap();
-    println!("n {n} iterations {} converged {} energy {:.12} sec {:.3}", r.max_move.len(), r.converged, r.energy.last().unwrap(), t.elapsed().as_secs_f64());
+    let r = lloyd_relax(
+        start,
+        LloydOptions {
+            tolerance: tol,
+            max_iterations: iters,
+        },
+    )
+    .unwrap();
+    println!(
+        "n {n} iterations {} converged {} energy {:.12} sec {:.3}",
+        r.max_move.len(),
+        r.converged,
+        r.energy.last().unwrap(),
+        t.elapsed().as_secs_f64()
+    );
 }

@@ -22,12 +22,13 @@
 //! ChaCha8 stream, so results are reproducible for a seed.
 
 use crate::exact::exact_shp;
-use crate::metric::{Instance, MAX_DISTANCE};
+use crate::metric::{Instance, MAX_DISTANCE, Metric};
 use crate::path::ShpPath;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::VecDeque;
 
+mod candidates;
 mod greedy;
 mod three_opt;
 
@@ -42,6 +43,10 @@ pub struct HeuristicOptions {
     pub kick_window: usize,
     /// Most moves in one Lin-Kernighan chain (1: plain 3-opt).
     pub lk_depth: usize,
+    /// Pan-tilt only: nearest candidates per quadrant of (d pan, d tilt) in
+    /// the second of two half-budget searches ([`candidates`]); 0: one
+    /// search on the nearest lists, as for the geodesic metric.
+    pub quadrant_neighbours: usize,
     pub seed: u64,
 }
 
@@ -52,6 +57,7 @@ impl Default for HeuristicOptions {
             kicks: 2000,
             kick_window: 50,
             lk_depth: 12,
+            quadrant_neighbours: 1,
             seed: 0,
         }
     }
@@ -68,27 +74,23 @@ pub fn heuristic_shp(inst: &Instance, start: usize, opts: &HeuristicOptions) -> 
     if n <= 4 {
         return exact_shp(inst, start);
     }
-    let cand = candidates(inst, opts.neighbours);
-    let init = greedy::greedy_path(inst, start, &cand);
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
-    Search::new(inst, start, &init, cand, opts.lk_depth).iterate(
-        &mut rng,
-        opts.kicks,
-        opts.kick_window,
-    )
-}
-
-/// The `k` nearest neighbours of every vertex with their distances, and an
-/// empty list for the phantom.
-fn candidates(inst: &Instance, k: usize) -> Vec<Vec<(usize, f64)>> {
-    let mut cand: Vec<Vec<(usize, f64)>> = inst
-        .neighbour_lists(k)
-        .into_iter()
-        .enumerate()
-        .map(|(i, l)| l.into_iter().map(|j| (j, inst.dist(i, j))).collect())
-        .collect();
-    cand.push(vec![]);
-    cand
+    let search = |cand: Vec<Vec<(usize, f64)>>, kicks: usize, rng: &mut ChaCha8Rng| {
+        let init = greedy::greedy_path(inst, start, &cand);
+        Search::new(inst, start, &init, cand, opts.lk_depth).iterate(rng, kicks, opts.kick_window)
+    };
+    let nearest = candidates::nearest(inst, opts.neighbours);
+    if inst.metric != Metric::PanTilt || opts.quadrant_neighbours == 0 {
+        return search(nearest, opts.kicks, &mut rng);
+    }
+    // Pan-tilt: half the kicks on each neighbourhood, independently (their
+    // local optima differ: each finds the shorter path at sizes where the
+    // other stalls); the shorter path is kept, the first on a tie.
+    let half = opts.kicks / 2;
+    let a = search(nearest, half, &mut rng);
+    let quadrant = candidates::quadrant(inst, opts.neighbours, opts.quadrant_neighbours);
+    let b = search(quadrant, opts.kicks - half, &mut rng);
+    if b.length < a.length { b } else { a }
 }
 
 struct Search<'a> {
@@ -272,8 +274,16 @@ impl<'a> Search<'a> {
         let at = |k: usize| (i + k) % size;
         let v = |k: usize| self.order[at(k)];
         // Junctions a|b, b|c, c|d, d|e by their end vertices.
-        let (a, b0, b1, c0, c1, d0, d1, e) =
-            (v(0), v(1), v(o1), v(o1 + 1), v(o2), v(o2 + 1), v(o3), v(o3 + 1));
+        let (a, b0, b1, c0, c1, d0, d1, e) = (
+            v(0),
+            v(1),
+            v(o1),
+            v(o1 + 1),
+            v(o2),
+            v(o2 + 1),
+            v(o3),
+            v(o3 + 1),
+        );
         let old = self.cost(a, b0) + self.cost(b1, c0) + self.cost(c1, d0) + self.cost(d1, e);
         let new = self.cost(a, d0) + self.cost(d1, c0) + self.cost(c1, b0) + self.cost(b1, e);
         let seg = |lo: usize, hi: usize| (lo..=hi).map(v).collect::<Vec<usize>>();
@@ -354,6 +364,33 @@ mod tests {
     }
 
     #[test]
+    fn pan_tilt_keeps_the_shorter_of_its_two_searches() {
+        let inst = Instance::new(fibonacci_sphere(250), Metric::PanTilt);
+        let both = HeuristicOptions {
+            kicks: 400,
+            seed: 3,
+            ..Default::default()
+        };
+        let one = |kicks| {
+            heuristic_shp(
+                &inst,
+                0,
+                &HeuristicOptions {
+                    kicks,
+                    quadrant_neighbours: 0,
+                    ..both
+                },
+            )
+        };
+        let h = heuristic_shp(&inst, 0, &both);
+        assert!(h.is_hamiltonian_from(0, 250));
+        assert!((h.length - inst.path_length(&h.order)).abs() < 1e-9);
+        // Its first half is the one-search run with half the kicks.
+        assert!(h.length <= one(200).length);
+        assert_eq!(h, heuristic_shp(&inst, 0, &both));
+    }
+
+    #[test]
     fn heuristic_improves_on_nn_and_is_deterministic() {
         let inst = Instance::new(fibonacci_sphere(300), Metric::Geodesic);
         let opts = HeuristicOptions {
@@ -372,7 +409,7 @@ mod tests {
     fn tracked_length_matches_recomputed_length() {
         let inst = Instance::new(fibonacci_sphere(120), Metric::PanTilt);
         let nn = nearest_neighbour(&inst, 3).order;
-        let mut s = Search::new(&inst, 3, &nn, candidates(&inst, 8), 12);
+        let mut s = Search::new(&inst, 3, &nn, candidates::nearest(&inst, 8), 12);
         s.local_search();
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         for _ in 0..50 {
@@ -396,7 +433,7 @@ mod tests {
     fn double_bridge_reorders_three_segments_in_place() {
         let inst = Instance::new(fibonacci_sphere(20), Metric::Geodesic);
         let path: Vec<usize> = (0..20).collect();
-        let mut s = Search::new(&inst, 0, &path, candidates(&inst, 5), 1);
+        let mut s = Search::new(&inst, 0, &path, candidates::nearest(&inst, 5), 1);
         // Tour: phantom 0 1 .. 19. After position 2: B = 2 3, C = 4, D = 5 6 7.
         s.double_bridge_at(2, 2, 3, 6);
         let want = [20, 0, 1, 5, 6, 7, 4, 2, 3, 8];

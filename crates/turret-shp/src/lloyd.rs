@@ -116,7 +116,11 @@ mod tests {
         for k in 0..40 {
             let cells = spherical_voronoi(&pts).unwrap();
             let e = lloyd_energy(&cells);
-            assert!((e - fast.energy[k]).abs() < 1e-11, "iteration {k}: {e} vs {}", fast.energy[k]);
+            assert!(
+                (e - fast.energy[k]).abs() < 1e-11,
+                "iteration {k}: {e} vs {}",
+                fast.energy[k]
+            );
             pts = cells.iter().map(|c| c.moment().normalize()).collect();
         }
         let worst = pts

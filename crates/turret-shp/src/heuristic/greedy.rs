@@ -13,7 +13,11 @@ pub fn greedy_path(inst: &Instance, start: usize, cand: &[Vec<(usize, f64)>]) ->
         .iter()
         .take(n)
         .enumerate()
-        .flat_map(|(i, l)| l.iter().filter(move |c| i < c.0).map(move |&(j, d)| (d, i, j)))
+        .flat_map(|(i, l)| {
+            l.iter()
+                .filter(move |c| i < c.0)
+                .map(move |&(j, d)| (d, i, j))
+        })
         .collect();
     edges.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
     let mut adj = vec![[usize::MAX; 2]; n];
@@ -54,7 +58,10 @@ pub fn greedy_path(inst: &Instance, start: usize, cand: &[Vec<(usize, f64)>]) ->
         loop {
             used[v] = true;
             path.push(v);
-            let next = adj[v].iter().copied().find(|&x| x != usize::MAX && x != prev && !used[x]);
+            let next = adj[v]
+                .iter()
+                .copied()
+                .find(|&x| x != usize::MAX && x != prev && !used[x]);
             match next {
                 Some(x) => {
                     prev = v;
@@ -96,7 +103,7 @@ mod tests {
             ] {
                 let n = pts.len();
                 let inst = Instance::new(pts, metric);
-                let order = greedy_path(&inst, start, &candidates(&inst, 6));
+                let order = greedy_path(&inst, start, &candidates::nearest(&inst, 6));
                 let length = inst.path_length(&order);
                 let p = ShpPath { order, length };
                 assert!(p.is_hamiltonian_from(start, n), "{metric:?} n = {n}");

@@ -295,7 +295,7 @@ mod tests {
             for n in [6, 9, 15, 40, 120] {
                 let inst = Instance::new(uniform_sphere(n, &mut rng), metric);
                 let nn = nearest_neighbour(&inst, 0).order;
-                let mut s = Search::new(&inst, 0, &nn, candidates(&inst, 6), 5);
+                let mut s = Search::new(&inst, 0, &nn, candidates::nearest(&inst, 6), 5);
                 for t1 in (0..n).cycle().take(20 * n) {
                     let before = s.length;
                     let order = s.order.clone();
@@ -304,7 +304,8 @@ mod tests {
                     } else {
                         // An unsuccessful chain leaves the same cyclic tour.
                         let k = order.iter().position(|&v| v == s.order[0]).unwrap();
-                        let mut rot: Vec<usize> = order[k..].iter().chain(&order[..k]).copied().collect();
+                        let mut rot: Vec<usize> =
+                            order[k..].iter().chain(&order[..k]).copied().collect();
                         if rot != s.order {
                             rot[1..].reverse();
                         }
@@ -312,7 +313,11 @@ mod tests {
                         assert_eq!(s.length, before);
                     }
                     let exact = recomputed(&s);
-                    assert!((s.length - exact).abs() < 1e-9, "{metric:?} n={n}: {} vs {exact}", s.length);
+                    assert!(
+                        (s.length - exact).abs() < 1e-9,
+                        "{metric:?} n={n}: {} vs {exact}",
+                        s.length
+                    );
                 }
             }
         }

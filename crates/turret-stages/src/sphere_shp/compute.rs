@@ -434,6 +434,7 @@ fn heuristic_options(p: &Params, n: usize, seed: u64) -> HeuristicOptions {
         kicks: p.heuristic_min_kicks.max(p.heuristic_kicks_per_point * n),
         kick_window: p.kick_window,
         lk_depth: p.heuristic_lk_depth,
+        quadrant_neighbours: p.heuristic_quadrant_neighbours,
         seed,
     }
 }

@@ -56,6 +56,9 @@ pub struct Params {
     pub kick_window: usize,
     /// Most moves in one Lin-Kernighan chain of the heuristic.
     pub heuristic_lk_depth: usize,
+    /// Pan-tilt: candidates per quadrant of (d pan, d tilt) in the second
+    /// of two half-budget searches; 0 for one search on the nearest lists.
+    pub heuristic_quadrant_neighbours: usize,
     pub bound_neighbours: usize,
     pub bound_max_iterations: usize,
     pub bound_patience: usize,
@@ -135,6 +138,13 @@ impl Validate for Params {
         ensure_count("heuristic_neighbours", self.heuristic_neighbours, 3, 100)?;
         ensure_count("kick_window", self.kick_window, 3, 10_000)?;
         ensure_count("heuristic_lk_depth", self.heuristic_lk_depth, 1, 1_000)?;
+        // Four quadrants must fit in the candidate list.
+        ensure_count(
+            "heuristic_quadrant_neighbours",
+            self.heuristic_quadrant_neighbours,
+            0,
+            self.heuristic_neighbours / 4,
+        )?;
         ensure_count("bound_neighbours", self.bound_neighbours, 3, 100)?;
         ensure_count(
             "bound_max_iterations",

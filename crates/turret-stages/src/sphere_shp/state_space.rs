@@ -5,8 +5,8 @@
 //! drones spread over all of it. The math is in `turret_shp::state_space`.
 
 use rand::RngExt;
-use turret_numeric::stats;
 use rand_chacha::ChaCha8Rng;
+use turret_numeric::stats;
 use turret_shp::state_space::{path_length_through, radially_moved};
 
 use super::compute::Row;

@@ -24,6 +24,7 @@ fn quick() -> Params {
         heuristic_min_kicks: 200,
         kick_window: 50,
         heuristic_lk_depth: 12,
+        heuristic_quadrant_neighbours: 1,
         bound_neighbours: 10,
         bound_max_iterations: 1000,
         bound_patience: 10,
@@ -82,8 +83,12 @@ fn bad_params_name_their_field() {
         ("upper_limit_n", |p| p.upper_limit_n = vec![]),
         ("upper_limit_n", |p| p.upper_limit_n = vec![50, 1]),
         ("upper_limit_n", |p| p.upper_limit_n = vec![10; 21]),
-        ("confined_excess_band", |p| p.confined_excess_band = [0.05, -0.02]),
-        ("confined_excess_band", |p| p.confined_excess_band = [f64::NAN, 0.05]),
+        ("confined_excess_band", |p| {
+            p.confined_excess_band = [0.05, -0.02]
+        }),
+        ("confined_excess_band", |p| {
+            p.confined_excess_band = [f64::NAN, 0.05]
+        }),
     ];
     turret_pipeline::testing::assert_rejects_each(&quick(), cases);
 }
