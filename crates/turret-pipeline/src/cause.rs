@@ -13,21 +13,24 @@
 //! | `{{reproduced}}`, `{{reproduced CLAIM}}` | the ledger's display string of a claim |
 //! | `{{param NAME}}` | a parameter of this claim's stage in this run's profile (`a.b`, `list[1]`) |
 //! | `{{cell TABLE COLUMN FILTER...}}` | the one cell of COLUMN in the row the filters select |
-//! | `{{min\|max\|mean\|median TABLE COLUMN FILTER...}}` | that statistic of COLUMN over the selected rows |
+//! | `{{min\|max\|mean\|median\|sum TABLE COLUMN FILTER...}}` | that statistic of COLUMN over the selected rows |
 //! | `{{count TABLE FILTER...}}` | how many rows the filters select |
 //!
 //! TABLE is `stage/table` (the run's `results/<stage>/<table>.parquet`), a
 //! bare `table` of this claim's stage, `claims` (the ledger) or `readings`.
 //! A FILTER is `column=value`, or with `!=`, `<`, `<=`, `>`, `>=`; numbers
-//! compare as numbers (to 1e-9 relative), text exactly, an empty cell as `""`.
+//! compare as numbers (to 1e-9 relative), text exactly, an empty cell as `""`;
+//! a value `$NAME` is that parameter of the claim's stage (`n>=$fit_min_n`).
 //! Trailing modifiers format a number: `.N` (N decimals), `%` (times 100),
 //! `abs`. Numbers otherwise show three significant digits (whole numbers
 //! whole); parameters show as declared.
 //!
 //! **Digits typed by hand.** Outside placeholders a cause may carry digits
 //! only in names (a token that starts with a letter: `alpha1`, `pi/2`,
-//! `fig9-joint-share`, `III-B`, or `2D`/`3D`) and in references (after `Sec.`,
-//! `Fig.`, `Figs.`, `eq.`, `eqs.`, `Table`, ...: `Fig. 9a`, `eqs. (2)-(3)`).
+//! `fig9-joint-share`, `III-B`; `2D`/`3D`; a multiple of pi written as one
+//! token, `2pi`, `3pi/2`) and in references (after `Sec.`,
+//! `Fig.`, `Figs.`, `eq.`, `eqs.`, `Table`, ...: `Fig. 9a`, `eqs. (2)-(3)`)
+//! and in the paper's labels of its two drones (`drone 1`, `drone 2's`).
 //! Any other number is a result, or a parameter, typed by hand: check fails
 //! on it, naming the claim. A parameter goes through `{{param NAME}}`, so
 //! the cause shows the value this profile ran with.
@@ -64,6 +67,7 @@ pub enum Verb {
     Max,
     Mean,
     Median,
+    Sum,
     Count,
 }
 
@@ -78,12 +82,16 @@ impl Verb {
             "max" => Verb::Max,
             "mean" => Verb::Mean,
             "median" => Verb::Median,
+            "sum" => Verb::Sum,
             "count" => Verb::Count,
             _ => return None,
         })
     }
     fn is_statistic(self) -> bool {
-        matches!(self, Verb::Min | Verb::Max | Verb::Mean | Verb::Median)
+        matches!(
+            self,
+            Verb::Min | Verb::Max | Verb::Mean | Verb::Median | Verb::Sum
+        )
     }
 }
 
@@ -153,7 +161,7 @@ fn parse_placeholder(inner: &str) -> Result<Placeholder, String> {
     let bad = |why: &str| format!("placeholder `{{{{{}}}}}`: {why}", inner.trim());
     let (verb_s, args) = tokens.split_first().ok_or_else(|| bad("empty"))?;
     let verb = Verb::parse(verb_s).ok_or_else(|| {
-        bad("unknown verb (expected value, reproduced, param, cell, min, max, mean, median or count)")
+        bad("unknown verb (expected value, reproduced, param, cell, min, max, mean, median, sum or count)")
     })?;
     let mut format = Format::default();
     let mut positional = Vec::new();
@@ -384,10 +392,17 @@ fn resolve(ph: &Placeholder, this: &ClaimResult, src: &dyn Sources) -> Result<St
                 .ok_or_else(|| format!("stage `{}` has no parameter `{name}`", this.stage))?;
             Ok(show_json(v, ph.format))
         }
-        Verb::Cell | Verb::Count | Verb::Min | Verb::Max | Verb::Mean | Verb::Median => {
+        Verb::Cell
+        | Verb::Count
+        | Verb::Min
+        | Verb::Max
+        | Verb::Mean
+        | Verb::Median
+        | Verb::Sum => {
             let table = qualify(&this.stage, ph.target.as_deref().unwrap_or_default());
             let df = src.table(&table)?;
-            let rows = select(&df, &table, &ph.filters)?;
+            let filters = with_params(&ph.filters, this, src)?;
+            let rows = select(&df, &table, &filters)?;
             if ph.verb == Verb::Count {
                 return Ok(rows.len().to_string());
             }
@@ -423,12 +438,37 @@ fn resolve(ph: &Placeholder, this: &ClaimResult, src: &dyn Sources) -> Result<St
                 Verb::Min => xs[0],
                 Verb::Max => xs[n - 1],
                 Verb::Mean => xs.iter().sum::<f64>() / n as f64,
+                Verb::Sum => xs.iter().sum::<f64>(),
                 _ if n % 2 == 1 => xs[n / 2],
                 _ => 0.5 * (xs[n / 2 - 1] + xs[n / 2]),
             };
             Ok(number(x, ph.format))
         }
     }
+}
+
+/// The filters with each `$NAME` value replaced by that parameter of this
+/// claim's stage, so a filter follows the declared threshold.
+fn with_params(
+    filters: &[Filter],
+    this: &ClaimResult,
+    src: &dyn Sources,
+) -> Result<Vec<Filter>, String> {
+    filters
+        .iter()
+        .map(|f| match f.value.strip_prefix('$') {
+            None => Ok(f.clone()),
+            Some(name) => {
+                let params = src.params(&this.stage)?;
+                let v = param_at(&params, name)
+                    .ok_or_else(|| format!("stage `{}` has no parameter `{name}`", this.stage))?;
+                Ok(Filter {
+                    value: show_json(v, Format::default()),
+                    ..f.clone()
+                })
+            }
+        })
+        .collect()
 }
 
 fn claim_cell(src: &dyn Sources, id: &str, column: &str) -> Result<Val, String> {
@@ -569,7 +609,8 @@ fn show_json(v: &serde_json::Value, f: Format) -> String {
 }
 
 /// A number as a cause shows it: `f`'s decimals, or three significant
-/// digits with trailing zeros dropped (a whole number whole).
+/// digits with trailing zeros dropped (a whole number whole, one below 1e-4
+/// in exponent form).
 pub fn number(x: f64, f: Format) -> String {
     let mut x = if f.percent { 100.0 * x } else { x };
     if f.abs {
@@ -584,6 +625,13 @@ pub fn number(x: f64, f: Format) -> String {
     if x.fract() == 0.0 && x.abs() < 1e15 {
         return format!("{x:.0}");
     }
+    if x.abs() < 1e-4 {
+        // 8.88e-16, 2e-6: a tiny number in the exponent form it is read in.
+        let s = format!("{x:.2e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        return format!("{mantissa}e{exponent}");
+    }
     let magnitude = x.abs().log10().floor() as i32;
     let d = (2 - magnitude).max(0) as usize;
     let s = format!("{x:.d$}");
@@ -594,10 +642,10 @@ pub fn number(x: f64, f: Format) -> String {
     }
 }
 
-/// Words after which a number is a reference, not a result.
-const REFERENCE_WORDS: [&str; 12] = [
+/// Words after which a number is a reference or a label, not a result.
+const REFERENCE_WORDS: [&str; 14] = [
     "sec", "section", "sections", "fig", "figs", "figure", "figures", "eq", "eqs", "equation",
-    "table", "appendix",
+    "table", "appendix", "drone", "drones",
 ];
 
 /// The numbers typed by hand in a cause (outside placeholders), other than
@@ -616,7 +664,11 @@ pub fn hand_typed_numbers(template: &str) -> Vec<String> {
     let is_tok = |c: char| c.is_ascii_alphanumeric() || "_./-+'".contains(c);
     let tokens: Vec<&str> = text
         .split(|c: char| !is_tok(c))
-        .map(|t| t.trim_end_matches(['.', '\'']))
+        .map(|t| {
+            t.strip_suffix("'s")
+                .unwrap_or(t)
+                .trim_end_matches(['.', '\''])
+        })
         .filter(|t| !t.is_empty())
         .collect();
     let is_number = |t: &str| {
@@ -643,9 +695,11 @@ pub fn hand_typed_numbers(template: &str) -> Vec<String> {
     found
 }
 
-/// `2D`, `3D`: a dimension, a name.
+/// `2D`, `3D` (a dimension) and `2pi`, `3pi/2` (a multiple of pi, as the
+/// paper writes its formulas): names, not results.
 fn is_dimension(t: &str) -> bool {
-    t.len() == 2 && t.ends_with('D') && t.starts_with(|c: char| c.is_ascii_digit())
+    let digits = t.trim_start_matches(|c: char| c.is_ascii_digit());
+    (t.len() == 2 && t.ends_with('D') && digits.len() == 1) || digits.starts_with("pi")
 }
 
 /// A parsed evidence item.
@@ -799,22 +853,26 @@ mod tests {
 
     #[test]
     fn every_verb_fills_from_the_run() {
+        let errs = filled("{{count dist xi<$nope}}").unwrap_err();
+        assert!(errs[0].contains("no parameter `nope`"), "{errs:?}");
         let s = filled(
             "v {{value}} / {{value a}} / {{value st/a .1}}; shown {{reproduced}}; \
              step {{param step}}, xi {{param grid.xi[1]}} of [{{param grid.xi}}], rule {{param rule}}; \
              plane at xi 0.4: {{cell dist max_distance_m formation=plane xi=0.4}} m; \
              {{count dist hurt=true}} hurt, {{count st/dist note=\"\"}} without a note; \
              {{min dist max_distance_m}}..{{max dist max_distance_m xi<0.2}}, \
-             mean {{mean dist max_distance_m formation=plane}}, median {{median dist max_distance_m}}; \
+             mean {{mean dist max_distance_m formation=plane}}, median {{median dist max_distance_m}}, \
+             sum {{sum dist max_distance_m}}; \
              literal {{cell readings reproduced_value claim_id=st/a \"reading=literal: x\"}}; \
-             {{cell dist note formation=plane xi>0}}; {{value a % .0}} %; {{cell dist xi formation=cylinder xi>0 abs .2}}",
+             {{cell dist note formation=plane xi>0}}; {{value a % .0}} %; {{cell dist xi formation=cylinder xi>0 abs .2}}; \
+             {{count dist xi>=$grid.xi[1]}} at or above the declared xi",
         )
         .unwrap();
         assert_eq!(
             s,
             "v 1.234 / 1.25 / 1.2; shown shown 1.25; step 0.5, xi 0.3 of [0.1, 0.3], rule range; \
-             plane at xi 0.4: 16.5 m; 3 hurt, 3 without a note; 15..45, mean 15.8, median 16.5; \
-             literal 0.5; pocket; 125 %; 0.40"
+             plane at xi 0.4: 16.5 m; 3 hurt, 3 without a note; 15..45, mean 15.8, median 16.5, sum 76.5; \
+             literal 0.5; pocket; 125 %; 0.40; 2 at or above the declared xi"
         );
     }
 
@@ -866,6 +924,8 @@ mod tests {
         assert_eq!(number(0.1000000001, f), "0.1");
         assert_eq!(number(1939.4, f), "1939");
         assert_eq!(number(-2.5, f), "-2.5");
+        assert_eq!(number(8.881784197001252e-16, f), "8.88e-16");
+        assert_eq!(number(2.000000000279556e-6, f), "2e-6");
         let pct = Format {
             percent: true,
             decimals: Some(1),
@@ -876,14 +936,25 @@ mod tests {
 
     #[test]
     fn hand_typed_results_are_found_and_names_and_references_pass() {
-        let clean = "Sec. III-B and Fig. 9a (Figs. 7-8, eqs. (2)-(3), Table 2): alpha1 near pi/2 in 3D, \
-                     see two-drones/tangent-above-pi-2 and fig9-joint-share; the {{cell dist xi formation=plane}} step, \
+        let clean = "Sec. III-B and Fig. 9a (Figs. 7-8, eqs. (2)-(3), Table 2): alpha1 near pi/2 in 3D, 2pi - eps, \
+                     see two-drones/tangent-above-pi-2 and fig9-joint-share; drone 1's heading and drones 1 and 2; \
+                     the {{cell dist xi formation=plane}} step, \
                      xi_0 at {{param step}} m.";
         assert_eq!(hand_typed_numbers(clean), Vec::<String>::new());
-        let typed = "gains 0.5 m at xi = 0.1 (n = 2), ratio 1.14, 12m/s, 98.7-99.2 %, 1e-6 v, Fig. 9, 3 runs";
+        let typed = "gains 0.5 m at xi = 0.1 (n = 2), ratio 1.14, 12m/s, 98.7-99.2 %, 1e-6 v, Fig. 9, 3 runs, 2 pi";
         assert_eq!(
             hand_typed_numbers(typed),
-            ["0.5", "0.1", "2", "1.14", "12m/s", "98.7-99.2", "1e-6", "3"]
+            [
+                "0.5",
+                "0.1",
+                "2",
+                "1.14",
+                "12m/s",
+                "98.7-99.2",
+                "1e-6",
+                "3",
+                "2"
+            ]
         );
     }
 

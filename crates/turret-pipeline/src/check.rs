@@ -254,7 +254,11 @@ pub fn format_grouped(claims: &[ClaimResult], width: usize) -> String {
             out.push(row_line(c, id_width, width));
             if !c.status.is_success() {
                 let class = c.class.map_or("no class", Class::as_str);
-                let head = format!("{}, {}: ", c.status.as_str(), class);
+                let head = if class == c.status.as_str() {
+                    format!("{class}: ")
+                } else {
+                    format!("{}, {class}: ", c.status.as_str())
+                };
                 out.extend(wrap(&format!("{head}{}", c.cause), width, "      "));
                 if !c.evidence.is_empty() {
                     let ev = format!("evidence: {}", evidence_cell(c));
@@ -659,7 +663,8 @@ mod tests {
                 "not run (1)"
             ]
         );
-        assert!(out.contains("not-run, not-run: not run: tool x"), "{out}");
+        assert!(out.contains("      not-run: not run: tool x"), "{out}");
+        assert!(out.contains("      deviates, paper-differs: "), "{out}");
         assert!(out.contains("evidence: st/t:x"), "{out}");
         let wide = format_table(&claims);
         assert!(wide.lines().any(|l| l.chars().count() > WIDTH));

@@ -517,6 +517,27 @@ kind = "paper-finding"
         let problems = |l: &[ClaimResult], d: &Declared| problems(l, d, &src, Default::default());
         let clean = Declared::load(&paths, &registry).unwrap();
         assert_eq!(problems(&ledger, &clean), Vec::<String>::new());
+        // The report opens with the verdicts, each claim linked to where the
+        // write-up discusses it (its first placeholder), else to its stage.
+        let report = std::fs::read_to_string(paths.out.join("REPORT.md")).unwrap();
+        let verdicts = report.find("## Verdicts").unwrap();
+        assert!(verdicts < report.find("<a id=\"stage-dummy\">").unwrap());
+        assert!(
+            report.contains("v = <a id=\"claim-dummy-first\"></a>**2.000"),
+            "{report}"
+        );
+        assert!(
+            report.contains("[`dummy/first`](#claim-dummy-first)"),
+            "{report}"
+        );
+        assert!(
+            report.contains("[`dummy/second`](#stage-dummy)"),
+            "{report}"
+        );
+        assert!(
+            report.contains("| paper-finding | 1 | 0 | 0 | 0 | 0 | 0 | 0 | 1 |"),
+            "{report}"
+        );
 
         std::fs::write(
             paths.paper().join("dummy.md"),
