@@ -16,7 +16,8 @@ use turret_pipeline::check;
 use turret_pipeline::config::StageConfig;
 use turret_pipeline::error::{InputError, PipelineError};
 use turret_pipeline::paths::{self, Paths};
-use turret_pipeline::runner::{self, Options, Outcome};
+use turret_pipeline::reproduce::{self, Options};
+use turret_pipeline::runner::{self, Outcome};
 use turret_stages::registry;
 
 mod cluster;
@@ -193,7 +194,7 @@ fn run(command: Command, paths: &Paths) -> Result<ExitCode, PipelineError> {
 }
 
 fn reproduce(paths: &Paths, opts: &Options) -> Result<ExitCode, PipelineError> {
-    let outcomes = runner::reproduce(paths, &registry(), opts)?;
+    let outcomes = reproduce::reproduce(paths, &registry(), opts)?;
     let ran = outcomes
         .iter()
         .filter(|(_, o)| matches!(o, Outcome::Ran { .. }))

@@ -121,6 +121,54 @@ fn negative_and_nan_speed_are_rejected() {
 }
 
 #[test]
+fn a_rule_or_formation_name_off_the_list_names_the_field_and_the_allowed_values() {
+    for (key, bad, allowed) in [
+        (
+            "kill_rule",
+            "\"laser\"",
+            &["`angular`", "`miss-distance`"][..],
+        ),
+        (
+            "target_rule",
+            "\"closest\"",
+            &["`pan-tilt-time`", "`geodesic`", "`range`"],
+        ),
+        (
+            "formations",
+            "[\"plane\", \"sphere\"]",
+            &["`plane`", "`half-cylinder`", "`cylinder`"],
+        ),
+    ] {
+        let sb = Sandbox::new();
+        sb.edit_stage("attack-sim", |t| set_param(t, key, bad));
+        let out = sb.turret(&["reproduce", "--profile", "quick", "--only", "attack-sim"]);
+        let field = format!("params.{key}");
+        let mut must: Vec<&str> = vec!["attack-sim.toml", &field, "unknown variant"];
+        must.extend(allowed);
+        assert_input_error(&out, &must);
+        assert!(!sb.root().join("results").join("attack-sim").exists());
+        // A member of the family reads the same param as its base's, and
+        // says where the base comes from.
+        let out = sb.turret(&[
+            "reproduce",
+            "--profile",
+            "quick",
+            "--only",
+            "attack-sim-sensitivity",
+        ]);
+        assert_input_error(
+            &out,
+            &[
+                "attack-sim-sensitivity.toml",
+                "params.base",
+                key,
+                "pipelines/attack-sim.toml",
+            ],
+        );
+    }
+}
+
+#[test]
 fn empty_grid_is_rejected() {
     let sb = Sandbox::new();
     sb.edit(|t| set_param(t, "recorded_starts", "[]"));

@@ -177,10 +177,12 @@ fn bad_shard_options_exit_2_with_a_message() {
     ] {
         let o = turret(out.path(), args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
+        // The message lists the registry's shardable stages.
+        let e = stderr(&o);
+        let listed = format!("(shardable stages: {})", sorted_as_registered().join(", "));
         assert!(
-            stderr(&o).contains("not shardable"),
-            "{args:?}: {}",
-            stderr(&o)
+            e.contains("not shardable") && e.contains(&listed),
+            "{args:?}: {e}"
         );
     }
     let o = turret(out.path(), &["merge", stage, "--profile", "quick"]);

@@ -13,7 +13,7 @@ use crate::claims::{ClaimResult, ClaimSpec, Class, Kind, PublishedSource, Readin
 use crate::config::StageConfig;
 use crate::error::InputError;
 use crate::paths::Paths;
-use crate::stage::DynStage;
+use crate::prepared::DynStage;
 use crate::verdict::{Group, Summary};
 
 /// Column order of `claims.parquet` / `claims.csv` (DESIGN.md, with the

@@ -25,8 +25,10 @@ pub mod figure;
 pub mod manifest;
 pub mod outputs;
 pub mod paths;
+pub mod prepared;
 pub mod recording_content;
 pub mod report;
+pub mod reproduce;
 pub mod runner;
 pub mod sharded;
 pub mod stage;
@@ -38,7 +40,7 @@ pub mod verdict;
 
 /// What a stage module needs, in one import.
 pub mod prelude {
-    pub use crate::cells::{Cells, Sharding, compute_all, paired};
+    pub use crate::cells::{Cells, compute_all, paired};
     pub use crate::claims::{Ends, Reproduced};
     pub use crate::compute::ComputeContext;
     pub use crate::figure::Figure;

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use crate::claims::ClaimResult;
 use crate::manifest::Manifest;
 use crate::paths::Paths;
-use crate::stage::DynStage;
+use crate::prepared::DynStage;
 use crate::verdict::{Group, Kind, Summary};
 
 /// The report over `manifests`, one section per stage of `registry`, in its

@@ -1,12 +1,16 @@
-//! Running stages: resolve, prepare all (so bad input fails before any write),
-//! skip what is current, run the rest into temp dirs, rename into place, and
-//! rebuild the ledger and the report over every stage that has results.
+//! Running stages, the executor under `turret reproduce` and `turret merge`:
+//! resolve names, prepare all (so bad input fails before any write), run
+//! one prepared stage into a temp dir (its own compute, or the reduction of
+//! cells merged from shards), rename it into place, and rebuild the ledger
+//! and the report over every stage that has results.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, anyhow};
-use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use indicatif::MultiProgress;
+use turret_cluster::shard::SHARDS_DIR;
+use turret_cluster::slurm::SLURM_DIR;
 
 use crate::claims::{ClaimResult, judge};
 use crate::compute::ComputeContext;
@@ -15,16 +19,9 @@ use crate::error::{InputError, PipelineError};
 use crate::manifest::{self, Manifest};
 use crate::outputs::Outputs;
 use crate::paths::Paths;
+use crate::prepared::{DynStage, PreparedStage};
 use crate::report;
-use crate::stage::{DynStage, PreparedStage};
 use crate::staging;
-
-#[derive(Debug, Clone)]
-pub struct Options {
-    pub profile: Profile,
-    pub only: Vec<String>,
-    pub force: bool,
-}
 
 /// What happened to one stage in a run.
 #[derive(Debug, Clone)]
@@ -86,84 +83,6 @@ pub fn ensure_writable(out: &Path) -> Result<(), InputError> {
     std::fs::write(&probe, b"").map_err(fail)?;
     std::fs::remove_file(&probe).map_err(fail)?;
     Ok(())
-}
-
-/// `turret reproduce`: run (or skip) the selected stages, then the ledger and report.
-pub fn reproduce(
-    paths: &Paths,
-    registry: &[&'static dyn DynStage],
-    opts: &Options,
-) -> Result<Vec<(String, Outcome)>, PipelineError> {
-    let selected = resolve(registry, &opts.only)?;
-    let prepared = prepare(paths, &selected, opts.profile)?;
-    ensure_writable(&paths.out)?;
-    let commit = manifest::git_commit(&paths.root);
-    for line in staging::sweep_stale(&paths.out).map_err(PipelineError::Failed)? {
-        eprintln!("{line}");
-    }
-
-    let multi = MultiProgress::new();
-    let overall = multi.add(ProgressBar::new(prepared.len() as u64));
-    overall.set_style(
-        ProgressStyle::with_template("{prefix:>18} [{bar:30}] {pos}/{len} stages {msg}")
-            .expect("static template")
-            .progress_chars("=> "),
-    );
-    overall.set_prefix("reproduce");
-    let mut outcomes = Vec::new();
-    for p in &prepared {
-        overall.set_message(p.name);
-        let outcome = match current_manifest(paths, p) {
-            Some(m) if !opts.force => {
-                say(
-                    &multi,
-                    &format!(
-                        "{:<18} up to date (params and tool unchanged), skipped; --force reruns it",
-                        p.name
-                    ),
-                );
-                Outcome::Skipped { claims: m.claims }
-            }
-            _ => {
-                say(
-                    &multi,
-                    &format!("{:<18} running ({} profile)", p.name, p.profile.as_str()),
-                );
-                let o = crate::sharded::run_or_merge(paths, p, &commit, &multi)?;
-                if let Outcome::Ran {
-                    wall_time_s,
-                    claims,
-                } = &o
-                {
-                    let ok = claims.iter().filter(|c| c.status.is_success()).count();
-                    say(
-                        &multi,
-                        &format!(
-                            "{:<18} done in {wall_time_s:.1} s, {ok}/{} claims reproduce or hold",
-                            p.name,
-                            claims.len()
-                        ),
-                    );
-                }
-                o
-            }
-        };
-        outcomes.push((p.name.to_string(), outcome));
-        overall.inc(1);
-    }
-    overall.finish_and_clear();
-    write_ledger_and_report(paths, registry)?;
-    Ok(outcomes)
-}
-
-fn say(multi: &MultiProgress, line: &str) {
-    multi.suspend(|| eprintln!("{line}"));
-}
-
-/// The stage's manifest, if it was made from these params by this build.
-fn current_manifest(paths: &Paths, p: &PreparedStage) -> Option<Manifest> {
-    let m = Manifest::read(&paths.stage_dir(p.name)).ok()?;
-    (m.params_hash == p.params_hash && m.tool_version == manifest::tool_version()).then_some(m)
 }
 
 /// Runs one prepared stage into a temp dir and renames it into place.
@@ -305,9 +224,25 @@ fn install(tmp: &Path, dest: &Path) -> anyhow::Result<()> {
         std::fs::rename(dest, &old).with_context(|| format!("moving aside {}", dest.display()))?;
     }
     std::fs::rename(tmp, dest).with_context(|| format!("installing {}", dest.display()))?;
-    crate::sharded::carry_over(&old, dest)?;
+    carry_over(&old, dest)?;
     if old.exists() {
         std::fs::remove_dir_all(&old).with_context(|| format!("removing {}", old.display()))?;
+    }
+    Ok(())
+}
+
+/// Folders of a stage dir that belong to its sharded runs, not to one set of
+/// results: a new install keeps them.
+const KEPT: [&str; 2] = [SHARDS_DIR, SLURM_DIR];
+
+/// Moves the shard and Slurm folders of the previous results `old` into the
+/// freshly installed `dest` (an open job log keeps its file across the rename).
+fn carry_over(old: &Path, dest: &Path) -> anyhow::Result<()> {
+    for name in KEPT {
+        let (from, to) = (old.join(name), dest.join(name));
+        if from.is_dir() && !to.exists() {
+            std::fs::rename(&from, &to).with_context(|| format!("keeping {}", from.display()))?;
+        }
     }
     Ok(())
 }

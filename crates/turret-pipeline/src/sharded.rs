@@ -12,10 +12,9 @@ use std::time::Instant;
 
 use anyhow::{Context, anyhow};
 use indicatif::MultiProgress;
-use turret_cluster::shard::{SHARDS_DIR, gather, shards_dir};
+use turret_cluster::shard::{gather, shards_dir};
 use turret_cluster::shard_dir::{StagedShard, scan};
 use turret_cluster::shard_set::{FoundShard, verdict};
-use turret_cluster::slurm::SLURM_DIR;
 use turret_cluster::{CompleteSet, Expected, IncompleteSet, ShardManifest, ShardSpec};
 
 use crate::cells::{EncodedCell, Sharding};
@@ -23,35 +22,18 @@ use crate::compute::ComputeContext;
 use crate::error::{InputError, PipelineError};
 use crate::manifest::tool_version;
 use crate::paths::Paths;
+use crate::prepared::DynStage;
+use crate::prepared::PreparedStage;
 use crate::runner::{self, Outcome, Work, run_prepared, run_prepared_with};
-use crate::stage::DynStage;
-use crate::stage::PreparedStage;
 
 /// The file of a shard folder that holds its cells, in the shard's order.
 pub const CELLS_FILE: &str = "cells.json";
-
-/// Folders of a stage dir that belong to its sharded runs, not to one set of
-/// results: a new install keeps them.
-const KEPT: [&str; 2] = [SHARDS_DIR, SLURM_DIR];
-
-/// Moves the shard and Slurm folders of the previous results `old` into the
-/// freshly installed `dest` (an open job log keeps its file across the rename).
-pub fn carry_over(old: &Path, dest: &Path) -> anyhow::Result<()> {
-    for name in KEPT {
-        let (from, to) = (old.join(name), dest.join(name));
-        if from.is_dir() && !to.exists() {
-            std::fs::rename(&from, &to).with_context(|| format!("keeping {}", from.display()))?;
-        }
-    }
-    Ok(())
-}
 
 /// The stage's cells, or an input error saying it cannot be sharded.
 pub fn sharding(p: &PreparedStage) -> Result<&Sharding, InputError> {
     p.sharding.as_ref().ok_or_else(|| {
         InputError::new(format!(
-            "stage `{}` is not shardable: it does not split into cells \
-             (shardable stages: attack-sim-sensitivity, sphere-shp, two-drones)",
+            "stage `{}` is not shardable: it does not split into cells",
             p.name
         ))
     })
@@ -256,9 +238,21 @@ pub fn prepare_shardable(
     profile: crate::config::Profile,
 ) -> Result<PreparedStage, PipelineError> {
     let selected = runner::resolve(registry, &[name.to_string()])?;
+    if let Some(s) = selected.iter().find(|s| !s.shardable()) {
+        let shardable: Vec<&str> = registry
+            .iter()
+            .filter(|s| s.shardable())
+            .map(|s| s.name())
+            .collect();
+        return Err(InputError::new(format!(
+            "stage `{}` is not shardable: it does not split into cells (shardable stages: {})",
+            s.name(),
+            shardable.join(", ")
+        ))
+        .into());
+    }
     let mut prepared = runner::prepare(paths, &selected, profile)?;
     let p = prepared.pop().expect("one stage resolved");
-    sharding(&p)?;
     runner::ensure_writable(&paths.out)?;
     Ok(p)
 }

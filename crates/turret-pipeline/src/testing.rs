@@ -9,7 +9,8 @@ use indicatif::{MultiProgress, ProgressDrawTarget};
 use crate::compute::ComputeContext;
 use crate::config::{Profile, StageConfig};
 use crate::outputs::Outputs;
-use crate::stage::{Claims, DynStage, Stage, params_table};
+use crate::prepared::{DynStage, params_table};
+use crate::stage::{Claims, Stage};
 use crate::validate::Validate;
 
 /// The checkout the tests run in: `TURRET_ROOT` if set, else found from the

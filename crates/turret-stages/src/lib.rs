@@ -7,7 +7,7 @@
 //! `turret-pipeline`. The registry below and the CLI are the only places that
 //! name the stages.
 
-use turret_pipeline::stage::DynStage;
+use turret_pipeline::prepared::{DynStage, Sharded};
 
 pub mod attack_sim;
 pub mod attack_sim_model_space;
@@ -19,7 +19,8 @@ pub mod sphere_shp;
 pub mod terrain_masking;
 pub mod two_drones;
 
-/// All stages, in paper order (the report follows this order).
+/// All stages, in paper order (the report follows this order); a stage that
+/// splits into cells is registered as [`Sharded`], which makes it shardable.
 pub fn registry() -> Vec<&'static dyn DynStage> {
     vec![
         &one_drone::OneDrone,
@@ -27,11 +28,11 @@ pub fn registry() -> Vec<&'static dyn DynStage> {
         // because it judges real terrain by the one-drone regions.
         &terrain_masking::TerrainMasking,
         &n_drones_radial::NDronesRadial,
-        &two_drones::TwoDrones,
+        &Sharded(two_drones::TwoDrones),
         &safety_regions_3d::SafetyRegions3d,
-        &sphere_shp::SphereShp,
+        &Sharded(sphere_shp::SphereShp),
         &attack_sim::AttackSim,
-        &attack_sim_sensitivity::AttackSimSensitivity,
-        &attack_sim_model_space::AttackSimModelSpace,
+        &Sharded(attack_sim_sensitivity::AttackSimSensitivity),
+        &Sharded(attack_sim_model_space::AttackSimModelSpace),
     ]
 }

@@ -6,13 +6,28 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// The shardable stages, each tested with the quick profile.
+/// The shardable stages, each tested with the quick profile (the registry's
+/// shardable stages, in another order: see [`sorted_as_registered`]).
 pub const SHARDABLE: [&str; 4] = [
     "attack-sim-sensitivity",
     "sphere-shp",
     "two-drones",
     "attack-sim-model-space",
 ];
+
+/// [`SHARDABLE`] in the registry's order; a test fails if the registry's
+/// shardable stages are other ones.
+pub fn sorted_as_registered() -> Vec<&'static str> {
+    let registered: Vec<&'static str> = turret_stages::registry()
+        .iter()
+        .filter(|s| s.shardable())
+        .map(|s| s.name())
+        .collect();
+    let mut ours = SHARDABLE.to_vec();
+    ours.sort_by_key(|n| registered.iter().position(|r| r == n));
+    assert_eq!(ours, registered, "the registry's shardable stages");
+    ours
+}
 
 /// The columns of a stage's CSVs that hold wall-clock times and so differ
 /// between any two runs, by file: compared by shape only (same rows).

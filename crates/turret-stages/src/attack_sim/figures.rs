@@ -9,7 +9,8 @@ use turret_sim::{Formation, Strategy};
 
 use super::claims::curve;
 use super::compute::Results;
-use super::params::{Params, parse_formation};
+use super::palette::formation_colour;
+use super::params::Params;
 use super::scaling_figure::ScalingFigure;
 
 /// `fig-direct-attack` and `fig-indirect-attack`.
@@ -29,7 +30,7 @@ pub fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
         let curves = p
             .formation_list()
             .into_iter()
-            .map(|f| (f.name().to_string(), curve(&r.sweep, f, strategy)))
+            .map(|f| (f, curve(&r.sweep, f, strategy)))
             .collect();
         out.figure(
             name,
@@ -49,24 +50,13 @@ pub fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
 
 pub struct SweepFigure {
     pub title: String,
-    /// (formation name, (xi, max distance) points).
-    pub curves: Vec<(String, Vec<(f64, f64)>)>,
-}
-
-/// The colour of a formation in every attack-sim figure: the paper draws
-/// the cylinder black; the others get distinct colours.
-pub(super) fn formation_colour(f: Formation) -> RGBColor {
-    match f {
-        Formation::Cylinder => BLACK,
-        Formation::HalfCylinder => RGBColor(31, 119, 180),
-        Formation::Plane => RGBColor(214, 39, 40),
-    }
+    /// (formation, (xi, max distance) points).
+    pub curves: Vec<(Formation, Vec<(f64, f64)>)>,
 }
 
 /// Colour and whether the line is drawn heavy (the cylinder, as the paper's
 /// solid black line).
-fn style(name: &str) -> (RGBColor, bool) {
-    let f = parse_formation(name).unwrap_or(Formation::Plane);
+fn style(f: Formation) -> (RGBColor, bool) {
     (formation_colour(f), f == Formation::Cylinder)
 }
 
@@ -95,8 +85,8 @@ impl Figure for SweepFigure {
             .label_style((FONT_FAMILY, 15).into_font())
             .draw()
             .map_err(plot_err)?;
-        for (name, pts) in &self.curves {
-            let (color, solid) = style(name);
+        for &(f, ref pts) in &self.curves {
+            let (color, solid) = style(f);
             let width = if solid { 3 } else { 2 };
             chart
                 .draw_series(LineSeries::new(
@@ -104,7 +94,7 @@ impl Figure for SweepFigure {
                     color.stroke_width(width),
                 ))
                 .map_err(plot_err)?
-                .label(name.clone())
+                .label(f.name())
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
                 });

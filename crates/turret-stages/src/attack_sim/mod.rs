@@ -17,6 +17,7 @@ pub(crate) mod claims;
 mod compute;
 mod figures;
 mod mcap_log;
+mod palette;
 mod params;
 mod recording;
 mod scaling_figure;

@@ -9,10 +9,58 @@ use turret_sim::{Formation, SimConfig};
 
 use turret_pipeline::prelude::*;
 
+/// A formation, as the TOML names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FormationName {
+    Plane,
+    HalfCylinder,
+    Cylinder,
+}
+
+impl FormationName {
+    pub fn formation(self) -> Formation {
+        match self {
+            FormationName::Plane => Formation::Plane,
+            FormationName::HalfCylinder => Formation::HalfCylinder,
+            FormationName::Cylinder => Formation::Cylinder,
+        }
+    }
+}
+
+/// When the turret's shot kills, as the TOML names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum KillRuleName {
+    /// The aim line within `kill_tolerance_deg` of the drone's direction.
+    Angular,
+    /// The drone within `miss_radius_m` of the aim line.
+    MissDistance,
+}
+
+/// How the turret picks its next target, as the TOML names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TargetRuleName {
+    PanTiltTime,
+    Geodesic,
+    Range,
+}
+
+impl TargetRuleName {
+    pub fn rule(self) -> TargetRule {
+        match self {
+            TargetRuleName::PanTiltTime => TargetRule::PanTiltTime,
+            TargetRuleName::Geodesic => TargetRule::Geodesic,
+            TargetRuleName::Range => TargetRule::Range,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
-    pub formations: Vec<String>,
+    pub formations: Vec<FormationName>,
     pub xis: Vec<f64>,
     pub n_drones: usize,
     pub rows: usize,
@@ -38,10 +86,10 @@ pub struct Params {
     /// the paper's turret, so their params (and outputs) stay as they were.
     #[serde(default)]
     pub slew_acceleration_deg_s2: Vec<f64>,
-    pub kill_rule: String,
+    pub kill_rule: KillRuleName,
     pub kill_tolerance_deg: f64,
     pub miss_radius_m: f64,
-    pub target_rule: String,
+    pub target_rule: TargetRuleName,
     pub retarget_every_step: bool,
     pub repulsion_cone_deg: f64,
     pub full_effort: bool,
@@ -96,10 +144,6 @@ pub struct Params {
 /// must not start a million engagements).
 const MAX_GRID_POINTS: f64 = 100_000.0;
 
-pub fn parse_formation(name: &str) -> Option<Formation> {
-    Formation::ALL.into_iter().find(|f| f.name() == name)
-}
-
 fn ensure_interval(field: &str, xs: &[f64]) -> Result<(), Invalid> {
     if xs.len() != 2 || !(xs[0].is_finite() && xs[1].is_finite() && xs[0] <= xs[1]) {
         return Err(Invalid::new(field, "must be [lo, hi] with finite lo <= hi"));
@@ -110,16 +154,6 @@ fn ensure_interval(field: &str, xs: &[f64]) -> Result<(), Invalid> {
 impl Validate for Params {
     fn validate(&self) -> Result<(), Invalid> {
         ensure_nonempty("formations", &self.formations)?;
-        if let Some(bad) = self
-            .formations
-            .iter()
-            .find(|f| parse_formation(f).is_none())
-        {
-            return Err(Invalid::new(
-                "formations",
-                format!("unknown formation {bad:?} (plane, half-cylinder, cylinder)"),
-            ));
-        }
         ensure_nonempty("xis", &self.xis)?;
         ensure_len("xis", &self.xis, 1000)?;
         for &xi in &self.xis {
@@ -171,23 +205,8 @@ impl Validate for Params {
                 ensure_range("slew_acceleration_deg_s2", a, 1.0, 1e7)?;
             }
         }
-        if !matches!(self.kill_rule.as_str(), "angular" | "miss-distance") {
-            return Err(Invalid::new(
-                "kill_rule",
-                "must be \"angular\" or \"miss-distance\"",
-            ));
-        }
         ensure_range("kill_tolerance_deg", self.kill_tolerance_deg, 1e-6, 45.0)?;
         ensure_positive("miss_radius_m", self.miss_radius_m)?;
-        if !matches!(
-            self.target_rule.as_str(),
-            "pan-tilt-time" | "geodesic" | "range"
-        ) {
-            return Err(Invalid::new(
-                "target_rule",
-                "must be \"pan-tilt-time\", \"geodesic\" or \"range\"",
-            ));
-        }
         ensure_range("repulsion_cone_deg", self.repulsion_cone_deg, 0.1, 180.0)?;
         if self.alt_repulsion_cone_deg != 0.0 {
             ensure_range(
@@ -246,14 +265,13 @@ impl Validate for Params {
                 "must contain 0 (the gain claim compares against xi = 0)",
             ));
         }
-        let needed = ["plane", "half-cylinder", "cylinder"];
-        if let Some(missing) = needed
+        if let Some(missing) = Formation::ALL
             .iter()
-            .find(|n| !self.formations.iter().any(|f| f == *n))
+            .find(|f| !self.formation_list().contains(f))
         {
             return Err(Invalid::new(
                 "formations",
-                format!("the claims need {missing:?}"),
+                format!("the claims need {:?}", missing.name()),
             ));
         }
         Ok(())
@@ -331,27 +349,20 @@ impl Params {
     }
 
     pub fn formation_list(&self) -> Vec<Formation> {
-        self.formations
-            .iter()
-            .filter_map(|f| parse_formation(f))
-            .collect()
+        self.formations.iter().map(|f| f.formation()).collect()
     }
 
     /// The simulator config (degrees to radians; enums from their names).
     pub fn sim_config(&self, seed: u64) -> SimConfig {
-        let kill_rule = match self.kill_rule.as_str() {
-            "miss-distance" => KillRule::MissDistance {
+        let kill_rule = match self.kill_rule {
+            KillRuleName::MissDistance => KillRule::MissDistance {
                 radius: self.miss_radius_m,
             },
-            _ => KillRule::Angular {
+            KillRuleName::Angular => KillRule::Angular {
                 tolerance: self.kill_tolerance_deg.to_radians(),
             },
         };
-        let target_rule = match self.target_rule.as_str() {
-            "geodesic" => TargetRule::Geodesic,
-            "range" => TargetRule::Range,
-            _ => TargetRule::PanTiltTime,
-        };
+        let target_rule = self.target_rule.rule();
         SimConfig {
             drone: DroneConfig {
                 mass: self.mass_kg,

@@ -9,7 +9,7 @@ use turret_pipeline::figure::{FONT_FAMILY, Figure, plot_err};
 use turret_sim::{Formation, Strategy};
 
 use super::compute::ScalingRun;
-use super::figures::formation_colour;
+use super::palette::formation_colour;
 
 pub struct ScalingFigure {
     pub series: Vec<Series>,

@@ -66,7 +66,7 @@ fn the_shipped_params_validate() {
     p.record_xi = 0.55;
     assert_eq!(p.validate().unwrap_err().field, "record_xi");
     let mut p = params();
-    p.formations.push("sphere".into());
+    p.formations.pop();
     assert_eq!(p.validate().unwrap_err().field, "formations");
 }
 

@@ -21,9 +21,9 @@ use std::collections::BTreeMap;
 
 use turret_numeric::bootstrap::{Interval, percentile_interval};
 
-use super::compute::SettingRun;
 use super::design::{Factor, Value};
 use super::params::Analysis;
+use super::setting_run::SettingRun;
 
 /// A finding's (or the joint) share of the counted settings.
 #[derive(Debug, Clone)]

@@ -13,7 +13,8 @@ use turret_pipeline::prelude::*;
 use super::analysis::{self, Effect, Share};
 use super::design::{Factor, Setting};
 use super::params::Params;
-use crate::attack_sim::sweep::{SearchSummary, summaries_of, summarise, sweep};
+use super::setting_run::SettingRun;
+use crate::attack_sim::sweep::{summaries_of, summarise, sweep};
 use crate::attack_sim::verdicts::findings;
 
 /// One cell: one setting's searches as (max distance, trials), in case order;
@@ -21,31 +22,6 @@ use crate::attack_sim::verdicts::findings;
 #[derive(Debug, Serialize, Deserialize)]
 pub struct SettingCell {
     pub searches: Vec<(f64, usize)>,
-}
-
-/// One setting, run and judged.
-pub struct SettingRun {
-    pub setting: Setting,
-    pub results: Vec<SearchSummary>,
-    /// (finding, holds, detail) for each of `findings`, in that order; empty
-    /// for a degenerate setting.
-    pub verdicts: Vec<(String, bool, String)>,
-}
-
-impl SettingRun {
-    /// Counted in the shares: a design setting that is not degenerate.
-    pub fn counted(&self) -> bool {
-        !self.setting.is_default() && self.setting.degenerate.is_none()
-    }
-
-    pub fn holds(&self, finding: usize) -> bool {
-        self.verdicts.get(finding).is_some_and(|v| v.1)
-    }
-
-    /// Every finding holds (false for a degenerate setting).
-    pub fn all_hold(&self) -> bool {
-        !self.verdicts.is_empty() && self.verdicts.iter().all(|v| v.1)
-    }
 }
 
 pub struct Results {

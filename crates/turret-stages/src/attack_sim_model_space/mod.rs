@@ -17,11 +17,10 @@ mod design;
 mod figures;
 mod params;
 mod recording;
+mod setting_run;
 mod tables;
 #[cfg(test)]
 mod tests;
-
-use std::sync::Arc;
 
 use turret_pipeline::prelude::*;
 
@@ -52,10 +51,6 @@ impl Stage for AttackSimModelSpace {
         tables::write(p, r, out)?;
         figures::draw(p, r, out)?;
         recording::record(p, r, out)
-    }
-
-    fn sharding(params: Arc<Params>) -> Option<Sharding> {
-        Some(Sharding::of::<Self>(params))
     }
 }
 

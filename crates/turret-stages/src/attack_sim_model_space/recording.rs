@@ -12,8 +12,9 @@ use rerun::{Color, LineStrips2D};
 use turret_pipeline::prelude::*;
 use turret_sim::{Formation, Strategy};
 
-use super::compute::{Results, SettingRun};
+use super::compute::Results;
 use super::params::Params;
+use super::setting_run::SettingRun;
 use crate::attack_sim::claims::curve;
 use crate::attack_sim::sweep::SearchSummary;
 

@@ -6,9 +6,10 @@
 
 use turret_pipeline::prelude::*;
 
-use super::compute::{Results, SettingRun};
+use super::compute::Results;
 use super::design::{Factor, Value};
 use super::params::Params;
+use super::setting_run::SettingRun;
 use crate::attack_sim::sweep::SearchSummary;
 
 pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {

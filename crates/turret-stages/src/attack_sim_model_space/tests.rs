@@ -1,6 +1,7 @@
 use super::analysis::{self, JOINT};
-use super::compute::{SettingCell, SettingRun, reduce, setting_cell};
+use super::compute::{SettingCell, reduce, setting_cell};
 use super::design::{self, Factor, Setting, Value};
+use super::setting_run::SettingRun;
 use super::*;
 use crate::attack_sim::AttackSim;
 use turret_pipeline::config::{Profile, StageConfig};
@@ -9,7 +10,7 @@ use turret_pipeline::testing::{params_for, stage_file};
 /// The params table of the shipped TOML under `profile` (the base included).
 fn params_table(profile: Profile) -> toml::Table {
     let cfg = StageConfig::load(&stage_file::<AttackSimModelSpace>()).unwrap();
-    turret_pipeline::stage::params_table(&cfg, profile, AttackSimModelSpace::BASE_STAGE).unwrap()
+    turret_pipeline::prepared::params_table(&cfg, profile, AttackSimModelSpace::BASE_STAGE).unwrap()
 }
 
 fn params() -> Params {

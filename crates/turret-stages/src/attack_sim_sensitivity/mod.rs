@@ -21,8 +21,6 @@ mod tables;
 #[cfg(test)]
 mod tests;
 
-use std::sync::Arc;
-
 use turret_pipeline::prelude::*;
 
 use crate::attack_sim::AttackSim;
@@ -52,10 +50,6 @@ impl Stage for AttackSimSensitivity {
         tables::write(p, r, out)?;
         figures::draw(p, r, out)?;
         recording::record(p, r, out)
-    }
-
-    fn sharding(params: Arc<Params>) -> Option<Sharding> {
-        Some(Sharding::of::<Self>(params))
     }
 }
 

@@ -7,7 +7,7 @@ use super::compute::{HeadingRow, Results};
 use super::params::Params;
 
 pub fn claims(p: &Params, r: &Results) -> Claims {
-    let s = &r.search;
+    let s = &r.searches;
     let rows = &s.headings;
     let sim = s
         .sim_boundary

@@ -24,11 +24,11 @@ pub struct Results {
     /// The animated engagements of the recording, in `recorded_starts` order.
     pub engagements: Vec<Engagement>,
     /// The direct searches behind the Sec. II-A rows (no closed form inside).
-    pub search: Search,
+    pub searches: DirectSearches,
 }
 
 /// Sec. II-A recomputed by direct search and simulation, beside the closed forms.
-pub struct Search {
+pub struct DirectSearches {
     /// Safety radius where the fastest bearing rate equals the turret's.
     pub safety_radius: f64,
     /// One row per searched bearing (+-k pi / n_heading_search).
@@ -56,7 +56,7 @@ pub struct HeadingRow {
 }
 
 /// The searches (parallel over bearings; each is a few ms).
-pub fn search(p: &Params, escapes: &[EscapeRow], ctx: &ComputeContext) -> Search {
+pub fn direct_searches(p: &Params, escapes: &[EscapeRow], ctx: &ComputeContext) -> DirectSearches {
     let v = p.v;
     let n = p.n_heading_search;
     let alphas: Vec<f64> = (1..=n)
@@ -71,7 +71,7 @@ pub fn search(p: &Params, escapes: &[EscapeRow], ctx: &ComputeContext) -> Search
         let r = od::heading_search::simulated_boundary(v, a, p.dt, p.boundary_sim_tolerance);
         (a, r, od::tangent_boundary(v, a))
     });
-    Search {
+    DirectSearches {
         safety_radius: od::heading_search::safety_radius_by_search(v),
         headings,
         sim_boundary,
@@ -197,9 +197,9 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         radial: polar_curve(&boundaries.alpha, &boundaries.rho_radial),
         involute: od::involute_boundary(p.v, 0.0, p.n_involute),
     };
-    let search = search(p, &escapes, ctx);
+    let searches = direct_searches(p, &escapes, ctx);
     Ok(Results {
-        search,
+        searches,
         gamma_max: od::gamma_max(),
         boundaries,
         escapes,

@@ -18,7 +18,7 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("escapes", &mut escapes_table(&r.escapes)?)?;
     out.write_table("summary", &mut summary_table(p, r)?)?;
     out.write_table("heading_search", &mut heading_search_table(r)?)?;
-    let sb = &r.search.sim_boundary;
+    let sb = &r.searches.sim_boundary;
     out.write_table(
         "simulated_boundary",
         &mut df!(
@@ -30,7 +30,7 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
 }
 
 fn heading_search_table(r: &Results) -> anyhow::Result<DataFrame> {
-    let h = &r.search.headings;
+    let h = &r.searches.headings;
     let col =
         |f: fn(&super::compute::HeadingRow) -> Option<f64>| h.iter().map(f).collect::<Vec<_>>();
     Ok(df!(

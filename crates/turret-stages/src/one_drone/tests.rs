@@ -100,7 +100,7 @@ fn one_drone_search_claims_catch_a_wrong_boundary() {
     let p = quick_params();
     let ctx = turret_pipeline::testing::quick_context::<OneDrone>();
     let mut r = OneDrone.compute(&p, &ctx).unwrap();
-    for h in &mut r.search.headings {
+    for h in &mut r.searches.headings {
         h.rho_involute += 0.1 * p.v;
         h.rho_radial *= 1.0 + 0.1 / (1.0 + h.alpha.abs());
     }

@@ -21,8 +21,6 @@ mod tables;
 #[cfg(test)]
 mod tests;
 
-use std::sync::Arc;
-
 use turret_pipeline::prelude::*;
 
 pub use compute::Results;
@@ -50,10 +48,6 @@ impl Stage for SphereShp {
         tables::write(p, r, out)?;
         figures::draw(p, r, out)?;
         recording::record(p, r, out)
-    }
-
-    fn sharding(params: Arc<Params>) -> Option<Sharding> {
-        Some(Sharding::of::<Self>(params))
     }
 }
 

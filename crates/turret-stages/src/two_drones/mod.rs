@@ -18,8 +18,6 @@ mod tables;
 #[cfg(test)]
 mod tests;
 
-use std::sync::Arc;
-
 use turret_pipeline::prelude::*;
 
 pub use compute::Results;
@@ -47,10 +45,6 @@ impl Stage for TwoDrones {
         tables::write(p, r, out)?;
         figures::draw(p, r, out)?;
         recording::record(p, r, out)
-    }
-
-    fn sharding(params: Arc<Params>) -> Option<Sharding> {
-        Some(Sharding::of::<Self>(params))
     }
 }
 
