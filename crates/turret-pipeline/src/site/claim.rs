@@ -92,7 +92,9 @@ pub fn block(ledger: &Ledger, row: &[String], claim: Option<&ClaimResult>) -> St
         esc(ledger.get(row, "statement")),
     );
     for (col, value) in ledger.columns.iter().zip(row) {
-        if SHOWN_APART.contains(&col.as_str()) || value.is_empty() {
+        // Where the published value comes from is news only when it is ours.
+        let obvious = col == "published_source" && value == "paper";
+        if SHOWN_APART.contains(&col.as_str()) || value.is_empty() || obvious {
             continue;
         }
         s.push_str(&format!(

@@ -54,9 +54,16 @@ pub fn index(ledger: &Ledger, manifests: &[(Manifest, PathBuf)]) -> String {
         } else {
             "status"
         };
+        let _ = writeln!(
+            s,
+            "<p>By kind of claim (a number the paper prints, a finding it states, or a \
+             consistency check of this project's own model) and by {outcome}:</p>"
+        );
         s.push_str(&crosstab(ledger, "kind", outcome));
     }
+    s.push_str("<p>By stage and status:</p>\n");
     s.push_str(&crosstab(ledger, "stage", "status"));
+    s.push_str(&open_questions(ledger));
     s.push_str(&ledger_table(ledger));
     s
 }
@@ -179,19 +186,75 @@ fn ledger_table(ledger: &Ledger) -> String {
     s
 }
 
-/// Long texts the index shows under the statement, not in columns of their own.
-const NOTES: [&str; 3] = ["cause", "evidence", "known_deviation"];
+/// Texts the index shows under the statement, not in columns of their own.
+const NOTES: [&str; 4] = ["reading", "cause", "evidence", "known_deviation"];
+
+/// Columns the index shows inside another's cell: the class under the
+/// status, where the published value comes from under the published value.
+const FOLDED: [&str; 2] = ["class", "published_source"];
 
 /// The index table's columns: the claim, whatever the ledger adds (kind,
 /// class, ...) in its order, with the long notes folded into the statement.
 fn listed_columns(ledger: &Ledger) -> Vec<&str> {
-    ledger
-        .columns
+    let listed = |c: &&str| {
+        !NOT_LISTED.contains(c) && !NOTES.contains(c) && !FOLDED.contains(c) && *c != "stage"
+    };
+    let mut columns: Vec<&str> = FIRST
+        .into_iter()
+        .filter(|c| ledger.has(c))
+        .filter(listed)
+        .collect();
+    columns.extend(
+        ledger
+            .columns
+            .iter()
+            .map(String::as_str)
+            .filter(|c| !FIRST.contains(c))
+            .filter(listed),
+    );
+    columns
+}
+
+/// The index table's leading columns, in reading order; the rest follow in
+/// the ledger's order.
+const FIRST: [&str; 6] = [
+    "claim_id",
+    "kind",
+    "statement",
+    "published",
+    "reproduced",
+    "status",
+];
+
+/// The claims the run could not explain (class `unexplained`), listed first:
+/// they are the report's open questions.
+fn open_questions(ledger: &Ledger) -> String {
+    let open: Vec<&Vec<String>> = ledger
+        .rows
         .iter()
-        .map(String::as_str)
-        .filter(|c| !NOT_LISTED.contains(c) && !NOTES.contains(c) && *c != "stage")
-        .filter(|c| *c != "reading" || ledger.rows.iter().any(|r| !ledger.get(r, c).is_empty()))
-        .collect()
+        .filter(|r| ledger.get(r, "class") == "unexplained")
+        .collect();
+    if open.is_empty() {
+        return String::new();
+    }
+    let mut s = format!(
+        "<h3 id=\"open-questions\">Open questions: {} claim(s) that do not pass for a reason \
+         not yet shown</h3>\n<ul class=\"open\">\n",
+        open.len()
+    );
+    for r in open {
+        let id = ledger.get(r, "claim_id");
+        let _ = writeln!(
+            s,
+            "<li><a href=\"{}\"><code>{}</code></a> {}: {}</li>",
+            esc(&claim_href(ledger.get(r, "stage"), id)),
+            esc(id),
+            badge(ledger.get(r, "status")),
+            esc(ledger.get(r, "statement"))
+        );
+    }
+    s.push_str("</ul>\n");
+    s
 }
 
 /// One cell of the index table; the claim cell sorts by the whole id.
@@ -230,11 +293,27 @@ fn ledger_cell(ledger: &Ledger, row: &[String], column: &str) -> String {
             }
             cell
         }
-        "status" => badge(v),
-        "published" => match ledger.get(row, "tolerance") {
-            "" => esc(v),
-            tol => esc(&format!("{v} ± {tol} {}", ledger.get(row, "unit"))),
+        "status" => match ledger.get(row, "class") {
+            "" => badge(v),
+            class => format!(
+                "{}<br><span class=\"class\">{}</span>",
+                badge(v),
+                esc(class)
+            ),
         },
+        "published" => {
+            let shown = match ledger.get(row, "tolerance") {
+                "" => esc(v),
+                tol => esc(&format!("{v} ± {tol} {}", ledger.get(row, "unit"))),
+            };
+            match ledger.get(row, "published_source") {
+                "" | "paper" => shown,
+                source => format!(
+                    "{shown}<br><span class=\"aside\">({} here)</span>",
+                    esc(source)
+                ),
+            }
+        }
         "reproduced" if !ledger.get(row, "tolerance").is_empty() => {
             esc(format!("{v} {}", ledger.get(row, "unit")).trim())
         }

@@ -139,16 +139,17 @@ impl Outputs {
 
 /// The facts under the title: what ran, the claims' statuses, the recording.
 fn intro(s: &StageInput, m: &Manifest, ledger: &Ledger) -> String {
-    let mut counts: Vec<(String, usize)> = Vec::new();
-    for r in ledger.of_stage(s.name) {
-        let st = ledger.get(r, "status");
-        match counts.iter_mut().find(|(k, _)| k == st) {
-            Some((_, n)) => *n += 1,
-            None => counts.push((st.to_string(), 1)),
-        }
-    }
-    let counts: Vec<String> = counts
+    let counts: Vec<String> = ledger
+        .values("status")
         .iter()
+        .map(|st| {
+            let n = ledger
+                .of_stage(s.name)
+                .filter(|r| ledger.get(r, "status") == st)
+                .count();
+            (st, n)
+        })
+        .filter(|(_, n)| *n > 0)
         .map(|(st, n)| format!("{n} {}", badge(st)))
         .collect();
     let commit = m.git_commit.get(..12).unwrap_or(&m.git_commit);
