@@ -7,8 +7,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::Profile;
+use crate::profile::Profile;
 pub use crate::verdict::{Class, Kind, PublishedSource};
+use crate::verdict::{Group, Summary};
 
 /// A claim as declared in `pipelines/<stage>.toml` (parsed and validated by
 /// [`crate::config`], which names the file and field of a bad entry).
@@ -352,6 +353,54 @@ impl ClaimResult {
     /// The readings other than the chosen one.
     pub fn other_readings(&self) -> impl Iterator<Item = &ReadingResult> {
         self.readings.iter().filter(|r| !r.chosen)
+    }
+}
+
+/// A row's place in the ledger's groups (the vocabulary is [`crate::verdict`]).
+impl Group {
+    /// The group a ledger row is shown in. A failing row without a class is
+    /// unexplained (and a check problem); a passing row is shown as passing
+    /// even when it still declares a class (check flags that too).
+    pub fn of(c: &ClaimResult) -> Group {
+        if c.status.is_success() {
+            return if c.status.is_under_reading() {
+                Group::UnderReading
+            } else {
+                Group::Reproduced
+            };
+        }
+        match (c.status, c.class) {
+            (Status::NotRun, _) | (_, Some(Class::NotRun)) => Group::NotRun,
+            (Status::Unresolved, _) | (_, Some(Class::Unresolved)) => Group::Unresolved,
+            (_, Some(Class::PaperDiffers)) => Group::PaperDiffers,
+            (_, Some(Class::ModelDependent)) => Group::ModelDependent,
+            (_, Some(Class::Unexplained) | None) => Group::Unexplained,
+        }
+    }
+}
+
+impl Summary {
+    pub fn of<'a>(claims: impl IntoIterator<Item = &'a ClaimResult>) -> Summary {
+        let nk = Kind::ALL.len();
+        let ng = Group::SUMMARY_ORDER.len();
+        let mut s = Summary {
+            total: 0,
+            by_kind: vec![0; nk],
+            by_group: vec![0; ng],
+            cells: vec![vec![0; ng]; nk],
+        };
+        for c in claims {
+            let k = Kind::ALL.iter().position(|&k| k == c.kind).unwrap_or(0);
+            let g = Group::SUMMARY_ORDER
+                .iter()
+                .position(|&g| g == Group::of(c))
+                .unwrap_or(0);
+            s.total += 1;
+            s.by_kind[k] += 1;
+            s.by_group[g] += 1;
+            s.cells[k][g] += 1;
+        }
+        s
     }
 }
 

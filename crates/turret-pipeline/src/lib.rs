@@ -13,7 +13,7 @@
 //!
 //! It knows no stage by name: the stages live in `turret-stages`, whose
 //! registry the CLI hands to [`runner`], [`report`] and [`site`]. The math lives in
-//! `turret-theory`, `turret-shp` and `turret-sim`.
+//! `turret-theory`, `turret-shp`, `turret-sim` and `turret-terrain`.
 
 pub mod cause;
 pub mod cells;
@@ -27,6 +27,7 @@ pub mod manifest;
 pub mod outputs;
 pub mod paths;
 pub mod prepared;
+pub mod profile;
 pub mod recording_content;
 pub mod report;
 pub mod reproduce;

@@ -1,6 +1,8 @@
 //! What a claim is and why a row does not pass: the claim's [`Kind`] and
 //! [`PublishedSource`], a non-passing row's [`Class`], and the [`Group`]s in
-//! which `turret check` and the report show the ledger, with their counts.
+//! which `turret check` and the report show the ledger, with their counts
+//! (a row's group and the counts are computed in [`crate::claims`], beside
+//! the row, so this vocabulary imports nothing of the framework).
 //!
 //! A reviewer reads the ledger to learn what the paper got right. That needs
 //! three things kept apart: the paper's own numbers and findings against the
@@ -11,8 +13,6 @@
 //! it, a tool was missing, or nobody knows yet (class).
 
 use serde::{Deserialize, Serialize};
-
-use crate::claims::{ClaimResult, Status};
 
 /// Defines a kebab-case enum with `ALL`, `as_str` and `parse`.
 macro_rules! named_enum {
@@ -108,26 +108,6 @@ named_enum! {
 }
 
 impl Group {
-    /// The group a ledger row is shown in. A failing row without a class is
-    /// unexplained (and a check problem); a passing row is shown as passing
-    /// even when it still declares a class (check flags that too).
-    pub fn of(c: &ClaimResult) -> Group {
-        if c.status.is_success() {
-            return if c.status.is_under_reading() {
-                Group::UnderReading
-            } else {
-                Group::Reproduced
-            };
-        }
-        match (c.status, c.class) {
-            (Status::NotRun, _) | (_, Some(Class::NotRun)) => Group::NotRun,
-            (Status::Unresolved, _) | (_, Some(Class::Unresolved)) => Group::Unresolved,
-            (_, Some(Class::PaperDiffers)) => Group::PaperDiffers,
-            (_, Some(Class::ModelDependent)) => Group::ModelDependent,
-            (_, Some(Class::Unexplained) | None) => Group::Unexplained,
-        }
-    }
-
     /// The groups of passing rows.
     pub fn is_success(self) -> bool {
         matches!(self, Group::Reproduced | Group::UnderReading)
@@ -160,29 +140,6 @@ pub struct Summary {
 }
 
 impl Summary {
-    pub fn of<'a>(claims: impl IntoIterator<Item = &'a ClaimResult>) -> Summary {
-        let nk = Kind::ALL.len();
-        let ng = Group::SUMMARY_ORDER.len();
-        let mut s = Summary {
-            total: 0,
-            by_kind: vec![0; nk],
-            by_group: vec![0; ng],
-            cells: vec![vec![0; ng]; nk],
-        };
-        for c in claims {
-            let k = Kind::ALL.iter().position(|&k| k == c.kind).unwrap_or(0);
-            let g = Group::SUMMARY_ORDER
-                .iter()
-                .position(|&g| g == Group::of(c))
-                .unwrap_or(0);
-            s.total += 1;
-            s.by_kind[k] += 1;
-            s.by_group[g] += 1;
-            s.cells[k][g] += 1;
-        }
-        s
-    }
-
     /// The one-line summary: the total, the count of each kind, then of each
     /// group (a group with no rows is still named, with 0).
     pub fn line(&self) -> String {
