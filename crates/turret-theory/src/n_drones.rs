@@ -19,7 +19,8 @@
 //!   spacing `alpha_opt` (eq. 10) with their published path-length formulas.
 //! * [`lp`]: the drones' best spacing, found as a linear programme (clarabel)
 //!   over the finite family of turn-at-most-once turret plans.
-//! * [`ellipse`]: the 95% confidence ellipse of a 2D sample (chi-square, 2 dof).
+//! * [`ellipse`]: the 95% confidence ellipse of a 2D sample (chi-square, with
+//!   the covariance's rank as degrees of freedom).
 //! * [`coverage`]: the share of a sample inside its ellipse, and the ellipse
 //!   of the mean (the other reading of Fig. 3's caption).
 //! * [`exploit_steps`]: the greedy turret's decisions on eq. (8)'s spacing,
@@ -34,7 +35,10 @@ pub mod lp;
 pub mod path;
 pub mod spacings;
 
-pub use ellipse::{ConfidenceEllipse, chi_square_2dof_quantile};
+pub use ellipse::{
+    ConfidenceEllipse, chi_square_1dof_quantile, chi_square_2dof_quantile, chi_square_quantile,
+    covariance_rank,
+};
 pub use exact::{OptimalPlan, optimal_length, optimal_plan, optimal_plan_sorted, sorted_offsets};
 pub use greedy::{TieRule, greedy_path};
 pub use lp::{LpSpacing, best_spacing_lp};

@@ -51,56 +51,82 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
     ])
 }
 
-/// Fig. 3: every n >= 2 ellipse's in-sample coverage within the binomial
-/// band around the level, under the data-ellipse reading (what is drawn);
-/// the confidence region of the mean (the caption's literal words) too.
+/// Fig. 3: the in-sample coverage of every n whose (optimal, greedy)
+/// covariance has rank 2 within the binomial band around the level, under
+/// the data-ellipse reading (what is drawn); the confidence region of the
+/// mean (the caption's literal words) too. A rank-1 n (its trials on a line:
+/// greedy = optimal, n = 1 and 2) has a 1-dof segment, not a 2-D ellipse:
+/// its coverage is reported, not judged.
 fn ellipse_coverage(p: &Params, summary: &[Summary]) -> Reproduced {
-    let judged = |cov: fn(&Summary) -> f64| {
-        let rows: Vec<&Summary> = summary.iter().filter(|s| s.n >= 2).collect();
+    let (judged, lines): (Vec<&Summary>, Vec<&Summary>) =
+        summary.iter().partition(|s| s.ellipse.rank == 2);
+    let judge = |cov: fn(&Summary) -> f64| {
         let band = |s: &Summary| {
             p.ellipse_coverage_sigmas * coverage_standard_error(p.confidence_level, s.trials)
         };
-        let worst = rows
+        let off = |s: &Summary| (cov(s) - p.confidence_level).abs();
+        let worst = judged
             .iter()
-            .max_by(|a, b| {
-                let d = |s: &Summary| (cov(s) - p.confidence_level).abs() / band(s);
-                d(a).total_cmp(&d(b))
-            })
+            .max_by(|a, b| (off(a) / band(a)).total_cmp(&(off(b) / band(b))))
             .copied();
-        let max_dev = rows
+        let max_dev = judged.iter().map(|s| off(s)).fold(0.0, f64::max);
+        let outside: Vec<String> = judged
             .iter()
-            .map(|s| (cov(s) - p.confidence_level).abs())
-            .fold(0.0, f64::max);
-        let outside: Vec<String> = rows
-            .iter()
-            .filter(|s| (cov(s) - p.confidence_level).abs() > band(s))
+            .filter(|s| off(s) > band(s))
             .map(|s| format!("{} ({:.3})", s.n, cov(s)))
             .collect();
-        let n1 = summary.iter().find(|s| s.n == 1).map(cov);
-        let mut detail = format!(
-            "coverage over n = 2..{}: {:.3}-{:.3}, max |coverage - {}| = {max_dev:.3} (band +-{:.3} = {} SE)",
-            p.mc_n_max,
-            rows.iter().map(|s| cov(s)).fold(f64::INFINITY, f64::min),
-            rows.iter().map(|s| cov(s)).fold(0.0, f64::max),
-            p.confidence_level,
-            worst.map_or(0.0, band),
-            p.ellipse_coverage_sigmas
-        );
+        let mut detail = if judged.is_empty() {
+            "no n has a rank-2 covariance: nothing judged".to_string()
+        } else {
+            format!(
+                "coverage over the rank-2 n = {}: {:.3}-{:.3}, max |coverage - {}| = {max_dev:.3} (band +-{:.3} = {} SE)",
+                n_list(&judged),
+                judged.iter().map(|s| cov(s)).fold(f64::INFINITY, f64::min),
+                judged.iter().map(|s| cov(s)).fold(0.0, f64::max),
+                p.confidence_level,
+                worst.map_or(0.0, band),
+                p.ellipse_coverage_sigmas
+            )
+        };
         if !outside.is_empty() {
             detail += &format!("; outside the band at n = {}", outside.join(", "));
         }
-        if let Some(c) = n1 {
-            detail += &format!("; n = 1 (degenerate, not judged): {c:.3}");
+        if !lines.is_empty() {
+            let shown: Vec<String> = lines
+                .iter()
+                .map(|s| format!("{} ({:.3})", s.n, cov(s)))
+                .collect();
+            let gap = lines
+                .iter()
+                .map(|s| s.max_abs_greedy_minus_optimal)
+                .fold(0.0, f64::max);
+            detail += &format!(
+                "; rank 1 (on a line, max |greedy - optimal| = {gap:.0e} rad; 1-dof segment, not judged): n = {}",
+                shown.join(", ")
+            );
         }
-        Reproduced::holds_at(outside.is_empty(), max_dev, detail)
+        Reproduced::holds_at(!judged.is_empty() && outside.is_empty(), max_dev, detail)
     };
-    judged(|s| s.coverage).under_reading(
+    judge(|s| s.coverage).under_reading(
         "the data ellipse (sample covariance, drawn in Fig. 3)",
         [(
             "literal: confidence region of the mean (covariance / trials)",
-            judged(|s| s.mean_coverage),
+            judge(|s| s.mean_coverage),
         )],
     )
+}
+
+/// The n of `rows` as `a..b` when they run without a gap, else listed.
+fn n_list(rows: &[&Summary]) -> String {
+    let ns: Vec<usize> = rows.iter().map(|s| s.n).collect();
+    match (ns.first(), ns.last()) {
+        (Some(a), Some(b)) if ns.len() > 2 && b - a + 1 == ns.len() => format!("{a}..{b}"),
+        _ => ns
+            .iter()
+            .map(|n| n.to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+    }
 }
 
 /// eq. (8): no clockwise leg under the TOML's tie rule; the literal

@@ -140,7 +140,14 @@ pub struct Summary {
     pub max_optimal: f64,
     pub max_greedy: f64,
     pub greedy_worse_fraction: f64,
+    /// Largest |greedy - optimal| over the trials: 0 up to rounding where
+    /// greedy is optimal (n <= 2, proved in the write-up).
+    pub max_abs_greedy_minus_optimal: f64,
+    /// Its rank (`ellipse.rank`) decides whether Fig. 3's check judges it.
     pub ellipse: ConfidenceEllipse,
+    /// The covariance's smaller eigenvalue over its larger: what the rank
+    /// rule compares with `ellipse_rank_tolerance`.
+    pub eigenvalue_ratio: f64,
     /// Share of this n's trials inside its data ellipse (drawn in Fig. 3).
     pub coverage: f64,
     /// Share inside the confidence region of the mean (covariance / trials).
@@ -162,13 +169,15 @@ pub fn summarise(p: &Params, trials: &[Trial]) -> Vec<Summary> {
                 .zip(&ys)
                 .filter(|(o, g)| **g > **o + 1e-12)
                 .count();
-            let ellipse = ConfidenceEllipse::from_sample(&xs, &ys, p.confidence_level)
+            let tol = p.ellipse_rank_tolerance;
+            let ellipse = ConfidenceEllipse::from_sample(&xs, &ys, p.confidence_level, tol)
                 .expect("validated: at least two trials per n");
-            let mean = mean_ellipse(&xs, &ys, p.confidence_level)
+            let mean = mean_ellipse(&xs, &ys, p.confidence_level, tol)
                 .expect("validated: at least two trials per n");
             Summary {
                 coverage: coverage(&ellipse, &xs, &ys).expect("non-empty sample"),
                 mean_coverage: coverage(&mean, &xs, &ys).expect("non-empty sample"),
+                eigenvalue_ratio: ellipse.eigenvalues[1] / ellipse.eigenvalues[0],
                 ellipse,
                 n,
                 trials: xs.len(),
@@ -179,6 +188,11 @@ pub fn summarise(p: &Params, trials: &[Trial]) -> Vec<Summary> {
                 max_optimal: xs.iter().copied().fold(0.0, f64::max),
                 max_greedy: ys.iter().copied().fold(0.0, f64::max),
                 greedy_worse_fraction: worse as f64 / xs.len() as f64,
+                max_abs_greedy_minus_optimal: xs
+                    .iter()
+                    .zip(&ys)
+                    .map(|(o, g)| (g - o).abs())
+                    .fold(0.0, f64::max),
             }
         })
         .collect()

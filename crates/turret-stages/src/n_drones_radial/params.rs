@@ -49,6 +49,10 @@ pub struct Params {
     /// Fig. 3 coverage band: |coverage - confidence_level| within this many
     /// binomial standard errors.
     pub ellipse_coverage_sigmas: f64,
+    /// A covariance whose smaller eigenvalue is at most this fraction of the
+    /// larger has rank 1 (the trials lie on a line): its region is a 1-dof
+    /// segment and the Fig. 3 check does not judge it.
+    pub ellipse_rank_tolerance: f64,
     /// Spacings are run for n = 1..=spacing_n_max.
     pub spacing_n_max: usize,
     /// eq. (8)'s offset.
@@ -99,6 +103,13 @@ impl Validate for Params {
             self.ellipse_coverage_sigmas,
             0.5,
             10.0,
+        )?;
+        // Above 1e-3 a genuine (if thin) spread of two turrets would count as a line.
+        ensure_range(
+            "ellipse_rank_tolerance",
+            self.ellipse_rank_tolerance,
+            0.0,
+            1e-3,
         )?;
         ensure_at_least("spacing_n_max", self.spacing_n_max, 1)?;
         if self.spacing_n_max > 40 {

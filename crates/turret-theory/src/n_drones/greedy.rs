@@ -176,6 +176,43 @@ mod tests {
         }
     }
 
+    /// With one or two drones the greedy turret is optimal (the proof is in
+    /// paper/n-drones-radial.md: any path must first reach one drone, at
+    /// least the nearer one's distance, then the other, at least their
+    /// circular distance, which is what greedy turns). Checked on every
+    /// pair of a 1-degree grid, under every tie rule; with three drones it
+    /// is not, so the check can tell.
+    #[test]
+    fn n_drones_greedy_is_optimal_for_one_and_two_drones() {
+        let rules = [
+            TieRule::KeepDirection,
+            TieRule::PreferCcw,
+            TieRule::PreferCw,
+        ];
+        let grid: Vec<f64> = (0..360).map(|k| (k as f64).to_radians()).collect();
+        let mut worst = 0.0_f64;
+        for &a in &grid {
+            for rule in rules {
+                worst = worst.max(greedy_path(&[a], rule, 1e-12).length() - optimal_length(&[a]));
+            }
+            for &b in &grid {
+                for rule in rules {
+                    let g = greedy_path(&[a, b], rule, 1e-12).length();
+                    worst = worst.max((g - optimal_length(&[a, b])).abs());
+                }
+            }
+        }
+        assert!(worst < 1e-12, "greedy - optimal up to {worst}");
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let beaten = (0..200)
+            .filter(|_| {
+                let a: Vec<f64> = (0..3).map(|_| rng.random_range(0.0..TAU)).collect();
+                greedy_path(&a, TieRule::KeepDirection, 1e-12).length() > optimal_length(&a) + 0.1
+            })
+            .count();
+        assert!(beaten > 0, "three drones: greedy never worse in 200 trials");
+    }
+
     #[test]
     fn n_drones_greedy_tie_rule_is_applied() {
         // Symmetric pair: the first move is a tie.
