@@ -27,6 +27,20 @@
 //! `j` latitude `max_north - (j + 1) / ppd`. Line of sight from the first
 //! transmitter is pure green (0, 255, 0); with `-ngs` all other terrain is
 //! white; the site marker and labels are red (255, 0, 0).
+//!
+//! **The site label.** SPLAT! draws each transmitter's marker and its name
+//! in red over the map, hiding the verdict of the posts beneath: 142 cells
+//! of the Jacksboro DEM for the name `site`, 71 for `s`. With `-kml` (meant
+//! for a Google Earth overlay) SPLAT! 1.4.2 leaves marker and name off the
+//! map, which is otherwise the same, pixel for pixel: the label's pixels
+//! turn green or white, no other pixel changes, and the map no longer
+//! depends on the site's name. It then writes no `.geo` (and, in this mode,
+//! no KML either), so the georeference comes from a topographic map of the
+//! same radius. A [`SplatJob`] asks for the unlabelled map unless
+//! [`SplatJob::draw_site_label`] is set; the test
+//! `splat_map_does_not_depend_on_the_site_label` checks all of this against
+//! the installed SPLAT!. A red pixel that still appears is read as
+//! [`Pixel::Marker`], a cell without a verdict.
 
 use crate::dem::Dem;
 use crate::geodesy::LonLat;
@@ -552,10 +566,15 @@ pub fn version(program: &str) -> Result<String, SplatError> {
 pub struct SplatJob {
     pub program: String,
     pub dir: PathBuf,
+    pub site: Site,
+    /// The QTH file's name and the site's name on the map.
     pub site_name: String,
     pub k: f64,
     /// `-R`: SPLAT! loads tiles for this radius around the site.
     pub range_km: f64,
+    /// Draw the site's marker and name on the map (SPLAT!'s default); off,
+    /// the run passes `-kml` and the map shows every post's verdict.
+    pub draw_site_label: bool,
 }
 
 impl SplatJob {
@@ -569,9 +588,6 @@ impl SplatJob {
         fill_m: i32,
     ) -> Result<Self, SplatError> {
         SdfTiles::from_dem(dem, Resolution::Standard, fill_m)?.write(dir)?;
-        let site_name = "site".to_owned();
-        let qth = dir.join(format!("{site_name}.qth"));
-        std::fs::write(&qth, qth_text(&site_name, site)).map_err(io_err(&qth))?;
         // Far enough to load every tile holding a DEM cell.
         let corners = [
             LonLat::new(dem.west_deg(), dem.south_deg()),
@@ -583,24 +599,63 @@ impl SplatJob {
             .iter()
             .map(|&c| crate::geodesy::great_circle_distance_m(site.position, c) / 1000.0)
             .fold(0.0, f64::max);
-        Ok(Self {
+        Self {
             program: program.to_owned(),
             dir: dir.to_owned(),
-            site_name,
+            site: *site,
+            site_name: String::new(),
             k,
             range_km,
+            draw_site_label: false,
+        }
+        .named("site")
+    }
+
+    /// The same job with the site called `name` (its QTH file written).
+    pub fn named(&self, name: &str) -> Result<Self, SplatError> {
+        let qth = self.dir.join(format!("{name}.qth"));
+        std::fs::write(&qth, qth_text(name, &self.site)).map_err(io_err(&qth))?;
+        Ok(Self {
+            site_name: name.to_owned(),
+            ..self.clone()
         })
     }
 
     /// Runs `splat -c` for a receiver `height_m` above ground; returns the
-    /// map and its georeference.
+    /// map and its georeference. Without the site label (`-kml`) SPLAT!
+    /// writes no `.geo`, so the georeference comes from a topographic map
+    /// over the same radius (no coverage computed: a fraction of a second),
+    /// whose extent is the coverage map's; the two sizes are checked equal.
     pub fn line_of_sight_map(&self, height_m: f64) -> Result<(Ppm, GeoRef), SplatError> {
-        let stem = format!("los-{height_m}m");
-        let args = [
+        let stem = format!("los-{height_m}m-{}", self.site_name);
+        let mut coverage = vec!["-c".to_owned(), format!("{height_m}")];
+        coverage.push(if self.draw_site_label { "-geo" } else { "-kml" }.to_owned());
+        let map = Ppm::read(&self.run(&coverage, &stem)?)?;
+        let geo = if self.draw_site_label {
+            GeoRef::read(&self.dir.join(format!("{stem}.geo")))?
+        } else {
+            let topo = format!("{stem}-topo");
+            self.run(&["-geo".to_owned()], &topo)?;
+            GeoRef::read(&self.dir.join(format!("{topo}.geo")))?
+        };
+        if (map.width, map.height) != (geo.width, geo.height) {
+            return Err(SplatError::Run {
+                program: self.program.clone(),
+                detail: format!(
+                    "the {}x{} map does not match its {}x{} georeference",
+                    map.width, map.height, geo.width, geo.height
+                ),
+            });
+        }
+        Ok((map, geo))
+    }
+
+    /// Runs SPLAT! for this job's site, radius and earth with `extra`
+    /// arguments, writing `<stem>.ppm`; returns that file's path.
+    fn run(&self, extra: &[String], stem: &str) -> Result<PathBuf, SplatError> {
+        let mut args = vec![
             "-t".to_owned(),
             format!("{}.qth", self.site_name),
-            "-c".to_owned(),
-            format!("{height_m}"),
             "-metric".to_owned(),
             "-m".to_owned(),
             format!("{}", self.k),
@@ -609,11 +664,11 @@ impl SplatJob {
             "-d".to_owned(),
             format!("{}/", self.dir.display()),
             "-ngs".to_owned(),
-            "-geo".to_owned(),
             "-N".to_owned(),
             "-o".to_owned(),
             format!("{stem}.ppm"),
         ];
+        args.extend_from_slice(extra);
         let out = Command::new(&self.program)
             .args(&args)
             .current_dir(&self.dir)
@@ -633,10 +688,7 @@ impl SplatJob {
                 ),
             });
         }
-        Ok((
-            Ppm::read(&ppm)?,
-            GeoRef::read(&self.dir.join(format!("{stem}.geo")))?,
-        ))
+        Ok(ppm)
     }
 }
 

@@ -24,11 +24,17 @@
 //!   (b) at least 90 % of the disagreeing cells lie on a visibility edge of
 //!       our viewshed (a cell with an 8-neighbour of the other verdict);
 //!   (c) at most 0.1 % of DEM cells get no verdict (marker or odd colour).
+//!
+//! SPLAT!'s site marker and name, drawn in red over the map, first hid 142
+//! cells and failed (c); the maps are now made without them (`-kml`, see
+//! `turret_terrain::splat`), which `splat_map_does_not_depend_on_the_site_label`
+//! checks, so every cell must get a verdict.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use turret_terrain::splat::{
-    Pixel, SplatJob, compare, explain_off_edge, pixels_on_dem, version, visibility_on_dem,
+    Pixel, Ppm, SplatJob, classify, compare, explain_off_edge, pixels_on_dem, version,
+    visibility_on_dem,
 };
 use turret_terrain::viewshed::Viewshed;
 use turret_terrain::{Dem, Earth, PlacedSite, Site};
@@ -124,16 +130,12 @@ fn viewshed_agrees_with_splat_on_the_jacksboro_dem() {
                 off.explained_fraction()
             ));
         }
-        // (c'): cells without a verdict are SPLAT!'s site marker and label.
+        // (c'): with the label off the map, every cell gets a verdict.
         let pixels = pixels_on_dem(&dem, &map, &geo);
-        let (sr, sc) = (dem.nrows() / 2, dem.ncols() / 2);
         for (i, p) in pixels.iter().enumerate() {
             let (r, c) = (i / dem.ncols(), i % dem.ncols());
-            let near_site = r.abs_diff(sr) <= 30 && c.abs_diff(sc) <= 30;
-            match p {
-                Some(Pixel::LineOfSight | Pixel::NoSight) => {}
-                Some(Pixel::Marker) if near_site => {}
-                other => failures.push(format!("h {h}: cell ({r}, {c}) has no verdict: {other:?}")),
+            if !matches!(p, Some(Pixel::LineOfSight | Pixel::NoSight)) {
+                failures.push(format!("h {h}: cell ({r}, {c}) has no verdict: {p:?}"));
             }
         }
     }
@@ -141,4 +143,71 @@ fn viewshed_agrees_with_splat_on_the_jacksboro_dem() {
         failures.is_empty(),
         "SPLAT! v{splat_version} disagrees: {failures:#?}"
     );
+}
+
+/// The map the comparison reads does not depend on SPLAT!'s site label: the
+/// labelled map has red pixels around the site, fewer for a shorter name;
+/// the map made without the label (`-kml`) has none, is the same whatever
+/// the name, and differs from the labelled one only where that was red.
+#[test]
+fn splat_map_does_not_depend_on_the_site_label() {
+    if !ensure_splat() {
+        eprintln!(
+            "SKIPPED: splat is not installed and this is not root (run tools/splat-install.sh)"
+        );
+        return;
+    }
+    let dem =
+        Dem::read_asc(&repo().join("assets/terrain/jacksboro_fault_dem.asc")).expect("DEM asset");
+    let earth = Earth::new(Earth::STANDARD_K).unwrap();
+    let site = Site::new(
+        dem.cell_centre(dem.nrows() / 2, dem.ncols() / 2),
+        Site::TOWER_HEIGHT_M,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let mut job =
+        SplatJob::prepare("splat", dir.path(), &dem, &site, earth.k(), 0).expect("SPLAT! inputs");
+    job.range_km = 5.0; // the label sits at the site; a small radius runs fast
+    let map = |j: &SplatJob| j.line_of_sight_map(30.0).expect("SPLAT! map");
+    let red = |m: &Ppm| {
+        (0..m.height)
+            .flat_map(|r| (0..m.width).map(move |c| (c, r)))
+            .filter(|&(c, r)| classify(m.pixel(c, r)) == Pixel::Marker)
+            .count()
+    };
+    let long = job.named("a-long-site-name").unwrap();
+    let short = job.named("s").unwrap();
+    let labelled = |j: &SplatJob| SplatJob {
+        draw_site_label: true,
+        ..j.clone()
+    };
+    let ((with_long, labelled_geo), (with_short, _)) =
+        (map(&labelled(&long)), map(&labelled(&short)));
+    assert!(
+        red(&with_long) > red(&with_short) && red(&with_short) > 0,
+        "labels: {} red pixels for a long name, {} for a short one",
+        red(&with_long),
+        red(&with_short)
+    );
+    let ((plain_long, topo_geo), (plain_short, _)) = (map(&long), map(&short));
+    // The unlabelled map's georeference (from a topographic run) is the one
+    // SPLAT! writes beside a labelled coverage map.
+    assert_eq!(topo_geo, labelled_geo);
+    assert_eq!(red(&plain_long), 0);
+    assert!(
+        plain_long == plain_short,
+        "the unlabelled map depends on the name"
+    );
+    let changed: Vec<usize> = (0..with_long.width * with_long.height)
+        .filter(|&i| with_long.rgb[3 * i..3 * i + 3] != plain_long.rgb[3 * i..3 * i + 3])
+        .collect();
+    assert_eq!(
+        changed.len(),
+        red(&with_long),
+        "only the label's pixels change"
+    );
+    assert!(changed.iter().all(|&i| {
+        let (c, r) = (i % with_long.width, i / with_long.width);
+        classify(with_long.pixel(c, r)) == Pixel::Marker
+    }));
 }
