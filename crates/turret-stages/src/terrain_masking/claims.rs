@@ -40,15 +40,22 @@ fn masking_shortens(p: &Params, r: &Results) -> Reproduced {
         return Reproduced::holds(false, "claim height not computed");
     };
     let (terrain, flat) = median_ranges(h);
+    // The smooth-earth range is capped where the ray leaves the DEM (table
+    // `ranges`, column `ray_length_m`): say how far that is from the site.
+    let edge =
+        |pick: fn(f64, f64) -> f64, start: f64| h.ranges.iter().map(|x| x.end_m).fold(start, pick);
     Reproduced::holds(
         terrain <= 0.5 * flat,
         format!(
-            "h = {} m, {} azimuths: median first detection {:.0} m with terrain vs {:.0} m on a smooth earth (ratio {:.3})",
+            "h = {} m, {} azimuths: median first detection {:.0} m with terrain vs {:.0} m on a smooth earth (ratio {:.3}); \
+             the DEM edge, which caps the smooth-earth range, lies {:.0}-{:.0} m from the site along them",
             h.height_m,
             h.engagements.len(),
             terrain,
             flat,
-            terrain / flat
+            terrain / flat,
+            edge(f64::min, f64::INFINITY),
+            edge(f64::max, 0.0),
         ),
     )
 }

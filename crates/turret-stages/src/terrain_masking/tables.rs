@@ -108,6 +108,7 @@ fn splat_table(s: &SplatOutcome) -> anyhow::Result<DataFrame> {
         "no_verdict_other" => count(&|s| s.no_verdict_other),
         "off_edge" => count(&|s| s.off_edge.cells),
         "off_edge_explained_by_nearest_post" => count(&|s| s.off_edge.explained_by_nearest_post),
+        "off_edge_explained_fraction" => col(&|s| s.off_edge.explained_fraction()),
         "criterion_a_agreement" => crit(0),
         "criterion_b_on_edge" => crit(1),
         "criterion_c_no_verdict" => crit(2),
