@@ -384,6 +384,7 @@ mod tests {
     /// floating-point circle test let miss, or a heading grid coarser than
     /// the basin, made the search fall back to drone 1's lone escape radius.
     #[test]
+    #[allow(clippy::approx_constant)] // 3.14 is a sample just below pi, not pi
     fn free_leg_search_reaches_the_continued_involute_up_to_pi() {
         let rd = Readings {
             first_target: FirstTarget::Nearest,
