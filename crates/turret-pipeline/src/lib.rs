@@ -13,7 +13,7 @@
 //!
 //! It knows no stage by name: the stages live in `turret-stages`, whose
 //! registry the CLI hands to [`runner`], [`report`] and [`site`]. The math lives in
-//! `turret-theory`, `turret-shp` and `turret-sim`.
+//! `turret-theory`, `turret-shp`, `turret-sim` and `turret-terrain`.
 
 pub mod cause;
 pub mod cells;
@@ -26,8 +26,11 @@ pub mod figure;
 pub mod manifest;
 pub mod outputs;
 pub mod paths;
+pub mod prepared;
+pub mod profile;
 pub mod recording_content;
 pub mod report;
+pub mod reproduce;
 pub mod runner;
 pub mod sharded;
 pub mod site;
@@ -40,7 +43,7 @@ pub mod verdict;
 
 /// What a stage module needs, in one import.
 pub mod prelude {
-    pub use crate::cells::{Cells, Sharding, compute_all, paired};
+    pub use crate::cells::{Cells, compute_all, paired};
     pub use crate::claims::{Ends, Reproduced};
     pub use crate::compute::ComputeContext;
     pub use crate::figure::Figure;
