@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use turret_pipeline::config::Profile;
 use turret_pipeline::paths::Paths;
 use turret_pipeline::recording_content;
-use turret_pipeline::runner::{self, Options};
+use turret_pipeline::reproduce::{self, Options};
 
 fn run_all_quick(out: &Path) {
     let paths = Paths {
@@ -22,7 +22,7 @@ fn run_all_quick(out: &Path) {
         only: vec![],
         force: true,
     };
-    runner::reproduce(&paths, &turret_stages::registry(), &opts).expect("quick reproduce");
+    reproduce::reproduce(&paths, &turret_stages::registry(), &opts).expect("quick reproduce");
 }
 
 fn recordings(out: &Path) -> Vec<PathBuf> {
