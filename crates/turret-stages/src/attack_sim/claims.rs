@@ -121,11 +121,70 @@ fn gains(p: &Params, r: &[SearchResult]) -> Reproduced {
     )
 }
 
-/// Every claim of the TOML, by id, on the stage's own sweep.
+/// Every claim of the TOML, by id, on the stage's own sweep, each under
+/// both thrust policies: the verdict rests on the default's (`full_effort`),
+/// and the readings table has the other's.
 pub fn claims(p: &Params, r: &Results) -> Claims {
-    let mut all = judge(p, &r.sweep, &r.profiles);
-    all.push(("sqrt-n-survivability", sqrt_n_survivability(p, &r.scaling)));
+    let other = &r.other_policy;
+    let chosen = every_claim(p, &r.sweep, &r.profiles, &r.scaling);
+    let others = every_claim(&other.params, &other.sweep, &other.profiles, &other.scaling);
+    let all: Vec<(&str, Reproduced)> = chosen
+        .into_iter()
+        .zip(others)
+        .map(|((id, mine), (_, theirs))| {
+            let read = by_policy(
+                (policy_name(p.full_effort), mine),
+                (policy_name(other.params.full_effort), theirs),
+            );
+            (id, read)
+        })
+        .collect();
     claims_from(all)
+}
+
+/// Every claim on one policy's inputs, in the TOML's order.
+fn every_claim(
+    p: &Params,
+    sweep: &[SearchResult],
+    profiles: &[SuccessProfile],
+    scaling: &[ScalingRun],
+) -> Vec<(&'static str, Reproduced)> {
+    let mut all = judge(p, sweep, profiles);
+    all.push(("sqrt-n-survivability", sqrt_n_survivability(p, scaling)));
+    all
+}
+
+/// The thrust policy as the readings table names it (Sec. III-B): full
+/// thrust along the blended direction, or the blend as the commanded force
+/// that drag balances at top speed.
+pub fn policy_name(full_effort: bool) -> &'static str {
+    if full_effort {
+        "full effort"
+    } else {
+        "force balance"
+    }
+}
+
+/// One claim under two thrust policies as one flat set of readings, the
+/// first policy's chosen: a claim already judged under readings of its own
+/// keeps them, each named `policy; reading` (readings do not nest).
+pub fn by_policy(chosen: (&str, Reproduced), other: (&str, Reproduced)) -> Reproduced {
+    let mut all = flat_readings(chosen.0, chosen.1);
+    all.extend(flat_readings(other.0, other.1));
+    let (name, first) = all.remove(0);
+    first.under_reading(name, all)
+}
+
+/// `r`'s readings, chosen first, each name prefixed with `policy`; a plain
+/// result is the one reading `policy`.
+fn flat_readings(policy: &str, r: Reproduced) -> Vec<(String, Reproduced)> {
+    match r {
+        Reproduced::Read(r) => std::iter::once((r.chosen, r.result))
+            .chain(r.others)
+            .map(|(name, x)| (format!("{policy}; {name}"), x))
+            .collect(),
+        plain => vec![(policy.to_string(), plain)],
+    }
 }
 
 /// The Conclusions' "only an O(sqrt n) increase in survivability", read in

@@ -4,7 +4,9 @@
 //! the engagements at the max distance that the MCAP logs and the recording
 //! replay with frames; the success grids behind the discontinuity count;
 //! and the repulsion exposure of every drone in the engagements at the max
-//! distance (the measurement behind the write-up's explanation).
+//! distance (the measurement behind the write-up's explanation); and the
+//! claims' inputs (sweep, grids, drone counts) again under the other thrust
+//! policy, the reading of Sec. III-B the default does not take.
 
 use turret_numeric::stats::median;
 use turret_pipeline::prelude::*;
@@ -33,6 +35,19 @@ pub struct Results {
     /// distance of every formation and strategy at `record_xi`.
     pub exposure: Vec<ExposureRun>,
     /// The searches at `scaling_xi` for every size of `scaling_drones`.
+    pub scaling: Vec<ScalingRun>,
+    /// The claims' inputs under the other thrust policy (`full_effort`
+    /// negated): every claim is judged under both readings of Sec. III-B.
+    pub other_policy: PolicyRun,
+}
+
+/// What the claims read, under one thrust policy: the sweep, the
+/// discontinuity grids and the drone-count searches (no recordings).
+pub struct PolicyRun {
+    /// The params the run used: the stage's with `full_effort` set.
+    pub params: Params,
+    pub sweep: Vec<SearchResult>,
+    pub profiles: Vec<SuccessProfile>,
     pub scaling: Vec<ScalingRun>,
 }
 
@@ -122,7 +137,9 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let profiles = success_profiles(p, &cfg, &sweep, ctx);
     let exposure = exposures(p, &cfg, &sweep, ctx);
     let scaling = scaling_runs(p, &cfg, ctx);
+    let other_policy = policy_run(p, !p.full_effort, ctx);
     Ok(Results {
+        other_policy,
         scaling,
         profiles,
         exposure,
@@ -141,10 +158,40 @@ fn run_sweep(
     cases: &[Case],
     what: &str,
 ) -> Vec<SearchResult> {
+    sweep_keeping(ctx, cfg, cases, what, true)
+}
+
+/// [`run_sweep`], keeping the engagements' event lists or not.
+fn sweep_keeping(
+    ctx: &ComputeContext,
+    cfg: &SimConfig,
+    cases: &[Case],
+    what: &str,
+    keep_events: bool,
+) -> Vec<SearchResult> {
     let jobs: Vec<Job> = cases.iter().map(|&c| (cfg, c)).collect();
     ctx.with_progress(jobs.len(), what, |tick| {
-        turret_sim::sweep(&jobs, true, tick)
+        turret_sim::sweep(&jobs, keep_events, tick)
     })
+}
+
+/// The claims' inputs with `full_effort` set to `full_effort`: the same
+/// sweep, grids and drone counts as the stage's own, nothing recorded.
+fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> PolicyRun {
+    let params = Params {
+        full_effort,
+        ..p.clone()
+    };
+    let cfg = params.sim_config(ctx.seed());
+    let sweep = sweep_keeping(ctx, &cfg, &cases(&params), "other thrust policy", false);
+    let profiles = success_profiles(&params, &cfg, &sweep, ctx);
+    let scaling = scaling_runs(&params, &cfg, ctx);
+    PolicyRun {
+        params,
+        sweep,
+        profiles,
+        scaling,
+    }
 }
 
 /// Derived model constants that the write-up argues from.

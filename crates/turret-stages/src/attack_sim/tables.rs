@@ -1,6 +1,8 @@
 //! Tables `max_distance` (and `max_distance_alt_cone`), `engagements`,
 //! `model`, `discontinuities` (with the grids in `distance_grid`) and
-//! `repulsion_exposure` (with `repulsion_exposure_summary`) and `scaling`.
+//! `repulsion_exposure` (with `repulsion_exposure_summary`), `scaling`, and
+//! `thrust_policy` (the sweep and the drone-count searches under both
+//! thrust policies, the evidence of the claims' policy readings).
 
 use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
@@ -10,7 +12,7 @@ use turret_sim::exposure::Exposure;
 use super::compute::{ExposureRun, ExposureSummary, Results, ScalingRun};
 use super::params::Params;
 
-pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("max_distance", &mut max_distance_table(&r.sweep)?)?;
     out.write_table("engagements", &mut engagements_table(&r.sweep)?)?;
     out.write_table(
@@ -28,10 +30,40 @@ pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> 
         &mut exposure_summary_table(&r.exposure)?,
     )?;
     out.write_table("scaling", &mut scaling_table(&r.scaling)?)?;
+    out.write_table("thrust_policy", &mut thrust_policy_table(p, r)?)?;
     if let Some(alt) = &r.alt_cone {
         out.write_table("max_distance_alt_cone", &mut max_distance_table(alt)?)?;
     }
     Ok(())
+}
+
+/// Every search the claims read, under both thrust policies (the stage's
+/// first): formation, strategy, xi, drone count, `full_effort`, max distance.
+fn thrust_policy_table(p: &Params, r: &Results) -> anyhow::Result<DataFrame> {
+    let other = &r.other_policy;
+    let runs = [
+        (p.full_effort, &r.sweep, &r.scaling),
+        (other.params.full_effort, &other.sweep, &other.scaling),
+    ];
+    let rows: Vec<(bool, &str, usize, &SearchResult)> = runs
+        .iter()
+        .flat_map(|&(policy, sweep, scaling)| {
+            let sweep = sweep.iter().map(move |s| (policy, "sweep", p.n_drones, s));
+            let scaling = scaling
+                .iter()
+                .map(move |s| (policy, "scaling", s.n, &s.search));
+            sweep.chain(scaling)
+        })
+        .collect();
+    Ok(df!(
+        "full_effort" => rows.iter().map(|r| r.0).collect::<Vec<_>>(),
+        "search" => rows.iter().map(|r| r.1).collect::<Vec<_>>(),
+        "formation" => rows.iter().map(|r| r.3.case.formation.name()).collect::<Vec<_>>(),
+        "strategy" => rows.iter().map(|r| r.3.case.strategy.name()).collect::<Vec<_>>(),
+        "xi" => rows.iter().map(|r| r.3.case.xi).collect::<Vec<_>>(),
+        "n_drones" => rows.iter().map(|r| r.2 as u32).collect::<Vec<_>>(),
+        "max_distance_m" => rows.iter().map(|r| r.3.max_distance).collect::<Vec<_>>(),
+    )?)
 }
 
 fn scaling_table(runs: &[ScalingRun]) -> anyhow::Result<DataFrame> {

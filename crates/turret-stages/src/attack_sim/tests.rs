@@ -413,3 +413,77 @@ fn the_fig9_findings_are_declared_claims_judged_in_their_order() {
         .collect();
     assert_eq!(judged, claims::FINDINGS);
 }
+
+#[test]
+fn two_thrust_policies_make_one_flat_set_of_readings_with_the_default_chosen() {
+    use super::claims::by_policy;
+    let plain = by_policy(
+        ("full effort", Reproduced::holds(true, "a")),
+        ("force balance", Reproduced::holds(false, "b")),
+    );
+    let Reproduced::Read(r) = plain else {
+        panic!("not read: {plain:?}")
+    };
+    assert_eq!(r.chosen, "full effort");
+    assert_eq!(r.result, Reproduced::holds(true, "a"));
+    assert_eq!(r.others, vec![("force balance".to_string(), Reproduced::holds(false, "b"))]);
+
+    // A claim with readings of its own keeps them under each policy.
+    let own = |h: bool| {
+        Reproduced::holds(h, "grid").under_reading("grid", [("curves", Reproduced::holds(!h, "c"))])
+    };
+    let Reproduced::Read(r) = by_policy(("full effort", own(true)), ("force balance", own(false)))
+    else {
+        panic!("not read")
+    };
+    let names: Vec<&str> = r.others.iter().map(|o| o.0.as_str()).collect();
+    assert_eq!(r.chosen, "full effort; grid");
+    assert_eq!(
+        names,
+        ["full effort; curves", "force balance; grid", "force balance; curves"]
+    );
+    assert_eq!(r.result, Reproduced::holds(true, "grid"));
+}
+
+#[test]
+fn every_claim_is_judged_under_both_thrust_policies_on_their_own_sweeps() {
+    // The same synthetic world under the default, and one where the plane
+    // and half-cylinder are hurt by high xi under the other policy: the
+    // hurt claims then hold only under the other reading.
+    let p = params();
+    let flat = sweep(|f, s, _| match (f, s) {
+        (_, Strategy::Indirect) => 60.0,
+        _ => 40.0,
+    });
+    let hurt = sweep(|f, s, xi| match (f, s) {
+        (_, Strategy::Indirect) => 60.0,
+        (Formation::Cylinder, _) => 40.0,
+        _ if xi >= 0.7 => 10.0,
+        _ => 40.0,
+    });
+    let other = compute::PolicyRun {
+        params: Params {
+            full_effort: !p.full_effort,
+            ..p.clone()
+        },
+        sweep: hurt,
+        profiles: vec![],
+        scaling: vec![],
+    };
+    let chosen = super::claims::policy_name(p.full_effort);
+    let judged = |sw: &[SearchResult], q: &Params| evaluate(q, sw);
+    let mine = judged(&flat, &p);
+    let theirs = judged(&other.sweep, &other.params);
+    for ((id, a), (_, b)) in mine.into_iter().zip(theirs) {
+        let read = super::claims::by_policy(
+            (chosen, a.clone()),
+            (super::claims::policy_name(other.params.full_effort), b.clone()),
+        );
+        let Reproduced::Read(r) = read else { panic!("{id}") };
+        assert_eq!((r.chosen.as_str(), &r.result), (chosen, &a), "{id}");
+        assert_eq!(r.others, vec![("force balance".to_string(), b)], "{id}");
+    }
+    let hurt_under = |sw: &[SearchResult], q: &Params| holds(&evaluate(q, sw)[1].1);
+    assert!(!hurt_under(&flat, &p));
+    assert!(hurt_under(&other.sweep, &other.params));
+}
