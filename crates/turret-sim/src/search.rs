@@ -84,6 +84,64 @@ fn repeated(trials: &[EngagementResult], d: f64) -> Option<&EngagementResult> {
         .find(|t| t.setup.distance.to_bits() == d.to_bits())
 }
 
+/// The first failing start distance of a cell, found without the walk:
+/// success need not be monotone in `d`, and the walk's max can be an island
+/// beyond failures it never tried.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FirstFailure {
+    /// The smallest start distance found to fail, m (`d_min` if the attack
+    /// fails there; infinite if it never fails up to `d_max`).
+    pub first_failure: f64,
+    /// The largest distance below it known to succeed, m (0 if none).
+    pub success_below: f64,
+}
+
+/// Scans up from `d_min` every `scan` metres to the first failure, then
+/// halves the bracket (last success, first failure) down to `resolution`.
+/// A failure narrower than `scan` can be missed; the scan says how fine.
+pub fn first_failure(cfg: &SimConfig, case: Case, scan: f64, resolution: f64) -> FirstFailure {
+    let s = &cfg.search;
+    let succeeds = |d: f64| {
+        simulate(
+            cfg,
+            Setup {
+                formation: case.formation,
+                strategy: case.strategy,
+                xi: case.xi,
+                distance: d,
+            },
+        )
+        .outcome
+        .attack_succeeded()
+    };
+    let (mut lo, mut d) = (0.0, s.d_min);
+    while succeeds(d) {
+        if d >= s.d_max {
+            return FirstFailure {
+                first_failure: f64::INFINITY,
+                success_below: d,
+            };
+        }
+        lo = d;
+        d = (d + scan).min(s.d_max);
+    }
+    let mut hi = d;
+    if lo > 0.0 {
+        while hi - lo > resolution {
+            let mid = 0.5 * (lo + hi);
+            if succeeds(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+    }
+    FirstFailure {
+        first_failure: hi,
+        success_below: lo,
+    }
+}
+
 /// One search of a sweep: the config to simulate with and the cell.
 pub type Job<'a> = (&'a SimConfig, Case);
 
@@ -222,6 +280,46 @@ mod tests {
         assert!(returns > 0, "no return in {distances:?}");
         for t in &r.trials {
             assert_eq!(*t, simulate(&cfg, t.setup));
+        }
+    }
+
+    #[test]
+    fn the_first_failure_matches_a_fine_brute_force_scan_below_it() {
+        // Independent check: every distance on a fine grid below the
+        // reported first failure succeeds, and the failure itself fails.
+        let cfg = small();
+        for xi in [0.0, 0.5] {
+            let case = Case {
+                formation: Formation::HalfCylinder,
+                strategy: Strategy::Direct,
+                xi,
+            };
+            let f = first_failure(&cfg, case, 2.0, 0.25);
+            assert!(f.first_failure.is_finite(), "{f:?}");
+            assert!(f.first_failure - f.success_below <= 0.25 + 1e-12, "{f:?}");
+            let at = |d: f64| {
+                simulate(
+                    &cfg,
+                    Setup {
+                        formation: case.formation,
+                        strategy: case.strategy,
+                        xi,
+                        distance: d,
+                    },
+                )
+                .outcome
+                .attack_succeeded()
+            };
+            assert!(!at(f.first_failure));
+            // Midway between the scan's own distances, which it never tried.
+            let mut d = cfg.search.d_min + 1.0;
+            while d < f.success_below {
+                assert!(at(d), "a failure at {d} below the reported {f:?}");
+                d += 2.0;
+            }
+            // The walk's max is at least the last success below the first failure.
+            let walk = max_start_distance(&cfg, case).max_distance;
+            assert!(walk + 2.0 >= f.success_below, "walk {walk} vs {f:?}");
         }
     }
 

@@ -6,6 +6,7 @@
 
 use turret_numeric::stats::{log_log_least_squares, mean, median};
 use turret_sim::distance_grid::{SuccessProfile, curve_jumps};
+use turret_sim::search::FirstFailure;
 use turret_sim::{Formation, SearchResult, Strategy};
 
 use super::compute::{Results, ScalingRun};
@@ -126,8 +127,24 @@ fn gains(p: &Params, r: &[SearchResult]) -> Reproduced {
 /// and the readings table has the other's.
 pub fn claims(p: &Params, r: &Results) -> Claims {
     let other = &r.other_policy;
-    let chosen = every_claim(p, &r.sweep, &r.profiles, &r.scaling);
-    let others = every_claim(&other.params, &other.sweep, &other.profiles, &other.scaling);
+    let chosen = every_claim(
+        p,
+        Inputs {
+            sweep: &r.sweep,
+            profiles: &r.profiles,
+            scaling: &r.scaling,
+            first_failures: &r.first_failures,
+        },
+    );
+    let others = every_claim(
+        &other.params,
+        Inputs {
+            sweep: &other.sweep,
+            profiles: &other.profiles,
+            scaling: &other.scaling,
+            first_failures: &other.first_failures,
+        },
+    );
     let all: Vec<(&str, Reproduced)> = chosen
         .into_iter()
         .zip(others)
@@ -142,16 +159,56 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
     claims_from(all)
 }
 
-/// Every claim on one policy's inputs, in the TOML's order.
-fn every_claim(
-    p: &Params,
-    sweep: &[SearchResult],
-    profiles: &[SuccessProfile],
-    scaling: &[ScalingRun],
-) -> Vec<(&'static str, Reproduced)> {
-    let mut all = judge(p, sweep, profiles);
-    all.push(("sqrt-n-survivability", sqrt_n_survivability(p, scaling)));
+/// Every claim on one policy's inputs, in the TOML's order: the Fig. 9
+/// findings, the four comparisons as this search resolves them (with
+/// direct-low-xi-no-harm also read on the first failing distances), the
+/// discontinuities and the drone counts.
+fn every_claim(p: &Params, run: Inputs<'_>) -> Vec<(&'static str, Reproduced)> {
+    let resolution = p.search_resolution();
+    let mut all = evaluate(p, run.sweep);
+    let first = first_failure_sweep(run.sweep, run.first_failures);
+    for (id, v, margin) in benefits_with_margins(p, run.sweep) {
+        let v = resolved(v, margin, resolution);
+        let v = if id == "direct-low-xi-no-harm" {
+            let (f, fm) = direct_low_xi_no_harm(p, &first);
+            v.under_reading(
+                "largest succeeding distance",
+                [("first failing distance", resolved(f, fm, resolution))],
+            )
+        } else {
+            v
+        };
+        all.push((id, v));
+    }
+    all.push((
+        "more-discontinuities-indirect",
+        more_discontinuities(p, run.sweep, run.profiles),
+    ));
+    all.push(("sqrt-n-survivability", sqrt_n_survivability(p, run.scaling)));
     all
+}
+
+/// What the claims read of one policy's run.
+#[derive(Clone, Copy)]
+struct Inputs<'a> {
+    sweep: &'a [SearchResult],
+    profiles: &'a [SuccessProfile],
+    scaling: &'a [ScalingRun],
+    first_failures: &'a [FirstFailure],
+}
+
+/// The sweep with each cell's distance its first failing one (the claims'
+/// other reading of "max start distance").
+fn first_failure_sweep(sweep: &[SearchResult], first: &[FirstFailure]) -> Vec<SearchResult> {
+    sweep
+        .iter()
+        .zip(first)
+        .map(|(r, f)| SearchResult {
+            case: r.case,
+            max_distance: f.first_failure,
+            trials: Vec::new(),
+        })
+        .collect()
 }
 
 /// The thrust policy as the readings table names it (Sec. III-B): full
@@ -290,11 +347,13 @@ pub fn evaluate(p: &Params, results: &[SearchResult]) -> Vec<(&'static str, Repr
 
 // --- Sec. III-C/D findings added for the ledger (issue 12) -----------------
 //
-// Each is judged against the search resolution `step_min_m`: a difference of
-// max distances within it is not resolved by the search, so "benefits" needs
-// more than it and "does not hurt" allows a loss up to it. Like `evaluate`,
-// [`evaluate_benefits`] takes the sweep alone, so other stages can judge a
-// sweep of theirs with it; [`more_discontinuities`] also needs the grids.
+// Each compares max start distances against a materiality threshold,
+// `claim_material_share` of the curve's d(0) (issue 24): "benefits" needs a
+// gain beyond it and "does not hurt" allows a loss up to it. Like
+// `evaluate`, [`evaluate_benefits`] takes the sweep alone, so other stages
+// judge a sweep of theirs with it; attack-sim's own ledger also asks whether
+// its search resolves each verdict ([`resolved`]).
+// [`more_discontinuities`] also needs the grids.
 
 /// The max distance at xi = 0 of a curve (NaN if the sweep has none).
 fn d_at_zero(c: &[(f64, f64)]) -> f64 {
@@ -319,34 +378,65 @@ fn xis_where(c: &[(f64, f64)], keep: impl Fn(f64) -> bool) -> Vec<f64> {
     c.iter().map(|x| x.0).filter(|&xi| keep(xi)).collect()
 }
 
+/// What a comparison of max distances decided on: the measured difference
+/// and the threshold it was held against (holds if `difference >
+/// threshold`; a "no harm" claim holds down to its negative threshold, so it
+/// compares `difference > -material` as `difference` vs `threshold`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Margin {
+    pub difference: f64,
+    pub threshold: f64,
+}
+
+/// A comparison that holds if the difference exceeds the threshold (a
+/// threshold equal to a "no harm" limit passes at equality too).
+fn compared(margin: Margin, inclusive: bool, detail: String) -> (Reproduced, Margin) {
+    let holds = if inclusive {
+        margin.difference >= margin.threshold
+    } else {
+        margin.difference > margin.threshold
+    };
+    (
+        Reproduced::holds_at(holds, margin.difference, detail),
+        margin,
+    )
+}
+
 /// "Some initial benefit" of the direct cylinder: its best gain over xi in
-/// `claim_small_xi` exceeds the search resolution.
-pub fn direct_cylinder_initial_benefit(p: &Params, r: &[SearchResult]) -> Reproduced {
+/// `claim_small_xi` exceeds the material share of d(0).
+fn direct_cylinder_initial_benefit(p: &Params, r: &[SearchResult]) -> (Reproduced, Margin) {
     let c = curve(r, Formation::Cylinder, Strategy::Direct);
     let small = |xi: f64| within(xi, &p.claim_small_xi) && xi > 0.0;
     let (gain, at) = best_change(&c, small);
-    Reproduced::holds_at(
-        gain > p.step_min_m,
-        gain,
+    let d0 = d_at_zero(&c);
+    let material = p.claim_material_share * d0;
+    compared(
+        Margin {
+            difference: gain,
+            threshold: material,
+        },
+        false,
         format!(
-            "direct cylinder: d(0) = {:.1} m; best gain over the swept xis {:?} in {:?}: {gain:.1} m at xi = {at:.1} (needs > {} m, the search resolution)",
-            d_at_zero(&c),
+            "direct cylinder: d(0) = {d0:.1} m; best gain over the swept xis {:?} in {:?}: {gain:.1} m at xi = {at:.1} (needs > {material:.2} m, {} of d(0))",
             xis_where(&c, small),
             p.claim_small_xi,
-            p.step_min_m
+            p.claim_material_share
         ),
     )
 }
 
 /// "Low repulsion weights do not hurt": for every formation (direct), no xi
-/// in (0, claim_low_xi[1]] loses more than the search resolution.
-pub fn direct_low_xi_no_harm(p: &Params, r: &[SearchResult]) -> Reproduced {
+/// in (0, claim_low_xi[1]] loses more than the material share of its d(0).
+/// The margin is the worst loss relative to its formation's limit.
+fn direct_low_xi_no_harm(p: &Params, r: &[SearchResult]) -> (Reproduced, Margin) {
     let low = |xi: f64| xi > 0.0 && xi <= p.claim_low_xi[1] + 1e-9;
-    let mut worst = (f64::INFINITY, "", f64::NAN);
+    // (change + limit, change, formation, xi, limit): the worst is the least.
+    let mut worst = (f64::INFINITY, f64::NAN, "", f64::NAN, f64::NAN);
     let mut parts = Vec::new();
     for f in Formation::ALL {
         let c = curve(r, f, Strategy::Direct);
         let d0 = d_at_zero(&c);
+        let limit = p.claim_material_share * d0;
         let (change, at) = c
             .iter()
             .filter(|(xi, _)| low(*xi))
@@ -355,86 +445,167 @@ pub fn direct_low_xi_no_harm(p: &Params, r: &[SearchResult]) -> Reproduced {
                 (f64::INFINITY, f64::NAN),
                 |m, x| if x.0 < m.0 { x } else { m },
             );
-        parts.push(format!("{} {change:+.1} m (xi = {at:.1})", f.name()));
-        if change < worst.0 {
-            worst = (change, f.name(), at);
+        parts.push(format!(
+            "{} {change:+.1} m (xi = {at:.1}; limit -{limit:.2} m)",
+            f.name()
+        ));
+        if change + limit < worst.0 {
+            worst = (change + limit, change, f.name(), at, limit);
         }
     }
-    Reproduced::holds_at(
-        worst.0 >= -p.step_min_m,
-        worst.0,
+    compared(
+        Margin {
+            difference: worst.1,
+            threshold: -worst.4,
+        },
+        true,
         format!(
-            "direct, worst change d(xi) - d(0) over 0 < xi <= {}: {} (allowed down to -{} m, the search resolution)",
+            "direct, worst change d(xi) - d(0) over 0 < xi <= {}: {} (each allowed down to -{} of its d(0))",
             p.claim_low_xi[1],
             parts.join(", "),
-            p.step_min_m
+            p.claim_material_share
         ),
     )
 }
 
 /// "The half-cylinder can benefit somewhat": its best direct gain over
-/// 0 < xi < claim_beats_xi_below exceeds the search resolution.
-pub fn direct_half_cylinder_benefits(p: &Params, r: &[SearchResult]) -> Reproduced {
+/// 0 < xi < claim_beats_xi_below exceeds the material share of d(0).
+fn direct_half_cylinder_benefits(p: &Params, r: &[SearchResult]) -> (Reproduced, Margin) {
     let c = curve(r, Formation::HalfCylinder, Strategy::Direct);
     let (gain, at) = best_change(&c, |xi| xi > 0.0 && xi < p.claim_beats_xi_below);
-    Reproduced::holds_at(
-        gain > p.step_min_m,
-        gain,
+    let d0 = d_at_zero(&c);
+    let material = p.claim_material_share * d0;
+    compared(
+        Margin {
+            difference: gain,
+            threshold: material,
+        },
+        false,
         format!(
-            "direct half-cylinder: d(0) = {:.1} m; best gain over 0 < xi < {}: {gain:.1} m at xi = {at:.1} (needs > {} m, the search resolution)",
-            d_at_zero(&c),
-            p.claim_beats_xi_below,
-            p.step_min_m
+            "direct half-cylinder: d(0) = {d0:.1} m; best gain over 0 < xi < {}: {gain:.1} m at xi = {at:.1} (needs > {material:.2} m, {} of d(0))",
+            p.claim_beats_xi_below, p.claim_material_share
         ),
     )
 }
 
 /// Under indirect attack "the plane and half-cylinder also benefit": each
 /// one's mean over `claim_gain_xi` exceeds its xi = 0 value by more than the
-/// search resolution. The value is the smaller of the two gains.
-pub fn indirect_plane_half_cylinder_benefit(p: &Params, r: &[SearchResult]) -> Reproduced {
-    let gains: Vec<(Formation, f64, f64)> = [Formation::Plane, Formation::HalfCylinder]
+/// material share of it. The value is the gain of the one with the smaller
+/// margin over its threshold.
+fn indirect_plane_half_cylinder_benefit(p: &Params, r: &[SearchResult]) -> (Reproduced, Margin) {
+    let gains: Vec<(Formation, f64, f64, f64)> = [Formation::Plane, Formation::HalfCylinder]
         .into_iter()
         .map(|f| {
             let c = curve(r, f, Strategy::Indirect);
             let d0 = d_at_zero(&c);
-            (f, d0, mean(&values_in(&c, &p.claim_gain_xi)) - d0)
+            let gain = mean(&values_in(&c, &p.claim_gain_xi)) - d0;
+            (f, d0, gain, p.claim_material_share * d0)
         })
         .collect();
-    let least = gains.iter().map(|g| g.2).fold(f64::INFINITY, f64::min);
+    let least = gains
+        .iter()
+        .copied()
+        .min_by(|a, b| (a.2 - a.3).total_cmp(&(b.2 - b.3)))
+        .expect("two formations");
     let parts: Vec<String> = gains
         .iter()
-        .map(|(f, d0, g)| format!("{} {d0:.1} m at xi = 0, mean gain {g:+.1} m", f.name()))
+        .map(|(f, d0, g, m)| {
+            format!(
+                "{} {d0:.1} m at xi = 0, mean gain {g:+.1} m (needs > {m:.2} m)",
+                f.name()
+            )
+        })
         .collect();
-    Reproduced::holds_at(
-        least > p.step_min_m,
-        least,
+    compared(
+        Margin {
+            difference: least.2,
+            threshold: least.3,
+        },
+        false,
         format!(
-            "indirect, mean over xi {:?} minus d(0): {} (each needs > {} m, the search resolution)",
+            "indirect, mean over xi {:?} minus d(0): {} (each {} of its d(0))",
             p.claim_gain_xi,
             parts.join("; "),
-            p.step_min_m
+            p.claim_material_share
         ),
     )
 }
 
-/// The four sweep-only findings above, by id, in the TOML's order.
-pub fn evaluate_benefits(p: &Params, r: &[SearchResult]) -> Vec<(&'static str, Reproduced)> {
-    vec![
+/// The four sweep-only findings above with what each decided on, by id, in
+/// the TOML's order.
+pub fn benefits_with_margins(
+    p: &Params,
+    r: &[SearchResult],
+) -> Vec<(&'static str, Reproduced, Margin)> {
+    let judged: [(&'static str, SweepMargin); 4] = [
         (
             "direct-cylinder-initial-benefit",
-            direct_cylinder_initial_benefit(p, r),
+            direct_cylinder_initial_benefit,
         ),
-        ("direct-low-xi-no-harm", direct_low_xi_no_harm(p, r)),
+        ("direct-low-xi-no-harm", direct_low_xi_no_harm),
         (
             "direct-half-cylinder-benefits",
-            direct_half_cylinder_benefits(p, r),
+            direct_half_cylinder_benefits,
         ),
         (
             "indirect-plane-half-cylinder-benefit",
-            indirect_plane_half_cylinder_benefit(p, r),
+            indirect_plane_half_cylinder_benefit,
         ),
-    ]
+    ];
+    judged
+        .into_iter()
+        .map(|(id, f)| {
+            let (v, m) = f(p, r);
+            (id, v, m)
+        })
+        .collect()
+}
+
+type SweepMargin = fn(&Params, &[SearchResult]) -> (Reproduced, Margin);
+
+/// The four sweep-only findings above, by id, in the TOML's order.
+pub fn evaluate_benefits(p: &Params, r: &[SearchResult]) -> Vec<(&'static str, Reproduced)> {
+    benefits_with_margins(p, r)
+        .into_iter()
+        .map(|(id, v, _)| (id, v))
+        .collect()
+}
+
+/// `v` as this search resolution `resolution` decides it: unresolved when
+/// the threshold lies within one step of the difference (the true
+/// difference is within one step of the measured one), or, where the
+/// search is not at least 4x finer than the threshold, when the difference
+/// itself is within one step (it cannot be told from none).
+pub fn resolved(v: Reproduced, margin: Margin, resolution: f64) -> Reproduced {
+    let Margin {
+        difference,
+        threshold,
+    } = margin;
+    let near_threshold = (difference - threshold).abs() < resolution;
+    let coarse = 4.0 * resolution > threshold.abs();
+    let near_zero = coarse && difference.abs() <= resolution;
+    if !(near_threshold || near_zero) {
+        return v;
+    }
+    let detail = match &v {
+        Reproduced::HoldsAt { detail, .. } => detail.clone(),
+        other => format!("{other:?}"),
+    };
+    let why = if near_threshold {
+        format!(
+            "the difference {difference:.2} m is within one search step ({resolution} m) of its threshold {threshold:.2} m"
+        )
+    } else {
+        format!(
+            "the difference {difference:.2} m is within one search step ({resolution} m), and the step is not 4x finer than the threshold {threshold:.2} m"
+        )
+    };
+    Reproduced::Unresolved {
+        value: Some(difference),
+        detail: format!(
+            "{detail}; unresolved: {why}; a search at least 4x finer than the threshold decides it"
+        ),
+    }
 }
 
 /// Holds if indirect attack counts more than direct attack (the value is

@@ -12,7 +12,7 @@ use turret_numeric::stats::median;
 use turret_pipeline::prelude::*;
 use turret_sim::distance_grid::{SuccessProfile, distances, success_profile};
 use turret_sim::exposure::{Exposure, repulsion_exposure};
-use turret_sim::search::Job;
+use turret_sim::search::{FirstFailure, Job, first_failure};
 use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setup, SimConfig};
 
 use super::params::Params;
@@ -36,6 +36,8 @@ pub struct Results {
     pub exposure: Vec<ExposureRun>,
     /// The searches at `scaling_xi` for every size of `scaling_drones`.
     pub scaling: Vec<ScalingRun>,
+    /// The first failing start distance of every sweep cell, in sweep order.
+    pub first_failures: Vec<FirstFailure>,
     /// The claims' inputs under the other thrust policy (`full_effort`
     /// negated): every claim is judged under both readings of Sec. III-B.
     pub other_policy: PolicyRun,
@@ -49,6 +51,7 @@ pub struct PolicyRun {
     pub sweep: Vec<SearchResult>,
     pub profiles: Vec<SuccessProfile>,
     pub scaling: Vec<ScalingRun>,
+    pub first_failures: Vec<FirstFailure>,
 }
 
 /// One formation and strategy's max start distance at one drone count.
@@ -137,8 +140,10 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let profiles = success_profiles(p, &cfg, &sweep, ctx);
     let exposure = exposures(p, &cfg, &sweep, ctx);
     let scaling = scaling_runs(p, &cfg, ctx);
+    let first_failures = first_failures(p, &cfg, ctx);
     let other_policy = policy_run(p, !p.full_effort, ctx);
     Ok(Results {
+        first_failures,
         other_policy,
         scaling,
         profiles,
@@ -186,12 +191,23 @@ fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> PolicyRun 
     let sweep = sweep_keeping(ctx, &cfg, &cases(&params), "other thrust policy", false);
     let profiles = success_profiles(&params, &cfg, &sweep, ctx);
     let scaling = scaling_runs(&params, &cfg, ctx);
+    let first_failures = first_failures(&params, &cfg, ctx);
     PolicyRun {
+        first_failures,
         params,
         sweep,
         profiles,
         scaling,
     }
+}
+
+/// The first failing start distance of every sweep cell (scan at
+/// `first_failure_scan_m`, refined to the search's resolution).
+fn first_failures(p: &Params, cfg: &SimConfig, ctx: &ComputeContext) -> Vec<FirstFailure> {
+    let resolution = p.search_resolution();
+    ctx.par_map(&cases(p), "first failures", |&case| {
+        first_failure(cfg, case, p.first_failure_scan_m, resolution)
+    })
 }
 
 /// Derived model constants that the write-up argues from.

@@ -75,6 +75,13 @@ pub struct Params {
     pub claim_gain_min_ratio: f64,
     /// The "small xi" of the direct cylinder's initial benefit.
     pub claim_small_xi: Vec<f64>,
+    /// A difference of max start distances counts (a benefit, a harm) only
+    /// beyond this share of the curve's d(0).
+    pub claim_material_share: f64,
+    /// Spacing of the scan up from `d_min_m` that finds each cell's first
+    /// failing start distance (then refined by halving down to the search's
+    /// resolution), m.
+    pub first_failure_scan_m: f64,
     /// The xis whose success is simulated on a grid of start distances
     /// (the discontinuity count); each must be one of `xis`.
     pub discontinuity_xis: Vec<f64>,
@@ -238,6 +245,16 @@ impl Validate for Params {
         ensure_positive("claim_hurt_max_ratio", self.claim_hurt_max_ratio)?;
         ensure_range("claim_beats_xi_below", self.claim_beats_xi_below, 0.0, 1.0)?;
         ensure_positive("claim_gain_min_ratio", self.claim_gain_min_ratio)?;
+        ensure_range("claim_material_share", self.claim_material_share, 1e-6, 1.0)?;
+        ensure_positive("first_failure_scan_m", self.first_failure_scan_m)?;
+        if (self.d_max_m - self.d_min_m) / self.first_failure_scan_m > MAX_GRID_POINTS {
+            return Err(Invalid::new(
+                "first_failure_scan_m",
+                format!(
+                    "too fine: more than {MAX_GRID_POINTS} scan distances from d_min_m to d_max_m"
+                ),
+            ));
+        }
         self.validate_discontinuity_grid()?;
         self.validate_scaling()?;
         if !self.xis.contains(&0.0) {
@@ -338,6 +355,17 @@ impl Params {
     }
 
     /// The simulator config (degrees to radians; enums from their names).
+    /// The search's resolution: its last step, `step_start_m` halved until
+    /// the next halving would go below `step_min_m` (a max start distance
+    /// lies within one such step of the edge it brackets).
+    pub fn search_resolution(&self) -> f64 {
+        let mut step = self.step_start_m;
+        while step * 0.5 >= self.step_min_m {
+            step *= 0.5;
+        }
+        step
+    }
+
     pub fn sim_config(&self, seed: u64) -> SimConfig {
         let kill_rule = match self.kill_rule.as_str() {
             "miss-distance" => KillRule::MissDistance {

@@ -8,6 +8,7 @@ use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
 use turret_sim::distance_grid::SuccessProfile;
 use turret_sim::exposure::Exposure;
+use turret_sim::search::FirstFailure;
 
 use super::compute::{ExposureRun, ExposureSummary, Results, ScalingRun};
 use super::params::Params;
@@ -31,10 +32,36 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     )?;
     out.write_table("scaling", &mut scaling_table(&r.scaling)?)?;
     out.write_table("thrust_policy", &mut thrust_policy_table(p, r)?)?;
+    out.write_table("first_failure", &mut first_failure_table(p, r)?)?;
     if let Some(alt) = &r.alt_cone {
         out.write_table("max_distance_alt_cone", &mut max_distance_table(alt)?)?;
     }
     Ok(())
+}
+
+/// Every sweep cell under both thrust policies (the stage's first): the
+/// walk's largest succeeding distance beside the first failing distance of
+/// the scan and the largest success below it, and the search resolution.
+fn first_failure_table(p: &Params, r: &Results) -> anyhow::Result<DataFrame> {
+    let other = &r.other_policy;
+    let runs = [
+        (p, &r.sweep, &r.first_failures),
+        (&other.params, &other.sweep, &other.first_failures),
+    ];
+    let rows: Vec<(&Params, &SearchResult, &FirstFailure)> = runs
+        .iter()
+        .flat_map(|&(q, sweep, first)| sweep.iter().zip(first.iter()).map(move |(s, f)| (q, s, f)))
+        .collect();
+    Ok(df!(
+        "full_effort" => rows.iter().map(|r| r.0.full_effort).collect::<Vec<_>>(),
+        "formation" => rows.iter().map(|r| r.1.case.formation.name()).collect::<Vec<_>>(),
+        "strategy" => rows.iter().map(|r| r.1.case.strategy.name()).collect::<Vec<_>>(),
+        "xi" => rows.iter().map(|r| r.1.case.xi).collect::<Vec<_>>(),
+        "largest_success_m" => rows.iter().map(|r| r.1.max_distance).collect::<Vec<_>>(),
+        "first_failure_m" => rows.iter().map(|r| r.2.first_failure).collect::<Vec<_>>(),
+        "success_below_first_failure_m" => rows.iter().map(|r| r.2.success_below).collect::<Vec<_>>(),
+        "resolution_m" => rows.iter().map(|r| r.0.search_resolution()).collect::<Vec<_>>(),
+    )?)
 }
 
 /// Every search the claims read, under both thrust policies (the stage's

@@ -45,7 +45,7 @@ fn the_papers_picture_passes_every_claim() {
     // Direct: flat cylinder, plane and half-cylinder falling with xi;
     // indirect: above direct, cylinder rising with xi.
     let r = sweep(|f, s, xi| match (s, f) {
-        (Strategy::Direct, Formation::Cylinder) => 40.0 + if xi > 0.0 { 2.0 } else { 0.0 },
+        (Strategy::Direct, Formation::Cylinder) => 40.0 + if xi > 0.0 { 3.0 } else { 0.0 },
         (Strategy::Direct, _) => 30.0 - 15.0 * xi,
         (Strategy::Indirect, Formation::Cylinder) => 60.0 + 30.0 * xi,
         (Strategy::Indirect, _) => 50.0 - 10.0 * xi,
@@ -116,27 +116,27 @@ fn benefit_verdicts(r: &[SearchResult]) -> Vec<bool> {
 }
 
 #[test]
-fn the_benefit_claims_need_more_than_the_search_resolution() {
-    // The shipped resolution is 0.5 m. The paper's picture: the direct
-    // cylinder gains 2 m at small xi, nobody loses at low xi, the
+fn the_benefit_claims_need_more_than_the_material_share_of_d0() {
+    // The shipped share is 5 % of d(0). The paper's picture: the direct
+    // cylinder gains 3 m (of 40) at small xi, nobody loses at low xi, the
     // half-cylinder gains 3 m at high xi, the indirect plane and
     // half-cylinder rise with xi.
     let r = sweep(|f, s, xi| match (s, f) {
-        (Strategy::Direct, Formation::Cylinder) => 40.0 + if xi > 0.0 { 2.0 } else { 0.0 },
+        (Strategy::Direct, Formation::Cylinder) => 40.0 + if xi > 0.0 { 3.0 } else { 0.0 },
         (Strategy::Direct, Formation::HalfCylinder) => 30.0 + if xi > 0.6 { 3.0 } else { 0.0 },
         (Strategy::Direct, _) => 20.0,
         (Strategy::Indirect, _) => 30.0 + 10.0 * xi,
     });
     assert_eq!(benefit_verdicts(&r), vec![true; 4]);
-    // Gains within the resolution are not gains; a low-xi loss of 0.4 m is
-    // no harm, one of 1 m is.
+    // Gains within 5 % of d(0) are not gains; a low-xi loss of 0.4 m of 20
+    // is no harm, one of 1.5 m is.
     let r = sweep(|f, s, xi| match (s, f) {
         (Strategy::Direct, Formation::Plane) => 20.0 - if xi > 0.0 { 0.4 } else { 0.0 },
         _ => 30.0 + if xi > 0.0 { 0.5 } else { 0.0 },
     });
     assert_eq!(benefit_verdicts(&r), vec![false, true, false, false]);
     let r = sweep(|f, _, xi| match f {
-        Formation::Plane => 20.0 - if xi > 0.0 { 1.0 } else { 0.0 },
+        Formation::Plane => 20.0 - if xi > 0.0 { 1.5 } else { 0.0 },
         _ => 30.0,
     });
     assert!(!benefit_verdicts(&r)[1]);
@@ -426,7 +426,10 @@ fn two_thrust_policies_make_one_flat_set_of_readings_with_the_default_chosen() {
     };
     assert_eq!(r.chosen, "full effort");
     assert_eq!(r.result, Reproduced::holds(true, "a"));
-    assert_eq!(r.others, vec![("force balance".to_string(), Reproduced::holds(false, "b"))]);
+    assert_eq!(
+        r.others,
+        vec![("force balance".to_string(), Reproduced::holds(false, "b"))]
+    );
 
     // A claim with readings of its own keeps them under each policy.
     let own = |h: bool| {
@@ -440,7 +443,11 @@ fn two_thrust_policies_make_one_flat_set_of_readings_with_the_default_chosen() {
     assert_eq!(r.chosen, "full effort; grid");
     assert_eq!(
         names,
-        ["full effort; curves", "force balance; grid", "force balance; curves"]
+        [
+            "full effort; curves",
+            "force balance; grid",
+            "force balance; curves"
+        ]
     );
     assert_eq!(r.result, Reproduced::holds(true, "grid"));
 }
@@ -469,6 +476,7 @@ fn every_claim_is_judged_under_both_thrust_policies_on_their_own_sweeps() {
         sweep: hurt,
         profiles: vec![],
         scaling: vec![],
+        first_failures: vec![],
     };
     let chosen = super::claims::policy_name(p.full_effort);
     let judged = |sw: &[SearchResult], q: &Params| evaluate(q, sw);
@@ -477,13 +485,56 @@ fn every_claim_is_judged_under_both_thrust_policies_on_their_own_sweeps() {
     for ((id, a), (_, b)) in mine.into_iter().zip(theirs) {
         let read = super::claims::by_policy(
             (chosen, a.clone()),
-            (super::claims::policy_name(other.params.full_effort), b.clone()),
+            (
+                super::claims::policy_name(other.params.full_effort),
+                b.clone(),
+            ),
         );
-        let Reproduced::Read(r) = read else { panic!("{id}") };
+        let Reproduced::Read(r) = read else {
+            panic!("{id}")
+        };
         assert_eq!((r.chosen.as_str(), &r.result), (chosen, &a), "{id}");
         assert_eq!(r.others, vec![("force balance".to_string(), b)], "{id}");
     }
     let hurt_under = |sw: &[SearchResult], q: &Params| holds(&evaluate(q, sw)[1].1);
     assert!(!hurt_under(&flat, &p));
     assert!(hurt_under(&other.sweep, &other.params));
+}
+
+#[test]
+fn a_comparison_within_one_search_step_of_its_threshold_is_unresolved() {
+    use super::claims::{Margin, resolved};
+    let v = |d: f64| Reproduced::holds_at(d > 2.0, d, "x");
+    let m = |d: f64| Margin {
+        difference: d,
+        threshold: 2.0,
+    };
+    let unresolved = |r: &Reproduced| matches!(r, Reproduced::Unresolved { .. });
+    // A fine search (0.125 m, 16x finer than 2 m) decides all but the band.
+    assert!(!unresolved(&resolved(v(2.2), m(2.2), 0.125)));
+    assert!(!unresolved(&resolved(v(0.0), m(0.0), 0.125)));
+    assert!(unresolved(&resolved(v(2.1), m(2.1), 0.125)));
+    assert!(unresolved(&resolved(v(1.9), m(1.9), 0.125)));
+    // A coarse one (2 m, not 4x finer): a difference within one step of
+    // none is unresolved too, a large one is decided.
+    assert!(unresolved(&resolved(v(0.0), m(0.0), 2.0)));
+    assert!(unresolved(&resolved(v(3.9), m(3.9), 2.0)));
+    assert!(!unresolved(&resolved(v(4.5), m(4.5), 2.0)));
+    assert!(!unresolved(&resolved(v(-2.5), m(-2.5), 2.0)));
+}
+
+#[test]
+fn the_search_resolution_is_its_last_step() {
+    let p = params();
+    let at = |step_min_m: f64| {
+        Params {
+            step_min_m,
+            ..p.clone()
+        }
+        .search_resolution()
+    };
+    assert_eq!(at(0.125), 0.125);
+    assert_eq!(at(0.5), 0.5);
+    assert_eq!(at(0.3), 0.5);
+    assert_eq!(at(2.0), 2.0);
 }

@@ -26,9 +26,13 @@ fn params_with(text: &str) -> Params {
 
 #[test]
 fn the_base_is_attack_sims_own_params() {
-    // Full (and study): attack-sim's params as they are; quick: attack-sim's
-    // quick ones on a coarser sweep (fewer xis, a coarser search).
-    let theirs = params_for::<AttackSim>(Profile::Full);
+    // Full (and study): attack-sim's params with the 0.5 m search step the
+    // study was designed with (attack-sim's own full step is finer); quick:
+    // attack-sim's quick ones on a coarser sweep (fewer xis, a coarser search).
+    let theirs = crate::attack_sim::Params {
+        step_min_m: 0.5,
+        ..params_for::<AttackSim>(Profile::Full)
+    };
     assert_eq!(params().base.params(), &theirs);
     let study = params_for::<AttackSimModelSpace>(Profile::Study);
     assert_eq!(study.base.params(), &theirs);

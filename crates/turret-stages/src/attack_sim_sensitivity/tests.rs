@@ -25,11 +25,15 @@ fn rebased(mut p: Params, overrides: &str) -> Params {
 
 #[test]
 fn the_base_is_attack_sims_own_params() {
-    // Full: attack-sim's params as they are; quick: attack-sim's quick ones
-    // with the one change the TOML lists (a coarser search).
+    // Full: attack-sim's params with the search step the study was designed
+    // with (0.5 m; attack-sim's own full step is finer); quick: attack-sim's
+    // quick ones with the one change the TOML lists (a coarser search).
     assert_eq!(
         params().base.params(),
-        &params_for::<AttackSim>(Profile::Full)
+        &crate::attack_sim::Params {
+            step_min_m: 0.5,
+            ..params_for::<AttackSim>(Profile::Full)
+        }
     );
     let quick = params_for::<AttackSimSensitivity>(Profile::Quick);
     let theirs = params_for::<AttackSim>(Profile::Quick);
