@@ -4,13 +4,15 @@
 //! the engagements at the max distance that the MCAP logs and the recording
 //! replay with frames; the success grids behind the discontinuity count;
 //! and the repulsion exposure of every drone in the engagements at the max
-//! distance (the measurement behind the write-up's explanation).
+//! distance (the measurement behind the write-up's explanation); and the
+//! claims' inputs (sweep, grids, drone counts) again under the other thrust
+//! policy, the reading of Sec. III-B the default does not take.
 
 use turret_numeric::stats::median;
 use turret_pipeline::prelude::*;
 use turret_sim::distance_grid::{SuccessProfile, distances, success_profile};
 use turret_sim::exposure::{Exposure, repulsion_exposure};
-use turret_sim::search::Job;
+use turret_sim::search::{FirstFailure, Job, first_failure};
 use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setup, SimConfig};
 
 use super::params::Params;
@@ -34,6 +36,22 @@ pub struct Results {
     pub exposure: Vec<ExposureRun>,
     /// The searches at `scaling_xi` for every size of `scaling_drones`.
     pub scaling: Vec<ScalingRun>,
+    /// The first failing start distance of every sweep cell, in sweep order.
+    pub first_failures: Vec<FirstFailure>,
+    /// The claims' inputs under the other thrust policy (`full_effort`
+    /// negated): every claim is judged under both readings of Sec. III-B.
+    pub other_policy: PolicyRun,
+}
+
+/// What the claims read, under one thrust policy: the sweep, the
+/// discontinuity grids and the drone-count searches (no recordings).
+pub struct PolicyRun {
+    /// The params the run used: the stage's with `full_effort` set.
+    pub params: Params,
+    pub sweep: Vec<SearchResult>,
+    pub profiles: Vec<SuccessProfile>,
+    pub scaling: Vec<ScalingRun>,
+    pub first_failures: Vec<FirstFailure>,
 }
 
 /// One formation and strategy's max start distance at one drone count.
@@ -122,7 +140,11 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let profiles = success_profiles(p, &cfg, &sweep, ctx);
     let exposure = exposures(p, &cfg, &sweep, ctx);
     let scaling = scaling_runs(p, &cfg, ctx);
+    let first_failures = first_failures(p, &cfg, ctx);
+    let other_policy = policy_run(p, !p.full_effort, ctx);
     Ok(Results {
+        first_failures,
+        other_policy,
         scaling,
         profiles,
         exposure,
@@ -141,9 +163,50 @@ fn run_sweep(
     cases: &[Case],
     what: &str,
 ) -> Vec<SearchResult> {
+    sweep_keeping(ctx, cfg, cases, what, true)
+}
+
+/// [`run_sweep`], keeping the engagements' event lists or not.
+fn sweep_keeping(
+    ctx: &ComputeContext,
+    cfg: &SimConfig,
+    cases: &[Case],
+    what: &str,
+    keep_events: bool,
+) -> Vec<SearchResult> {
     let jobs: Vec<Job> = cases.iter().map(|&c| (cfg, c)).collect();
     ctx.with_progress(jobs.len(), what, |tick| {
-        turret_sim::sweep(&jobs, true, tick)
+        turret_sim::sweep(&jobs, keep_events, tick)
+    })
+}
+
+/// The claims' inputs with `full_effort` set to `full_effort`: the same
+/// sweep, grids and drone counts as the stage's own, nothing recorded.
+fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> PolicyRun {
+    let params = Params {
+        full_effort,
+        ..p.clone()
+    };
+    let cfg = params.sim_config(ctx.seed());
+    let sweep = sweep_keeping(ctx, &cfg, &cases(&params), "other thrust policy", false);
+    let profiles = success_profiles(&params, &cfg, &sweep, ctx);
+    let scaling = scaling_runs(&params, &cfg, ctx);
+    let first_failures = first_failures(&params, &cfg, ctx);
+    PolicyRun {
+        first_failures,
+        params,
+        sweep,
+        profiles,
+        scaling,
+    }
+}
+
+/// The first failing start distance of every sweep cell (scan at
+/// `first_failure_scan_m`, refined to the search's resolution).
+fn first_failures(p: &Params, cfg: &SimConfig, ctx: &ComputeContext) -> Vec<FirstFailure> {
+    let resolution = p.search_resolution();
+    ctx.par_map(&cases(p), "first failures", |&case| {
+        first_failure(cfg, case, p.first_failure_scan_m, resolution)
     })
 }
 
