@@ -303,11 +303,10 @@ impl Sources for RunSources {
             .borrow_mut()
             .entry(name.to_string())
             .or_insert_with(|| {
+                // The path relative to the results dir: the message lands in
+                // the ledger, which must not depend on where the run wrote it.
                 crate::tables::read_parquet(&path).map_err(|_| {
-                    format!(
-                        "no table `{name}` in this run ({} is missing)",
-                        path.display()
-                    )
+                    format!("no table `{name}` in this run ({stage}/{table}.parquet is missing)")
                 })
             })
             .clone()
