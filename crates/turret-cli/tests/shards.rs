@@ -8,74 +8,153 @@
 mod common;
 
 use std::path::Path;
+use std::process::Stdio;
 
 use common::*;
 
+/// Runs every shard of a split into `n` into `out`, at most
+/// [`SHARDS_AT_ONCE`] processes at a time, the way array tasks run side by
+/// side on a cluster; each must succeed.
 fn shard_all(out: &Path, stage: &str, n: usize) {
-    for k in 1..=n {
-        let spec = format!("{k}/{n}");
-        turret_ok(
-            out,
-            &[
-                "reproduce",
-                "--profile",
-                "quick",
-                "--only",
-                stage,
-                "--shard",
-                &spec,
-            ],
-        );
+    let specs: Vec<String> = (1..=n).map(|k| format!("{k}/{n}")).collect();
+    for batch in specs.chunks(SHARDS_AT_ONCE) {
+        let running: Vec<_> = batch
+            .iter()
+            .map(|spec| {
+                let child = turret_command(
+                    out,
+                    &[
+                        "reproduce",
+                        "--profile",
+                        "quick",
+                        "--only",
+                        stage,
+                        "--shard",
+                        spec,
+                    ],
+                )
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .expect("start the turret binary");
+                (spec, child)
+            })
+            .collect();
+        for (spec, child) in running {
+            let o = child.wait_with_output().unwrap();
+            assert!(
+                o.status.success(),
+                "{stage} shard {spec} failed ({}):\n{}",
+                o.status,
+                stderr(&o)
+            );
+        }
     }
 }
+
+/// Shard processes of one split that run at once: enough to overlap one
+/// process's start-up and output with another's compute on two cores.
+const SHARDS_AT_ONCE: usize = 3;
 
 fn merge(out: &Path, stage: &str) -> std::process::Output {
     turret(out, &["merge", stage, "--profile", "quick"])
 }
 
-#[test]
-fn every_split_merges_to_the_unsharded_run() {
-    for stage in SHARDABLE {
-        let base = tempfile::tempdir().unwrap();
-        unsharded(base.path(), stage);
-        let one = tempfile::tempdir().unwrap();
+/// For `stage`: every split into N = 1, 3 and more shards than cells, merged,
+/// gives the unsharded run's tables, claims and ledger byte for byte, and so
+/// does a plain reproduce afterwards (which merges the kept shards again).
+/// One unsharded run serves all three splits; the splits are independent
+/// (a results dir each) and run side by side.
+fn every_split_merges(stage: &str) {
+    let base = tempfile::tempdir().unwrap();
+    let one = tempfile::tempdir().unwrap();
+    std::thread::scope(|s| {
+        s.spawn(|| unsharded(base.path(), stage));
         shard_all(one.path(), stage, 1);
-        let cells = n_cells(one.path(), stage);
-        assert!(cells >= 3, "{stage}: only {cells} cells");
+    });
+    let cells = n_cells(one.path(), stage);
+    assert!(cells >= 3, "{stage}: only {cells} cells");
+    let (base, one) = (base.path(), one.path());
+    std::thread::scope(|s| {
         for n in [1, 3, cells + 2] {
-            let split = tempfile::tempdir().unwrap();
-            let dir = if n == 1 {
-                one.path()
-            } else {
-                shard_all(split.path(), stage, n);
-                split.path()
-            };
-            // Nothing but the shards before the merge, and a staging dir a
-            // dead run (pid above Linux's maximum) left, which the merge sweeps.
-            assert!(!dir.join(stage).join("manifest.json").exists());
-            let stale = dir.join(".tmp-ledger-4194305-zz9");
-            std::fs::create_dir_all(&stale).unwrap();
-            let o = merge(dir, stage);
-            assert!(o.status.success(), "{stage} merge of {n}: {}", stderr(&o));
-            assert!(!stale.exists(), "{stage}: merge left a dead run's dir");
-            assert_same_outputs(base.path(), dir, stage);
-            // The merged results keep their shards, and a plain reproduce
-            // merges them again to the same tables.
-            assert!(dir.join(stage).join("shards").is_dir());
-            turret_ok(
-                dir,
-                &[
-                    "reproduce",
-                    "--profile",
-                    "quick",
-                    "--only",
-                    stage,
-                    "--force",
-                ],
-            );
-            assert_same_outputs(base.path(), dir, stage);
+            s.spawn(move || {
+                let split = tempfile::tempdir().unwrap();
+                let dir = if n == 1 {
+                    one
+                } else {
+                    shard_all(split.path(), stage, n);
+                    split.path()
+                };
+                merge_split(base, dir, stage, n);
+            });
         }
+    });
+}
+
+/// Merges the complete split into `n` shards in `dir` and compares it with
+/// the unsharded run in `base`, then reproduces over it and compares again.
+fn merge_split(base: &Path, dir: &Path, stage: &str, n: usize) {
+    // Nothing but the shards before the merge, and a staging dir a
+    // dead run (pid above Linux's maximum) left, which the merge sweeps.
+    assert!(!dir.join(stage).join("manifest.json").exists());
+    let stale = dir.join(".tmp-ledger-4194305-zz9");
+    std::fs::create_dir_all(&stale).unwrap();
+    let o = merge(dir, stage);
+    assert!(o.status.success(), "{stage} merge of {n}: {}", stderr(&o));
+    assert!(!stale.exists(), "{stage}: merge left a dead run's dir");
+    assert_same_outputs(base, dir, stage);
+    // The merged results keep their shards, and a plain reproduce
+    // merges them again to the same tables.
+    assert!(dir.join(stage).join("shards").is_dir());
+    turret_ok(
+        dir,
+        &[
+            "reproduce",
+            "--profile",
+            "quick",
+            "--only",
+            stage,
+            "--force",
+        ],
+    );
+    assert_same_outputs(base, dir, stage);
+}
+
+/// One test per shardable stage, so that the test harness runs two stages
+/// at once; each checks every split of its stage ([`every_split_merges`]).
+mod every_split_merges_to_the_unsharded_run {
+    /// The stages tested here, in `common::SHARDABLE`'s order.
+    pub const TESTED: [&str; 4] = [
+        "attack-sim-sensitivity",
+        "sphere-shp",
+        "two-drones",
+        "attack-sim-model-space",
+    ];
+
+    #[test]
+    fn attack_sim_sensitivity() {
+        super::every_split_merges(TESTED[0]);
     }
+
+    #[test]
+    fn sphere_shp() {
+        super::every_split_merges(TESTED[1]);
+    }
+
+    #[test]
+    fn two_drones() {
+        super::every_split_merges(TESTED[2]);
+    }
+
+    #[test]
+    fn attack_sim_model_space() {
+        super::every_split_merges(TESTED[3]);
+    }
+}
+
+#[test]
+fn every_shardable_stage_has_its_split_test() {
+    assert_eq!(every_split_merges_to_the_unsharded_run::TESTED, SHARDABLE);
 }
 
 /// Copies `from` into a fresh dir.

@@ -30,14 +30,20 @@ pub fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// Runs `turret --root <repo> --out <out> ARGS`.
-pub fn turret(out: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_turret"))
-        .arg("--root")
+/// `turret --root <repo> --out <out> ARGS`, not yet started.
+pub fn turret_command(out: &Path, args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_turret"));
+    c.arg("--root")
         .arg(repo_root())
         .arg("--out")
         .arg(out)
-        .args(args)
+        .args(args);
+    c
+}
+
+/// Runs `turret --root <repo> --out <out> ARGS`.
+pub fn turret(out: &Path, args: &[&str]) -> Output {
+    turret_command(out, args)
         .output()
         .expect("run the turret binary")
 }
