@@ -3,7 +3,9 @@
 //! more shards than cells, then `turret merge`, must give the unsharded run's
 //! tables, claims and ledger byte for byte. A broken shard set (a shard
 //! missing, stale or copied) is refused with exit 2, naming the shard, and
-//! nothing of the stage's results is written.
+//! nothing of the stage's results is written. The split tests run on
+//! test-sized inputs (`common::TEST_SIZED`: two-drones' merge-time checks
+//! shrunk, its cells the quick ones); both sides of each comparison use them.
 
 mod common;
 
@@ -15,13 +17,14 @@ use common::*;
 /// Runs every shard of a split into `n` into `out`, at most
 /// [`SHARDS_AT_ONCE`] processes at a time, the way array tasks run side by
 /// side on a cluster; each must succeed.
-fn shard_all(out: &Path, stage: &str, n: usize) {
+fn shard_all(root: &Path, out: &Path, stage: &str, n: usize) {
     let specs: Vec<String> = (1..=n).map(|k| format!("{k}/{n}")).collect();
     for batch in specs.chunks(SHARDS_AT_ONCE) {
         let running: Vec<_> = batch
             .iter()
             .map(|spec| {
-                let child = turret_command(
+                let child = turret_command_at(
+                    root,
                     out,
                     &[
                         "reproduce",
@@ -56,8 +59,10 @@ fn shard_all(out: &Path, stage: &str, n: usize) {
 /// process's start-up and output with another's compute on two cores.
 const SHARDS_AT_ONCE: usize = 3;
 
-fn merge(out: &Path, stage: &str) -> std::process::Output {
-    turret(out, &["merge", stage, "--profile", "quick"])
+fn merge(root: &Path, out: &Path, stage: &str) -> std::process::Output {
+    turret_command_at(root, out, &["merge", stage, "--profile", "quick"])
+        .output()
+        .expect("run the turret binary")
 }
 
 /// For `stage`: every split into N = 1, 3 and more shards than cells, merged,
@@ -66,11 +71,18 @@ fn merge(out: &Path, stage: &str) -> std::process::Output {
 /// One unsharded run serves all three splits; the splits are independent
 /// (a results dir each) and run side by side.
 fn every_split_merges(stage: &str) {
+    let root = test_sized_root();
     let base = tempfile::tempdir().unwrap();
     let one = tempfile::tempdir().unwrap();
     std::thread::scope(|s| {
-        s.spawn(|| unsharded(base.path(), stage));
-        shard_all(one.path(), stage, 1);
+        s.spawn(|| {
+            turret_ok_at(
+                root,
+                base.path(),
+                &["reproduce", "--profile", "quick", "--only", stage],
+            )
+        });
+        shard_all(root, one.path(), stage, 1);
     });
     let cells = n_cells(one.path(), stage);
     assert!(cells >= 3, "{stage}: only {cells} cells");
@@ -82,10 +94,10 @@ fn every_split_merges(stage: &str) {
                 let dir = if n == 1 {
                     one
                 } else {
-                    shard_all(split.path(), stage, n);
+                    shard_all(root, split.path(), stage, n);
                     split.path()
                 };
-                merge_split(base, dir, stage, n);
+                merge_split(root, base, dir, stage, n);
             });
         }
     });
@@ -93,20 +105,21 @@ fn every_split_merges(stage: &str) {
 
 /// Merges the complete split into `n` shards in `dir` and compares it with
 /// the unsharded run in `base`, then reproduces over it and compares again.
-fn merge_split(base: &Path, dir: &Path, stage: &str, n: usize) {
+fn merge_split(root: &Path, base: &Path, dir: &Path, stage: &str, n: usize) {
     // Nothing but the shards before the merge, and a staging dir a
     // dead run (pid above Linux's maximum) left, which the merge sweeps.
     assert!(!dir.join(stage).join("manifest.json").exists());
     let stale = dir.join(".tmp-ledger-4194305-zz9");
     std::fs::create_dir_all(&stale).unwrap();
-    let o = merge(dir, stage);
+    let o = merge(root, dir, stage);
     assert!(o.status.success(), "{stage} merge of {n}: {}", stderr(&o));
     assert!(!stale.exists(), "{stage}: merge left a dead run's dir");
     assert_same_outputs(base, dir, stage);
     // The merged results keep their shards, and a plain reproduce
     // merges them again to the same tables.
     assert!(dir.join(stage).join("shards").is_dir());
-    turret_ok(
+    turret_ok_at(
+        root,
         dir,
         &[
             "reproduce",
@@ -188,13 +201,13 @@ fn assert_nothing_merged(out: &Path, stage: &str) {
 fn a_broken_shard_set_is_refused_naming_the_shard() {
     let stage = SHARDABLE[0];
     let good = tempfile::tempdir().unwrap();
-    shard_all(good.path(), stage, 3);
+    shard_all(&repo_root(), good.path(), stage, 3);
     let shards = |out: &Path| out.join(stage).join("shards");
     let case = |name: &str, spoil: &dyn Fn(&Path)| {
         let out = tempfile::tempdir().unwrap();
         copy_tree(&shards(good.path()), &shards(out.path()));
         spoil(&shards(out.path()));
-        let o = merge(out.path(), stage);
+        let o = merge(&repo_root(), out.path(), stage);
         assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
         assert_nothing_merged(out.path(), stage);
         stderr(&o)

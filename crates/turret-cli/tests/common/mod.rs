@@ -30,27 +30,25 @@ pub fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// `turret --root <repo> --out <out> ARGS`, not yet started.
-pub fn turret_command(out: &Path, args: &[&str]) -> Command {
+/// `turret --root <root> --out <out> ARGS`, not yet started.
+pub fn turret_command_at(root: &Path, out: &Path, args: &[&str]) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_turret"));
-    c.arg("--root")
-        .arg(repo_root())
-        .arg("--out")
-        .arg(out)
-        .args(args);
+    c.arg("--root").arg(root).arg("--out").arg(out).args(args);
     c
 }
 
 /// Runs `turret --root <repo> --out <out> ARGS`.
 pub fn turret(out: &Path, args: &[&str]) -> Output {
-    turret_command(out, args)
+    turret_command_at(&repo_root(), out, args)
         .output()
         .expect("run the turret binary")
 }
 
-/// `turret ARGS`, which must succeed.
-pub fn turret_ok(out: &Path, args: &[&str]) -> Output {
-    let o = turret(out, args);
+/// `turret --root <root> --out <out> ARGS`, which must succeed.
+pub fn turret_ok_at(root: &Path, out: &Path, args: &[&str]) -> Output {
+    let o = turret_command_at(root, out, args)
+        .output()
+        .expect("run the turret binary");
     assert!(
         o.status.success(),
         "turret {args:?} failed ({}):\n{}",
@@ -58,6 +56,63 @@ pub fn turret_ok(out: &Path, args: &[&str]) -> Output {
         String::from_utf8_lossy(&o.stderr)
     );
     o
+}
+
+/// `turret ARGS` on the repo's inputs, which must succeed.
+pub fn turret_ok(out: &Path, args: &[&str]) -> Output {
+    turret_ok_at(&repo_root(), out, args)
+}
+
+/// Quick-profile overrides that make a stage's inputs test-sized, by stage,
+/// as lines for its `[profiles.quick]` table (keys the quick profile does
+/// not set already). Only the reduction's extra checks shrink: two-drones'
+/// cells (the r_max table) are the quick ones, while its merge recomputes one
+/// other first-target reading instead of two, two Fig. 5 alphas instead of
+/// four and a 3-alpha, 12-point drone-2 scan; that reduction was two thirds
+/// of the stage's quick run, and the shard test runs it seven times.
+pub const TEST_SIZED: [(&str, &str); 1] = [(
+    "two-drones",
+    "reading_first_targets = [\"drone1\"]\n\
+     path_alphas = [1.45, 2.0]\n\
+     panel_families = [\"transition\", \"tangent\"]\n\
+     placement_alphas = [0.5, 1.5, 2.5]\n\
+     placement_scan_points = 12\n\
+     further_factors = [1.5]\n",
+)];
+
+/// A copy of the repo's inputs (pipelines, paper, terrain assets) with the
+/// [`TEST_SIZED`] overrides, in cargo's scratch dir for integration tests;
+/// made once per test process.
+pub fn test_sized_root() -> &'static Path {
+    static ROOT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    ROOT.get_or_init(|| {
+        let scratch = Path::new(env!("CARGO_TARGET_TMPDIR"));
+        // Copies left by earlier test processes that are gone.
+        for e in std::fs::read_dir(scratch).into_iter().flatten().flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if let Some(pid) = name.strip_prefix("test-sized-inputs-")
+                && !Path::new("/proc").join(pid).exists()
+            {
+                let _ = std::fs::remove_dir_all(e.path());
+            }
+        }
+        let root = scratch.join(format!("test-sized-inputs-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        for sub in ["pipelines", "paper", "assets/terrain"] {
+            std::fs::create_dir_all(root.join(sub)).unwrap();
+            for e in std::fs::read_dir(repo_root().join(sub)).unwrap().flatten() {
+                std::fs::copy(e.path(), root.join(sub).join(e.file_name())).unwrap();
+            }
+        }
+        for (stage, lines) in TEST_SIZED {
+            let file = root.join("pipelines").join(format!("{stage}.toml"));
+            let text = std::fs::read_to_string(&file).unwrap();
+            let header = "\n[profiles.quick]\n";
+            assert!(text.contains(header), "{stage}.toml has no {header:?}");
+            std::fs::write(&file, text.replacen(header, &format!("{header}{lines}"), 1)).unwrap();
+        }
+        root
+    })
 }
 
 /// The unsharded quick run of `stage` into `out`.
