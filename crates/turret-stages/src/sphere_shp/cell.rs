@@ -6,9 +6,9 @@ use nalgebra::Vector3;
 use turret_pipeline::prelude::*;
 use turret_shp::ShpPath;
 
-use super::compute::{LloydTrace, Row};
 use super::params::PointSet;
 use super::proof::Proof;
+use super::row::{LloydTrace, Row};
 
 #[derive(Debug, Serialize, Deserialize)]
 pub struct RowCell {

@@ -10,10 +10,10 @@ use turret_pipeline::prelude::*;
 use turret_shp::Metric;
 
 use super::compute::Results;
-use super::compute::Row;
 use super::growth::Fit;
 use super::params::{Params, PointSet};
 use super::proof::{PhantomRow, Proof};
+use super::row::Row;
 use super::state_space::{CapRow, OffSphereRow};
 
 pub fn claims(p: &Params, r: &Results) -> Claims {

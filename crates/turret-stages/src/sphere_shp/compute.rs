@@ -17,11 +17,12 @@ use turret_shp::nn::nearest_neighbour;
 use turret_shp::points::{fibonacci_sphere, uniform_sphere};
 use turret_shp::state_space::fibonacci_cap;
 use turret_shp::voronoi::spherical_voronoi;
-use turret_shp::{Instance, Metric, ShpPath};
+use turret_shp::{Instance, Metric};
 
 use super::growth::{self, Fit};
 use super::params::{Params, PointSet};
 use super::proof::{self, PhantomRow, Proof};
+use super::row::{LloydTrace, Row, START};
 use super::state_space::{self, CapFit, CapRow, OffSphereRow};
 
 pub struct Results {
@@ -273,67 +274,6 @@ fn figure_sets(
 
 /// Smallest n for a Lloyd set: the hull (Voronoi) needs 4 points.
 pub const LLOYD_MIN_N: usize = 4;
-/// Every path starts at point 0 of its set (the turret is already on it).
-pub const START: usize = 0;
-
-/// Convergence history of one Lloyd relaxation.
-#[derive(Debug, Clone, Default)]
-pub struct LloydTrace {
-    pub energy: Vec<f64>,
-    pub max_move: Vec<f64>,
-    pub converged: bool,
-}
-
-/// One solved instance.
-#[derive(Debug, Clone)]
-pub struct Row {
-    pub point_set: PointSet,
-    pub n: usize,
-    pub points: Vec<Vector3<f64>>,
-    pub nn: ShpPath,
-    pub shp: ShpPath,
-    pub heuristic_length: f64,
-    /// The Held-Karp 1-tree bound.
-    pub lower_bound: f64,
-    /// The best proven lower bound: the optimum (within the proof's
-    /// tolerance) where exact, else the better of branch and cut's and
-    /// Held-Karp's.
-    pub proven_bound: f64,
-    pub proof: Proof,
-    pub lloyd: Option<LloydTrace>,
-    /// NN, heuristic, Held-Karp bound (or DP), branch and cut.
-    pub seconds: [f64; 4],
-}
-
-impl Row {
-    /// True when `shp` is proven optimal.
-    pub fn exact(&self) -> bool {
-        self.proof.is_exact()
-    }
-    /// Certified relative gap of the SHP over the best proven bound (0
-    /// within the proof's tolerance where exact).
-    pub fn gap(&self) -> f64 {
-        (self.shp.length - self.proven_bound) / self.proven_bound
-    }
-    /// The optimum, where proven.
-    pub fn optimum(&self) -> Option<f64> {
-        self.exact().then_some(self.shp.length)
-    }
-    /// How far the heuristic is above the optimum (relative), where proven.
-    pub fn heuristic_excess(&self) -> Option<f64> {
-        self.optimum().map(|o| (self.heuristic_length - o) / o)
-    }
-    /// How far the optimum is above the Held-Karp bound (relative), where proven.
-    pub fn bound_gap(&self) -> Option<f64> {
-        self.optimum()
-            .map(|o| (o - self.lower_bound) / self.lower_bound)
-    }
-    /// NN excess over the SHP: over the optimum where proven.
-    pub fn nn_excess_percent(&self) -> f64 {
-        100.0 * (self.nn.length / self.shp.length - 1.0)
-    }
-}
-
 /// The points of set `set` with `n` points, and Lloyd's trace when relaxed.
 /// `rng` must be the stage stream for this n, so the figure and the sweep agree.
 fn point_set(

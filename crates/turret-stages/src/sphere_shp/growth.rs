@@ -8,8 +8,8 @@ use turret_numeric::bootstrap::{Interval, percentile_interval};
 use turret_numeric::stats;
 use turret_shp::Metric;
 
-use super::compute::Row;
 use super::params::{Params, PointSet};
+use super::row::Row;
 
 /// Least-squares fits of one path family.
 #[derive(Debug, Clone)]

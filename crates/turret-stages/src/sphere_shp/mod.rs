@@ -19,6 +19,7 @@ mod moves;
 mod params;
 mod proof;
 mod recording;
+mod row;
 mod state_space;
 mod tables;
 #[cfg(test)]

@@ -4,78 +4,14 @@
 //! paper's phantom-point reading of the proven optima (claim
 //! `phantom-point-rule`).
 
-use turret_pipeline::prelude::*;
 use turret_shp::bound::LowerBound;
 use turret_shp::branch_cut::{BranchCutOptions, branch_and_cut};
 use turret_shp::phantom::{phantom_tour, shortest_first_move};
 use turret_shp::{Instance, Metric, ShpPath};
 
-use super::compute::{Row, START};
 use super::params::{Params, PointSet};
-
-/// What proves (or does not prove) a row's SHP optimal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Proof {
-    /// The exact dynamic programme (n <= `exact_max_n`).
-    Dp,
-    /// The Held-Karp bound already meets the heuristic within
-    /// `branch_cut_tolerance` (branch and cut has nothing to search).
-    HeldKarp,
-    /// Branch and cut closed every node within `branch_cut_tolerance`.
-    BranchCut {
-        nodes: usize,
-        cuts: usize,
-        columns: usize,
-    },
-    /// Branch and cut reached `branch_cut_node_limit` first.
-    NodeLimit {
-        nodes: usize,
-        cuts: usize,
-        columns: usize,
-    },
-    /// The LP solver failed; the heuristic and its bound stand.
-    LpFailed,
-    /// Not tried (above `branch_cut_max_n` or `lloyd_branch_cut_max_n`, or
-    /// not a sweep instance).
-    Untried,
-}
-
-impl Proof {
-    pub fn is_exact(self) -> bool {
-        matches!(self, Proof::Dp | Proof::HeldKarp | Proof::BranchCut { .. })
-    }
-
-    /// The table's label.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Proof::Dp => "dp",
-            Proof::HeldKarp => "held-karp",
-            Proof::BranchCut { .. } => "branch-and-cut",
-            Proof::NodeLimit { .. } => "node-limit",
-            Proof::LpFailed => "lp-failed",
-            Proof::Untried => "none",
-        }
-    }
-
-    /// LP relaxations branch and cut solved (0 where it did not run).
-    pub fn nodes(self) -> usize {
-        match self {
-            Proof::BranchCut { nodes, .. } | Proof::NodeLimit { nodes, .. } => nodes,
-            _ => 0,
-        }
-    }
-
-    /// Subtour constraints and LP columns (edges and ends left after
-    /// elimination) of a search that ran (0 otherwise).
-    pub fn size(self) -> (usize, usize) {
-        match self {
-            Proof::BranchCut { cuts, columns, .. } | Proof::NodeLimit { cuts, columns, .. } => {
-                (cuts, columns)
-            }
-            _ => (0, 0),
-        }
-    }
-}
+pub use super::row::Proof;
+use super::row::{Row, START};
 
 /// The best path, the best proven lower bound on the optimum, and the proof.
 pub struct Proved {

@@ -10,10 +10,11 @@ use rerun::blueprint::{Grid, Horizontal, Spatial3DView, Tabs, TimeSeriesView};
 use turret_pipeline::prelude::*;
 use turret_shp::Metric;
 
-use super::compute::{Results, Row};
+use super::compute::Results;
 use super::figures::{SPHERE_RGB, cap_rgb};
 use super::moves::{arc, turret_move};
 use super::params::{Params, PointSet};
+use super::row::Row;
 
 fn f32s(v: &Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]

@@ -9,8 +9,8 @@ use rand_chacha::ChaCha8Rng;
 use turret_numeric::stats;
 use turret_shp::state_space::{path_length_through, radially_moved};
 
-use super::compute::Row;
 use super::params::{Params, PointSet};
+use super::row::Row;
 
 /// One path through a swept Fibonacci set, on the sphere and off it.
 #[derive(Debug, Clone)]

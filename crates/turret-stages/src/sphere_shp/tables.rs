@@ -5,10 +5,11 @@
 use turret_pipeline::prelude::*;
 
 use super::compute::Results;
-use super::compute::{Row, StartRow, hexagonal_constant};
+use super::compute::{StartRow, hexagonal_constant};
 use super::growth::Fit;
 use super::params::Params;
 use super::proof::PhantomRow;
+use super::row::Row;
 use super::state_space::{CapFit, CapRow, OffSphereRow};
 
 pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {

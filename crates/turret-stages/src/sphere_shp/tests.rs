@@ -5,7 +5,8 @@ use turret_pipeline::claims::{Status, judge};
 use turret_pipeline::config::{Profile, StageConfig};
 use turret_shp::{Metric, ShpPath};
 
-use super::compute::{Job, Row, hexagonal_constant, instances};
+use super::compute::{Job, hexagonal_constant, instances};
+use super::row::Row;
 use super::*;
 
 fn quick() -> Params {

@@ -14,9 +14,10 @@ use turret_pipeline::figure::plot_err;
 use turret_pipeline::prelude::*;
 use turret_shp::Metric;
 
-use super::super::compute::{Results, Row, hexagonal_constant};
+use super::super::compute::{Results, hexagonal_constant};
 use super::super::growth::Fit;
 use super::super::params::PointSet;
+use super::super::row::Row;
 use super::colour;
 
 /// One path family: its lengths at every solved n, and its fit.

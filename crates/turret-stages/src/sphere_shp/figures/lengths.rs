@@ -9,9 +9,10 @@ use plotters::prelude::*;
 use turret_pipeline::figure::plot_err;
 use turret_pipeline::prelude::*;
 
-use super::super::compute::{Row, hexagonal_constant};
+use super::super::compute::hexagonal_constant;
 use super::super::growth::Fit;
 use super::super::params::{Params, PointSet};
+use super::super::row::Row;
 use super::colour;
 
 pub struct LengthsFigure<'a> {
