@@ -1,25 +1,37 @@
 //! The claims of `two-drones`: the published r_max values, the hybrid limit
 //! and the transition maximum with its alpha1 and heading, each with the
-//! readings its verdict rests on (the turret's first target, drone 2's first
-//! leg, the radius in the stay-alive equation).
+//! readings its verdict rests on (the turret's first target, the side of
+//! drone 2's tangent point, the radius in the stay-alive equation), and the
+//! free-leg search that checks the tangent plan.
 
 use turret_pipeline::prelude::*;
 
 use std::f64::consts::FRAC_PI_2;
 
-use turret_theory::two_drones::strategies::Family;
+use turret_theory::two_drones::strategies::{Family, TangentSide};
 
 use super::compute::{FirstTargetReading, Placement, RMaxRow, Results};
 use super::params::Params;
+
+/// The reading of drone 2's tangent side the verdicts rest on.
+const TURRET_SIDE: &str =
+    "tangent side = the turret's first turn (drone 2 flies ahead of the turret)";
+/// Eq. (tangentPoint) read literally for drone 2.
+const OWN_SIDE: &str = "literal: tangent side = drone 2's own bearing (eq. tangentPoint)";
+
+/// The tangent family under a reading of drone 2's side.
+fn tangent(side: TangentSide) -> Family {
+    Family::Tangent(side)
+}
 
 pub fn claims(p: &Params, r: &Results) -> Claims {
     let peak = &r.transition_peak;
     let by_target = |f: fn(&FirstTargetReading) -> f64| first_target_readings(r, f);
     let chosen = format!("first_target = {}", p.first_target.name());
-    let free_leg = format!("{chosen}, drone 2's first leg free");
+    let chosen_side = format!("{chosen}, {TURRET_SIDE}");
     let mut r_perp_others = vec![(
-        "literal: drone 2 flies to its own tangent point from the start".to_string(),
-        Reproduced::Value(r.readings.r_perp_tangent_from_start),
+        OWN_SIDE.to_string(),
+        Reproduced::Value(r.readings.r_perp_own_side),
     )];
     r_perp_others.extend(by_target(|t| t.r_perp));
     let cmp = &r.comparisons;
@@ -32,11 +44,11 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
         ("radial-alpha1", Reproduced::Value(cmp.radial_peak.alpha1)),
         (
             "tangent-alpha1",
-            Reproduced::Value(cmp.tangent_free_leg_peak.alpha1).under_reading(
-                "drone 2's first leg free",
+            Reproduced::Value(cmp.tangent_turret_side_peak.alpha1).under_reading(
+                TURRET_SIDE,
                 [(
-                    "literal: drone 2 flies to its own tangent point from the start",
-                    Reproduced::Value(cmp.tangent_peak.alpha1),
+                    OWN_SIDE,
+                    Reproduced::Value(cmp.tangent_own_side_peak.alpha1),
                 )],
             ),
         ),
@@ -45,9 +57,10 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
         ("fig5-panels", fig5_panels(p, r)),
         ("drone2-placement", drone2_placement(p, r)),
         ("same-start-radius", same_start_radius(r)),
+        ("tangent-free-leg-check", free_leg_check(p, r)),
         (
             "r-perp",
-            Reproduced::Value(r.r_perp).under_reading(free_leg, r_perp_others),
+            Reproduced::Value(r.r_perp).under_reading(chosen_side, r_perp_others),
         ),
         ("hybrid-limit", hybrid_limit(r)),
         (
@@ -113,8 +126,9 @@ fn col(f: Family) -> usize {
 /// optima to ~1e-9 v; a better strategy would show by >= 1e-3 v).
 const TIE: f64 = 1e-6;
 
-/// On alpha1 in [pi/2, pi]: how far the best rival (other families and the
-/// general optimiser) gets above `tangent`.
+/// On alpha1 in [pi/2, pi]: how far the best rival (every other family, the
+/// general optimum and the free-leg search where they ran) gets above
+/// `tangent`, where, and how many rows tie.
 fn lead_over(r: &Results, tangent: Family) -> (f64, f64, &'static str, usize) {
     let mut worst = (f64::NEG_INFINITY, 0.0, "");
     let mut ties = 0;
@@ -122,9 +136,10 @@ fn lead_over(r: &Results, tangent: Family) -> (f64, f64, &'static str, usize) {
         let t = row.family[col(tangent)];
         let (rival_name, rival) = Family::ALL
             .iter()
-            .filter(|f| **f != tangent && !is_tangent_pair(**f, tangent))
+            .filter(|f| **f != tangent)
             .map(|f| (f.name(), row.family[col(*f)]))
             .chain(row.general.as_ref().map(|g| ("general", g.0)))
+            .chain(row.free_leg.map(|x| (Family::TangentFreeLeg.name(), x)))
             .fold(
                 ("", f64::NEG_INFINITY),
                 |m, x| if x.1 > m.1 { x } else { m },
@@ -139,12 +154,6 @@ fn lead_over(r: &Results, tangent: Family) -> (f64, f64, &'static str, usize) {
     (worst.0, worst.1, worst.2, ties)
 }
 
-/// The literal tangent family is a restriction of the free-leg one, so it
-/// is not the chosen tangent's rival; the free-leg one is the literal's.
-fn is_tangent_pair(f: Family, tangent: Family) -> bool {
-    tangent == Family::TangentFreeLeg && f == Family::Tangent
-}
-
 fn tangent_above_pi_2(r: &Results) -> Reproduced {
     let judged = |tangent: Family| {
         let (lead, at, rival, ties) = lead_over(r, tangent);
@@ -157,22 +166,23 @@ fn tangent_above_pi_2(r: &Results) -> Reproduced {
             ),
         )
     };
-    judged(Family::TangentFreeLeg).under_reading(
-        "tangent = drone 2's first leg free",
-        [(
-            "literal: drone 2 flies to its own tangent point from the start",
-            judged(Family::Tangent),
-        )],
+    judged(tangent(TangentSide::TurretTurn)).under_reading(
+        TURRET_SIDE,
+        [(OWN_SIDE, judged(tangent(TangentSide::OwnBearing)))],
     )
 }
 
 fn hybrid_beats(r: &Results) -> Reproduced {
     let margin = |row: &RMaxRow| {
         let h = row.family[col(Family::Hybrid)];
-        let best = [Family::Radial, Family::Tangent, Family::TangentFreeLeg]
-            .iter()
-            .map(|f| row.family[col(*f)])
-            .fold(f64::NEG_INFINITY, f64::max);
+        let best = [
+            Family::Radial,
+            tangent(TangentSide::TurretTurn),
+            tangent(TangentSide::OwnBearing),
+        ]
+        .iter()
+        .map(|f| row.family[col(*f)])
+        .fold(f64::NEG_INFINITY, f64::max);
         h - best
     };
     let inside: Vec<&RMaxRow> = r
@@ -186,7 +196,7 @@ fn hybrid_beats(r: &Results) -> Reproduced {
         .fold((f64::INFINITY, 0.0), |m, x| if x.0 < m.0 { x } else { m });
     let at_zero = r.rows.iter().find(|x| x.alpha1 == 0.0).map(margin);
     let mut detail = format!(
-        "{} rows with 0 < alpha1 < {:.4}: smallest lead of the hybrid over radial and both tangent variants {min:.4} v (at alpha1 = {at:.4})",
+        "{} rows with 0 < alpha1 < {:.4}: smallest lead of the hybrid over radial and the tangent family (drone 2 on either side) {min:.4} v (at alpha1 = {at:.4})",
         inside.len(),
         r.hybrid_limit
     );
@@ -227,12 +237,9 @@ fn fig5_panels(p: &Params, r: &Results) -> Reproduced {
         }
         Reproduced::holds(ok, parts.join("; "))
     };
-    judged(Family::TangentFreeLeg).under_reading(
-        "tangent = drone 2's first leg free",
-        [(
-            "literal: drone 2 flies to its own tangent point from the start",
-            judged(Family::Tangent),
-        )],
+    judged(tangent(TangentSide::TurretTurn)).under_reading(
+        TURRET_SIDE,
+        [(OWN_SIDE, judged(tangent(TangentSide::OwnBearing)))],
     )
 }
 
@@ -249,25 +256,40 @@ fn median_width(p: &Params, scans: &[&Placement], below: bool) -> (f64, usize) {
 
 /// "Drone 2 should start at pi + alpha1 below pi/2 and at -alpha1 from pi/2
 /// on": the paper's start is an optimal one (no scanned start beats it by
-/// more than TIE) for the radial and literal tangent families at every
-/// `placement_alphas` entry. The detail says where the optimum is flat.
+/// more than TIE) for the radial family and the tangent family with drone
+/// 2's side as read, at every `placement_alphas` entry. The detail says
+/// where the optimum is flat.
 fn drone2_placement(p: &Params, r: &Results) -> Reproduced {
+    let judged = |side: TangentSide| {
+        let families = [Family::Radial, tangent(side)];
+        let scans: Vec<&Placement> = r
+            .placements
+            .iter()
+            .filter(|x| families.contains(&x.family))
+            .collect();
+        placement_verdict(p, &scans, &families)
+    };
+    judged(TangentSide::TurretTurn)
+        .under_reading(TURRET_SIDE, [(OWN_SIDE, judged(TangentSide::OwnBearing))])
+}
+
+/// The placement verdict over the scans of `families`.
+fn placement_verdict(p: &Params, scans: &[&Placement], families: &[Family]) -> Reproduced {
     let shortfall = |x: &Placement| x.shortfall(p.v);
-    let worst = r
-        .placements
+    let worst = scans
         .iter()
         .max_by(|a, b| shortfall(a).total_cmp(&shortfall(b)))
         .expect("placement_alphas is not empty");
-    let losing = r.placements.iter().filter(|x| shortfall(x) > TIE).count();
-    let replays: Vec<(bool, bool)> = r.placements.iter().filter_map(|x| x.best_replay).collect();
-    let confirmed = replays
+    let losing = scans.iter().filter(|x| shortfall(x) > TIE).count();
+    let confirmed = scans
         .iter()
-        .filter(|&&(below, above)| below && !above)
+        .filter_map(|x| x.best_replay)
+        .filter(|&(below, above)| below && !above)
         .count();
-    let widths: Vec<String> = [Family::Radial, Family::Tangent]
-        .into_iter()
+    let widths: Vec<String> = families
+        .iter()
         .map(|f| {
-            let mine: Vec<&Placement> = r.placements.iter().filter(|x| x.family == f).collect();
+            let mine: Vec<&Placement> = scans.iter().copied().filter(|x| x.family == *f).collect();
             let (lo, n_lo) = median_width(p, &mine, true);
             let (hi, n_hi) = median_width(p, &mine, false);
             format!(
@@ -276,19 +298,63 @@ fn drone2_placement(p: &Params, r: &Results) -> Reproduced {
             )
         })
         .collect();
+    let names: Vec<&str> = families.iter().map(|f| f.name()).collect();
     Reproduced::holds_at(
         losing == 0,
         shortfall(worst),
         format!(
-            "{} scans of {} start bearings (radial and literal tangent; the free-leg family optimises drone 2's leg, not its start, so it is not scanned): the best start beats the paper's by more than 1e-6 v in {losing} (the time-stepped replay confirms {confirmed} of them: a win just below the better r_max, a loss just above); largest shortfall {:.2e} v ({} at alpha1 = {}, best start {:.4} vs the paper's {:.4}); {}",
-            r.placements.len(),
+            "{} scans of {} start bearings ({}): the best start beats the paper's by more than 1e-6 v in {losing} (the time-stepped replay confirms {confirmed} of them: a win just below the better r_max, a loss just above); largest shortfall {:.2e} v ({} at alpha1 = {}, best start {:.4} vs the paper's {:.4}); {}",
+            scans.len(),
             p.placement_scan_points,
+            names.join(", "),
             shortfall(worst),
             worst.family.name(),
             worst.scan.alpha1,
             worst.scan.best_start,
             worst.scan.paper_start,
             widths.join("; ")
+        ),
+    )
+}
+
+/// The free-leg search against the closed-form turret-side tangent: at every
+/// row where it ran, and at pi/2, how far it gets above the closed form (it
+/// must not by more than TIE) and how far below (how closely it finds it).
+fn free_leg_check(p: &Params, r: &Results) -> Reproduced {
+    let turret = col(tangent(TangentSide::TurretTurn));
+    let mut pairs: Vec<(f64, f64, f64)> = r
+        .rows
+        .iter()
+        .filter_map(|x| x.free_leg.map(|f| (x.alpha1, f, x.family[turret])))
+        .collect();
+    pairs.push((FRAC_PI_2, r.readings.r_perp_free_leg, r.r_perp));
+    let (above, at) =
+        pairs
+            .iter()
+            .map(|&(a, f, c)| (f - c, a))
+            .fold(
+                (f64::NEG_INFINITY, 0.0),
+                |m, x| if x.0 > m.0 { x } else { m },
+            );
+    let (below, at_below) =
+        pairs
+            .iter()
+            .map(|&(a, f, c)| (c - f, a))
+            .fold(
+                (f64::NEG_INFINITY, 0.0),
+                |m, x| if x.0 > m.0 { x } else { m },
+            );
+    let reached = pairs
+        .iter()
+        .filter(|&&(_, f, c)| (f - c).abs() <= TIE)
+        .count();
+    Reproduced::holds_at(
+        above <= TIE,
+        above,
+        format!(
+            "{} alpha1 ({} headings each): the search exceeds the turret-side tangent by at most {above:.2e} v (alpha1 = {at:.4}) and falls short of it by at most {below:.2e} v (alpha1 = {at_below:.4}); it reaches it within 1e-6 v at {reached}",
+            pairs.len(),
+            p.free_leg_headings,
         ),
     )
 }

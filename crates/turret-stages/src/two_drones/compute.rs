@@ -17,7 +17,9 @@ use turret_theory::two_drones::{
     escape::SurvivorTest,
     optimiser::general_optimum,
     replay::{Replay, replay},
-    strategies::{Family, Optimum, Readings, behind_radius, hybrid_limit, transition_peak},
+    strategies::{
+        Family, Optimum, Readings, TangentSide, behind_radius, hybrid_limit, transition_peak,
+    },
 };
 
 use super::params::{FirstTargetParam, Params};
@@ -27,7 +29,8 @@ pub struct Results {
     pub stay_alive: Vec<StayAliveRow>,
     /// r_max / v of the radial strategy at alpha1 = pi/2.
     pub radial_r_max: f64,
-    /// r_max / v of the tangent strategy (free leg) at alpha1 = pi/2.
+    /// r_max / v of the tangent strategy at alpha1 = pi/2, drone 2 on the
+    /// side of the turret's first turn.
     pub r_perp: f64,
     pub hybrid_limit: f64,
     pub transition_peak: Optimum,
@@ -72,11 +75,19 @@ pub struct Further {
     pub by_factor: Vec<(f64, f64)>,
 }
 
-/// Drone 2's start scanned for the radial and literal tangent families at
-/// every `placement_alphas` entry; parallel over (family, alpha1).
+/// The families whose drone-2 start is scanned: radial, and the tangent
+/// family under each reading of drone 2's side.
+pub const PLACEMENT_FAMILIES: [Family; 3] = [
+    Family::Radial,
+    Family::Tangent(TangentSide::TurretTurn),
+    Family::Tangent(TangentSide::OwnBearing),
+];
+
+/// Drone 2's start scanned for the [`PLACEMENT_FAMILIES`] at every
+/// `placement_alphas` entry; parallel over (family, alpha1).
 pub fn placements(p: &Params, ctx: &ComputeContext) -> Vec<Placement> {
     let rd = p.readings();
-    let jobs: Vec<(Family, f64)> = [Family::Radial, Family::Tangent]
+    let jobs: Vec<(Family, f64)> = PLACEMENT_FAMILIES
         .into_iter()
         .flat_map(|f| p.placement_alphas.iter().map(move |&a| (f, a)))
         .collect();
@@ -122,10 +133,10 @@ pub fn further(p: &Params, ctx: &ComputeContext) -> Vec<Further> {
 pub struct Comparisons {
     /// The radial family's peak over alpha1 in [0, pi] (r_max in v).
     pub radial_peak: Optimum,
-    /// The tangent family's peak, drone 2's first leg free (chosen).
-    pub tangent_free_leg_peak: Optimum,
-    /// The literal tangent family's peak (drone 2 to its own tangent point).
-    pub tangent_peak: Optimum,
+    /// The tangent family's peak, drone 2 on the turret's first-turn side.
+    pub tangent_turret_side_peak: Optimum,
+    /// The tangent family's peak, drone 2 on its own bearing's side.
+    pub tangent_own_side_peak: Optimum,
     /// `(alpha1, families best first with r_max in v)` for each `path_alphas`.
     pub panels: Vec<(f64, Vec<(Family, f64)>)>,
 }
@@ -134,7 +145,11 @@ pub struct Comparisons {
 /// to ~1e-8) and the panel rankings; parallel over the five jobs.
 pub fn comparisons(p: &Params, ctx: &ComputeContext) -> Comparisons {
     let rd = p.readings();
-    let peak_of = [Family::Radial, Family::TangentFreeLeg, Family::Tangent];
+    let peak_of = [
+        Family::Radial,
+        Family::Tangent(TangentSide::TurretTurn),
+        Family::Tangent(TangentSide::OwnBearing),
+    ];
     let peaks = ctx.par_map(&peak_of, "family peaks over alpha1", |&f| {
         family_peak(f, &rd, 0.0, PI, 36)
     });
@@ -142,21 +157,23 @@ pub fn comparisons(p: &Params, ctx: &ComputeContext) -> Comparisons {
         let ranked = rank_families(&rd, a);
         (a, ranked.into_iter().map(|(f, r)| (f, r / p.v)).collect())
     });
-    let [radial_peak, tangent_free_leg_peak, tangent_peak] =
+    let [radial_peak, tangent_turret_side_peak, tangent_own_side_peak] =
         <[Optimum; 3]>::try_from(peaks).unwrap_or_else(|_| unreachable!("three peaks"));
     Comparisons {
         radial_peak,
-        tangent_free_leg_peak,
-        tangent_peak,
+        tangent_turret_side_peak,
+        tangent_own_side_peak,
         panels,
     }
 }
 
 /// The published constants recomputed under readings other than the TOML's.
 pub struct OtherReadings {
-    /// r_max / v at pi/2 when drone 2 flies to its own tangent point from
-    /// the start (the paper's tangent strategy taken literally).
-    pub r_perp_tangent_from_start: f64,
+    /// r_max / v at pi/2 when drone 2 flies to the tangent point on the side
+    /// of its own bearing (eq. (tangentPoint) read literally).
+    pub r_perp_own_side: f64,
+    /// The free-leg search at pi/2 (the check of `r_perp`).
+    pub r_perp_free_leg: f64,
     /// Per other first-target rule (`reading_first_targets`).
     pub by_first_target: Vec<FirstTargetReading>,
 }
@@ -182,13 +199,20 @@ pub fn other_readings(p: &Params, ctx: &ComputeContext) -> OtherReadings {
         FirstTargetReading {
             first_target: t,
             radial_r_max: family_peak(Family::Radial, &rd, 0.0, PI, 36).r_max / p.v,
-            r_perp: Family::TangentFreeLeg.optimum(&rd, FRAC_PI_2).r_max / p.v,
+            r_perp: Family::Tangent(TangentSide::TurretTurn)
+                .optimum(&rd, FRAC_PI_2)
+                .r_max
+                / p.v,
             transition_r_max: peak.r_max / p.v,
             transition_peak: peak,
         }
     });
     OtherReadings {
-        r_perp_tangent_from_start: Family::Tangent.optimum(&rd, FRAC_PI_2).r_max / p.v,
+        r_perp_own_side: Family::Tangent(TangentSide::OwnBearing)
+            .optimum(&rd, FRAC_PI_2)
+            .r_max
+            / p.v,
+        r_perp_free_leg: Family::TangentFreeLeg.optimum(&rd, FRAC_PI_2).r_max / p.v,
         by_first_target,
     }
 }
@@ -226,7 +250,10 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
         rows,
         stay_alive: stay_alive_rows(p, &rd),
         radial_r_max: Family::Radial.optimum(&rd, FRAC_PI_2).r_max / p.v,
-        r_perp: Family::TangentFreeLeg.optimum(&rd, FRAC_PI_2).r_max / p.v,
+        r_perp: Family::Tangent(TangentSide::TurretTurn)
+            .optimum(&rd, FRAC_PI_2)
+            .r_max
+            / p.v,
         hybrid_limit: limit,
         transition_r_max: peak.r_max / p.v,
         transition_peak: peak,
@@ -245,7 +272,11 @@ pub struct RMaxRow {
     /// r_max / v per family, in `Family::ALL` order.
     pub family: Vec<f64>,
     pub transition_heading: f64,
+    /// The independent checks, on every `general_every`-th grid sample: the
+    /// general optimum (r_max / v and its parameters) and the free-leg
+    /// search's r_max / v.
     pub general: Option<(f64, Vec<f64>)>,
+    pub free_leg: Option<f64>,
 }
 
 pub(super) fn alpha_samples(p: &Params) -> Vec<(f64, bool)> {
@@ -275,11 +306,13 @@ fn r_max_row(p: &Params, rd: &Readings, a: f64, with_general: bool) -> RMaxRow {
         let (r, x) = general_optimum(rd, a, p.reaction());
         (r / p.v, x)
     });
+    let free_leg = with_general.then(|| Family::TangentFreeLeg.optimum(rd, a).r_max / p.v);
     RMaxRow {
         alpha1: a,
         family: opts.iter().map(|o| o.r_max / p.v).collect(),
         transition_heading: tr.drone1_heading,
         general,
+        free_leg,
     }
 }
 
@@ -294,7 +327,9 @@ pub struct StayAliveRow {
 /// The switch point for each candidate radius in the stay-alive equation.
 fn stay_alive_rows(p: &Params, rd: &Readings) -> Vec<StayAliveRow> {
     let v = p.v;
-    let r_perp = Family::TangentFreeLeg.optimum(rd, FRAC_PI_2).r_max;
+    let r_perp = Family::Tangent(TangentSide::TurretTurn)
+        .optimum(rd, FRAC_PI_2)
+        .r_max;
     let cands = [
         (
             "R_behind = sqrt(1 + gamma_max^2) v",
@@ -339,9 +374,9 @@ fn optimal_engagements(p: &Params, rd: &Readings, ctx: &ComputeContext) -> Vec<E
         // the earlier in this preference list).
         let prefs = [
             Family::Hybrid,
-            Family::TangentFreeLeg,
+            Family::Tangent(TangentSide::TurretTurn),
             Family::Transition,
-            Family::Tangent,
+            Family::Tangent(TangentSide::OwnBearing),
             Family::Radial,
         ];
         let (family, o) = prefs

@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use turret_theory::two_drones::strategies::{Family, Optimum};
+use turret_theory::two_drones::strategies::{Family, Optimum, TangentSide};
 
 use super::compute::{Engagement, RMaxRow, Results};
 use super::params::Params;
@@ -31,8 +31,8 @@ pub(super) fn draw(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result
 pub(super) fn family_color(f: Family) -> RGBColor {
     match f {
         Family::Radial => RGBColor(128, 128, 128),
-        Family::Tangent => RGBColor(190, 215, 140),
-        Family::TangentFreeLeg => RGBColor(147, 181, 70),
+        Family::Tangent(TangentSide::OwnBearing) => RGBColor(190, 215, 140),
+        Family::Tangent(TangentSide::TurretTurn) | Family::TangentFreeLeg => RGBColor(147, 181, 70),
         Family::Hybrid => RGBColor(217, 142, 32),
         Family::Transition => RGBColor(86, 116, 170),
     }

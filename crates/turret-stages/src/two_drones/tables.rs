@@ -3,7 +3,7 @@
 
 use turret_numeric::angle::wrap_angle_atan2 as wrap;
 use turret_pipeline::prelude::*;
-use turret_theory::two_drones::strategies::Family;
+use turret_theory::two_drones::strategies::{Family, TangentSide};
 
 use super::compute::Results;
 use super::compute::{Engagement, Further, Placement, RMaxRow, StayAliveRow};
@@ -65,6 +65,12 @@ fn r_max_table(rows: &[RMaxRow]) -> anyhow::Result<DataFrame> {
             f.name().into(),
             rows.iter().map(|r| r.family[k]).collect::<Vec<_>>(),
         ));
+        if *f == Family::Tangent(TangentSide::TurretTurn) {
+            cols.push(Column::new(
+                Family::TangentFreeLeg.name().into(),
+                rows.iter().map(|r| r.free_leg).collect::<Vec<_>>(),
+            ));
+        }
     }
     let best: Vec<f64> = rows
         .iter()

@@ -17,7 +17,7 @@ use super::engagement::{Leg, drones_margin};
 use super::escape::wrap;
 use super::optimiser::{Reaction, general_legs, general_optimum, params_of};
 use super::search::{largest_winning_radius, minimise_1d, nelder_mead};
-use super::strategies::{Family, Optimum, Readings, paper_drone2_start, tangent_heading};
+use super::strategies::{Family, Optimum, Readings, paper_drone2_start, tangent_legs};
 use std::f64::consts::PI;
 
 /// The largest `r_max` of `family` over alpha1 in `[lo, hi]`: the best of
@@ -41,20 +41,15 @@ pub fn family_peak(family: Family, rd: &Readings, lo: f64, hi: f64, grid: usize)
     family.optimum(rd, alpha1)
 }
 
-/// The two first legs of the radial or literal tangent family with drone 2
-/// at start bearing `a2` instead of the paper's placement.
+/// The two first legs of the radial or a tangent family with drone 2 at
+/// start bearing `a2` instead of the paper's placement.
 pub fn legs_with_start(family: Family, rd: &Readings, alpha1: f64, a2: f64, r: f64) -> [Leg; 2] {
-    let (v, s1) = (rd.v, if alpha1 < 0.0 { -1.0 } else { 1.0 });
-    let s2 = if wrap(a2) >= 0.0 { 1.0 } else { -1.0 };
     match family {
         Family::Radial => [
             Leg::from_polar(r, alpha1, alpha1 + PI),
             Leg::from_polar(r, a2, a2 + PI),
         ],
-        Family::Tangent => [
-            Leg::from_polar(r, alpha1, tangent_heading(v, r, alpha1, s1)),
-            Leg::from_polar(r, a2, tangent_heading(v, r, a2, s2)),
-        ],
+        Family::Tangent(side) => tangent_legs(rd, alpha1, a2, r, side),
         other => {
             panic!("drone 2's start is only free in the radial and tangent families, not {other:?}")
         }
@@ -71,7 +66,7 @@ pub fn survivor_test(family: Family, rd: &Readings) -> super::escape::SurvivorTe
     }
 }
 
-/// `r_max` of the radial or literal tangent family with drone 2 at `a2`.
+/// `r_max` of the radial or a tangent family with drone 2 at `a2`.
 pub fn r_max_with_start(family: Family, rd: &Readings, alpha1: f64, a2: f64) -> f64 {
     let test = survivor_test(family, rd);
     let margin = |r: f64| {

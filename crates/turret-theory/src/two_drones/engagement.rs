@@ -134,6 +134,18 @@ pub fn turret_options(rule: FirstTarget, legs: &[Leg; 2], v: f64) -> Vec<f64> {
     }
 }
 
+/// The turret's first turn as the drones can foresee it from their start
+/// points: the rule's one choice, and for [`FirstTarget::BestResponse`]
+/// (whose turn is a reply to the legs) the short way towards drone 1. Only
+/// the legs' start points matter.
+pub fn expected_first_turn(rule: FirstTarget, legs: &[Leg; 2], v: f64) -> f64 {
+    let rule = match rule {
+        FirstTarget::BestResponse => FirstTarget::Drone1,
+        other => other,
+    };
+    turret_options(rule, legs, v)[0]
+}
+
 /// What happened in an engagement against one turn direction.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outcome {

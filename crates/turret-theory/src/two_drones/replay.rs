@@ -219,7 +219,7 @@ pub fn replay(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::two_drones::strategies::{Family, Readings};
+    use crate::two_drones::strategies::{Family, Readings, TangentSide};
 
     /// The outcome of the replay flips from win to loss across each family's
     /// r_max, with the optimal parameters held fixed.
@@ -260,8 +260,10 @@ mod tests {
             first_target: FirstTarget::Nearest,
             ..Readings::default()
         };
-        flips(Family::TangentFreeLeg, &rd, std::f64::consts::FRAC_PI_2);
-        flips(Family::TangentFreeLeg, &rd, 2.0);
+        let turret_side = Family::Tangent(TangentSide::TurretTurn);
+        flips(turret_side, &rd, std::f64::consts::FRAC_PI_2);
+        flips(turret_side, &rd, 2.0);
+        flips(Family::Tangent(TangentSide::OwnBearing), &rd, 2.0);
         flips(Family::Transition, &rd, 1.45);
         flips(Family::Transition, &rd, 1.5);
     }

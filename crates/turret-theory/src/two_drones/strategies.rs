@@ -10,20 +10,50 @@
 //! inward radial direction, positive towards the side drone 1 flees to
 //! (sigma side); reported headings are absolute (CCW from the initial aim).
 
-use super::engagement::{FirstTarget, Leg, drones_margin};
+use super::engagement::{FirstTarget, Leg, drones_margin, expected_first_turn};
 use super::escape::{SurvivorTest, involute_radius, wrap};
 use super::search::{find_root, largest_winning_radius, minimise_1d, nelder_mead};
 use std::f64::consts::{FRAC_PI_2, PI};
+
+/// Which safety-circle tangent point drone 2 flies to in the tangent family
+/// (drone 1 always takes its own side, away from the aim). The paper names
+/// eq. (tangentPoint) for both drones but does not say which side drone 2's
+/// point is on; each reading is a closed-form plan, no search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TangentSide {
+    /// The side of drone 2's own start bearing: eq. (tangentPoint) read
+    /// literally, `beta = sign(alpha) acos(v / |p0|)`.
+    OwnBearing,
+    /// The side toward which the turret turns first, so drone 2 flies ahead
+    /// of the turret (as Sec. II-C's hybrid text has drone 2 move "away from
+    /// the turret's direction of motion"). For a best-responding turret,
+    /// whose first turn is its reply to the legs, the side of the turn
+    /// toward drone 1.
+    TurretTurn,
+}
+
+impl TangentSide {
+    /// Name of the reading, as in table columns.
+    pub fn name(self) -> &'static str {
+        match self {
+            TangentSide::OwnBearing => "own_side",
+            TangentSide::TurretTurn => "turret_side",
+        }
+    }
+}
 
 /// A strategy family of Sec. II-C.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Family {
     /// Both drones fly radially in; the survivor keeps flying radially.
     Radial,
-    /// Both drones fly to their safety-circle tangent point (paper literal).
-    Tangent,
+    /// Both drones fly to a safety-circle tangent point, drone 2 on the
+    /// given side (closed-form legs).
+    Tangent(TangentSide),
     /// Drone 1 flies to its tangent point; drone 2's leg until the first kill
-    /// is free (1 parameter).
+    /// is free (1 parameter, a heading grid refined by Brent): the
+    /// independent check that no drone-2 leg beats the closed-form tangent.
+    /// Not one of [`Family::ALL`], which every `r_max` row evaluates.
     TangentFreeLeg,
     /// Drone 1 on the stay-alive line (death angle from eq. (betaToStayAlive)),
     /// drone 2 starts opposite the death point and flies radially.
@@ -96,6 +126,26 @@ pub fn tangent_heading(v: f64, r: f64, bearing: f64, side: f64) -> f64 {
     bearing + PI - side * (v / r).min(1.0).asin()
 }
 
+fn side_of(bearing: f64) -> f64 {
+    if wrap(bearing) >= 0.0 { 1.0 } else { -1.0 }
+}
+
+/// The tangent family's legs with drone 2 starting at bearing `a2`: drone 1
+/// to its own tangent point, drone 2 to the tangent point on `side`.
+pub fn tangent_legs(rd: &Readings, alpha1: f64, a2: f64, r: f64, side: TangentSide) -> [Leg; 2] {
+    let v = rd.v;
+    let drone1 = Leg::from_polar(r, alpha1, tangent_heading(v, r, alpha1, sigma(alpha1)));
+    let start2 = Leg::from_polar(r, a2, a2 + PI);
+    let side2 = match side {
+        TangentSide::OwnBearing => side_of(a2),
+        TangentSide::TurretTurn => expected_first_turn(rd.first_target, &[drone1, start2], v),
+    };
+    [
+        drone1,
+        Leg::from_polar(r, a2, tangent_heading(v, r, a2, side2)),
+    ]
+}
+
 /// The distance from the turret at which the second drone must be, directly
 /// behind the aim when drone 1 dies, for the hybrid to be tight: the
 /// single-drone escape radius at relative bearing pi under the survivor test.
@@ -144,10 +194,12 @@ pub fn continued_involute_r_max(v: f64, alpha1: f64) -> f64 {
 }
 
 impl Family {
+    /// The families every `r_max` row evaluates (the free-leg check is run
+    /// where the stage asks for it).
     pub const ALL: [Family; 5] = [
         Family::Radial,
-        Family::Tangent,
-        Family::TangentFreeLeg,
+        Family::Tangent(TangentSide::OwnBearing),
+        Family::Tangent(TangentSide::TurretTurn),
         Family::Hybrid,
         Family::Transition,
     ];
@@ -155,7 +207,8 @@ impl Family {
     pub fn name(self) -> &'static str {
         match self {
             Family::Radial => "radial",
-            Family::Tangent => "tangent",
+            Family::Tangent(TangentSide::OwnBearing) => "tangent_own_side",
+            Family::Tangent(TangentSide::TurretTurn) => "tangent_turret_side",
             Family::TangentFreeLeg => "tangent_free_leg",
             Family::Hybrid => "hybrid",
             Family::Transition => "transition",
@@ -182,14 +235,7 @@ impl Family {
                     Leg::from_polar(r, a2, inward(a2)),
                 ]
             }
-            Family::Tangent => {
-                let a2 = paper_drone2_start(alpha1);
-                let side2 = if wrap(a2) >= 0.0 { 1.0 } else { -1.0 };
-                [
-                    Leg::from_polar(r, alpha1, tangent_heading(v, r, alpha1, s)),
-                    Leg::from_polar(r, a2, tangent_heading(v, r, a2, side2)),
-                ]
-            }
+            Family::Tangent(side) => tangent_legs(rd, alpha1, paper_drone2_start(alpha1), r, side),
             Family::TangentFreeLeg => {
                 let a2 = paper_drone2_start(alpha1);
                 [
@@ -222,7 +268,7 @@ impl Family {
     /// The family's best r_max at alpha1 over its free parameters.
     pub fn optimum(self, rd: &Readings, alpha1: f64) -> Optimum {
         let x = match self {
-            Family::Radial | Family::Tangent | Family::Hybrid => vec![],
+            Family::Radial | Family::Tangent(_) | Family::Hybrid => vec![],
             Family::TangentFreeLeg => {
                 // A grid finer than the narrowest basin (see
                 // `Readings::free_leg_headings`), then Brent's minimiser
@@ -314,7 +360,8 @@ mod tests {
     fn families_are_mirror_symmetric() {
         for fam in [
             Family::Radial,
-            Family::Tangent,
+            Family::Tangent(TangentSide::OwnBearing),
+            Family::Tangent(TangentSide::TurretTurn),
             Family::Hybrid,
             Family::TangentFreeLeg,
         ] {
@@ -368,13 +415,55 @@ mod tests {
         assert!((d - behind_radius(1.0, SurvivorTest::Involute)).abs() < 1e-6);
     }
 
-    /// Drone 2 flying to its own tangent point does worse at pi/2 than with
-    /// a free first leg.
+    /// Drone 2 flying to the tangent point on its own side does worse at
+    /// pi/2 than on the side of the turret's first turn.
     #[test]
-    fn free_drone2_leg_beats_the_literal_tangent_strategy() {
-        let lit = Family::Tangent.optimum(&rd(), FRAC_PI_2).r_max;
-        let free = Family::TangentFreeLeg.optimum(&rd(), FRAC_PI_2).r_max;
-        assert!(free > lit + 0.05, "{free} vs {lit}");
+    fn the_turret_side_beats_the_own_side_at_pi_over_2() {
+        let own = Family::Tangent(TangentSide::OwnBearing).optimum(&rd(), FRAC_PI_2);
+        let turret = Family::Tangent(TangentSide::TurretTurn).optimum(&rd(), FRAC_PI_2);
+        assert!(
+            turret.r_max > own.r_max + 0.05,
+            "{} vs {}",
+            turret.r_max,
+            own.r_max
+        );
+        // Drone 2 starts at -pi/2: its own side is clockwise, the turret's
+        // first turn (towards drone 1) counter-clockwise.
+        let inward = wrap(-FRAC_PI_2 + PI);
+        assert!(wrap(own.drone2_heading - inward) > 0.0);
+        assert!(wrap(turret.drone2_heading - inward) < 0.0);
+    }
+
+    /// The free-leg search is the independent check of the turret-side
+    /// tangent (a closed-form plan): at every alpha1 it finds nothing better
+    /// and reaches it, at the heading of the turret-side tangent leg.
+    #[test]
+    fn free_leg_search_finds_the_turret_side_tangent() {
+        let rd = Readings {
+            first_target: FirstTarget::Nearest,
+            r_hi: 8.0,
+            ..Readings::default()
+        };
+        for &a in &[0.5, 1.0, 1.5, FRAC_PI_2, 2.0, 2.5, 2.6] {
+            let free = Family::TangentFreeLeg.optimum(&rd, a);
+            let closed = Family::Tangent(TangentSide::TurretTurn).optimum(&rd, a);
+            assert!(
+                free.r_max <= closed.r_max + 1e-9,
+                "alpha1 {a}: {} > {}",
+                free.r_max,
+                closed.r_max
+            );
+            assert!(
+                free.r_max >= closed.r_max - 1e-7,
+                "alpha1 {a}: {} < {}",
+                free.r_max,
+                closed.r_max
+            );
+            assert!(
+                wrap(free.drone2_heading - closed.drone2_heading).abs() < 1e-4,
+                "alpha1 {a}"
+            );
+        }
     }
 
     /// The free-leg search against the closed form on all of [pi/2, pi],
@@ -392,9 +481,17 @@ mod tests {
         };
         let grid = (0..=15).map(|i| FRAC_PI_2 + (PI - FRAC_PI_2) * i as f64 / 15.0);
         for a in grid.chain([3.09, 3.10, 3.14]) {
-            let r = Family::TangentFreeLeg.optimum(&rd, a).r_max;
             let closed = continued_involute_r_max(1.0, a);
-            assert!((r - closed).abs() < 1e-6, "alpha1 {a}: {r} vs {closed}");
+            for fam in [
+                Family::TangentFreeLeg,
+                Family::Tangent(TangentSide::TurretTurn),
+            ] {
+                let r = fam.optimum(&rd, a).r_max;
+                assert!(
+                    (r - closed).abs() < 1e-6,
+                    "{fam:?} alpha1 {a}: {r} vs {closed}"
+                );
+            }
         }
     }
 
@@ -409,9 +506,9 @@ mod tests {
         };
         for &(fam, a) in &[
             (Family::Transition, 1.5),
-            (Family::TangentFreeLeg, FRAC_PI_2),
-            (Family::TangentFreeLeg, 2.0),
-            (Family::TangentFreeLeg, 2.7),
+            (Family::Tangent(TangentSide::TurretTurn), FRAC_PI_2),
+            (Family::Tangent(TangentSide::TurretTurn), 2.0),
+            (Family::Tangent(TangentSide::TurretTurn), 2.7),
         ] {
             let r = fam.optimum(&rd, a).r_max;
             let closed = continued_involute_r_max(1.0, a);
