@@ -368,24 +368,40 @@ fn same_start_radius(r: &Results) -> Reproduced {
         let changes: Vec<String> = x
             .by_factor
             .iter()
-            .map(|&(k, rk)| {
-                rise = rise.max(rk - x.same_radius);
-                format!("k {k}: {:+.4}", rk - x.same_radius)
+            .map(|pt| {
+                rise = rise.max(pt.r_max - x.same_radius.r_max);
+                format!(
+                    "k {}: {:+.4}{}",
+                    pt.k,
+                    pt.r_max - x.same_radius.r_max,
+                    decoy_note(pt.decoy)
+                )
             })
             .collect();
         parts.push(format!(
-            "alpha1 = {}: {:.4} v at k = 1, {}",
+            "alpha1 = {}: {:.4} v at k = 1{}, {}",
             x.alpha1,
-            x.same_radius,
+            x.same_radius.r_max,
+            decoy_note(x.same_radius.decoy),
             changes.join(", ")
         ));
     }
+    let monotone = r.further.iter().filter(|x| x.monotone(TIE)).count();
     Reproduced::holds_at(
         rise <= TIE,
         rise,
         format!(
-            "general optimum with drone 2 starting k times as far out, change of r_max (v): {}; largest rise {rise:.2e} v (allowed 1e-6)",
-            parts.join("; ")
+            "general optimum with drone 2 starting k times as far out (seeded in both role orders), change of r_max (v): {}; largest rise {rise:.2e} v (allowed 1e-6); r_max non-increasing in k at {monotone} of {} alpha1",
+            parts.join("; "),
+            r.further.len()
         ),
     )
+}
+
+/// " (drone 2 decoy)" where the further drone dies first.
+fn decoy_note(decoy: Option<usize>) -> &'static str {
+    match decoy {
+        Some(2) => " (drone 2 decoy)",
+        _ => "",
+    }
 }

@@ -68,11 +68,11 @@ impl Placement {
 const PLACEMENT_TIE: f64 = 1e-6;
 
 /// The general optimum at one alpha1 with drone 2 starting at k r, for
-/// k = 1 and every `further_factors` entry (r_max in v, in that order).
+/// k = 1 and every `further_factors` entry (in that order).
 pub struct Further {
     pub alpha1: f64,
-    pub same_radius: f64,
-    pub by_factor: Vec<(f64, f64)>,
+    pub same_radius: FurtherPoint,
+    pub by_factor: Vec<FurtherPoint>,
 }
 
 /// The families whose drone-2 start is scanned: radial, and the tangent
@@ -113,17 +113,45 @@ pub fn placements(p: &Params, ctx: &ComputeContext) -> Vec<Placement> {
     })
 }
 
+/// One k of [`Further`]: r_max / v and the plan's decoy (the drone the
+/// turret kills first, 1 or 2).
+pub struct FurtherPoint {
+    pub k: f64,
+    pub r_max: f64,
+    pub decoy: Option<usize>,
+}
+
+impl Further {
+    /// Whether r_max never rises with k (within `tie`): a search that missed
+    /// an optimum at some k would show as a rise at the next.
+    pub fn monotone(&self, tie: f64) -> bool {
+        std::iter::once(&self.same_radius)
+            .chain(&self.by_factor)
+            .collect::<Vec<_>>()
+            .windows(2)
+            .all(|w| w[1].r_max <= w[0].r_max + tie)
+    }
+}
+
 /// The general optimiser with drone 2 further out, seeded once per alpha1
-/// (at the same-radius optimum and every family's); parallel over alpha1.
+/// (at the same-radius optimum and every family's, in both role orders);
+/// parallel over alpha1.
 pub fn further(p: &Params, ctx: &ComputeContext) -> Vec<Further> {
     let rd = p.readings();
     ctx.par_map(&p.path_alphas, "drone 2 further out", |&a| {
         let seeds = further_seeds(&rd, a);
-        let r = |k: f64| r_max_with_drone2_further(&rd, a, k, &seeds) / p.v;
+        let r = |k: f64| {
+            let o = r_max_with_drone2_further(&rd, a, k, &seeds);
+            FurtherPoint {
+                k,
+                r_max: o.r_max / p.v,
+                decoy: o.decoy,
+            }
+        };
         Further {
             alpha1: a,
             same_radius: r(1.0),
-            by_factor: p.further_factors.iter().map(|&k| (k, r(k))).collect(),
+            by_factor: p.further_factors.iter().map(|&k| r(k)).collect(),
         }
     })
 }

@@ -6,7 +6,7 @@ use turret_pipeline::prelude::*;
 use turret_theory::two_drones::strategies::{Family, TangentSide};
 
 use super::compute::Results;
-use super::compute::{Engagement, Further, Placement, RMaxRow, StayAliveRow};
+use super::compute::{Engagement, Further, FurtherPoint, Placement, RMaxRow, StayAliveRow};
 use super::params::Params;
 use turret_theory::two_drones::comparison::StartScan;
 
@@ -37,21 +37,23 @@ fn placement_table(rows: &[Placement]) -> anyhow::Result<DataFrame> {
     )?)
 }
 
-/// Per (alpha1, k): the general optimum with drone 2 starting k r out.
+/// Per (alpha1, k): the general optimum with drone 2 starting k r out, and
+/// its decoy (the drone killed first).
 fn further_table(rows: &[Further]) -> anyhow::Result<DataFrame> {
-    let flat: Vec<(f64, f64, f64, f64)> = rows
+    let flat: Vec<(f64, &FurtherPoint, f64)> = rows
         .iter()
         .flat_map(|x| {
-            std::iter::once((1.0, x.same_radius))
-                .chain(x.by_factor.iter().copied())
-                .map(move |(k, r)| (x.alpha1, k, r, r - x.same_radius))
+            std::iter::once(&x.same_radius)
+                .chain(&x.by_factor)
+                .map(move |pt| (x.alpha1, pt, pt.r_max - x.same_radius.r_max))
         })
         .collect();
     Ok(df!(
         "alpha1" => flat.iter().map(|x| x.0).collect::<Vec<_>>(),
-        "k" => flat.iter().map(|x| x.1).collect::<Vec<_>>(),
-        "r_max" => flat.iter().map(|x| x.2).collect::<Vec<_>>(),
-        "change_from_k1" => flat.iter().map(|x| x.3).collect::<Vec<_>>(),
+        "k" => flat.iter().map(|x| x.1.k).collect::<Vec<_>>(),
+        "r_max" => flat.iter().map(|x| x.1.r_max).collect::<Vec<_>>(),
+        "change_from_k1" => flat.iter().map(|x| x.2).collect::<Vec<_>>(),
+        "decoy" => flat.iter().map(|x| x.1.decoy.map(|d| d as u32)).collect::<Vec<_>>(),
     )?)
 }
 

@@ -13,7 +13,7 @@
 //! * [`rank_families`]: every family's `r_max` at one alpha1, best first,
 //!   for the strategy each Fig. 5 panel shows.
 
-use super::engagement::{Leg, drones_margin};
+use super::engagement::{Leg, drones_margin, engage, turret_options};
 use super::escape::wrap;
 use super::optimiser::{Reaction, general_legs, general_optimum, params_of};
 use super::search::{largest_winning_radius, minimise_1d, nelder_mead};
@@ -161,7 +161,16 @@ fn r_max_further(rd: &Readings, alpha1: f64, k: f64, x: &[f64]) -> f64 {
 
 /// Nelder-Mead seeds for [`r_max_with_drone2_further`] at `alpha1`: the
 /// general optimum (drones at the same radius) and every family's optimum,
-/// as general parameters. Computed once per alpha1 and reused for every k.
+/// as general parameters, each also with the roles swapped. Computed once
+/// per alpha1 and reused for every k.
+///
+/// A swapped seed puts drone 2 at `-alpha1` just inside and just outside the
+/// first-target tie (`SWAP_TIE_OFFSET`), with drone 1's heading offset and
+/// drone 2's exchanged and mirrored: inside the tie the turret engages drone
+/// 2 first, so it is the decoy and drone 1 the survivor. Drone 2's start
+/// moves out with k, so which drone is the better decoy changes with k, and
+/// the same-radius seeds alone miss the swapped plan (at alpha1 = 1.45,
+/// k = 1.05 by 0.29 v).
 pub fn further_seeds(rd: &Readings, alpha1: f64) -> Vec<Vec<f64>> {
     let (_, general) = general_optimum(rd, alpha1, Reaction::Fixed);
     let mut seeds = vec![general];
@@ -169,24 +178,74 @@ pub fn further_seeds(rd: &Readings, alpha1: f64) -> Vec<Vec<f64>> {
         let o = f.optimum(rd, alpha1);
         seeds.push(params_of(alpha1, &f.legs(rd, alpha1, o.r_max, &o.x), rd.v));
     }
+    let a = alpha1.abs();
+    let swapped: Vec<Vec<f64>> = seeds
+        .iter()
+        .flat_map(|x| [-SWAP_TIE_OFFSET, SWAP_TIE_OFFSET].map(|d| vec![-x[2], -(a - d), -x[0]]))
+        .collect();
+    seeds.extend(swapped);
     seeds
+}
+
+/// How far (rad) a role-swapped seed puts drone 2 from the first-target tie
+/// `|a2| = alpha1`: well beyond the rule's 1e-9 tie band, well inside the
+/// initial simplex (0.1 rad).
+const SWAP_TIE_OFFSET: f64 = 1e-3;
+
+/// The best plan with drone 2 starting further out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FurtherOptimum {
+    /// Drone 1's start radius.
+    pub r_max: f64,
+    /// General parameters (see [`general_legs`]).
+    pub x: Vec<f64>,
+    /// Which drone (1 or 2) the turret kills first, just below `r_max`
+    /// against its best reply: the decoy of the plan (None if no kill).
+    pub decoy: Option<usize>,
 }
 
 /// The best `r_max` (drone 1's start radius) over drone 1's heading and drone
 /// 2's start bearing and heading when drone 2 starts `k >= 1` times as far
 /// out. Multi-start Nelder-Mead from `seeds` ([`further_seeds`]): seeded at
-/// the same-radius optimum and every family's, the search for `k > 1` is at
-/// least as well started as the one it is compared with.
-pub fn r_max_with_drone2_further(rd: &Readings, alpha1: f64, k: f64, seeds: &[Vec<f64>]) -> f64 {
+/// the same-radius optimum and every family's, in both role orders, the
+/// search for `k > 1` is at least as well started as the one it is compared
+/// with.
+pub fn r_max_with_drone2_further(
+    rd: &Readings,
+    alpha1: f64,
+    k: f64,
+    seeds: &[Vec<f64>],
+) -> FurtherOptimum {
     assert!(
         k >= 1.0,
         "drone 2 starts at least as far out as drone 1, got k = {k}"
     );
     let neg = |x: &[f64]| -r_max_further(rd, alpha1, k, x);
-    seeds
+    let (x, neg_r) = seeds
         .iter()
-        .map(|x0| -nelder_mead(&neg, x0, 0.1, 300, 1e-12).1)
-        .fold(rd.v, f64::max)
+        .map(|x0| nelder_mead(&neg, x0, 0.1, 300, 1e-12))
+        .fold((vec![], -rd.v), |m, y| if y.1 < m.1 { y } else { m });
+    let r_max = -neg_r;
+    let decoy = (!x.is_empty())
+        .then(|| {
+            decoy_of(
+                rd,
+                &legs_drone2_further(alpha1, r_max * (1.0 - 1e-6), k, &x),
+            )
+        })
+        .flatten();
+    FurtherOptimum { r_max, x, decoy }
+}
+
+/// The drone the turret kills first, against the reply that is worst for the
+/// drones.
+fn decoy_of(rd: &Readings, legs: &[Leg; 2]) -> Option<usize> {
+    turret_options(rd.first_target, legs, rd.v)
+        .into_iter()
+        .map(|turn| engage(legs, rd.v, turn, rd.survivor))
+        .min_by(|a, b| a.margin.total_cmp(&b.margin))
+        .and_then(|o| o.first_kill)
+        .map(|(i, _)| i + 1)
 }
 
 /// Every family's `r_max` at `alpha1`, best first (stable for ties, in
@@ -203,6 +262,7 @@ pub fn rank_families(rd: &Readings, alpha1: f64) -> Vec<(Family, f64)> {
 #[cfg(test)]
 mod tests {
     use super::super::engagement::FirstTarget;
+    use super::super::replay::replay;
     use super::super::strategies::continued_involute_r_max;
     use super::*;
     use std::f64::consts::FRAC_PI_2;
@@ -262,8 +322,8 @@ mod tests {
         // the aim at R_behind when drone 1 dies, so starting further out
         // costs r_max.
         let seeds = further_seeds(&rd, 1.0);
-        let same = r_max_with_drone2_further(&rd, 1.0, 1.0, &seeds);
-        let further = r_max_with_drone2_further(&rd, 1.0, 1.2, &seeds);
+        let same = r_max_with_drone2_further(&rd, 1.0, 1.0, &seeds).r_max;
+        let further = r_max_with_drone2_further(&rd, 1.0, 1.2, &seeds).r_max;
         assert!(further < same - 1e-3, "{further} vs {same}");
         // alpha1 = 2: the drones can swap roles. Drone 2, further out, is
         // the decoy and drone 1 rides the continued involute, so r_max stays
@@ -271,8 +331,39 @@ mod tests {
         let closed = continued_involute_r_max(1.0, 2.0);
         let seeds = further_seeds(&rd, 2.0);
         for k in [1.0, 1.2] {
-            let r = r_max_with_drone2_further(&rd, 2.0, k, &seeds);
+            let r = r_max_with_drone2_further(&rd, 2.0, k, &seeds).r_max;
             assert!((r - closed).abs() < 1e-6, "k {k}: {r} vs {closed}");
+        }
+    }
+
+    /// At alpha1 = 1.45 and k = 1.05 the best plan swaps the roles: drone 2
+    /// starts just inside the first-target tie, the turret engages it first
+    /// and it dies first. The same-radius seeds alone found only 6.023 v
+    /// here; with the swapped seeds r_max is about 0.008 v below its k = 1
+    /// value and falls monotonically in k. The swapped plan is replayed in
+    /// the time-stepped simulation: a win just below, a loss just above.
+    #[test]
+    fn two_drones_drone2_further_finds_the_role_swap() {
+        let rd = nearest();
+        let a = 1.45;
+        let seeds = further_seeds(&rd, a);
+        let r: Vec<FurtherOptimum> = [1.0, 1.05, 1.2, 1.5]
+            .iter()
+            .map(|&k| r_max_with_drone2_further(&rd, a, k, &seeds))
+            .collect();
+        let drop = r[0].r_max - r[1].r_max;
+        assert!(drop > 1e-3 && drop < 0.02, "drop {drop}");
+        assert!(
+            r.windows(2).all(|w| w[1].r_max <= w[0].r_max + 1e-9),
+            "{r:?}"
+        );
+        assert_eq!(r[1].decoy, Some(2), "{:?}", r[1]);
+        assert!(r[1].x[1].abs() < a, "drone 2 inside the tie: {:?}", r[1].x);
+        for (scale, win) in [(1.0 - 2e-3, true), (1.0 + 2e-3, false)] {
+            let legs = legs_drone2_further(a, r[1].r_max * scale, 1.05, &r[1].x);
+            let sim = replay(&legs, rd.v, rd.first_target, rd.survivor, 2e-4, usize::MAX);
+            assert_eq!(sim.drones_win, win, "scale {scale}: {:?}", sim.deaths);
+            assert_eq!(sim.deaths.first().map(|d| d.0), Some(1), "{:?}", sim.deaths);
         }
     }
 
