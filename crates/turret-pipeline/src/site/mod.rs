@@ -35,7 +35,7 @@ use polars::prelude::DataFrame;
 use crate::claims::ClaimResult;
 use crate::manifest::Manifest;
 use crate::paths::Paths;
-use crate::stage::DynStage;
+use crate::prepared::DynStage;
 
 use html::{NavItem, page, page_of};
 use ledger::Ledger;
