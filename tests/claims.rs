@@ -12,7 +12,8 @@ use std::path::Path;
 
 use turret_pipeline::config::Profile;
 use turret_pipeline::paths::Paths;
-use turret_pipeline::runner::{self, Options, Outcome};
+use turret_pipeline::reproduce::{Options, reproduce};
+use turret_pipeline::runner::Outcome;
 
 fn ledger_of(stage: &str) -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -26,7 +27,7 @@ fn ledger_of(stage: &str) -> String {
         only: vec![stage.to_string()],
         force: true,
     };
-    let outcomes = runner::reproduce(&paths, &turret_stages::registry(), &opts)
+    let outcomes = reproduce(&paths, &turret_stages::registry(), &opts)
         .unwrap_or_else(|e| panic!("stage {stage}: {e}"));
     let [(_, Outcome::Ran { claims, .. })] = outcomes.as_slice() else {
         panic!("{stage} did not run")

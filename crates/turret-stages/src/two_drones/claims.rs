@@ -10,7 +10,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use turret_theory::two_drones::strategies::{Family, TangentSide};
 
-use super::compute::{FirstTargetReading, Placement, RMaxRow, Results};
+use super::compute::{FirstTargetReading, HybridLead, Placement, Results};
 use super::params::Params;
 
 /// The reading of drone 2's tangent side the verdicts rest on.
@@ -41,19 +41,24 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             Reproduced::Value(cmp.radial_peak.r_max / p.v)
                 .under_reading(&chosen, by_target(|t| t.radial_r_max)),
         ),
-        ("radial-alpha1", Reproduced::Value(cmp.radial_peak.alpha1)),
+        (
+            "radial-alpha1",
+            Reproduced::Value(cmp.radial_peak.alpha1)
+                .under_reading(&chosen, by_target(|t| t.radial_alpha1)),
+        ),
         (
             "tangent-alpha1",
             Reproduced::Value(cmp.tangent_turret_side_peak.alpha1).under_reading(
-                TURRET_SIDE,
-                [(
-                    OWN_SIDE,
+                &chosen_side,
+                std::iter::once((
+                    OWN_SIDE.to_string(),
                     Reproduced::Value(cmp.tangent_own_side_peak.alpha1),
-                )],
+                ))
+                .chain(by_target(|t| t.tangent_alpha1)),
             ),
         ),
         ("tangent-above-pi-2", tangent_above_pi_2(r)),
-        ("hybrid-beats-radial-tangent", hybrid_beats(r)),
+        ("hybrid-beats-radial-tangent", hybrid_beats(p, r)),
         ("fig5-panels", fig5_panels(p, r)),
         ("drone2-placement", drone2_placement(p, r)),
         ("same-start-radius", same_start_radius(r)),
@@ -172,33 +177,39 @@ fn tangent_above_pi_2(r: &Results) -> Reproduced {
     )
 }
 
-fn hybrid_beats(r: &Results) -> Reproduced {
-    let margin = |row: &RMaxRow| {
-        let h = row.family[col(Family::Hybrid)];
-        let best = [
-            Family::Radial,
-            tangent(TangentSide::TurretTurn),
-            tangent(TangentSide::OwnBearing),
-        ]
-        .iter()
-        .map(|f| row.family[col(*f)])
-        .fold(f64::NEG_INFINITY, f64::max);
-        h - best
-    };
-    let inside: Vec<&RMaxRow> = r
+fn hybrid_beats(p: &Params, r: &Results) -> Reproduced {
+    let chosen: Vec<HybridLead> = r
         .rows
         .iter()
-        .filter(|x| x.alpha1 > 0.0 && x.alpha1 < r.hybrid_limit)
+        .filter(|x| x.alpha1 < r.hybrid_limit)
+        .map(|x| HybridLead::of_row(x.alpha1, &x.family))
+        .collect();
+    let others = r.readings.by_first_target.iter().map(|t| {
+        (
+            format!("first_target = {}", t.first_target.name()),
+            hybrid_verdict(&t.hybrid_leads, r.hybrid_limit),
+        )
+    });
+    hybrid_verdict(&chosen, r.hybrid_limit)
+        .under_reading(format!("first_target = {}", p.first_target.name()), others)
+}
+
+/// "For 0 <= alpha1 < the limit the hybrid beats radial and tangent": the
+/// smallest lead on 0 < alpha1 < limit must exceed TIE; alpha1 = 0 (a tie)
+/// is reported, not judged.
+fn hybrid_verdict(leads: &[HybridLead], limit: f64) -> Reproduced {
+    let inside: Vec<&HybridLead> = leads
+        .iter()
+        .filter(|x| x.alpha1 > 0.0 && x.alpha1 < limit)
         .collect();
     let (min, at) = inside
         .iter()
-        .map(|x| (margin(x), x.alpha1))
+        .map(|x| (x.lead, x.alpha1))
         .fold((f64::INFINITY, 0.0), |m, x| if x.0 < m.0 { x } else { m });
-    let at_zero = r.rows.iter().find(|x| x.alpha1 == 0.0).map(margin);
+    let at_zero = leads.iter().find(|x| x.alpha1 == 0.0).map(|x| x.lead);
     let mut detail = format!(
-        "{} rows with 0 < alpha1 < {:.4}: smallest lead of the hybrid over radial and the tangent family (drone 2 on either side) {min:.4} v (at alpha1 = {at:.4})",
+        "{} rows with 0 < alpha1 < {limit:.4}: smallest lead of the hybrid over radial and the tangent family (drone 2 on either side) {min:.4} v (at alpha1 = {at:.4})",
         inside.len(),
-        r.hybrid_limit
     );
     if let Some(z) = at_zero {
         detail += &format!("; at alpha1 = 0 (a tie the paper's 0 <= includes): {z:.2e} v");

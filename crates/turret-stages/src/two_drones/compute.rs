@@ -18,7 +18,8 @@ use turret_theory::two_drones::{
     optimiser::general_optimum,
     replay::{Replay, replay},
     strategies::{
-        Family, Optimum, Readings, TangentSide, behind_radius, hybrid_limit, transition_peak,
+        Family, Optimum, Readings, TangentSide, behind_radius, hybrid_limit, transition_at_heading,
+        transition_peak,
     },
 };
 
@@ -34,6 +35,9 @@ pub struct Results {
     pub r_perp: f64,
     pub hybrid_limit: f64,
     pub transition_peak: Optimum,
+    /// The transition plan at the peak's alpha1 with drone 1 held at
+    /// `printed_transition_heading` (drone 2 re-optimised).
+    pub printed_heading: Optimum,
     /// r_max / v at the transition maximum.
     pub transition_r_max: f64,
     pub engagements: Vec<Engagement>,
@@ -211,6 +215,13 @@ pub struct FirstTargetReading {
     pub first_target: FirstTargetParam,
     /// The radial family's peak over alpha1 (in v).
     pub radial_r_max: f64,
+    /// Where the radial family peaks (alpha1).
+    pub radial_alpha1: f64,
+    /// Where the tangent family (drone 2 on the turret's side) peaks.
+    pub tangent_alpha1: f64,
+    /// The hybrid's lead over its rivals on the r_max table's alpha1
+    /// samples in [0, the hybrid limit).
+    pub hybrid_leads: Vec<HybridLead>,
     pub r_perp: f64,
     pub transition_r_max: f64,
     pub transition_peak: Optimum,
@@ -224,9 +235,18 @@ pub fn other_readings(p: &Params, ctx: &ComputeContext) -> OtherReadings {
         let rd = p.readings_with(t);
         let limit = hybrid_limit(p.v, behind_radius(p.v, rd.survivor));
         let peak = transition_peak(&rd, limit - 0.05, FRAC_PI_2);
+        let radial = family_peak(Family::Radial, &rd, 0.0, PI, 36);
+        let tangent = family_peak(Family::Tangent(TangentSide::TurretTurn), &rd, 0.0, PI, 36);
         FirstTargetReading {
             first_target: t,
-            radial_r_max: family_peak(Family::Radial, &rd, 0.0, PI, 36).r_max / p.v,
+            radial_r_max: radial.r_max / p.v,
+            radial_alpha1: radial.alpha1,
+            tangent_alpha1: tangent.alpha1,
+            hybrid_leads: alpha_samples(p)
+                .into_iter()
+                .filter(|&(a, _)| a < limit)
+                .map(|(a, _)| hybrid_lead(&rd, p.v, a))
+                .collect(),
             r_perp: Family::Tangent(TangentSide::TurretTurn)
                 .optimum(&rd, FRAC_PI_2)
                 .r_max
@@ -284,6 +304,7 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
             / p.v,
         hybrid_limit: limit,
         transition_r_max: peak.r_max / p.v,
+        printed_heading: transition_at_heading(&rd, peak.alpha1, p.printed_transition_heading),
         transition_peak: peak,
         engagements,
         readings: other_readings(p, ctx),
@@ -291,6 +312,49 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
         placements: placements(p, ctx),
         further: further(p, ctx),
     })
+}
+
+/// The families the hybrid is claimed to beat (Sec. II-C): radial, and the
+/// tangent family with drone 2 on either side.
+pub const HYBRID_RIVALS: [Family; 3] = [
+    Family::Radial,
+    Family::Tangent(TangentSide::TurretTurn),
+    Family::Tangent(TangentSide::OwnBearing),
+];
+
+/// The hybrid's r_max minus the best of [`HYBRID_RIVALS`] at one alpha1 (v).
+pub struct HybridLead {
+    pub alpha1: f64,
+    pub lead: f64,
+}
+
+impl HybridLead {
+    /// From r_max / v per family, in `Family::ALL` order.
+    pub fn of_row(alpha1: f64, family: &[f64]) -> HybridLead {
+        let col = |f: Family| Family::ALL.iter().position(|x| *x == f).expect("in ALL");
+        let best = HYBRID_RIVALS
+            .iter()
+            .map(|f| family[col(*f)])
+            .fold(f64::NEG_INFINITY, f64::max);
+        HybridLead {
+            alpha1,
+            lead: family[col(Family::Hybrid)] - best,
+        }
+    }
+}
+
+fn hybrid_lead(rd: &Readings, v: f64, a: f64) -> HybridLead {
+    let family: Vec<f64> = Family::ALL
+        .iter()
+        .map(|f| {
+            if *f == Family::Hybrid || HYBRID_RIVALS.contains(f) {
+                f.optimum(rd, a).r_max / v
+            } else {
+                f64::NAN
+            }
+        })
+        .collect();
+    HybridLead::of_row(a, &family)
 }
 
 /// One alpha1 sample of the `r_max` table (the stage's cell).

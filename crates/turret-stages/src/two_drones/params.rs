@@ -87,6 +87,11 @@ pub struct Params {
     /// Drone 2 starts this many times as far out as drone 1 (each > 1); the
     /// general optimiser is rerun at every `path_alphas` entry.
     pub further_factors: Vec<f64>,
+    /// Drone 1's heading (rad, CCW from the initial aim) that Sec. II-C
+    /// prints for the transition maximum: the stage evaluates the plan with
+    /// drone 1 held at it (drone 2 re-optimised) to show what it costs. An
+    /// input to evaluate, not a target.
+    pub printed_transition_heading: f64,
 }
 
 impl Validate for Params {
@@ -143,6 +148,12 @@ impl Validate for Params {
                 ));
             }
         }
+        ensure_range(
+            "printed_transition_heading",
+            self.printed_transition_heading,
+            -PI,
+            PI,
+        )?;
         self.validate_drone2_checks()
     }
 }

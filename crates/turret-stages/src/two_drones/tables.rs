@@ -10,13 +10,31 @@ use super::compute::{Engagement, Further, FurtherPoint, Placement, RMaxRow, Stay
 use super::params::Params;
 use turret_theory::two_drones::comparison::StartScan;
 
-pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("r_max", &mut r_max_table(&r.rows)?)?;
     out.write_table("stay_alive", &mut stay_alive_table(&r.stay_alive)?)?;
     out.write_table("paths", &mut paths_table(&r.engagements)?)?;
     out.write_table("replays", &mut replays_table(&r.engagements)?)?;
     out.write_table("drone2_placement", &mut placement_table(&r.placements)?)?;
-    out.write_table("drone2_further", &mut further_table(&r.further)?)
+    out.write_table("drone2_further", &mut further_table(&r.further)?)?;
+    out.write_table("transition_heading", &mut transition_heading_table(p, r)?)
+}
+
+/// The transition maximum and the plan with drone 1 held at the printed
+/// heading, at the same alpha1 (r_max in v).
+fn transition_heading_table(p: &Params, r: &Results) -> anyhow::Result<DataFrame> {
+    let rows = [
+        ("optimum", &r.transition_peak),
+        ("printed", &r.printed_heading),
+    ];
+    Ok(df!(
+        "plan" => rows.iter().map(|x| x.0).collect::<Vec<_>>(),
+        "alpha1" => rows.iter().map(|x| x.1.alpha1).collect::<Vec<_>>(),
+        "drone1_heading" => rows.iter().map(|x| x.1.drone1_heading).collect::<Vec<_>>(),
+        "drone2_heading" => rows.iter().map(|x| x.1.drone2_heading).collect::<Vec<_>>(),
+        "r_max" => rows.iter().map(|x| x.1.r_max / p.v).collect::<Vec<_>>(),
+        "drop_from_optimum" => rows.iter().map(|x| (r.transition_peak.r_max - x.1.r_max) / p.v).collect::<Vec<_>>(),
+    )?)
 }
 
 /// Per (family, alpha1): the paper's start for drone 2 and the best one

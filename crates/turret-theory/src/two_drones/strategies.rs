@@ -294,6 +294,11 @@ impl Family {
                     .unwrap()
             }
         };
+        self.optimum_at(rd, alpha1, x)
+    }
+
+    /// The family's plan at alpha1 with parameters `x`, as an [`Optimum`].
+    pub fn optimum_at(self, rd: &Readings, alpha1: f64, x: Vec<f64>) -> Optimum {
         let r_max = self.r_max_at(rd, alpha1, &x);
         let legs = self.legs(rd, alpha1, r_max, &x);
         Optimum {
@@ -325,6 +330,27 @@ impl Family {
 
 /// The transition family's best point over alpha1 in [lo, hi] (BrentOpt on
 /// alpha1 of the 2-D optimum).
+/// The transition family at alpha1 with drone 1's absolute heading fixed at
+/// `heading` (as the paper prints one): drone 2's heading offset maximised,
+/// a grid of `HEADING_GRID` offsets on (-pi, pi] refined by Brent around
+/// the best.
+pub fn transition_at_heading(rd: &Readings, alpha1: f64, heading: f64) -> Optimum {
+    let s = sigma(alpha1);
+    let x0 = s * wrap(heading - alpha1 - PI);
+    let neg = |x1: f64| -Family::Transition.r_max_at(rd, alpha1, &[x0, x1]);
+    let h = 2.0 * PI / HEADING_GRID as f64;
+    let centre = (1..=HEADING_GRID)
+        .map(|k| -PI + h * k as f64)
+        .min_by(|a, b| neg(*a).total_cmp(&neg(*b)))
+        .expect("a non-empty grid");
+    let (x1, f) = minimise_1d(&neg, centre - h, centre + h, 1e-9);
+    let x1 = if f <= neg(centre) { x1 } else { centre };
+    Family::Transition.optimum_at(rd, alpha1, vec![x0, x1])
+}
+
+/// Drone 2 heading offsets on the grid of [`transition_at_heading`].
+const HEADING_GRID: usize = 72;
+
 pub fn transition_peak(rd: &Readings, lo: f64, hi: f64) -> Optimum {
     let neg = |a: f64| -Family::Transition.optimum(rd, a).r_max;
     let (a, _) = minimise_1d(&neg, lo, hi, 1e-6);
@@ -432,6 +458,29 @@ mod tests {
         let inward = wrap(-FRAC_PI_2 + PI);
         assert!(wrap(own.drone2_heading - inward) > 0.0);
         assert!(wrap(turret.drone2_heading - inward) < 0.0);
+    }
+
+    /// Fixing drone 1's heading at the transition optimum's own heading and
+    /// re-optimising drone 2 gives the optimum back; a heading 0.25 rad off
+    /// gives less.
+    #[test]
+    fn transition_at_its_own_heading_is_the_optimum() {
+        let rd = Readings {
+            first_target: FirstTarget::Nearest,
+            ..Readings::default()
+        };
+        let a = 1.4487;
+        let o = Family::Transition.optimum(&rd, a);
+        let at = transition_at_heading(&rd, a, o.drone1_heading);
+        assert!(
+            (at.r_max - o.r_max).abs() < 1e-7,
+            "{} vs {}",
+            at.r_max,
+            o.r_max
+        );
+        assert!(wrap(at.drone1_heading - o.drone1_heading).abs() < 1e-9);
+        let off = transition_at_heading(&rd, a, o.drone1_heading + 0.25);
+        assert!(off.r_max < o.r_max - 1e-4, "{} vs {}", off.r_max, o.r_max);
     }
 
     /// The free-leg search is the independent check of the turret-side
