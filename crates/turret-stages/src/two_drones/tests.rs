@@ -69,4 +69,16 @@ fn bad_drone2_params_name_the_field() {
     let mut p = quick_params();
     p.further_factors[0] = 0.5;
     assert_eq!(p.validate().unwrap_err().field, "further_factors[0]");
+    let mut p = quick_params();
+    p.printed_transition_heading = f64::NAN;
+    assert_eq!(
+        p.validate().unwrap_err().field,
+        "printed_transition_heading"
+    );
+    let mut p = quick_params();
+    p.printed_transition_heading = 4.0;
+    assert_eq!(
+        p.validate().unwrap_err().field,
+        "printed_transition_heading"
+    );
 }
