@@ -17,7 +17,10 @@ use turret_theory::two_drones::{
     escape::SurvivorTest,
     optimiser::general_optimum,
     replay::{Replay, replay},
-    strategies::{Family, Optimum, Readings, behind_radius, hybrid_limit, transition_peak},
+    strategies::{
+        Family, Optimum, Readings, TangentSide, behind_radius, hybrid_limit, transition_at_heading,
+        transition_peak,
+    },
 };
 
 use super::params::{FirstTargetParam, Params};
@@ -27,10 +30,14 @@ pub struct Results {
     pub stay_alive: Vec<StayAliveRow>,
     /// r_max / v of the radial strategy at alpha1 = pi/2.
     pub radial_r_max: f64,
-    /// r_max / v of the tangent strategy (free leg) at alpha1 = pi/2.
+    /// r_max / v of the tangent strategy at alpha1 = pi/2, drone 2 on the
+    /// side of the turret's first turn.
     pub r_perp: f64,
     pub hybrid_limit: f64,
     pub transition_peak: Optimum,
+    /// The transition plan at the peak's alpha1 with drone 1 held at
+    /// `printed_transition_heading` (drone 2 re-optimised).
+    pub printed_heading: Optimum,
     /// r_max / v at the transition maximum.
     pub transition_r_max: f64,
     pub engagements: Vec<Engagement>,
@@ -65,18 +72,26 @@ impl Placement {
 const PLACEMENT_TIE: f64 = 1e-6;
 
 /// The general optimum at one alpha1 with drone 2 starting at k r, for
-/// k = 1 and every `further_factors` entry (r_max in v, in that order).
+/// k = 1 and every `further_factors` entry (in that order).
 pub struct Further {
     pub alpha1: f64,
-    pub same_radius: f64,
-    pub by_factor: Vec<(f64, f64)>,
+    pub same_radius: FurtherPoint,
+    pub by_factor: Vec<FurtherPoint>,
 }
 
-/// Drone 2's start scanned for the radial and literal tangent families at
-/// every `placement_alphas` entry; parallel over (family, alpha1).
+/// The families whose drone-2 start is scanned: radial, and the tangent
+/// family under each reading of drone 2's side.
+pub const PLACEMENT_FAMILIES: [Family; 3] = [
+    Family::Radial,
+    Family::Tangent(TangentSide::TurretTurn),
+    Family::Tangent(TangentSide::OwnBearing),
+];
+
+/// Drone 2's start scanned for the [`PLACEMENT_FAMILIES`] at every
+/// `placement_alphas` entry; parallel over (family, alpha1).
 pub fn placements(p: &Params, ctx: &ComputeContext) -> Vec<Placement> {
     let rd = p.readings();
-    let jobs: Vec<(Family, f64)> = [Family::Radial, Family::Tangent]
+    let jobs: Vec<(Family, f64)> = PLACEMENT_FAMILIES
         .into_iter()
         .flat_map(|f| p.placement_alphas.iter().map(move |&a| (f, a)))
         .collect();
@@ -102,17 +117,45 @@ pub fn placements(p: &Params, ctx: &ComputeContext) -> Vec<Placement> {
     })
 }
 
+/// One k of [`Further`]: r_max / v and the plan's decoy (the drone the
+/// turret kills first, 1 or 2).
+pub struct FurtherPoint {
+    pub k: f64,
+    pub r_max: f64,
+    pub decoy: Option<usize>,
+}
+
+impl Further {
+    /// Whether r_max never rises with k (within `tie`): a search that missed
+    /// an optimum at some k would show as a rise at the next.
+    pub fn monotone(&self, tie: f64) -> bool {
+        std::iter::once(&self.same_radius)
+            .chain(&self.by_factor)
+            .collect::<Vec<_>>()
+            .windows(2)
+            .all(|w| w[1].r_max <= w[0].r_max + tie)
+    }
+}
+
 /// The general optimiser with drone 2 further out, seeded once per alpha1
-/// (at the same-radius optimum and every family's); parallel over alpha1.
+/// (at the same-radius optimum and every family's, in both role orders);
+/// parallel over alpha1.
 pub fn further(p: &Params, ctx: &ComputeContext) -> Vec<Further> {
     let rd = p.readings();
     ctx.par_map(&p.path_alphas, "drone 2 further out", |&a| {
         let seeds = further_seeds(&rd, a);
-        let r = |k: f64| r_max_with_drone2_further(&rd, a, k, &seeds) / p.v;
+        let r = |k: f64| {
+            let o = r_max_with_drone2_further(&rd, a, k, &seeds);
+            FurtherPoint {
+                k,
+                r_max: o.r_max / p.v,
+                decoy: o.decoy,
+            }
+        };
         Further {
             alpha1: a,
             same_radius: r(1.0),
-            by_factor: p.further_factors.iter().map(|&k| (k, r(k))).collect(),
+            by_factor: p.further_factors.iter().map(|&k| r(k)).collect(),
         }
     })
 }
@@ -122,10 +165,10 @@ pub fn further(p: &Params, ctx: &ComputeContext) -> Vec<Further> {
 pub struct Comparisons {
     /// The radial family's peak over alpha1 in [0, pi] (r_max in v).
     pub radial_peak: Optimum,
-    /// The tangent family's peak, drone 2's first leg free (chosen).
-    pub tangent_free_leg_peak: Optimum,
-    /// The literal tangent family's peak (drone 2 to its own tangent point).
-    pub tangent_peak: Optimum,
+    /// The tangent family's peak, drone 2 on the turret's first-turn side.
+    pub tangent_turret_side_peak: Optimum,
+    /// The tangent family's peak, drone 2 on its own bearing's side.
+    pub tangent_own_side_peak: Optimum,
     /// `(alpha1, families best first with r_max in v)` for each `path_alphas`.
     pub panels: Vec<(f64, Vec<(Family, f64)>)>,
 }
@@ -134,7 +177,11 @@ pub struct Comparisons {
 /// to ~1e-8) and the panel rankings; parallel over the five jobs.
 pub fn comparisons(p: &Params, ctx: &ComputeContext) -> Comparisons {
     let rd = p.readings();
-    let peak_of = [Family::Radial, Family::TangentFreeLeg, Family::Tangent];
+    let peak_of = [
+        Family::Radial,
+        Family::Tangent(TangentSide::TurretTurn),
+        Family::Tangent(TangentSide::OwnBearing),
+    ];
     let peaks = ctx.par_map(&peak_of, "family peaks over alpha1", |&f| {
         family_peak(f, &rd, 0.0, PI, 36)
     });
@@ -142,21 +189,23 @@ pub fn comparisons(p: &Params, ctx: &ComputeContext) -> Comparisons {
         let ranked = rank_families(&rd, a);
         (a, ranked.into_iter().map(|(f, r)| (f, r / p.v)).collect())
     });
-    let [radial_peak, tangent_free_leg_peak, tangent_peak] =
+    let [radial_peak, tangent_turret_side_peak, tangent_own_side_peak] =
         <[Optimum; 3]>::try_from(peaks).unwrap_or_else(|_| unreachable!("three peaks"));
     Comparisons {
         radial_peak,
-        tangent_free_leg_peak,
-        tangent_peak,
+        tangent_turret_side_peak,
+        tangent_own_side_peak,
         panels,
     }
 }
 
 /// The published constants recomputed under readings other than the TOML's.
 pub struct OtherReadings {
-    /// r_max / v at pi/2 when drone 2 flies to its own tangent point from
-    /// the start (the paper's tangent strategy taken literally).
-    pub r_perp_tangent_from_start: f64,
+    /// r_max / v at pi/2 when drone 2 flies to the tangent point on the side
+    /// of its own bearing (eq. (tangentPoint) read literally).
+    pub r_perp_own_side: f64,
+    /// The free-leg search at pi/2 (the check of `r_perp`).
+    pub r_perp_free_leg: f64,
     /// Per other first-target rule (`reading_first_targets`).
     pub by_first_target: Vec<FirstTargetReading>,
 }
@@ -166,6 +215,13 @@ pub struct FirstTargetReading {
     pub first_target: FirstTargetParam,
     /// The radial family's peak over alpha1 (in v).
     pub radial_r_max: f64,
+    /// Where the radial family peaks (alpha1).
+    pub radial_alpha1: f64,
+    /// Where the tangent family (drone 2 on the turret's side) peaks.
+    pub tangent_alpha1: f64,
+    /// The hybrid's lead over its rivals on the r_max table's alpha1
+    /// samples in [0, the hybrid limit).
+    pub hybrid_leads: Vec<HybridLead>,
     pub r_perp: f64,
     pub transition_r_max: f64,
     pub transition_peak: Optimum,
@@ -179,16 +235,32 @@ pub fn other_readings(p: &Params, ctx: &ComputeContext) -> OtherReadings {
         let rd = p.readings_with(t);
         let limit = hybrid_limit(p.v, behind_radius(p.v, rd.survivor));
         let peak = transition_peak(&rd, limit - 0.05, FRAC_PI_2);
+        let radial = family_peak(Family::Radial, &rd, 0.0, PI, 36);
+        let tangent = family_peak(Family::Tangent(TangentSide::TurretTurn), &rd, 0.0, PI, 36);
         FirstTargetReading {
             first_target: t,
-            radial_r_max: family_peak(Family::Radial, &rd, 0.0, PI, 36).r_max / p.v,
-            r_perp: Family::TangentFreeLeg.optimum(&rd, FRAC_PI_2).r_max / p.v,
+            radial_r_max: radial.r_max / p.v,
+            radial_alpha1: radial.alpha1,
+            tangent_alpha1: tangent.alpha1,
+            hybrid_leads: alpha_samples(p)
+                .into_iter()
+                .filter(|&(a, _)| a < limit)
+                .map(|(a, _)| hybrid_lead(&rd, p.v, a))
+                .collect(),
+            r_perp: Family::Tangent(TangentSide::TurretTurn)
+                .optimum(&rd, FRAC_PI_2)
+                .r_max
+                / p.v,
             transition_r_max: peak.r_max / p.v,
             transition_peak: peak,
         }
     });
     OtherReadings {
-        r_perp_tangent_from_start: Family::Tangent.optimum(&rd, FRAC_PI_2).r_max / p.v,
+        r_perp_own_side: Family::Tangent(TangentSide::OwnBearing)
+            .optimum(&rd, FRAC_PI_2)
+            .r_max
+            / p.v,
+        r_perp_free_leg: Family::TangentFreeLeg.optimum(&rd, FRAC_PI_2).r_max / p.v,
         by_first_target,
     }
 }
@@ -226,9 +298,13 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
         rows,
         stay_alive: stay_alive_rows(p, &rd),
         radial_r_max: Family::Radial.optimum(&rd, FRAC_PI_2).r_max / p.v,
-        r_perp: Family::TangentFreeLeg.optimum(&rd, FRAC_PI_2).r_max / p.v,
+        r_perp: Family::Tangent(TangentSide::TurretTurn)
+            .optimum(&rd, FRAC_PI_2)
+            .r_max
+            / p.v,
         hybrid_limit: limit,
         transition_r_max: peak.r_max / p.v,
+        printed_heading: transition_at_heading(&rd, peak.alpha1, p.printed_transition_heading),
         transition_peak: peak,
         engagements,
         readings: other_readings(p, ctx),
@@ -238,6 +314,49 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
     })
 }
 
+/// The families the hybrid is claimed to beat (Sec. II-C): radial, and the
+/// tangent family with drone 2 on either side.
+pub const HYBRID_RIVALS: [Family; 3] = [
+    Family::Radial,
+    Family::Tangent(TangentSide::TurretTurn),
+    Family::Tangent(TangentSide::OwnBearing),
+];
+
+/// The hybrid's r_max minus the best of [`HYBRID_RIVALS`] at one alpha1 (v).
+pub struct HybridLead {
+    pub alpha1: f64,
+    pub lead: f64,
+}
+
+impl HybridLead {
+    /// From r_max / v per family, in `Family::ALL` order.
+    pub fn of_row(alpha1: f64, family: &[f64]) -> HybridLead {
+        let col = |f: Family| Family::ALL.iter().position(|x| *x == f).expect("in ALL");
+        let best = HYBRID_RIVALS
+            .iter()
+            .map(|f| family[col(*f)])
+            .fold(f64::NEG_INFINITY, f64::max);
+        HybridLead {
+            alpha1,
+            lead: family[col(Family::Hybrid)] - best,
+        }
+    }
+}
+
+fn hybrid_lead(rd: &Readings, v: f64, a: f64) -> HybridLead {
+    let family: Vec<f64> = Family::ALL
+        .iter()
+        .map(|f| {
+            if *f == Family::Hybrid || HYBRID_RIVALS.contains(f) {
+                f.optimum(rd, a).r_max / v
+            } else {
+                f64::NAN
+            }
+        })
+        .collect();
+    HybridLead::of_row(a, &family)
+}
+
 /// One alpha1 sample of the `r_max` table (the stage's cell).
 #[derive(Debug, Serialize, Deserialize)]
 pub struct RMaxRow {
@@ -245,7 +364,11 @@ pub struct RMaxRow {
     /// r_max / v per family, in `Family::ALL` order.
     pub family: Vec<f64>,
     pub transition_heading: f64,
+    /// The independent checks, on every `general_every`-th grid sample: the
+    /// general optimum (r_max / v and its parameters) and the free-leg
+    /// search's r_max / v.
     pub general: Option<(f64, Vec<f64>)>,
+    pub free_leg: Option<f64>,
 }
 
 pub(super) fn alpha_samples(p: &Params) -> Vec<(f64, bool)> {
@@ -275,11 +398,13 @@ fn r_max_row(p: &Params, rd: &Readings, a: f64, with_general: bool) -> RMaxRow {
         let (r, x) = general_optimum(rd, a, p.reaction());
         (r / p.v, x)
     });
+    let free_leg = with_general.then(|| Family::TangentFreeLeg.optimum(rd, a).r_max / p.v);
     RMaxRow {
         alpha1: a,
         family: opts.iter().map(|o| o.r_max / p.v).collect(),
         transition_heading: tr.drone1_heading,
         general,
+        free_leg,
     }
 }
 
@@ -294,7 +419,9 @@ pub struct StayAliveRow {
 /// The switch point for each candidate radius in the stay-alive equation.
 fn stay_alive_rows(p: &Params, rd: &Readings) -> Vec<StayAliveRow> {
     let v = p.v;
-    let r_perp = Family::TangentFreeLeg.optimum(rd, FRAC_PI_2).r_max;
+    let r_perp = Family::Tangent(TangentSide::TurretTurn)
+        .optimum(rd, FRAC_PI_2)
+        .r_max;
     let cands = [
         (
             "R_behind = sqrt(1 + gamma_max^2) v",
@@ -339,9 +466,9 @@ fn optimal_engagements(p: &Params, rd: &Readings, ctx: &ComputeContext) -> Vec<E
         // the earlier in this preference list).
         let prefs = [
             Family::Hybrid,
-            Family::TangentFreeLeg,
+            Family::Tangent(TangentSide::TurretTurn),
             Family::Transition,
-            Family::Tangent,
+            Family::Tangent(TangentSide::OwnBearing),
             Family::Radial,
         ];
         let (family, o) = prefs

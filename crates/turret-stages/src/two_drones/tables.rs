@@ -3,20 +3,38 @@
 
 use turret_numeric::angle::wrap_angle_atan2 as wrap;
 use turret_pipeline::prelude::*;
-use turret_theory::two_drones::strategies::Family;
+use turret_theory::two_drones::strategies::{Family, TangentSide};
 
 use super::compute::Results;
-use super::compute::{Engagement, Further, Placement, RMaxRow, StayAliveRow};
+use super::compute::{Engagement, Further, FurtherPoint, Placement, RMaxRow, StayAliveRow};
 use super::params::Params;
 use turret_theory::two_drones::comparison::StartScan;
 
-pub fn write(_p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
+pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("r_max", &mut r_max_table(&r.rows)?)?;
     out.write_table("stay_alive", &mut stay_alive_table(&r.stay_alive)?)?;
     out.write_table("paths", &mut paths_table(&r.engagements)?)?;
     out.write_table("replays", &mut replays_table(&r.engagements)?)?;
     out.write_table("drone2_placement", &mut placement_table(&r.placements)?)?;
-    out.write_table("drone2_further", &mut further_table(&r.further)?)
+    out.write_table("drone2_further", &mut further_table(&r.further)?)?;
+    out.write_table("transition_heading", &mut transition_heading_table(p, r)?)
+}
+
+/// The transition maximum and the plan with drone 1 held at the printed
+/// heading, at the same alpha1 (r_max in v).
+fn transition_heading_table(p: &Params, r: &Results) -> anyhow::Result<DataFrame> {
+    let rows = [
+        ("optimum", &r.transition_peak),
+        ("printed", &r.printed_heading),
+    ];
+    Ok(df!(
+        "plan" => rows.iter().map(|x| x.0).collect::<Vec<_>>(),
+        "alpha1" => rows.iter().map(|x| x.1.alpha1).collect::<Vec<_>>(),
+        "drone1_heading" => rows.iter().map(|x| x.1.drone1_heading).collect::<Vec<_>>(),
+        "drone2_heading" => rows.iter().map(|x| x.1.drone2_heading).collect::<Vec<_>>(),
+        "r_max" => rows.iter().map(|x| x.1.r_max / p.v).collect::<Vec<_>>(),
+        "drop_from_optimum" => rows.iter().map(|x| (r.transition_peak.r_max - x.1.r_max) / p.v).collect::<Vec<_>>(),
+    )?)
 }
 
 /// Per (family, alpha1): the paper's start for drone 2 and the best one
@@ -37,21 +55,23 @@ fn placement_table(rows: &[Placement]) -> anyhow::Result<DataFrame> {
     )?)
 }
 
-/// Per (alpha1, k): the general optimum with drone 2 starting k r out.
+/// Per (alpha1, k): the general optimum with drone 2 starting k r out, and
+/// its decoy (the drone killed first).
 fn further_table(rows: &[Further]) -> anyhow::Result<DataFrame> {
-    let flat: Vec<(f64, f64, f64, f64)> = rows
+    let flat: Vec<(f64, &FurtherPoint, f64)> = rows
         .iter()
         .flat_map(|x| {
-            std::iter::once((1.0, x.same_radius))
-                .chain(x.by_factor.iter().copied())
-                .map(move |(k, r)| (x.alpha1, k, r, r - x.same_radius))
+            std::iter::once(&x.same_radius)
+                .chain(&x.by_factor)
+                .map(move |pt| (x.alpha1, pt, pt.r_max - x.same_radius.r_max))
         })
         .collect();
     Ok(df!(
         "alpha1" => flat.iter().map(|x| x.0).collect::<Vec<_>>(),
-        "k" => flat.iter().map(|x| x.1).collect::<Vec<_>>(),
-        "r_max" => flat.iter().map(|x| x.2).collect::<Vec<_>>(),
-        "change_from_k1" => flat.iter().map(|x| x.3).collect::<Vec<_>>(),
+        "k" => flat.iter().map(|x| x.1.k).collect::<Vec<_>>(),
+        "r_max" => flat.iter().map(|x| x.1.r_max).collect::<Vec<_>>(),
+        "change_from_k1" => flat.iter().map(|x| x.2).collect::<Vec<_>>(),
+        "decoy" => flat.iter().map(|x| x.1.decoy.map(|d| d as u32)).collect::<Vec<_>>(),
     )?)
 }
 
@@ -65,6 +85,12 @@ fn r_max_table(rows: &[RMaxRow]) -> anyhow::Result<DataFrame> {
             f.name().into(),
             rows.iter().map(|r| r.family[k]).collect::<Vec<_>>(),
         ));
+        if *f == Family::Tangent(TangentSide::TurretTurn) {
+            cols.push(Column::new(
+                Family::TangentFreeLeg.name().into(),
+                rows.iter().map(|r| r.free_leg).collect::<Vec<_>>(),
+            ));
+        }
     }
     let best: Vec<f64> = rows
         .iter()
