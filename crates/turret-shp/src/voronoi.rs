@@ -54,18 +54,23 @@ impl Cell {
     }
 }
 
-/// Voronoi cells of distinct unit vectors (at least 4), one per point, in order.
-pub fn spherical_voronoi(pts: &[Vector3<f64>]) -> Result<Vec<Cell>, HullError> {
-    let hull = sphere_hull(pts)?;
-    let centres: Vec<Vector3<f64>> = hull
-        .triangles
+/// The circumcentre on the sphere of each Delaunay triangle of `hull`: the
+/// Voronoi vertices.
+fn circumcentres(pts: &[Vector3<f64>], hull: &Hull) -> Vec<Vector3<f64>> {
+    hull.triangles
         .iter()
         .map(|t| {
             (pts[t[1]] - pts[t[0]])
                 .cross(&(pts[t[2]] - pts[t[0]]))
                 .normalize()
         })
-        .collect();
+        .collect()
+}
+
+/// Voronoi cells of distinct unit vectors (at least 4), one per point, in order.
+pub fn spherical_voronoi(pts: &[Vector3<f64>]) -> Result<Vec<Cell>, HullError> {
+    let hull = sphere_hull(pts)?;
+    let centres = circumcentres(pts, &hull);
     let rings = vertex_rings(&hull, pts.len());
     Ok(rings
         .into_iter()
@@ -83,15 +88,7 @@ pub fn spherical_voronoi(pts: &[Vector3<f64>]) -> Result<Vec<Cell>, HullError> {
 /// (a, b), adds `theta n / 2` to the cell on one side and subtracts it from
 /// the other (see [`Cell::moment`]); so each edge costs one `atan2`.
 pub fn cell_moments(pts: &[Vector3<f64>], hull: &Hull) -> Vec<Vector3<f64>> {
-    let centres: Vec<Vector3<f64>> = hull
-        .triangles
-        .iter()
-        .map(|t| {
-            (pts[t[1]] - pts[t[0]])
-                .cross(&(pts[t[2]] - pts[t[0]]))
-                .normalize()
-        })
-        .collect();
+    let centres = circumcentres(pts, hull);
     let mut m = vec![Vector3::zeros(); pts.len()];
     for (f, t) in hull.triangles.iter().enumerate() {
         for e in 0..3 {

@@ -32,6 +32,19 @@ pub struct SearchResult {
     pub trials: Vec<EngagementResult>,
 }
 
+/// One engagement of `case` from start distance `d`.
+fn engage(cfg: &SimConfig, case: Case, d: f64) -> EngagementResult {
+    simulate(
+        cfg,
+        Setup {
+            formation: case.formation,
+            strategy: case.strategy,
+            xi: case.xi,
+            distance: d,
+        },
+    )
+}
+
 /// Searches the largest start distance from which `case` still destroys the turret.
 pub fn max_start_distance(cfg: &SimConfig, case: Case) -> SearchResult {
     let s = &cfg.search;
@@ -40,17 +53,9 @@ pub fn max_start_distance(cfg: &SimConfig, case: Case) -> SearchResult {
     let mut last: Option<bool> = None;
     let mut trials: Vec<EngagementResult> = Vec::new();
     while trials.len() < s.max_trials {
-        let result = repeated(&trials, d).cloned().unwrap_or_else(|| {
-            simulate(
-                cfg,
-                Setup {
-                    formation: case.formation,
-                    strategy: case.strategy,
-                    xi: case.xi,
-                    distance: d,
-                },
-            )
-        });
+        let result = repeated(&trials, d)
+            .cloned()
+            .unwrap_or_else(|| engage(cfg, case, d));
         let success = result.outcome.attack_succeeded();
         trials.push(result);
         if success {
@@ -101,19 +106,7 @@ pub struct FirstFailure {
 /// A failure narrower than `scan` can be missed; the scan says how fine.
 pub fn first_failure(cfg: &SimConfig, case: Case, scan: f64, resolution: f64) -> FirstFailure {
     let s = &cfg.search;
-    let succeeds = |d: f64| {
-        simulate(
-            cfg,
-            Setup {
-                formation: case.formation,
-                strategy: case.strategy,
-                xi: case.xi,
-                distance: d,
-            },
-        )
-        .outcome
-        .attack_succeeded()
-    };
+    let succeeds = |d: f64| engage(cfg, case, d).outcome.attack_succeeded();
     let (mut lo, mut d) = (0.0, s.d_min);
     while succeeds(d) {
         if d >= s.d_max {
