@@ -402,19 +402,31 @@ fn compared(margin: Margin, inclusive: bool, detail: String) -> (Reproduced, Mar
     )
 }
 
+/// The best gain of curve `c` over the xis `keep` accepts, against the
+/// material share of its d(0): (that margin, the xi of the best gain, d(0)).
+fn best_gain_margin(
+    p: &Params,
+    c: &[(f64, f64)],
+    keep: impl Fn(f64) -> bool,
+) -> (Margin, f64, f64) {
+    let (gain, at) = best_change(c, keep);
+    let d0 = d_at_zero(c);
+    let margin = Margin {
+        difference: gain,
+        threshold: p.claim_material_share * d0,
+    };
+    (margin, at, d0)
+}
+
 /// "Some initial benefit" of the direct cylinder: its best gain over xi in
 /// `claim_small_xi` exceeds the material share of d(0).
 fn direct_cylinder_initial_benefit(p: &Params, r: &[SearchResult]) -> (Reproduced, Margin) {
     let c = curve(r, Formation::Cylinder, Strategy::Direct);
     let small = |xi: f64| within(xi, &p.claim_small_xi) && xi > 0.0;
-    let (gain, at) = best_change(&c, small);
-    let d0 = d_at_zero(&c);
-    let material = p.claim_material_share * d0;
+    let (margin, at, d0) = best_gain_margin(p, &c, small);
+    let (gain, material) = (margin.difference, margin.threshold);
     compared(
-        Margin {
-            difference: gain,
-            threshold: material,
-        },
+        margin,
         false,
         format!(
             "direct cylinder: d(0) = {d0:.1} m; best gain over the swept xis {:?} in {:?}: {gain:.1} m at xi = {at:.1} (needs > {material:.2} m, {} of d(0))",
@@ -472,14 +484,10 @@ fn direct_low_xi_no_harm(p: &Params, r: &[SearchResult]) -> (Reproduced, Margin)
 /// 0 < xi < claim_beats_xi_below exceeds the material share of d(0).
 fn direct_half_cylinder_benefits(p: &Params, r: &[SearchResult]) -> (Reproduced, Margin) {
     let c = curve(r, Formation::HalfCylinder, Strategy::Direct);
-    let (gain, at) = best_change(&c, |xi| xi > 0.0 && xi < p.claim_beats_xi_below);
-    let d0 = d_at_zero(&c);
-    let material = p.claim_material_share * d0;
+    let (margin, at, d0) = best_gain_margin(p, &c, |xi| xi > 0.0 && xi < p.claim_beats_xi_below);
+    let (gain, material) = (margin.difference, margin.threshold);
     compared(
-        Margin {
-            difference: gain,
-            threshold: material,
-        },
+        margin,
         false,
         format!(
             "direct half-cylinder: d(0) = {d0:.1} m; best gain over 0 < xi < {}: {gain:.1} m at xi = {at:.1} (needs > {material:.2} m, {} of d(0))",
