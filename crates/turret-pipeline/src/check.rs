@@ -234,8 +234,9 @@ pub fn read_ledger(out: &Path) -> anyhow::Result<Vec<ClaimResult>> {
 pub const WIDTH: usize = 100;
 
 /// `turret check`'s listing: the one-line summary, then the rows by group
-/// (unexplained first), each on one line of at most `width` columns, a
-/// non-passing row followed by its class, cause and evidence, wrapped.
+/// (unexplained first), each on one line of at most `width` columns with its
+/// reproduced value, then its published value, a non-passing row followed by
+/// its class, cause and evidence, wrapped.
 pub fn format_grouped(claims: &[ClaimResult], width: usize) -> String {
     let mut out = wrap(&Summary::of(claims).line(), width, "");
     for g in Group::ALL {
@@ -252,6 +253,8 @@ pub fn format_grouped(claims: &[ClaimResult], width: usize) -> String {
             .min(width / 2);
         for c in rows {
             out.push(row_line(c, id_width, width));
+            let published = format!("      published: {}", published_cell(c));
+            out.push(truncate(&published, width));
             if !c.status.is_success() {
                 let class = c.class.map_or("no class", Class::as_str);
                 let head = if class == c.status.as_str() {
@@ -325,17 +328,10 @@ pub fn format_table(claims: &[ClaimResult]) -> String {
     let rows: Vec<[String; 9]> = claims
         .iter()
         .map(|c| {
-            let tol = c.tolerance.map(|t| format!(" ±{t}")).unwrap_or_default();
-            let source = match c.published_source {
-                PublishedSource::Derived => " (derived)",
-                PublishedSource::Paper => "",
-            };
             [
                 c.claim_id.clone(),
                 c.kind.as_str().to_string(),
-                format!("{}{} {}{source}", c.published, tol, c.unit)
-                    .trim()
-                    .to_string(),
+                published_cell(c),
                 c.reproduced.clone(),
                 c.status.as_str().to_string(),
                 c.class.map(|k| k.as_str().to_string()).unwrap_or_default(),
@@ -368,6 +364,19 @@ pub fn format_table(claims: &[ClaimResult]) -> String {
     ];
     out.extend(rows.iter().map(line));
     out.join("\n")
+}
+
+/// The published value with its tolerance and unit, marked when it is the
+/// project's own derivation rather than the paper's.
+fn published_cell(c: &ClaimResult) -> String {
+    let tol = c.tolerance.map(|t| format!(" ±{t}")).unwrap_or_default();
+    let source = match c.published_source {
+        PublishedSource::Derived => " (derived)",
+        PublishedSource::Paper => "",
+    };
+    format!("{}{} {}{source}", c.published, tol, c.unit)
+        .trim()
+        .to_string()
 }
 
 fn truncate(s: &str, n: usize) -> String {
@@ -666,6 +675,13 @@ mod tests {
         assert!(out.contains("      not-run: not run: tool x"), "{out}");
         assert!(out.contains("      deviates, paper-differs: "), "{out}");
         assert!(out.contains("evidence: st/t:x"), "{out}");
+        assert_eq!(
+            out.lines()
+                .filter(|l| l.starts_with("      published: "))
+                .count(),
+            claims.len(),
+            "{out}"
+        );
         let wide = format_table(&claims);
         assert!(wide.lines().any(|l| l.chars().count() > WIDTH));
     }
