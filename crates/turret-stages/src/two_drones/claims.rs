@@ -63,6 +63,12 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
         ("drone2-placement", drone2_placement(p, r)),
         ("same-start-radius", same_start_radius(r)),
         ("tangent-free-leg-check", free_leg_check(p, r)),
+        ("transition-heading-between", heading_between(p, r)),
+        (
+            "transition-optimal-interval",
+            transition_optimal_interval(p, r),
+        ),
+        ("hybrid-drone2-behind", drone2_behind(p, r)),
         (
             "r-perp",
             Reproduced::Value(r.r_perp).under_reading(chosen_side, r_perp_others),
@@ -103,19 +109,145 @@ fn first_target_readings(
         .collect()
 }
 
+/// The readings of the radius R in eq. (betaToStayAlive), one per
+/// `stay_alive` row (same order); the first is the chosen one.
+const STAY_ALIVE_READINGS: [&str; 3] = [
+    "R = R_behind = sqrt(1 + gamma_max^2) v in the stay-alive equation",
+    "R = the radial behind radius (1 + pi) v",
+    "literal: R = the printed r_perp",
+];
+
+/// A claim judged under each radius in eq. (betaToStayAlive): `judged(i)`
+/// for `stay_alive` row i, the chosen reading first, then the literal r_perp
+/// and the radial behind radius.
+fn under_stay_alive_readings(judged: impl Fn(usize) -> Reproduced) -> Reproduced {
+    judged(0).under_reading(
+        STAY_ALIVE_READINGS[0],
+        [2, 1].map(|i| (STAY_ALIVE_READINGS[i], judged(i))),
+    )
+}
+
 /// The switch point with R = R_behind (chosen: the survivor must be behind
 /// the turret), against the printed r_perp and the radial behind radius.
 fn hybrid_limit(r: &Results) -> Reproduced {
-    let row = |i: usize| r.stay_alive[i].hybrid_limit;
-    Reproduced::Value(r.hybrid_limit).under_reading(
-        "R = R_behind = sqrt(1 + gamma_max^2) v in the stay-alive equation",
-        [
-            ("literal: R = the printed r_perp", Reproduced::Value(row(2))),
-            (
-                "R = the radial behind radius (1 + pi) v",
-                Reproduced::Value(row(1)),
+    under_stay_alive_readings(|i| Reproduced::Value(r.stay_alive[i].hybrid_limit))
+}
+
+/// "Drone 1 moves at an angle intermediate between (betaToStayAlive) and the
+/// tangent meet point", at the transition maximum, under each R.
+fn heading_between(p: &Params, r: &Results) -> Reproduced {
+    let peak = &r.transition_peak;
+    under_stay_alive_readings(|i| {
+        let h = &r.heading_between[i];
+        let (stay, tangent) = h.drops(peak);
+        let (stay, tangent) = (stay / p.v, tangent / p.v);
+        let least = stay.min(tangent);
+        Reproduced::holds_at(
+            h.ordered() && least > TIE,
+            least,
+            format!(
+                "at alpha1 = {:.5}, drone 1's heading offset from its inward radial: stay-alive {:.5} rad (R = {:.4} v), optimum {:.5}, tangent meet point {:.5} ({}); held at the stay-alive heading r_max drops by {stay:.2e} v, at the tangent heading by {tangent:.2e} v",
+                peak.alpha1,
+                h.stay_offset,
+                h.radius / p.v,
+                h.optimum_offset,
+                h.tangent_offset,
+                if h.ordered() {
+                    "between"
+                } else {
+                    "not between"
+                },
             ),
-        ],
+        )
+    })
+}
+
+/// "For 1.434 <= alpha1 <= pi/2 the transition strategy is optimal": its
+/// lead over the best rival on every r_max row of the interval and at pi/2,
+/// and the brute-force grids against its optimiser.
+fn transition_optimal_interval(p: &Params, r: &Results) -> Reproduced {
+    let transition = col(Family::Transition);
+    let rivals = |family: &[f64], general: Option<f64>| {
+        Family::ALL
+            .iter()
+            .filter(|f| **f != Family::Transition)
+            .map(|f| (f.name(), family[col(*f)]))
+            .chain(general.map(|g| ("general", g)))
+            .fold(
+                ("", f64::NEG_INFINITY),
+                |m, x| if x.1 > m.1 { x } else { m },
+            )
+    };
+    let mut leads: Vec<(f64, f64, &str)> = r
+        .rows
+        .iter()
+        .filter(|x| x.alpha1 >= r.hybrid_limit && x.alpha1 <= FRAC_PI_2)
+        .map(|x| {
+            let (name, best) = rivals(&x.family, x.general.as_ref().map(|g| g.0));
+            (x.family[transition] - best, x.alpha1, name)
+        })
+        .collect();
+    let at_pi_2 = &r.transition_check.at_pi_2;
+    let (name, best) = rivals(at_pi_2, None);
+    leads.push((at_pi_2[transition] - best, FRAC_PI_2, name));
+    let (lead, at, rival) =
+        leads.iter().copied().fold(
+            (f64::INFINITY, 0.0, ""),
+            |m, x| if x.0 < m.0 { x } else { m },
+        );
+    let brute = &r.transition_check.brute;
+    let excess = brute
+        .iter()
+        .map(|b| b.excess())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let shortfall = brute
+        .iter()
+        .map(|b| -b.excess())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let general_rows = r
+        .rows
+        .iter()
+        .filter(|x| x.alpha1 >= r.hybrid_limit && x.alpha1 <= FRAC_PI_2 && x.general.is_some())
+        .count();
+    Reproduced::holds_at(
+        lead >= -TIE && excess <= TIE,
+        lead,
+        format!(
+            "{} alpha1 in [{:.5}, pi/2] ({} rows with the general optimiser, and pi/2): smallest lead of the transition over its best rival {lead:.2e} v ({rival} at alpha1 = {at:.5}); brute-force grid of {n}x{n} headings at alpha1 = {}: at most {excess:.2e} v above the Nelder-Mead optimum, at most {shortfall:.2e} v below it (the grid's resolution)",
+            leads.len(),
+            r.hybrid_limit,
+            general_rows,
+            brute
+                .iter()
+                .map(|b| format!("{:.4}", b.alpha1))
+                .collect::<Vec<_>>()
+                .join(", "),
+            n = p.transition_check_headings,
+        ),
+    )
+}
+
+/// "When drone 1 dies, drone 2 is directly behind the turret", in the
+/// time-stepped replay of the hybrid at its r_max.
+fn drone2_behind(p: &Params, r: &Results) -> Reproduced {
+    let tol = 2.0 * p.replay_dt;
+    let worst = r
+        .behind
+        .iter()
+        .max_by(|a, b| a.off_pi.total_cmp(&b.off_pi))
+        .expect("behind_alphas is not empty");
+    let drone1_first = r.behind.iter().filter(|x| x.first_dead == 1).count();
+    Reproduced::holds_at(
+        drone1_first == r.behind.len() && worst.off_pi <= tol,
+        worst.off_pi,
+        format!(
+            "{} hybrid replays at r_max (time step {} s): drone 1 dies first in {drone1_first}; at its death the aim and drone 2's bearing are pi apart to within {:.2e} rad (alpha1 = {}, death at t = {:.4} s; allowed {tol:.1e})",
+            r.behind.len(),
+            p.replay_dt,
+            worst.off_pi,
+            worst.alpha1,
+            worst.death_time,
+        ),
     )
 }
 

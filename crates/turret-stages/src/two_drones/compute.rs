@@ -24,6 +24,7 @@ use turret_theory::two_drones::{
 };
 
 use super::params::{FirstTargetParam, Params};
+use super::structure::{self, Behind, HeadingBetween, TransitionCheck};
 
 pub struct Results {
     pub rows: Vec<RMaxRow>,
@@ -49,6 +50,13 @@ pub struct Results {
     pub placements: Vec<Placement>,
     /// r_max with drone 2 starting further out, per `path_alphas` entry.
     pub further: Vec<Further>,
+    /// Drone 1's heading at the transition maximum against its two ends,
+    /// one per `stay_alive` radius (same order).
+    pub heading_between: Vec<HeadingBetween>,
+    /// The families at pi/2 and the brute-force grids of the transition.
+    pub transition_check: TransitionCheck,
+    /// The hybrid replayed at r_max: drone 2 when drone 1 dies.
+    pub behind: Vec<Behind>,
 }
 
 /// One scan of drone 2's start bearing (r in the TOML's units).
@@ -294,9 +302,15 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
             bad.r_max
         );
     }
+    let stay_alive = stay_alive_rows(p, &rd);
+    let radii: Vec<(&'static str, f64)> =
+        stay_alive.iter().map(|x| (x.key, x.radius * p.v)).collect();
     Ok(Results {
         rows,
-        stay_alive: stay_alive_rows(p, &rd),
+        heading_between: structure::heading_between(&rd, &peak, &radii, ctx),
+        transition_check: structure::transition_check(p, ctx),
+        behind: structure::behind(p, ctx)?,
+        stay_alive,
         radial_r_max: Family::Radial.optimum(&rd, FRAC_PI_2).r_max / p.v,
         r_perp: Family::Tangent(TangentSide::TurretTurn)
             .optimum(&rd, FRAC_PI_2)
@@ -411,6 +425,8 @@ fn r_max_row(p: &Params, rd: &Readings, a: f64, with_general: bool) -> RMaxRow {
 /// A candidate radius in the stay-alive equation and its switch point.
 pub struct StayAliveRow {
     pub candidate: &'static str,
+    /// A short name of the candidate (table `transition_between`).
+    pub key: &'static str,
     /// In units of v.
     pub radius: f64,
     pub hybrid_limit: f64,
@@ -425,18 +441,21 @@ fn stay_alive_rows(p: &Params, rd: &Readings) -> Vec<StayAliveRow> {
     let cands = [
         (
             "R_behind = sqrt(1 + gamma_max^2) v",
+            "r_behind",
             behind_radius(v, SurvivorTest::Involute),
         ),
         (
             "radial behind (1 + pi) v",
+            "radial_behind",
             behind_radius(v, SurvivorTest::Radial),
         ),
-        ("r_perp (tangent r_max(pi/2))", r_perp),
+        ("r_perp (tangent r_max(pi/2))", "r_perp", r_perp),
     ];
     cands
         .iter()
-        .map(|&(candidate, r)| StayAliveRow {
+        .map(|&(candidate, key, r)| StayAliveRow {
             candidate,
+            key,
             radius: r / v,
             hybrid_limit: hybrid_limit(v, r),
         })

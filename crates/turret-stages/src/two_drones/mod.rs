@@ -14,6 +14,7 @@ mod compute;
 mod figures;
 mod params;
 mod recording;
+mod structure;
 mod tables;
 #[cfg(test)]
 mod tests;

@@ -1,7 +1,7 @@
 //! Params of `pipelines/two-drones.toml`, the rules they must satisfy, and
 //! their mapping onto the strategy readings of `turret_theory::two_drones`.
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use turret_pipeline::prelude::*;
 use turret_theory::two_drones::{
@@ -92,6 +92,13 @@ pub struct Params {
     /// drone 1 held at it (drone 2 re-optimised) to show what it costs. An
     /// input to evaluate, not a target.
     pub printed_transition_heading: f64,
+    /// alpha1 of the brute-force grid over both transition headings.
+    pub transition_check_alphas: Vec<f64>,
+    /// Offsets per heading on that grid, over (-pi, pi].
+    pub transition_check_headings: usize,
+    /// alpha1 (below the hybrid limit) at which the hybrid is replayed at
+    /// its r_max to see where drone 2 is when drone 1 dies.
+    pub behind_alphas: Vec<f64>,
 }
 
 impl Validate for Params {
@@ -154,7 +161,8 @@ impl Validate for Params {
             -PI,
             PI,
         )?;
-        self.validate_drone2_checks()
+        self.validate_drone2_checks()?;
+        self.validate_structure_checks()
     }
 }
 
@@ -183,6 +191,32 @@ impl Params {
                     "must exceed 1 (k = 1, the same radius, is the baseline it is compared with)",
                 ));
             }
+        }
+        Ok(())
+    }
+
+    fn validate_structure_checks(&self) -> Result<(), Invalid> {
+        ensure_nonempty("transition_check_alphas", &self.transition_check_alphas)?;
+        ensure_len(
+            "transition_check_alphas",
+            &self.transition_check_alphas,
+            100,
+        )?;
+        for (i, a) in self.transition_check_alphas.iter().enumerate() {
+            ensure_range(&format!("transition_check_alphas[{i}]"), *a, 1e-6, PI)?;
+        }
+        ensure_count(
+            "transition_check_headings",
+            self.transition_check_headings,
+            4,
+            1000,
+        )?;
+        ensure_nonempty("behind_alphas", &self.behind_alphas)?;
+        ensure_len("behind_alphas", &self.behind_alphas, 1000)?;
+        for (i, a) in self.behind_alphas.iter().enumerate() {
+            // The hybrid's drone 1 dies at once on the aim ray (alpha1 = 0);
+            // past pi/2 there is no hybrid plan.
+            ensure_range(&format!("behind_alphas[{i}]"), *a, 1e-6, FRAC_PI_2)?;
         }
         Ok(())
     }

@@ -8,6 +8,7 @@ use turret_theory::two_drones::strategies::{Family, TangentSide};
 use super::compute::Results;
 use super::compute::{Engagement, Further, FurtherPoint, Placement, RMaxRow, StayAliveRow};
 use super::params::Params;
+use super::structure::{Behind, BruteCheck, HeadingBetween};
 use turret_theory::two_drones::comparison::StartScan;
 
 pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
@@ -17,7 +18,62 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("replays", &mut replays_table(&r.engagements)?)?;
     out.write_table("drone2_placement", &mut placement_table(&r.placements)?)?;
     out.write_table("drone2_further", &mut further_table(&r.further)?)?;
-    out.write_table("transition_heading", &mut transition_heading_table(p, r)?)
+    out.write_table("transition_heading", &mut transition_heading_table(p, r)?)?;
+    out.write_table("transition_between", &mut between_table(p, r)?)?;
+    out.write_table(
+        "transition_brute",
+        &mut brute_table(&r.transition_check.brute)?,
+    )?;
+    out.write_table("hybrid_behind", &mut behind_table(&r.behind)?)
+}
+
+/// Per radius in eq. (betaToStayAlive): drone 1's heading offsets at the
+/// transition maximum (stay-alive, optimum, tangent) and the r_max (in v)
+/// with drone 1 held at each end.
+fn between_table(p: &Params, r: &Results) -> anyhow::Result<DataFrame> {
+    let h = &r.heading_between;
+    let col = |f: fn(&HeadingBetween) -> f64| h.iter().map(f).collect::<Vec<_>>();
+    let peak = &r.transition_peak;
+    Ok(df!(
+        "radius_candidate" => h.iter().map(|x| x.reading).collect::<Vec<_>>(),
+        "radius" => h.iter().map(|x| x.radius / p.v).collect::<Vec<_>>(),
+        "alpha1" => vec![r.transition_peak.alpha1; h.len()],
+        "stay_offset" => col(|x| x.stay_offset),
+        "optimum_offset" => col(|x| x.optimum_offset),
+        "tangent_offset" => col(|x| x.tangent_offset),
+        "between" => h.iter().map(|x| x.ordered()).collect::<Vec<_>>(),
+        "r_max_optimum" => vec![r.transition_peak.r_max / p.v; h.len()],
+        "r_max_at_stay" => h.iter().map(|x| x.at_stay.r_max / p.v).collect::<Vec<_>>(),
+        "r_max_at_tangent" => h.iter().map(|x| x.at_tangent.r_max / p.v).collect::<Vec<_>>(),
+        "drop_at_stay" => h.iter().map(|x| x.drops(peak).0 / p.v).collect::<Vec<_>>(),
+        "drop_at_tangent" => h.iter().map(|x| x.drops(peak).1 / p.v).collect::<Vec<_>>(),
+    )?)
+}
+
+/// Per alpha1: the transition's Nelder-Mead optimum and the best of the
+/// brute-force heading grid (r_max in v).
+fn brute_table(rows: &[BruteCheck]) -> anyhow::Result<DataFrame> {
+    Ok(df!(
+        "alpha1" => rows.iter().map(|x| x.alpha1).collect::<Vec<_>>(),
+        "nelder_mead" => rows.iter().map(|x| x.nelder_mead).collect::<Vec<_>>(),
+        "grid_best" => rows.iter().map(|x| x.grid_best).collect::<Vec<_>>(),
+        "grid_excess" => rows.iter().map(|x| x.excess()).collect::<Vec<_>>(),
+        "grid_drone1_offset" => rows.iter().map(|x| x.grid_x[0]).collect::<Vec<_>>(),
+        "grid_drone2_offset" => rows.iter().map(|x| x.grid_x[1]).collect::<Vec<_>>(),
+    )?)
+}
+
+/// Per alpha1: the hybrid replayed at r_max, the instant of the first kill.
+fn behind_table(rows: &[Behind]) -> anyhow::Result<DataFrame> {
+    Ok(df!(
+        "alpha1" => rows.iter().map(|x| x.alpha1).collect::<Vec<_>>(),
+        "r_max" => rows.iter().map(|x| x.r_max).collect::<Vec<_>>(),
+        "first_dead" => rows.iter().map(|x| x.first_dead as u32).collect::<Vec<_>>(),
+        "death_time" => rows.iter().map(|x| x.death_time).collect::<Vec<_>>(),
+        "aim" => rows.iter().map(|x| x.aim).collect::<Vec<_>>(),
+        "drone2_bearing" => rows.iter().map(|x| x.drone2_bearing).collect::<Vec<_>>(),
+        "off_pi" => rows.iter().map(|x| x.off_pi).collect::<Vec<_>>(),
+    )?)
 }
 
 /// The transition maximum and the plan with drone 1 held at the printed

@@ -82,3 +82,22 @@ fn bad_drone2_params_name_the_field() {
         "printed_transition_heading"
     );
 }
+
+#[test]
+fn bad_structure_params_name_the_field() {
+    let mut p = quick_params();
+    p.behind_alphas = vec![0.5, 2.0];
+    assert_eq!(p.validate().unwrap_err().field, "behind_alphas[1]");
+    let mut p = quick_params();
+    p.behind_alphas.clear();
+    assert_eq!(p.validate().unwrap_err().field, "behind_alphas");
+    let mut p = quick_params();
+    p.transition_check_alphas = vec![f64::NAN];
+    assert_eq!(
+        p.validate().unwrap_err().field,
+        "transition_check_alphas[0]"
+    );
+    let mut p = quick_params();
+    p.transition_check_headings = 1_000_000;
+    assert_eq!(p.validate().unwrap_err().field, "transition_check_headings");
+}

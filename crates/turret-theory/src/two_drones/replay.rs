@@ -29,6 +29,9 @@ pub struct Replay {
     pub drones_win: bool,
     /// (drone, time) of each death.
     pub deaths: Vec<(usize, f64)>,
+    /// The step of the first kill: the aim and both drones' positions at
+    /// that instant (the dead drone's where it died). None if no kill.
+    pub first_kill: Option<Frame>,
     pub frames: Vec<Frame>,
 }
 
@@ -76,6 +79,7 @@ fn replay_one(
 ) -> Replay {
     let mut frames = vec![];
     let mut deaths = vec![];
+    let mut first_kill = None;
     let mut alive = [true, true];
     let mut trackers = [
         Tracker::new(legs[0].start, 0.0, turn),
@@ -112,6 +116,7 @@ fn replay_one(
             return Replay {
                 drones_win: true,
                 deaths,
+                first_kill,
                 frames,
             };
         }
@@ -122,12 +127,18 @@ fn replay_one(
             if alive[i] && trackers[i].step(legs[i].position(v, t), turn, dt) {
                 alive[i] = false;
                 deaths.push((i, t));
+                first_kill.get_or_insert_with(|| Frame {
+                    t,
+                    aim,
+                    drones: [0, 1].map(|j| Some(legs[j].position(v, t))),
+                });
             }
         }
         if !alive[0] && !alive[1] {
             return Replay {
                 drones_win: false,
                 deaths,
+                first_kill,
                 frames,
             };
         }
@@ -140,6 +151,7 @@ fn replay_one(
         return Replay {
             drones_win: false,
             deaths,
+            first_kill,
             frames,
         };
     };
@@ -164,6 +176,7 @@ fn replay_one(
             return Replay {
                 drones_win: true,
                 deaths,
+                first_kill,
                 frames,
             };
         }
@@ -176,6 +189,7 @@ fn replay_one(
             return Replay {
                 drones_win: false,
                 deaths,
+                first_kill,
                 frames,
             };
         }
@@ -183,6 +197,7 @@ fn replay_one(
     Replay {
         drones_win: false,
         deaths,
+        first_kill,
         frames,
     }
 }
@@ -266,5 +281,36 @@ mod tests {
         flips(Family::Tangent(TangentSide::OwnBearing), &rd, 2.0);
         flips(Family::Transition, &rd, 1.45);
         flips(Family::Transition, &rd, 1.5);
+    }
+
+    /// The replay's first-kill frame: in the hybrid drone 2 is directly
+    /// behind the aim when drone 1 dies (the closed form's pi, to about one
+    /// step); radial drones at alpha1 = 2 (drone 2 at -alpha1, drone 1 killed
+    /// on its start bearing) are 2 pi - 2 alpha1 off it, so the check can fail.
+    #[test]
+    fn first_kill_frame_puts_the_hybrid_drone2_behind_the_aim() {
+        let rd = Readings {
+            first_target: FirstTarget::Nearest,
+            ..Readings::default()
+        };
+        let off_pi = |fam: Family, a: f64| {
+            let o = fam.optimum(&rd, a);
+            let legs = fam.legs(&rd, a, o.r_max, &o.x);
+            let r = replay(&legs, rd.v, rd.first_target, rd.survivor, 2e-4, usize::MAX);
+            let kill = r.first_kill.expect("a kill");
+            assert_eq!(r.deaths[0].0, 0, "drone 1 dies first");
+            assert_eq!(kill.t, r.deaths[0].1);
+            let q = kill.drones[1].unwrap();
+            PI - wrap(q.y.atan2(q.x) - kill.aim).abs()
+        };
+        for a in [0.3, 1.0, 1.4] {
+            let d = off_pi(Family::Hybrid, a);
+            assert!((0.0..=4e-4).contains(&d), "alpha1 {a}: {d}");
+        }
+        let radial = off_pi(Family::Radial, 2.0);
+        assert!(
+            (radial - (2.0 * PI - 4.0 - PI).abs()).abs() < 1e-3,
+            "{radial}"
+        );
     }
 }

@@ -314,10 +314,8 @@ impl Family {
     /// Starting points for the transition search: the stay-alive heading and
     /// the tangent heading for drone 1, drone 2 radial or towards its side.
     fn transition_starts(self, rd: &Readings, alpha1: f64) -> Vec<Vec<f64>> {
-        let a = alpha1.abs();
-        let beta = stay_alive_beta(a, rd.v, behind_radius(rd.v, rd.survivor));
-        let stay = beta - a - FRAC_PI_2; // offset of the stay-alive heading
-        let tangent = -(rd.v / 6.0).asin(); // tangent offset at a typical r
+        let stay = stay_alive_offset(alpha1, rd.v, behind_radius(rd.v, rd.survivor));
+        let tangent = tangent_offset(rd.v, 6.0 * rd.v); // at a typical r
         let mut starts = vec![];
         for o1 in [stay, 0.5 * (stay + tangent), tangent] {
             for o2 in [-0.3, 0.0, 0.3] {
@@ -328,8 +326,24 @@ impl Family {
     }
 }
 
-/// The transition family's best point over alpha1 in [lo, hi] (BrentOpt on
-/// alpha1 of the 2-D optimum).
+/// Drone 1's heading on the stay-alive line (eq. (betaToStayAlive) with
+/// `radius` for R), as the transition family's offset from its inward
+/// radial: `beta - |alpha1| - pi/2`.
+pub fn stay_alive_offset(alpha1: f64, v: f64, radius: f64) -> f64 {
+    stay_alive_beta(alpha1, v, radius) - alpha1.abs() - FRAC_PI_2
+}
+
+/// Drone 1's heading to its own tangent meet point from radius `r`, as the
+/// transition family's offset from its inward radial: `-asin(v / r)`.
+pub fn tangent_offset(v: f64, r: f64) -> f64 {
+    -(v / r).min(1.0).asin()
+}
+
+/// Drone 1's absolute heading for a transition offset `x0` at `alpha1`.
+pub fn transition_drone1_heading(alpha1: f64, x0: f64) -> f64 {
+    wrap(alpha1 + PI + sigma(alpha1) * x0)
+}
+
 /// The transition family at alpha1 with drone 1's absolute heading fixed at
 /// `heading` (as the paper prints one): drone 2's heading offset maximised,
 /// a grid of `HEADING_GRID` offsets on (-pi, pi] refined by Brent around
@@ -351,6 +365,8 @@ pub fn transition_at_heading(rd: &Readings, alpha1: f64, heading: f64) -> Optimu
 /// Drone 2 heading offsets on the grid of [`transition_at_heading`].
 const HEADING_GRID: usize = 72;
 
+/// The transition family's best point over alpha1 in [lo, hi] (BrentOpt on
+/// alpha1 of the 2-D optimum).
 pub fn transition_peak(rd: &Readings, lo: f64, hi: f64) -> Optimum {
     let neg = |a: f64| -Family::Transition.optimum(rd, a).r_max;
     let (a, _) = minimise_1d(&neg, lo, hi, 1e-6);
@@ -567,5 +583,24 @@ mod tests {
         // Below ~1.46 drone 1 cannot keep the turret busy long enough.
         let t = Family::Transition.optimum(&rd, 1.45).r_max;
         assert!(t < continued_involute_r_max(1.0, 1.45) - 1e-3);
+    }
+
+    /// The ends of the transition heading as offsets: the stay-alive offset
+    /// is the hybrid's drone-1 heading, the tangent offset the tangent
+    /// family's, each turned back into an absolute heading.
+    #[test]
+    fn transition_offsets_are_the_hybrid_and_tangent_headings() {
+        let rd = rd();
+        for a in [0.6, 1.2, 1.45] {
+            let r = 6.0;
+            let stay = stay_alive_offset(a, 1.0, behind_radius(1.0, rd.survivor));
+            let hybrid = Family::Hybrid.legs(&rd, a, r, &[])[0].heading;
+            assert!(wrap(transition_drone1_heading(a, stay) - hybrid).abs() < 1e-12);
+            let tangent = tangent_heading(1.0, r, a, 1.0);
+            let x0 = tangent_offset(1.0, r);
+            assert!(wrap(transition_drone1_heading(a, x0) - tangent).abs() < 1e-12);
+            // Mirrored geometry: the same offsets give the mirrored headings.
+            assert!(wrap(transition_drone1_heading(-a, x0) + tangent).abs() < 1e-12);
+        }
     }
 }
