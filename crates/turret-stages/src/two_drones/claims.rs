@@ -10,7 +10,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use turret_theory::two_drones::strategies::{Family, TangentSide};
 
-use super::compute::{FirstTargetReading, HybridLead, Placement, Results};
+use super::compute::{FirstTargetReading, Further, FurtherPoint, HybridLead, Placement, Results};
 use super::params::Params;
 
 /// The reading of drone 2's tangent side the verdicts rest on.
@@ -61,7 +61,13 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
         ("hybrid-beats-radial-tangent", hybrid_beats(p, r)),
         ("fig5-panels", fig5_panels(p, r)),
         ("drone2-placement", drone2_placement(p, r)),
-        ("same-start-radius", same_start_radius(r)),
+        (
+            "same-start-radius",
+            same_start_radius(&r.further).under_reading(
+                &chosen,
+                first_target_verdicts(r, |t| same_start_radius(&t.further)),
+            ),
+        ),
         ("tangent-free-leg-check", free_leg_check(p, r)),
         ("transition-heading-between", heading_between(p, r)),
         (
@@ -97,13 +103,21 @@ fn first_target_readings(
     r: &Results,
     value: fn(&FirstTargetReading) -> f64,
 ) -> Vec<(String, Reproduced)> {
+    first_target_verdicts(r, |t| Reproduced::Value(value(t)))
+}
+
+/// One claim's verdict under each other first-target rule.
+fn first_target_verdicts(
+    r: &Results,
+    judged: impl Fn(&FirstTargetReading) -> Reproduced,
+) -> Vec<(String, Reproduced)> {
     r.readings
         .by_first_target
         .iter()
         .map(|t| {
             (
                 format!("first_target = {}", t.first_target.name()),
-                Reproduced::Value(value(t)),
+                judged(t),
             )
         })
         .collect()
@@ -316,12 +330,7 @@ fn hybrid_beats(p: &Params, r: &Results) -> Reproduced {
         .filter(|x| x.alpha1 < r.hybrid_limit)
         .map(|x| HybridLead::of_row(x.alpha1, &x.family))
         .collect();
-    let others = r.readings.by_first_target.iter().map(|t| {
-        (
-            format!("first_target = {}", t.first_target.name()),
-            hybrid_verdict(&t.hybrid_leads, r.hybrid_limit),
-        )
-    });
+    let others = first_target_verdicts(r, |t| hybrid_verdict(&t.hybrid_leads, r.hybrid_limit));
     hybrid_verdict(&chosen, r.hybrid_limit)
         .under_reading(format!("first_target = {}", p.first_target.name()), others)
 }
@@ -503,11 +512,13 @@ fn free_leg_check(p: &Params, r: &Results) -> Reproduced {
 }
 
 /// "Both drones should start at the same radius": starting drone 2 k times
-/// as far out never raises the general optimum by more than TIE.
-fn same_start_radius(r: &Results) -> Reproduced {
+/// as far out never raises the general optimum by more than TIE, with the
+/// searches shown converged (no restart gains more than TIE; else
+/// unresolved).
+fn same_start_radius(further: &[Further]) -> Reproduced {
     let mut rise = f64::NEG_INFINITY;
     let mut parts = Vec::new();
-    for x in &r.further {
+    for x in further {
         let changes: Vec<String> = x
             .by_factor
             .iter()
@@ -529,16 +540,31 @@ fn same_start_radius(r: &Results) -> Reproduced {
             changes.join(", ")
         ));
     }
-    let monotone = r.further.iter().filter(|x| x.monotone(TIE)).count();
-    Reproduced::holds_at(
-        rise <= TIE,
-        rise,
-        format!(
-            "general optimum with drone 2 starting k times as far out (seeded in both role orders), change of r_max (v): {}; largest rise {rise:.2e} v (allowed 1e-6); r_max non-increasing in k at {monotone} of {} alpha1",
-            parts.join("; "),
-            r.further.len()
-        ),
-    )
+    let monotone = further.iter().filter(|x| x.monotone(TIE)).count();
+    let points: Vec<&FurtherPoint> = further
+        .iter()
+        .flat_map(|x| std::iter::once(&x.same_radius).chain(&x.by_factor))
+        .collect();
+    let gain = points.iter().map(|pt| pt.restart_gain).fold(0.0, f64::max);
+    let fewest = points
+        .iter()
+        .min_by_key(|pt| pt.agreeing)
+        .expect("path_alphas is not empty");
+    let detail = format!(
+        "general optimum with drone 2 starting k times as far out (seeded in both role orders), change of r_max (v): {}; largest rise {rise:.2e} v (allowed 1e-6); r_max non-increasing in k at {monotone} of {} alpha1; convergence: restarts from the optima gain at most {gain:.2e} v, and at least {} of {} distinct seeds reach the best within 1e-6 v",
+        parts.join("; "),
+        further.len(),
+        fewest.agreeing,
+        fewest.seeds,
+    );
+    if gain > TIE {
+        Reproduced::Unresolved {
+            value: Some(rise),
+            detail,
+        }
+    } else {
+        Reproduced::holds_at(rise <= TIE, rise, detail)
+    }
 }
 
 /// " (drone 2 decoy)" where the further drone dies first.

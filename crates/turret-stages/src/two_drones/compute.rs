@@ -10,7 +10,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use turret_pipeline::prelude::*;
 use turret_theory::two_drones::{
     comparison::{
-        StartScan, drone2_start_scan, family_peak, further_seeds, legs_with_start,
+        Search, StartScan, drone2_start_scan, family_peak, further_seeds, legs_with_start,
         r_max_with_drone2_further, rank_families, survivor_test,
     },
     engagement::Leg,
@@ -131,6 +131,11 @@ pub struct FurtherPoint {
     pub k: f64,
     pub r_max: f64,
     pub decoy: Option<usize>,
+    /// The search's convergence: distinct seeds reaching the best within
+    /// 1e-6 v, of how many, and what the restart from the best gained (v).
+    pub agreeing: usize,
+    pub seeds: usize,
+    pub restart_gain: f64,
 }
 
 impl Further {
@@ -145,19 +150,21 @@ impl Further {
     }
 }
 
-/// The general optimiser with drone 2 further out, seeded once per alpha1
-/// (at the same-radius optimum and every family's, in both role orders);
-/// parallel over alpha1.
-pub fn further(p: &Params, ctx: &ComputeContext) -> Vec<Further> {
-    let rd = p.readings();
+/// The general optimiser with drone 2 further out under the readings `rd`,
+/// seeded once per alpha1 (at the same-radius optimum and every family's, in
+/// both role orders); parallel over alpha1.
+pub fn further(p: &Params, rd: &Readings, search: Search, ctx: &ComputeContext) -> Vec<Further> {
     ctx.par_map(&p.path_alphas, "drone 2 further out", |&a| {
-        let seeds = further_seeds(&rd, a);
+        let seeds = further_seeds(rd, a);
         let r = |k: f64| {
-            let o = r_max_with_drone2_further(&rd, a, k, &seeds);
+            let o = r_max_with_drone2_further(rd, a, k, &seeds, search);
             FurtherPoint {
                 k,
                 r_max: o.r_max / p.v,
                 decoy: o.decoy,
+                agreeing: o.agreeing,
+                seeds: o.seeds,
+                restart_gain: o.restart_gain / p.v,
             }
         };
         Further {
@@ -233,6 +240,10 @@ pub struct FirstTargetReading {
     pub r_perp: f64,
     pub transition_r_max: f64,
     pub transition_peak: Optimum,
+    /// The general optimum with drone 2 further out (as `Results::further`,
+    /// by the screened search: a third of the cost, its restarts show
+    /// whether it converged).
+    pub further: Vec<Further>,
 }
 
 /// The other readings: the literal tangent strategy, and every other
@@ -261,6 +272,7 @@ pub fn other_readings(p: &Params, ctx: &ComputeContext) -> OtherReadings {
                 / p.v,
             transition_r_max: peak.r_max / p.v,
             transition_peak: peak,
+            further: further(p, &rd, Search::Screened, ctx),
         }
     });
     OtherReadings {
@@ -324,7 +336,7 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
         readings: other_readings(p, ctx),
         comparisons: comparisons(p, ctx),
         placements: placements(p, ctx),
-        further: further(p, ctx),
+        further: further(p, &rd, Search::Full, ctx),
     })
 }
 

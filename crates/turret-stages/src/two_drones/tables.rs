@@ -6,7 +6,7 @@ use turret_pipeline::prelude::*;
 use turret_theory::two_drones::strategies::{Family, TangentSide};
 
 use super::compute::Results;
-use super::compute::{Engagement, Further, FurtherPoint, Placement, RMaxRow, StayAliveRow};
+use super::compute::{Engagement, FurtherPoint, Placement, RMaxRow, StayAliveRow};
 use super::params::Params;
 use super::structure::{Behind, BruteCheck, HeadingBetween};
 use turret_theory::two_drones::comparison::StartScan;
@@ -17,7 +17,7 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("paths", &mut paths_table(&r.engagements)?)?;
     out.write_table("replays", &mut replays_table(&r.engagements)?)?;
     out.write_table("drone2_placement", &mut placement_table(&r.placements)?)?;
-    out.write_table("drone2_further", &mut further_table(&r.further)?)?;
+    out.write_table("drone2_further", &mut further_table(p, r)?)?;
     out.write_table("transition_heading", &mut transition_heading_table(p, r)?)?;
     out.write_table("transition_between", &mut between_table(p, r)?)?;
     out.write_table(
@@ -111,23 +111,35 @@ fn placement_table(rows: &[Placement]) -> anyhow::Result<DataFrame> {
     )?)
 }
 
-/// Per (alpha1, k): the general optimum with drone 2 starting k r out, and
-/// its decoy (the drone killed first).
-fn further_table(rows: &[Further]) -> anyhow::Result<DataFrame> {
-    let flat: Vec<(f64, &FurtherPoint, f64)> = rows
-        .iter()
-        .flat_map(|x| {
-            std::iter::once(&x.same_radius)
-                .chain(&x.by_factor)
-                .map(move |pt| (x.alpha1, pt, pt.r_max - x.same_radius.r_max))
+/// Per (first-target rule, alpha1, k): the general optimum with drone 2
+/// starting k r out, its decoy (the drone killed first) and its search's
+/// convergence; the chosen rule's rows first.
+fn further_table(p: &Params, r: &Results) -> anyhow::Result<DataFrame> {
+    let rules = std::iter::once((p.first_target, &r.further)).chain(
+        r.readings
+            .by_first_target
+            .iter()
+            .map(|t| (t.first_target, &t.further)),
+    );
+    let flat: Vec<(&str, f64, &FurtherPoint, f64)> = rules
+        .flat_map(|(rule, rows)| {
+            rows.iter().flat_map(move |x| {
+                std::iter::once(&x.same_radius)
+                    .chain(&x.by_factor)
+                    .map(move |pt| (rule.name(), x.alpha1, pt, pt.r_max - x.same_radius.r_max))
+            })
         })
         .collect();
     Ok(df!(
-        "alpha1" => flat.iter().map(|x| x.0).collect::<Vec<_>>(),
-        "k" => flat.iter().map(|x| x.1.k).collect::<Vec<_>>(),
-        "r_max" => flat.iter().map(|x| x.1.r_max).collect::<Vec<_>>(),
-        "change_from_k1" => flat.iter().map(|x| x.2).collect::<Vec<_>>(),
-        "decoy" => flat.iter().map(|x| x.1.decoy.map(|d| d as u32)).collect::<Vec<_>>(),
+        "alpha1" => flat.iter().map(|x| x.1).collect::<Vec<_>>(),
+        "k" => flat.iter().map(|x| x.2.k).collect::<Vec<_>>(),
+        "r_max" => flat.iter().map(|x| x.2.r_max).collect::<Vec<_>>(),
+        "change_from_k1" => flat.iter().map(|x| x.3).collect::<Vec<_>>(),
+        "decoy" => flat.iter().map(|x| x.2.decoy.map(|d| d as u32)).collect::<Vec<_>>(),
+        "first_target" => flat.iter().map(|x| x.0).collect::<Vec<_>>(),
+        "restart_gain" => flat.iter().map(|x| x.2.restart_gain).collect::<Vec<_>>(),
+        "seeds_agreeing" => flat.iter().map(|x| x.2.agreeing as u32).collect::<Vec<_>>(),
+        "seeds" => flat.iter().map(|x| x.2.seeds as u32).collect::<Vec<_>>(),
     )?)
 }
 

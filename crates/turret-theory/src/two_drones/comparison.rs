@@ -202,29 +202,99 @@ pub struct FurtherOptimum {
     /// Which drone (1 or 2) the turret kills first, just below `r_max`
     /// against its best reply: the decoy of the plan (None if no kill).
     pub decoy: Option<usize>,
+    /// Convergence: how many distinct seeds' searches end within
+    /// [`CONVERGED_TIE`] v of the best, of how many distinct seeds.
+    pub agreeing: usize,
+    pub seeds: usize,
+    /// What the restart from the best plan (a fresh simplex) gained (>= 0).
+    pub restart_gain: f64,
 }
+
+/// Margin (in v) within which two searches reach the same r_max.
+pub const CONVERGED_TIE: f64 = 1e-6;
+
+/// How [`r_max_with_drone2_further`] spends its searches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Search {
+    /// A full Nelder-Mead search (300 iterations) from every seed.
+    Full,
+    /// A short search (40 iterations) from every seed, then the three best
+    /// searched on in full: most seeds end in the same few basins, so this
+    /// costs about a third; the restart shows whether it converged.
+    Screened,
+}
+
+impl Search {
+    fn iters(self) -> u64 {
+        match self {
+            Search::Full => FULL_ITERS,
+            Search::Screened => 40,
+        }
+    }
+}
+
+const FULL_ITERS: u64 = 300;
+/// Screened plans searched on in full.
+const CONTINUED_SEEDS: usize = 3;
 
 /// The best `r_max` (drone 1's start radius) over drone 1's heading and drone
 /// 2's start bearing and heading when drone 2 starts `k >= 1` times as far
 /// out. Multi-start Nelder-Mead from `seeds` ([`further_seeds`]): seeded at
 /// the same-radius optimum and every family's, in both role orders, the
 /// search for `k > 1` is at least as well started as the one it is compared
-/// with.
+/// with. Its convergence is shown: the best plan is restarted with a fresh
+/// simplex, and the seeds that reach the best are counted.
 pub fn r_max_with_drone2_further(
     rd: &Readings,
     alpha1: f64,
     k: f64,
     seeds: &[Vec<f64>],
+    search: Search,
 ) -> FurtherOptimum {
     assert!(
         k >= 1.0,
         "drone 2 starts at least as far out as drone 1, got k = {k}"
     );
     let neg = |x: &[f64]| -r_max_further(rd, alpha1, k, x);
-    let (x, neg_r) = seeds
+    // A seed listed twice gives the same search twice: searched once (the
+    // first copy, which the fold below would keep on a tie anyway).
+    let mut distinct: Vec<&Vec<f64>> = Vec::with_capacity(seeds.len());
+    for x0 in seeds {
+        if !distinct.contains(&x0) {
+            distinct.push(x0);
+        }
+    }
+    let mut runs: Vec<(Vec<f64>, f64)> = distinct
         .iter()
-        .map(|x0| nelder_mead(&neg, x0, 0.1, 300, 1e-12))
+        .map(|x0| nelder_mead(&neg, x0, 0.1, search.iters(), 1e-12))
+        .collect();
+    if let Search::Screened = search {
+        // The most promising screened plans searched on from where they
+        // stopped (a fresh simplex).
+        let mut order: Vec<usize> = (0..runs.len()).collect();
+        order.sort_by(|&i, &j| runs[i].1.total_cmp(&runs[j].1).then(i.cmp(&j)));
+        for &i in order.iter().take(CONTINUED_SEEDS) {
+            let y = nelder_mead(&neg, &runs[i].0, 0.1, FULL_ITERS, 1e-12);
+            if y.1 < runs[i].1 {
+                runs[i] = y;
+            }
+        }
+    }
+    let (x, neg_r) = runs
+        .iter()
+        .cloned()
         .fold((vec![], -rd.v), |m, y| if y.1 < m.1 { y } else { m });
+    let agreeing = runs
+        .iter()
+        .filter(|y| y.1 <= neg_r + CONVERGED_TIE * rd.v)
+        .count();
+    // The restart: a fresh simplex around the best plan. A search that had
+    // stalled short of a maximum moves on from here.
+    let restart = (!x.is_empty()).then(|| nelder_mead(&neg, &x, 0.1, FULL_ITERS, 1e-12));
+    let (x, neg_r, restart_gain) = match restart {
+        Some(y) if y.1 < neg_r => (y.0, y.1, neg_r - y.1),
+        _ => (x, neg_r, 0.0),
+    };
     let r_max = -neg_r;
     let decoy = (!x.is_empty())
         .then(|| {
@@ -234,7 +304,14 @@ pub fn r_max_with_drone2_further(
             )
         })
         .flatten();
-    FurtherOptimum { r_max, x, decoy }
+    FurtherOptimum {
+        r_max,
+        x,
+        decoy,
+        agreeing,
+        seeds: distinct.len(),
+        restart_gain,
+    }
 }
 
 /// The drone the turret kills first, against the reply that is worst for the
@@ -322,8 +399,8 @@ mod tests {
         // the aim at R_behind when drone 1 dies, so starting further out
         // costs r_max.
         let seeds = further_seeds(&rd, 1.0);
-        let same = r_max_with_drone2_further(&rd, 1.0, 1.0, &seeds).r_max;
-        let further = r_max_with_drone2_further(&rd, 1.0, 1.2, &seeds).r_max;
+        let same = r_max_with_drone2_further(&rd, 1.0, 1.0, &seeds, Search::Full).r_max;
+        let further = r_max_with_drone2_further(&rd, 1.0, 1.2, &seeds, Search::Full).r_max;
         assert!(further < same - 1e-3, "{further} vs {same}");
         // alpha1 = 2: the drones can swap roles. Drone 2, further out, is
         // the decoy and drone 1 rides the continued involute, so r_max stays
@@ -331,7 +408,7 @@ mod tests {
         let closed = continued_involute_r_max(1.0, 2.0);
         let seeds = further_seeds(&rd, 2.0);
         for k in [1.0, 1.2] {
-            let r = r_max_with_drone2_further(&rd, 2.0, k, &seeds).r_max;
+            let r = r_max_with_drone2_further(&rd, 2.0, k, &seeds, Search::Full).r_max;
             assert!((r - closed).abs() < 1e-6, "k {k}: {r} vs {closed}");
         }
     }
@@ -349,7 +426,7 @@ mod tests {
         let seeds = further_seeds(&rd, a);
         let r: Vec<FurtherOptimum> = [1.0, 1.05, 1.2, 1.5]
             .iter()
-            .map(|&k| r_max_with_drone2_further(&rd, a, k, &seeds))
+            .map(|&k| r_max_with_drone2_further(&rd, a, k, &seeds, Search::Full))
             .collect();
         let drop = r[0].r_max - r[1].r_max;
         assert!(drop > 1e-3 && drop < 0.02, "drop {drop}");
@@ -358,6 +435,14 @@ mod tests {
             "{r:?}"
         );
         assert_eq!(r[1].decoy, Some(2), "{:?}", r[1]);
+        // Converged: the restart gains nothing that matters, several seeds
+        // reach the optimum, and the screened search finds it too.
+        for o in &r {
+            assert!(o.restart_gain <= CONVERGED_TIE, "{o:?}");
+            assert!(o.agreeing >= 2 && o.agreeing <= o.seeds, "{o:?}");
+        }
+        let screened = r_max_with_drone2_further(&rd, a, 1.05, &seeds, Search::Screened);
+        assert!((screened.r_max - r[1].r_max).abs() < 1e-8, "{screened:?}");
         assert!(r[1].x[1].abs() < a, "drone 2 inside the tie: {:?}", r[1].x);
         for (scale, win) in [(1.0 - 2e-3, true), (1.0 + 2e-3, false)] {
             let legs = legs_drone2_further(a, r[1].r_max * scale, 1.05, &r[1].x);
