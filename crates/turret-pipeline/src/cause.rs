@@ -328,6 +328,29 @@ fn qualify(stage: &str, name: &str) -> String {
     }
 }
 
+/// Whose text a placeholder fills: a stage, and the claim whose cause it is
+/// (none in a write-up, which names the claim it quotes).
+#[derive(Debug, Clone, Copy)]
+pub struct Context<'a> {
+    pub stage: &'a str,
+    pub claim: Option<&'a ClaimResult>,
+}
+
+impl<'a> Context<'a> {
+    /// The context of `claim`'s own cause.
+    pub fn of(claim: &'a ClaimResult) -> Self {
+        Context {
+            stage: &claim.stage,
+            claim: Some(claim),
+        }
+    }
+
+    fn claim(&self) -> Result<&'a ClaimResult, String> {
+        self.claim
+            .ok_or_else(|| "outside a cause there is no claim of its own: name one".to_string())
+    }
+}
+
 /// Fills `this` row's cause template; every placeholder that does not
 /// resolve is one error, naming the placeholder and why.
 pub fn fill(template: &str, this: &ClaimResult, src: &dyn Sources) -> Result<String, Vec<String>> {
@@ -337,7 +360,7 @@ pub fn fill(template: &str, this: &ClaimResult, src: &dyn Sources) -> Result<Str
     for p in pieces {
         match p {
             Piece::Text(t) => out.push_str(&t),
-            Piece::Slot(ph) => match resolve(&ph, this, src) {
+            Piece::Slot(ph) => match resolve(&ph, Context::of(this), src) {
                 Ok(s) => out.push_str(&s),
                 Err(e) => errors.push(format!("{}: {e}", show(&ph))),
             },
@@ -350,6 +373,27 @@ pub fn fill(template: &str, this: &ClaimResult, src: &dyn Sources) -> Result<Str
     }
 }
 
+/// Whether a placeholder's inside starts with a verb of this language.
+pub fn is_data(inner: &str) -> bool {
+    inner
+        .split_whitespace()
+        .next()
+        .is_some_and(|verb| Verb::parse(verb).is_some())
+}
+
+/// The text of one placeholder's inside (`cell TABLE COLUMN ...`) in
+/// `ctx`; `None` when it does not start with a verb of this language (a
+/// write-up's `{{stage/id}}` claim reference, say).
+pub fn fill_one(inner: &str, ctx: Context, src: &dyn Sources) -> Option<Result<String, String>> {
+    if !is_data(inner) {
+        return None;
+    }
+    Some(
+        parse_placeholder(inner)
+            .and_then(|ph| resolve(&ph, ctx, src).map_err(|e| format!("{}: {e}", show(&ph)))),
+    )
+}
+
 fn show(ph: &Placeholder) -> String {
     let verb = format!("{:?}", ph.verb).to_lowercase();
     let mut parts = vec![verb];
@@ -358,10 +402,11 @@ fn show(ph: &Placeholder) -> String {
     format!("{{{{{}}}}}", parts.join(" "))
 }
 
-fn resolve(ph: &Placeholder, this: &ClaimResult, src: &dyn Sources) -> Result<String, String> {
+fn resolve(ph: &Placeholder, ctx: Context, src: &dyn Sources) -> Result<String, String> {
     match ph.verb {
         Verb::Value => match &ph.target {
             None => {
+                let this = ctx.claim()?;
                 let x = this
                     .reproduced_value
                     .ok_or("this claim carries no typed value")?;
@@ -375,20 +420,20 @@ fn resolve(ph: &Placeholder, this: &ClaimResult, src: &dyn Sources) -> Result<St
                 Ok(number(x, f))
             }
             Some(id) => {
-                let id = qualify(&this.stage, id);
+                let id = qualify(ctx.stage, id);
                 claim_cell(src, &id, "reproduced_value").and_then(|v| v.show(ph.format))
             }
         },
         Verb::Reproduced => match &ph.target {
-            None => Ok(this.reproduced.clone()),
-            Some(id) => claim_cell(src, &qualify(&this.stage, id), "reproduced")
+            None => Ok(ctx.claim()?.reproduced.clone()),
+            Some(id) => claim_cell(src, &qualify(ctx.stage, id), "reproduced")
                 .and_then(|v| v.show(ph.format)),
         },
         Verb::Param => {
             let name = ph.target.as_deref().unwrap_or_default();
-            let params = src.params(&this.stage)?;
+            let params = src.params(ctx.stage)?;
             let v = param_at(&params, name)
-                .ok_or_else(|| format!("stage `{}` has no parameter `{name}`", this.stage))?;
+                .ok_or_else(|| format!("stage `{}` has no parameter `{name}`", ctx.stage))?;
             Ok(show_json(v, ph.format))
         }
         Verb::Cell
@@ -398,9 +443,9 @@ fn resolve(ph: &Placeholder, this: &ClaimResult, src: &dyn Sources) -> Result<St
         | Verb::Mean
         | Verb::Median
         | Verb::Sum => {
-            let table = qualify(&this.stage, ph.target.as_deref().unwrap_or_default());
+            let table = qualify(ctx.stage, ph.target.as_deref().unwrap_or_default());
             let df = src.table(&table)?;
-            let filters = with_params(&ph.filters, this, src)?;
+            let filters = with_params(&ph.filters, ctx.stage, src)?;
             let rows = select(&df, &table, &filters)?;
             if ph.verb == Verb::Count {
                 return Ok(rows.len().to_string());
@@ -446,21 +491,17 @@ fn resolve(ph: &Placeholder, this: &ClaimResult, src: &dyn Sources) -> Result<St
     }
 }
 
-/// The filters with each `$NAME` value replaced by that parameter of this
-/// claim's stage, so a filter follows the declared threshold.
-fn with_params(
-    filters: &[Filter],
-    this: &ClaimResult,
-    src: &dyn Sources,
-) -> Result<Vec<Filter>, String> {
+/// The filters with each `$NAME` value replaced by that parameter of
+/// `stage`, so a filter follows the declared threshold.
+fn with_params(filters: &[Filter], stage: &str, src: &dyn Sources) -> Result<Vec<Filter>, String> {
     filters
         .iter()
         .map(|f| match f.value.strip_prefix('$') {
             None => Ok(f.clone()),
             Some(name) => {
-                let params = src.params(&this.stage)?;
+                let params = src.params(stage)?;
                 let v = param_at(&params, name)
-                    .ok_or_else(|| format!("stage `{}` has no parameter `{name}`", this.stage))?;
+                    .ok_or_else(|| format!("stage `{stage}` has no parameter `{name}`"))?;
                 Ok(Filter {
                     value: show_json(v, Format::default()),
                     ..f.clone()

@@ -398,7 +398,8 @@ pub struct Strictness {
 /// (see [`ClaimResult::check_problem`]), a cause that does not fill from this
 /// run or evidence it does not hold, a result typed by hand into a declared
 /// cause, a ledger that does not match the declarations (see
-/// [`coverage_problems`]), and under `require_all` a row that did not run.
+/// [`coverage_problems`]), a write-up's data placeholder that does not fill
+/// from this run, and under `require_all` a row that did not run.
 pub fn problems(
     claims: &[ClaimResult],
     declared: &Declared,
@@ -431,6 +432,28 @@ pub fn problems(
     }
     out.extend(declared.hand_typed_problems());
     out.extend(coverage_problems(claims, declared));
+    out.extend(writeup_problems(claims, declared, src));
+    out
+}
+
+/// A data placeholder of a write-up that does not fill from this run, for
+/// each stage with rows in the ledger (a write-up of a stage that did not
+/// run into this results dir is not judged).
+fn writeup_problems(claims: &[ClaimResult], declared: &Declared, src: &dyn Sources) -> Vec<String> {
+    let ran: BTreeSet<&str> = claims.iter().map(|c| c.stage.as_str()).collect();
+    let mut out = Vec::new();
+    for (stage, text) in declared
+        .writeups
+        .iter()
+        .filter(|(s, _)| ran.contains(s.as_str()))
+    {
+        let (_, problems) = crate::writeup::fill(text, stage, src);
+        out.extend(
+            problems
+                .into_iter()
+                .map(|e| format!("paper/{stage}.md: {e}")),
+        );
+    }
     out
 }
 
@@ -442,6 +465,8 @@ pub struct Declared {
     pub stages: Vec<(String, Vec<String>)>,
     /// `(file name, placeholder id)`.
     pub placeholders: Vec<(String, String)>,
+    /// `(file stem, text)` of every write-up, for its data placeholders.
+    pub writeups: Vec<(String, String)>,
     /// `(stage, its claims)` as declared, for the rules on their causes.
     pub specs: Vec<(String, Vec<ClaimSpec>)>,
     /// The stages whose claims must all be in the ledger (`None`: every
@@ -486,6 +511,8 @@ impl Declared {
             for id in crate::report::placeholder_ids(&text) {
                 d.placeholders.push((name.clone(), id));
             }
+            let stem = name.trim_end_matches(".md").to_string();
+            d.writeups.push((stem, text));
         }
         Ok(d)
     }

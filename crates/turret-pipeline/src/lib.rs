@@ -40,6 +40,7 @@ pub mod tables;
 pub mod testing;
 pub mod validate;
 pub mod verdict;
+pub mod writeup;
 
 /// What a stage module needs, in one import.
 pub mod prelude {

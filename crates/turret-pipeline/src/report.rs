@@ -6,6 +6,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use crate::cause::Sources;
 use crate::claims::ClaimResult;
 use crate::manifest::Manifest;
 use crate::paths::Paths;
@@ -13,12 +14,14 @@ use crate::prepared::DynStage;
 use crate::verdict::{Group, Kind, Summary};
 
 /// The report over `manifests`, one section per stage of `registry`, in its
-/// order; `claims` are the ledger's rows with their causes filled.
+/// order; `claims` are the ledger's rows with their causes filled, `src` the
+/// run's tables for the write-ups' data placeholders.
 pub fn render(
     paths: &Paths,
     registry: &[&'static dyn DynStage],
     manifests: &[(Manifest, PathBuf)],
     claims: &[ClaimResult],
+    src: &dyn Sources,
 ) -> anyhow::Result<String> {
     let by_id: BTreeMap<&str, &ClaimResult> =
         claims.iter().map(|c| (c.claim_id.as_str(), c)).collect();
@@ -26,13 +29,12 @@ pub fn render(
     let mut anchored = BTreeSet::new();
     for stage in registry {
         let name = stage.name();
-        let md = paths.paper().join(format!("{name}.md"));
         let mut sec = format!("<a id=\"{}\"></a>\n\n", stage_anchor(name));
-        if let Ok(text) = std::fs::read_to_string(&md) {
+        if let Some(w) = crate::writeup::read(paths, name, src) {
             writeln!(
                 sec,
                 "{}\n",
-                fill_placeholders_anchored(&text, &by_id, &mut anchored)
+                fill_placeholders_anchored(&w.text, &by_id, &mut anchored)
             )?;
         } else {
             writeln!(sec, "## {name}\n\n{}\n", stage.title())?;
@@ -195,11 +197,14 @@ pub fn fill_placeholders(text: &str, claims: &BTreeMap<&str, &ClaimResult>) -> S
     })
 }
 
-/// The ids of every `{{...}}` placeholder in `text`, in order.
+/// The ids of every claim reference `{{stage/id}}` in `text`, in order (the
+/// data placeholders of [`crate::writeup`] aside).
 pub fn placeholder_ids(text: &str) -> Vec<String> {
     let mut ids = Vec::new();
     scan_placeholders(text, |id| {
-        ids.push(id.to_string());
+        if !crate::cause::is_data(id) {
+            ids.push(id.to_string());
+        }
         String::new()
     });
     ids

@@ -285,10 +285,17 @@ pub fn write_ledger_and_report(
     let mut df = crate::check::ledger_frame(&claims)?;
     crate::tables::write_table(tmp, "claims", &mut df)?;
     crate::tables::write_table(tmp, "readings", &mut readings)?;
-    let text = report::render(paths, registry, &manifests, &claims)?;
+    let text = report::render(paths, registry, &manifests, &claims, &sources)?;
     std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
     let stages = crate::site::stage_names(registry);
-    crate::site::render(paths, &stages, &manifests, &df, &tmp.join(crate::site::DIR))?;
+    crate::site::render(
+        paths,
+        &stages,
+        &manifests,
+        &df,
+        &sources,
+        &tmp.join(crate::site::DIR),
+    )?;
     for f in [
         "claims.parquet",
         "claims.csv",
@@ -558,6 +565,42 @@ kind = "paper-finding"
             ledger[0].cause.starts_with("[does not resolve"),
             "{}",
             ledger[0].cause
+        );
+    }
+
+    #[test]
+    fn a_writeup_quotes_the_run_and_a_placeholder_that_does_not_resolve_fails_check() {
+        use crate::check::{Declared, problems, read_ledger, run_sources};
+        let (_d, paths, p) = setup(Profile::Full);
+        std::fs::create_dir_all(paths.paper()).unwrap();
+        std::fs::create_dir_all(paths.pipelines()).unwrap();
+        std::fs::write(paths.stage_file("dummy"), TOML).unwrap();
+        let registry: [&'static dyn DynStage; 1] = [&DUMMY];
+        run_prepared(&paths, &p, "abc", &MultiProgress::new()).unwrap();
+        let check = |writeup: &str| {
+            std::fs::write(paths.paper().join("dummy.md"), writeup).unwrap();
+            write_ledger_and_report(&paths, &registry).unwrap();
+            let ledger = read_ledger(&paths.out).unwrap();
+            let src = run_sources(&paths.out).unwrap();
+            let declared = Declared::load(&paths, &registry).unwrap();
+            problems(&ledger, &declared, &src, Default::default())
+        };
+        let found = check("# Dummy\n\nThe table says v = {{cell t v}} at v = {{param v}}.\n");
+        assert_eq!(found, Vec::<String>::new());
+        let report = std::fs::read_to_string(paths.out.join("REPORT.md")).unwrap();
+        assert!(
+            report.contains("The table says v = 1 at v = 1.0."),
+            "{report}"
+        );
+        let page = std::fs::read_to_string(paths.out.join("site/dummy.html")).unwrap();
+        assert!(page.contains("The table says v = 1 at v = 1.0."), "{page}");
+
+        let found = check("v = {{cell t no_such_column}}\n");
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert!(
+            found[0].starts_with("paper/dummy.md: {{cell t no_such_column}}")
+                && found[0].contains("no column `no_such_column`"),
+            "{found:?}"
         );
     }
 

@@ -73,6 +73,7 @@ pub fn render(
     stages: &[StageName],
     manifests: &[(Manifest, PathBuf)],
     ledger: &DataFrame,
+    src: &dyn crate::cause::Sources,
     dest: &Path,
 ) -> anyhow::Result<()> {
     let ledger = Ledger::from_frame(ledger);
@@ -99,11 +100,11 @@ pub fn render(
             .iter()
             .find(|(m, _)| m.stage == name)
             .map(|(m, d)| (m, d.as_path()));
-        let md = paths.paper().join(format!("{name}.md"));
+        let writeup = crate::writeup::read(paths, name, src);
         let input = StageInput {
             name,
             title: stage.title,
-            writeup: std::fs::read_to_string(&md).ok().map(|t| (md.as_path(), t)),
+            writeup: writeup.as_ref().map(|w| (w.path.as_path(), w.text.clone())),
             results,
         };
         let (body, found) = stage_page::render(&input, &paths.out, &ledger, &claims)?;

@@ -86,7 +86,8 @@ impl Fixture {
                 title: "a stage without results",
             },
         ];
-        render(&self.paths(), &stages, &manifests, &ledger, &dest)?;
+        let src = crate::check::run_sources(&out).unwrap();
+        render(&self.paths(), &stages, &manifests, &ledger, &src, &dest)?;
         Ok(dest)
     }
 
