@@ -357,3 +357,21 @@ fn the_study_profile_runs_only_a_stage_that_declares_it() {
     let shards = out.path().join("attack-sim-model-space").join("shards");
     assert_eq!(std::fs::read_dir(shards).unwrap().count(), 1);
 }
+
+/// The test-sized inputs replace a key the quick profile sets and add one it
+/// does not, leaving one line per key (a duplicate key is a TOML error).
+#[test]
+fn test_sized_overrides_replace_or_join_the_quick_table() {
+    let toml = "[params]\nn_max = 1\n\n[profiles.quick]\n# n_max = 7 (a comment)\nn_max = 2000\nk = 1\n\n[profiles.full]\nn_max = 3\n";
+    let got = with_quick_overrides(toml, "n_max = 400\nnew_key = [1]\n");
+    assert_eq!(
+        got,
+        "[params]\nn_max = 1\n\n[profiles.quick]\nnew_key = [1]\n# n_max = 7 (a comment)\nn_max = 400\nk = 1\n\n[profiles.full]\nn_max = 3\n"
+    );
+    // Every test-sized TOML still loads (`turret list` reads each one).
+    let out = tempfile::tempdir().unwrap();
+    let listed = turret_command_at(test_sized_root(), out.path(), &["list"])
+        .output()
+        .unwrap();
+    assert!(listed.status.success(), "{}", stderr(&listed));
+}

@@ -79,21 +79,57 @@ pub fn turret_ok(out: &Path, args: &[&str]) -> Output {
 }
 
 /// Quick-profile overrides that make a stage's inputs test-sized, by stage,
-/// as lines for its `[profiles.quick]` table (keys the quick profile does
-/// not set already). Only the reduction's extra checks shrink: two-drones'
-/// cells (the r_max table) are the quick ones, while its merge recomputes one
-/// other first-target reading instead of two, two Fig. 5 alphas instead of
-/// four and a 3-alpha, 12-point drone-2 scan; that reduction was two thirds
-/// of the stage's quick run, and the shard test runs it seven times.
-pub const TEST_SIZED: [(&str, &str); 1] = [(
-    "two-drones",
-    "reading_first_targets = [\"drone1\"]\n\
-     path_alphas = [1.45, 2.0]\n\
-     panel_families = [\"transition\", \"tangent\"]\n\
-     placement_alphas = [0.5, 1.5, 2.5]\n\
-     placement_scan_points = 12\n\
-     further_factors = [1.5]\n",
-)];
+/// as `key = value` lines for its `[profiles.quick]` table (each replaces the
+/// quick profile's line of that key, or joins the table). Only what does not
+/// change the sharding path shrinks:
+/// - two-drones: its cells (the r_max table) are the quick ones, while its
+///   merge recomputes one other first-target reading instead of two, two
+///   Fig. 5 alphas instead of four and a 3-alpha, 12-point drone-2 scan;
+///   that reduction was two thirds of the stage's quick run, and the shard
+///   test runs it seven times;
+/// - sphere-shp: the log-spaced sizes end at n = 400 instead of 2000 (the
+///   same count of sizes, so as many cells); the sizes above 1000 were about
+///   60 % of the stage's quick solver time.
+pub const TEST_SIZED: [(&str, &str); 2] = [
+    (
+        "two-drones",
+        "reading_first_targets = [\"drone1\"]\n\
+         path_alphas = [1.45, 2.0]\n\
+         panel_families = [\"transition\", \"tangent\"]\n\
+         placement_alphas = [0.5, 1.5, 2.5]\n\
+         placement_scan_points = 12\n\
+         further_factors = [1.5]\n",
+    ),
+    ("sphere-shp", "n_max = 400\n"),
+];
+
+/// `toml` with `lines` set in its `[profiles.quick]` table: a key the table
+/// has is replaced in place, a new one joins the table at its top.
+pub fn with_quick_overrides(toml: &str, lines: &str) -> String {
+    let header = "[profiles.quick]";
+    let mut out: Vec<String> = toml.lines().map(str::to_string).collect();
+    let start = out
+        .iter()
+        .position(|l| l.trim() == header)
+        .unwrap_or_else(|| panic!("no {header} table"));
+    let end = out[start + 1..]
+        .iter()
+        .position(|l| l.trim_start().starts_with('['))
+        .map_or(out.len(), |i| start + 1 + i);
+    let key_of = |l: &str| l.split('=').next().unwrap_or_default().trim().to_string();
+    let mut added = Vec::new();
+    for line in lines.lines().filter(|l| !l.trim().is_empty()) {
+        let key = key_of(line);
+        match (start + 1..end)
+            .find(|&i| !out[i].trim_start().starts_with('#') && key_of(&out[i]) == key)
+        {
+            Some(i) => out[i] = line.to_string(),
+            None => added.push(line.to_string()),
+        }
+    }
+    out.splice(start + 1..start + 1, added);
+    out.join("\n") + "\n"
+}
 
 /// A copy of the repo's inputs (pipelines, paper, terrain assets) with the
 /// [`TEST_SIZED`] overrides, in cargo's scratch dir for integration tests;
@@ -122,9 +158,7 @@ pub fn test_sized_root() -> &'static Path {
         for (stage, lines) in TEST_SIZED {
             let file = root.join("pipelines").join(format!("{stage}.toml"));
             let text = std::fs::read_to_string(&file).unwrap();
-            let header = "\n[profiles.quick]\n";
-            assert!(text.contains(header), "{stage}.toml has no {header:?}");
-            std::fs::write(&file, text.replacen(header, &format!("{header}{lines}"), 1)).unwrap();
+            std::fs::write(&file, with_quick_overrides(&text, lines)).unwrap();
         }
         root
     })
