@@ -10,6 +10,7 @@ use turret_sim::search::FirstFailure;
 use turret_sim::{Formation, SearchResult, Strategy};
 
 use super::compute::{Results, ScalingRun};
+use super::herding;
 use super::params::Params;
 use turret_pipeline::prelude::*;
 
@@ -30,7 +31,7 @@ fn within(xi: f64, range: &[f64]) -> bool {
     xi >= range[0] - 1e-9 && xi <= range[1] + 1e-9
 }
 
-fn values_in(c: &[(f64, f64)], range: &[f64]) -> Vec<f64> {
+pub(super) fn values_in(c: &[(f64, f64)], range: &[f64]) -> Vec<f64> {
     c.iter()
         .filter(|(xi, _)| within(*xi, range))
         .map(|&(_, d)| d)
@@ -185,6 +186,10 @@ fn every_claim(p: &Params, run: Inputs<'_>) -> Vec<(&'static str, Reproduced)> {
         more_discontinuities(p, run.sweep, run.profiles),
     ));
     all.push(("sqrt-n-survivability", sqrt_n_survivability(p, run.scaling)));
+    all.push((
+        "direct-plane-suffers-most",
+        herding::plane_suffers_most(p, run.sweep),
+    ));
     all
 }
 
@@ -390,7 +395,7 @@ pub struct Margin {
 
 /// A comparison that holds if the difference exceeds the threshold (a
 /// threshold equal to a "no harm" limit passes at equality too).
-fn compared(margin: Margin, inclusive: bool, detail: String) -> (Reproduced, Margin) {
+pub(super) fn compared(margin: Margin, inclusive: bool, detail: String) -> (Reproduced, Margin) {
     let holds = if inclusive {
         margin.difference >= margin.threshold
     } else {
@@ -585,6 +590,25 @@ pub fn evaluate_benefits(p: &Params, r: &[SearchResult]) -> Vec<(&'static str, R
 /// search is not at least 4x finer than the threshold, when the difference
 /// itself is within one step (it cannot be told from none).
 pub fn resolved(v: Reproduced, margin: Margin, resolution: f64) -> Reproduced {
+    resolved_as(
+        v,
+        margin,
+        resolution,
+        &format!("one search step ({resolution} m)"),
+        |x| format!("{x:.2} m"),
+    )
+}
+
+/// [`resolved`] for a difference in other units than metres: `resolution`
+/// is how far one search step moves it, `step` says so in words, and
+/// `show` writes a difference or threshold with its unit.
+pub fn resolved_as(
+    v: Reproduced,
+    margin: Margin,
+    resolution: f64,
+    step: &str,
+    show: impl Fn(f64) -> String,
+) -> Reproduced {
     let Margin {
         difference,
         threshold,
@@ -599,13 +623,12 @@ pub fn resolved(v: Reproduced, margin: Margin, resolution: f64) -> Reproduced {
         Reproduced::HoldsAt { detail, .. } => detail.clone(),
         other => format!("{other:?}"),
     };
+    let (d, t) = (show(difference), show(threshold));
     let why = if near_threshold {
-        format!(
-            "the difference {difference:.2} m is within one search step ({resolution} m) of its threshold {threshold:.2} m"
-        )
+        format!("the difference {d} is within {step} of its threshold {t}")
     } else {
         format!(
-            "the difference {difference:.2} m is within one search step ({resolution} m), and the step is not 4x finer than the threshold {threshold:.2} m"
+            "the difference {d} is within {step}, and the step is not 4x finer than the threshold {t}"
         )
     };
     Reproduced::Unresolved {

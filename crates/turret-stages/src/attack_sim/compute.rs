@@ -15,6 +15,7 @@ use turret_sim::exposure::{Exposure, repulsion_exposure};
 use turret_sim::search::{FirstFailure, Job, first_failure};
 use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setup, SimConfig};
 
+use super::herding::{self, PolicyHarms};
 use super::params::Params;
 use super::sweep::cases;
 
@@ -41,6 +42,9 @@ pub struct Results {
     /// The claims' inputs under the other thrust policy (`full_effort`
     /// negated): every claim is judged under both readings of Sec. III-B.
     pub other_policy: PolicyRun,
+    /// Every formation's harm from high repulsion, under each policy (the
+    /// stage's first).
+    pub herding: Vec<PolicyHarms>,
 }
 
 /// What the claims read, under one thrust policy: the sweep, the
@@ -142,7 +146,15 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let scaling = scaling_runs(p, &cfg, ctx);
     let first_failures = first_failures(p, &cfg, ctx);
     let other_policy = policy_run(p, !p.full_effort, ctx);
+    let herding = [(p, &sweep), (&other_policy.params, &other_policy.sweep)]
+        .map(|(q, s)| PolicyHarms {
+            full_effort: q.full_effort,
+            step: q.search_resolution(),
+            harms: herding::harms(q, s),
+        })
+        .into();
     Ok(Results {
+        herding,
         first_failures,
         other_policy,
         scaling,

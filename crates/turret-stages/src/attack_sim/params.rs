@@ -145,6 +145,9 @@ pub struct Params {
     pub scaling_xi: f64,
     /// The largest ln(max distance)-on-ln(n) slope the claim allows.
     pub claim_scaling_max_slope: f64,
+    /// How far the plane's harm from high repulsion must exceed every other
+    /// formation's for "the plane suffers the most" (a share of d).
+    pub claim_rank_margin: f64,
 }
 
 /// Bound on the discontinuity grid's size per cell (a typo in the step
@@ -274,6 +277,7 @@ impl Validate for Params {
                 ),
             ));
         }
+        ensure_range("claim_rank_margin", self.claim_rank_margin, 0.0, 1.0)?;
         self.validate_discontinuity_grid()?;
         self.validate_scaling()?;
         if !self.xis.contains(&0.0) {

@@ -2,7 +2,8 @@
 //! `model`, `discontinuities` (with the grids in `distance_grid`) and
 //! `repulsion_exposure` (with `repulsion_exposure_summary`), `scaling`, and
 //! `thrust_policy` (the sweep and the drone-count searches under both
-//! thrust policies, the evidence of the claims' policy readings).
+//! thrust policies, the evidence of the claims' policy readings), `herding`
+//! (each formation's harm from high repulsion under both policies).
 
 use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
@@ -33,6 +34,7 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("scaling", &mut scaling_table(&r.scaling)?)?;
     out.write_table("thrust_policy", &mut thrust_policy_table(p, r)?)?;
     out.write_table("first_failure", &mut first_failure_table(p, r)?)?;
+    out.write_table("herding", &mut super::herding::table(&r.herding)?)?;
     if let Some(alt) = &r.alt_cone {
         out.write_table("max_distance_alt_cone", &mut max_distance_table(alt)?)?;
     }

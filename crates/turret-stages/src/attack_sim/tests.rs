@@ -5,14 +5,14 @@ use super::claims::{evaluate, evaluate_benefits, more_discontinuities};
 use super::*;
 use turret_pipeline::testing::pipeline_file;
 
-fn params() -> Params {
+pub(super) fn params() -> Params {
     let text = std::fs::read_to_string(pipeline_file("attack-sim")).unwrap();
     let doc: toml::Table = text.parse().unwrap();
     doc["params"].clone().try_into().unwrap()
 }
 
 /// A synthetic sweep where `d(formation, strategy, xi)` is given.
-fn sweep(d: impl Fn(Formation, Strategy, f64) -> f64) -> Vec<SearchResult> {
+pub(super) fn sweep(d: impl Fn(Formation, Strategy, f64) -> f64) -> Vec<SearchResult> {
     let xis: Vec<f64> = (0..=10).map(|k| k as f64 / 10.0).collect();
     let mut out = Vec::new();
     for f in Formation::ALL {
