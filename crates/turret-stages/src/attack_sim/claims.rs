@@ -12,6 +12,7 @@ use turret_sim::{Formation, SearchResult, Strategy};
 use super::compute::{Results, ScalingRun};
 use super::herding;
 use super::params::Params;
+use super::turret_path::{self, PathRun};
 use turret_pipeline::prelude::*;
 
 /// The (xi, max distance) curve of one formation and strategy.
@@ -135,6 +136,7 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             profiles: &r.profiles,
             scaling: &r.scaling,
             first_failures: &r.first_failures,
+            paths: &r.paths,
         },
     );
     let others = every_claim(
@@ -144,6 +146,7 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             profiles: &other.profiles,
             scaling: &other.scaling,
             first_failures: &other.first_failures,
+            paths: &other.paths,
         },
     );
     let all: Vec<(&str, Reproduced)> = chosen
@@ -190,6 +193,10 @@ fn every_claim(p: &Params, run: Inputs<'_>) -> Vec<(&'static str, Reproduced)> {
         "direct-plane-suffers-most",
         herding::plane_suffers_most(p, run.sweep),
     ));
+    all.push((
+        "turret-path-changes",
+        turret_path::path_changes(p, run.paths),
+    ));
     all
 }
 
@@ -200,6 +207,7 @@ struct Inputs<'a> {
     profiles: &'a [SuccessProfile],
     scaling: &'a [ScalingRun],
     first_failures: &'a [FirstFailure],
+    paths: &'a [PathRun],
 }
 
 /// The sweep with each cell's distance its first failing one (the claims'

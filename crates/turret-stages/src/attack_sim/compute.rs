@@ -18,6 +18,7 @@ use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setu
 use super::herding::{self, PolicyHarms};
 use super::params::Params;
 use super::sweep::cases;
+use super::turret_path::{self, PathRun};
 
 pub struct Results {
     pub sweep: Vec<SearchResult>,
@@ -45,6 +46,8 @@ pub struct Results {
     /// Every formation's harm from high repulsion, under each policy (the
     /// stage's first).
     pub herding: Vec<PolicyHarms>,
+    /// The turret's path from each formation's d(0) at every swept xi.
+    pub paths: Vec<PathRun>,
 }
 
 /// What the claims read, under one thrust policy: the sweep, the
@@ -56,6 +59,7 @@ pub struct PolicyRun {
     pub profiles: Vec<SuccessProfile>,
     pub scaling: Vec<ScalingRun>,
     pub first_failures: Vec<FirstFailure>,
+    pub paths: Vec<PathRun>,
 }
 
 /// One formation and strategy's max start distance at one drone count.
@@ -145,6 +149,7 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let exposure = exposures(p, &cfg, &sweep, ctx);
     let scaling = scaling_runs(p, &cfg, ctx);
     let first_failures = first_failures(p, &cfg, ctx);
+    let paths = turret_paths(p, &cfg, &sweep, ctx);
     let other_policy = policy_run(p, !p.full_effort, ctx);
     let herding = [(p, &sweep), (&other_policy.params, &other_policy.sweep)]
         .map(|(q, s)| PolicyHarms {
@@ -155,6 +160,7 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         .into();
     Ok(Results {
         herding,
+        paths,
         first_failures,
         other_policy,
         scaling,
@@ -204,13 +210,27 @@ fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> PolicyRun 
     let profiles = success_profiles(&params, &cfg, &sweep, ctx);
     let scaling = scaling_runs(&params, &cfg, ctx);
     let first_failures = first_failures(&params, &cfg, ctx);
+    let paths = turret_paths(&params, &cfg, &sweep, ctx);
     PolicyRun {
+        paths,
         first_failures,
         params,
         sweep,
         profiles,
         scaling,
     }
+}
+
+/// See [`turret_path::path_runs`]; the engagements run in parallel.
+fn turret_paths(
+    p: &Params,
+    cfg: &SimConfig,
+    sweep: &[SearchResult],
+    ctx: &ComputeContext,
+) -> Vec<PathRun> {
+    turret_path::path_runs(p, cfg, sweep, |setups| {
+        ctx.par_map(setups, "turret path", |&s| turret_path::engage(cfg, s))
+    })
 }
 
 /// The first failing start distance of every sweep cell (scan at

@@ -26,6 +26,7 @@ pub(crate) mod sweep;
 mod tables;
 #[cfg(test)]
 mod tests;
+mod turret_path;
 pub(crate) mod verdicts;
 
 use turret_pipeline::prelude::*;

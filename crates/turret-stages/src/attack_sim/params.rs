@@ -148,6 +148,9 @@ pub struct Params {
     /// How far the plane's harm from high repulsion must exceed every other
     /// formation's for "the plane suffers the most" (a share of d).
     pub claim_rank_margin: f64,
+    /// The least mean change of the turret's path (a share) that counts as
+    /// "a difference in path".
+    pub claim_path_min_change: f64,
 }
 
 /// Bound on the discontinuity grid's size per cell (a typo in the step
@@ -278,6 +281,12 @@ impl Validate for Params {
             ));
         }
         ensure_range("claim_rank_margin", self.claim_rank_margin, 0.0, 1.0)?;
+        ensure_range(
+            "claim_path_min_change",
+            self.claim_path_min_change,
+            0.0,
+            1.0,
+        )?;
         self.validate_discontinuity_grid()?;
         self.validate_scaling()?;
         if !self.xis.contains(&0.0) {

@@ -3,7 +3,8 @@
 //! `repulsion_exposure` (with `repulsion_exposure_summary`), `scaling`, and
 //! `thrust_policy` (the sweep and the drone-count searches under both
 //! thrust policies, the evidence of the claims' policy readings), `herding`
-//! (each formation's harm from high repulsion under both policies).
+//! (each formation's harm from high repulsion under both policies) and
+//! `turret_path` (the kill order from each formation's d(0) at every xi).
 
 use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
@@ -35,6 +36,14 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("thrust_policy", &mut thrust_policy_table(p, r)?)?;
     out.write_table("first_failure", &mut first_failure_table(p, r)?)?;
     out.write_table("herding", &mut super::herding::table(&r.herding)?)?;
+    let paths = [
+        (p.full_effort, r.paths.as_slice()),
+        (
+            r.other_policy.params.full_effort,
+            r.other_policy.paths.as_slice(),
+        ),
+    ];
+    out.write_table("turret_path", &mut super::turret_path::table(&paths)?)?;
     if let Some(alt) = &r.alt_cone {
         out.write_table("max_distance_alt_cone", &mut max_distance_table(alt)?)?;
     }

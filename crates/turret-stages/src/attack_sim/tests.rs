@@ -477,6 +477,7 @@ fn every_claim_is_judged_under_both_thrust_policies_on_their_own_sweeps() {
         profiles: vec![],
         scaling: vec![],
         first_failures: vec![],
+        paths: vec![],
     };
     let chosen = super::claims::policy_name(p.full_effort);
     let judged = |sw: &[SearchResult], q: &Params| evaluate(q, sw);
