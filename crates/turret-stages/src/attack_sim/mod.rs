@@ -16,6 +16,7 @@ pub(crate) mod base;
 pub(crate) mod claims;
 mod compute;
 mod figures;
+mod herding;
 mod mcap_log;
 mod palette;
 mod params;
@@ -25,6 +26,7 @@ pub(crate) mod sweep;
 mod tables;
 #[cfg(test)]
 mod tests;
+mod turret_path;
 pub(crate) mod verdicts;
 
 use turret_pipeline::prelude::*;
