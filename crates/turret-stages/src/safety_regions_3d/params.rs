@@ -31,6 +31,12 @@ pub struct Params {
     pub sweep_radius_factors: Vec<f64>,
     pub sweep_heights_m: Vec<f64>,
     pub sweep_horizon_s: f64,
+    /// Heights (x v / omega_pan, above and below) of the axial-extent claim.
+    pub axial_height_factors: Vec<f64>,
+    pub axial_radius_tolerance: f64,
+    pub axial_cone_tolerance_deg: f64,
+    /// Chase radii (x the searched radius) of the axial-extent claim.
+    pub axial_chase_radius_factors: Vec<f64>,
     pub section_half_width_m: f64,
     pub section_pixels: usize,
 }
@@ -80,6 +86,22 @@ impl Validate for Params {
             ensure_finite("sweep_heights_m", h)?;
         }
         ensure_positive("sweep_horizon_s", self.sweep_horizon_s)?;
+        ensure_nonempty("axial_height_factors", &self.axial_height_factors)?;
+        for &f in &self.axial_height_factors {
+            // beyond 1e4 radii the finite-difference step is lost in the height
+            ensure_range("axial_height_factors", f, 1e-3, 1e4)?;
+        }
+        ensure_range("axial_radius_tolerance", self.axial_radius_tolerance, 1e-12, 0.5)?;
+        ensure_range(
+            "axial_cone_tolerance_deg",
+            self.axial_cone_tolerance_deg,
+            1e-9,
+            10.0,
+        )?;
+        ensure_nonempty("axial_chase_radius_factors", &self.axial_chase_radius_factors)?;
+        for &f in &self.axial_chase_radius_factors {
+            ensure_range("axial_chase_radius_factors", f, 0.01, 100.0)?;
+        }
         ensure_positive("section_half_width_m", self.section_half_width_m)?;
         ensure_count("section_pixels", self.section_pixels, 8, 4_096)?;
         Ok(())
