@@ -27,6 +27,7 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             "cone-lower-half-angle",
             Reproduced::Value(r.fig6.cone_half_angles_deg.1),
         ),
+        ("fig6-axially-infinite", axially_infinite(p, r)),
     ])
 }
 
@@ -138,6 +139,58 @@ fn cylinder(r: &Results) -> Reproduced {
             r.regions.cylinder.pan_radius,
             if agree { "all agree" } else { "MISMATCH" },
             r.regions.sphere.radius
+        ),
+    )
+}
+
+/// "The cone and cylinder sets extend infinitely in the axial directions":
+/// every height's searched region radius and cone half-angle against those
+/// at the lowest height on its side, and escape iff inside in every chase.
+/// The value is the largest relative change of the region's radius.
+fn axially_infinite(p: &Params, r: &Results) -> Reproduced {
+    let a = &r.axial;
+    let (mut radius_change, mut cone_change) = (0.0f64, 0.0f64);
+    for h in &a.heights {
+        radius_change = radius_change.max(h.region_radius_rel_change.abs());
+        cone_change = cone_change.max(h.cone_change_deg.abs());
+    }
+    let wrong: Vec<String> = a
+        .chases
+        .iter()
+        .filter(|c| c.escaped != (c.radius_factor < 1.0))
+        .map(|c| format!("{:.2} x edge at {:.1} m", c.radius_factor, c.height))
+        .collect();
+    let ok = radius_change <= p.axial_radius_tolerance
+        && cone_change <= p.axial_cone_tolerance_deg
+        && wrong.is_empty();
+    let side = |above: bool| {
+        a.heights
+            .iter()
+            .filter(|h| (h.height > 0.0) == above)
+            .map(|h| format!("{:.4}", h.cone_half_angle_deg))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let (lo, hi) = a.heights.iter().fold((f64::INFINITY, 0.0f64), |(l, u), h| {
+        (l.min(h.height.abs()), u.max(h.height.abs()))
+    });
+    Reproduced::holds_at(
+        ok,
+        radius_change,
+        format!(
+            "at {} heights from {lo:.1} to {hi:.1} m above and below the turret: searched per-axis region radius {:.4} m at the lowest, largest relative change {radius_change:.1e} (limit {:.0e}); cone half-angles above {} deg and below {} deg, largest change {cone_change:.1e} deg (limit {} deg); chases at {:?} x the edge: {}",
+            a.heights.len(),
+            a.heights[0].region_radius,
+            p.axial_radius_tolerance,
+            side(true),
+            side(false),
+            p.axial_cone_tolerance_deg,
+            p.axial_chase_radius_factors,
+            if wrong.is_empty() {
+                format!("escape inside and caught outside in all {}", a.chases.len())
+            } else {
+                format!("WRONG at {}", wrong.join("; "))
+            }
         ),
     )
 }

@@ -20,6 +20,7 @@ use turret_theory::regions_3d::{
     GeodesicSphere, PanTiltCylinder, TiltLimitCones, TiltedMount, safety_radius,
 };
 
+use super::axial::{AxialExtent, axial_extent};
 use super::params::Params;
 
 /// Relative threshold below which a singular value counts as zero.
@@ -38,10 +39,12 @@ pub struct Results {
     pub sweep: Vec<SweepRow>,
     /// Fig. 6 A and C recomputed by search (no v / omega, no cone formula).
     pub fig6: Fig6Search,
+    /// The sets far above and below the turret (Fig. 6 caption).
+    pub axial: AxialExtent,
 }
 
-/// Fig. 6 A and C by search (B's height independence holds by construction,
-/// the pan angle does not see z, so it gets no row): see `turret_theory::regions_3d::fig6_search`.
+/// Fig. 6 A and C by search (B's extent along the axis is the `axial`
+/// module's): see `turret_theory::regions_3d::fig6_search`.
 pub struct Fig6Search {
     /// `(direction, searched sphere radius in m)`.
     pub sphere: Vec<([f64; 3], f64)>,
@@ -169,6 +172,7 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
             && PanTiltCylinder::axial_distance(&out_pos) >= pan_radius,
         sweep: sweep(p, &regions, ctx),
         fig6: fig6_search(p, ctx),
+        axial: axial_extent(p, ctx),
     })
 }
 
@@ -343,7 +347,7 @@ fn mount_check(p: &Params, r: &Regions) -> MountCheck {
     }
 }
 
-fn evasion_config(
+pub(super) fn evasion_config(
     p: &Params,
     kind: TurretKind,
     radius: f64,

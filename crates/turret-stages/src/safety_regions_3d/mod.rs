@@ -3,6 +3,7 @@
 //! the spherical-robot Jacobian with its singular set, and the time-stepped
 //! evasion check. The math is `turret_theory::regions_3d`.
 
+mod axial;
 mod claims;
 mod compute;
 mod figures;

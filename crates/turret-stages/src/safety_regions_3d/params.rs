@@ -91,14 +91,22 @@ impl Validate for Params {
             // beyond 1e4 radii the finite-difference step is lost in the height
             ensure_range("axial_height_factors", f, 1e-3, 1e4)?;
         }
-        ensure_range("axial_radius_tolerance", self.axial_radius_tolerance, 1e-12, 0.5)?;
+        ensure_range(
+            "axial_radius_tolerance",
+            self.axial_radius_tolerance,
+            1e-12,
+            0.5,
+        )?;
         ensure_range(
             "axial_cone_tolerance_deg",
             self.axial_cone_tolerance_deg,
             1e-9,
             10.0,
         )?;
-        ensure_nonempty("axial_chase_radius_factors", &self.axial_chase_radius_factors)?;
+        ensure_nonempty(
+            "axial_chase_radius_factors",
+            &self.axial_chase_radius_factors,
+        )?;
         for &f in &self.axial_chase_radius_factors {
             ensure_range("axial_chase_radius_factors", f, 0.01, 100.0)?;
         }

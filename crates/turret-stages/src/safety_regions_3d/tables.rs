@@ -1,9 +1,10 @@
-//! Tables `regions`, `jacobian`, `singular_minima`, `evasion` and
-//! `evasion_sweep`.
+//! Tables `regions`, `jacobian`, `singular_minima`, `evasion`,
+//! `evasion_sweep`, `axial_extent` and `axial_chase`.
 
 use nalgebra::Vector3;
 use turret_pipeline::prelude::*;
 
+use super::axial::AxialExtent;
 use super::compute::Results;
 use super::compute::{JacobianCheck, NamedRun, SweepRow};
 use super::params::Params;
@@ -14,7 +15,35 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("jacobian", &mut jacobian_table(j)?)?;
     out.write_table("singular_minima", &mut minima_table(j)?)?;
     out.write_table("evasion", &mut evasion_table(&r.runs)?)?;
-    out.write_table("evasion_sweep", &mut sweep_table(&r.sweep)?)
+    out.write_table("evasion_sweep", &mut sweep_table(&r.sweep)?)?;
+    out.write_table("axial_extent", &mut axial_table(&r.axial)?)?;
+    out.write_table("axial_chase", &mut chase_table(&r.axial)?)
+}
+
+fn axial_table(a: &AxialExtent) -> anyhow::Result<DataFrame> {
+    let h = &a.heights;
+    let col = |f: &dyn Fn(&super::axial::AxialHeight) -> f64| h.iter().map(f).collect::<Vec<_>>();
+    Ok(df!(
+        "height_m" => col(&|x| x.height),
+        "height_over_safety_radius" => col(&|x| x.height.signum() * x.factor),
+        "region_radius_m" => col(&|x| x.region_radius),
+        "region_radius_rel_change" => col(&|x| x.region_radius_rel_change),
+        "cone" => h.iter().map(|x| if x.height > 0.0 { "upper" } else { "lower" }).collect::<Vec<_>>(),
+        "cone_half_angle_deg" => col(&|x| x.cone_half_angle_deg),
+        "cone_change_deg" => col(&|x| x.cone_change_deg),
+    )?)
+}
+
+fn chase_table(a: &AxialExtent) -> anyhow::Result<DataFrame> {
+    let c = &a.chases;
+    Ok(df!(
+        "height_m" => c.iter().map(|x| x.height).collect::<Vec<_>>(),
+        "radius_over_edge" => c.iter().map(|x| x.radius_factor).collect::<Vec<_>>(),
+        "radius_m" => c.iter().map(|x| x.radius).collect::<Vec<_>>(),
+        "escaped" => c.iter().map(|x| x.escaped).collect::<Vec<_>>(),
+        "caught_at_s" => c.iter().map(|x| x.caught_at).collect::<Vec<_>>(),
+        "min_miss_distance_m" => c.iter().map(|x| x.min_miss_distance).collect::<Vec<_>>(),
+    )?)
 }
 
 fn regions_table(p: &Params, res: &Results) -> anyhow::Result<DataFrame> {

@@ -29,7 +29,16 @@ fn safety_regions_3d_stage_runs_on_quick_profile() {
             "{id}: {reports:?}"
         );
     }
+    assert!(
+        matches!(
+            reports.get("fig6-axially-infinite"),
+            Some(Reproduced::HoldsAt { holds: true, .. })
+        ),
+        "{reports:?}"
+    );
     run.assert_wrote(&[
+        "axial_extent.csv",
+        "axial_chase.csv",
         "regions.parquet",
         "jacobian.csv",
         "singular_minima.csv",
@@ -67,6 +76,20 @@ fn safety_regions_3d_rejects_bad_params_naming_the_field() {
             p.sweep_radius_factors.push(-1.0)
         }),
         ("record_every", |p| p.record_every = 0),
+        ("axial_height_factors", |p| p.axial_height_factors.clear()),
+        ("axial_height_factors", |p| {
+            p.axial_height_factors.push(f64::NAN)
+        }),
+        ("axial_height_factors", |p| p.axial_height_factors.push(1e9)),
+        ("axial_radius_tolerance", |p| {
+            p.axial_radius_tolerance = -1.0
+        }),
+        ("axial_cone_tolerance_deg", |p| {
+            p.axial_cone_tolerance_deg = 0.0
+        }),
+        ("axial_chase_radius_factors", |p| {
+            p.axial_chase_radius_factors = vec![0.0]
+        }),
     ];
     turret_pipeline::testing::assert_rejects_each(&base, cases);
 }
