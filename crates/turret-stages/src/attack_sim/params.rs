@@ -145,6 +145,11 @@ pub struct Params {
     pub scaling_xi: f64,
     /// The largest ln(max distance)-on-ln(n) slope the claim allows.
     pub claim_scaling_max_slope: f64,
+    /// Least difference of success shares, engagements with a drone in the
+    /// safety region above the turret minus those without (Sec. III-D).
+    pub claim_entry_min_difference: f64,
+    /// Fewer engagements than this in either group leave that claim unresolved.
+    pub claim_entry_min_count: usize,
 }
 
 /// Bound on the discontinuity grid's size per cell (a typo in the step
@@ -274,6 +279,18 @@ impl Validate for Params {
                 ),
             ));
         }
+        ensure_range(
+            "claim_entry_min_difference",
+            self.claim_entry_min_difference,
+            0.0,
+            1.0,
+        )?;
+        ensure_count(
+            "claim_entry_min_count",
+            self.claim_entry_min_count,
+            1,
+            1_000_000,
+        )?;
         self.validate_discontinuity_grid()?;
         self.validate_scaling()?;
         if !self.xis.contains(&0.0) {
