@@ -33,7 +33,16 @@ pub enum TargetRule {
     Geodesic,
     /// Closest drone to the turret.
     Range,
+    /// Highest elevation seen from the turret first (the paper's "targets in
+    /// high latitudes", Sec. III-D): elevations within `HIGH_LATITUDE_TIE`
+    /// of the highest tie, and a tie goes to the least pan-tilt time.
+    HighLatitude,
 }
+
+/// Elevations (rad) this close to the highest are a tie under
+/// [`TargetRule::HighLatitude`] (drones of one formation row start at one
+/// elevation up to rounding).
+pub const HIGH_LATITUDE_TIE: f64 = 1e-9;
 
 /// Quadrotor point-mass parameters.
 #[derive(Debug, Clone, PartialEq)]

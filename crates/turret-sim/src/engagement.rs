@@ -101,6 +101,10 @@ pub struct EngagementResult {
     pub pan_travel: f64,
     /// Sum over steps of live drones (the bench's unit of work).
     pub drone_steps: u64,
+    /// Per drone: was it ever, at the end of a step, in the safety region
+    /// above the turret (closer than `v / omega_pan` to the pan axis and
+    /// higher than the dive height; Sec. III-D)?
+    pub entered_safety_region: Vec<bool>,
     pub events: Vec<Event>,
     pub frames: Vec<Frame>,
 }
@@ -129,6 +133,8 @@ pub struct Engagement<'a> {
     aim_path: f64,
     pan_travel: f64,
     drone_steps: u64,
+    /// See [`EngagementResult::entered_safety_region`].
+    entered: Vec<bool>,
     events: Vec<Event>,
     scratch: Scratch,
 }
@@ -261,6 +267,7 @@ impl<'a> Engagement<'a> {
             turret_state,
             target: None,
             alive: vec![true; drones.len()],
+            entered: vec![false; drones.len()],
             scratch: Scratch::new(drones.len(), &turret_state),
             drones,
             model,
@@ -309,6 +316,7 @@ impl<'a> Engagement<'a> {
         before.clear();
         before.extend(self.drones.iter().map(|d| d.position));
         self.move_drones(&before);
+        self.mark_entries();
         let outcome = self.first_hit().or_else(|| {
             let turret_before = self.turret_state;
             self.aim_turret(dt);
@@ -373,6 +381,21 @@ impl<'a> Engagement<'a> {
         self.model
             .advance_all(&mut self.drones, live, commands, &self.time_step);
         self.drone_steps += live.len() as u64;
+    }
+
+    /// Marks the live drones now in the safety region above the turret
+    /// (read only by the results: nothing in the motion depends on it).
+    fn mark_entries(&mut self) {
+        let (r_sq, above) = (
+            self.safety_radius * self.safety_radius,
+            self.cfg.indirect.dive_height,
+        );
+        for &i in &self.scratch.live {
+            let p = &self.drones[i].position;
+            if p.z > above && p.x * p.x + p.y * p.y < r_sq {
+                self.entered[i] = true;
+            }
+        }
     }
 
     fn first_hit(&mut self) -> Option<Outcome> {
@@ -495,6 +518,7 @@ impl<'a> Engagement<'a> {
             aim_path: self.aim_path,
             pan_travel: self.pan_travel,
             drone_steps: self.drone_steps,
+            entered_safety_region: self.entered,
             events: self.events,
             frames,
         }
@@ -585,6 +609,41 @@ mod tests {
             "the turret kept chasing: {}",
             r.pan_travel
         );
+    }
+
+    #[test]
+    fn entry_into_the_safety_region_is_marked_where_a_frame_shows_it() {
+        // Independent of the marking: the frames of a recorded indirect
+        // engagement (every step) say where each drone was; a drone is marked
+        // iff some frame has it in the cylinder above the dive height.
+        let cfg = SimConfig {
+            formation: crate::config::FormationConfig {
+                n: 8,
+                rows: 2,
+                ..Default::default()
+            },
+            ..SimConfig::default()
+        };
+        let setup = Setup {
+            formation: Formation::Cylinder,
+            strategy: Strategy::Indirect,
+            xi: 0.0,
+            distance: 20.0,
+        };
+        let r = Engagement::new(&cfg, setup).run(Some(1));
+        let (radius, above) = (cfg.safety_radius(), cfg.indirect.dive_height);
+        let seen: Vec<bool> = (0..8)
+            .map(|i| {
+                r.frames.iter().any(|f| {
+                    let p = f.drones[i].position;
+                    p.z > above && p.x.hypot(p.y) < radius
+                })
+            })
+            .collect();
+        assert_eq!(r.entered_safety_region, seen);
+        assert!(seen.iter().any(|&e| e), "no drone entered: {:?}", r.outcome);
+        // Unrecorded, the same engagement marks the same drones.
+        assert_eq!(simulate(&cfg, setup).entered_safety_region, seen);
     }
 
     #[test]

@@ -14,7 +14,7 @@ use nalgebra::Vector3;
 use crate::angles::wrap_angle;
 pub use crate::angles::{aim_vector, pan_tilt_of};
 use crate::config::TurretConfig;
-pub use crate::config::{KillRule, TargetRule};
+pub use crate::config::{HIGH_LATITUDE_TIE, KillRule, TargetRule};
 use crate::prefilter;
 
 /// Pan and elevation of the gun, rad, and their rates, rad/s. Pan is
@@ -199,11 +199,23 @@ impl Turret {
     ) -> Option<usize> {
         let aim = s.aim();
         let cost = |p: &Vector3<f64>| match self.config.target_rule {
-            TargetRule::PanTiltTime => self.pan_tilt_time(s, p),
+            TargetRule::PanTiltTime | TargetRule::HighLatitude => self.pan_tilt_time(s, p),
             TargetRule::Geodesic => aim.dot(&p.normalize()).clamp(-1.0, 1.0).acos(),
             TargetRule::Range => p.norm(),
         };
-        first_least(live(positions, alive).map(|(i, p)| (i, false, p)), cost)
+        let top = match self.config.target_rule {
+            TargetRule::HighLatitude => live(positions, alive)
+                .map(|(_, p)| elevation_of(p))
+                .fold(f64::NEG_INFINITY, f64::max),
+            _ => f64::NEG_INFINITY,
+        };
+        // Under the high-latitude rule only the highest drones compete (on
+        // their pan-tilt time); the others are left out, not skipped, since
+        // a skipped first drone would still be costed.
+        let candidates = live(positions, alive).filter(|(_, p)| {
+            top == f64::NEG_INFINITY || elevation_of(p) >= top - HIGH_LATITUDE_TIE
+        });
+        first_least(candidates.map(|(i, p)| (i, false, p)), cost)
     }
 
     /// [`Turret::select_target`] from `s`, whose aim is `aim`: the same
@@ -436,6 +448,11 @@ impl Turret {
 }
 
 /// The live drones of `positions`, with their indices.
+/// Elevation of `p` seen from the turret, rad (atan2: exact near the poles).
+fn elevation_of(p: &Vector3<f64>) -> f64 {
+    p.z.atan2(p.x.hypot(p.y))
+}
+
 fn live<'a>(
     positions: &'a [Vector3<f64>],
     alive: &'a [bool],
@@ -960,6 +977,7 @@ mod tests {
             TargetRule::PanTiltTime,
             TargetRule::Geodesic,
             TargetRule::Range,
+            TargetRule::HighLatitude,
         ] {
             for limits in [None, Some((-0.4, 1.4)), Some((-FRAC_PI_2, PI))] {
                 let t = Turret::new(&TurretConfig {
@@ -1136,5 +1154,51 @@ mod tests {
         assert_eq!(pick(TargetRule::PanTiltTime), Some(0));
         assert_eq!(pick(TargetRule::Geodesic), Some(0));
         assert_eq!(pick(TargetRule::Range), Some(1));
+        assert_eq!(pick(TargetRule::HighLatitude), Some(0));
+    }
+
+    #[test]
+    fn high_latitude_rule_picks_the_highest_drone_and_breaks_ties_by_slew_time() {
+        // Brute force over random sets: the pick has the highest elevation,
+        // and no drone as high is quicker to slew to.
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let t = Turret::new(&TurretConfig {
+            target_rule: TargetRule::HighLatitude,
+            ..TurretConfig::default()
+        });
+        let elev = |p: &Vector3<f64>| (p.z / p.norm()).asin();
+        for _ in 0..2000 {
+            let s = TurretState::at(rng.random_range(-3.0..3.0), rng.random_range(-0.4..1.4));
+            let n = rng.random_range(1..20);
+            // a few rows of equal elevation, as in a formation
+            let rows = [0.0, 0.3, 0.7];
+            let drones: Vec<Vector3<f64>> = (0..n)
+                .map(|_| {
+                    let tilt = rows[rng.random_range(0..3)];
+                    aim_vector(rng.random_range(-PI..PI), tilt) * rng.random_range(5.0..80.0)
+                })
+                .collect();
+            let alive: Vec<bool> = drones
+                .iter()
+                .map(|_| rng.random_range(0.0..1.0) < 0.8)
+                .collect();
+            let pick = t.select_target(&s, &drones, &alive);
+            let live: Vec<usize> = (0..n).filter(|&i| alive[i]).collect();
+            let Some(k) = pick else {
+                assert!(live.is_empty());
+                continue;
+            };
+            let top = live
+                .iter()
+                .map(|&i| elev(&drones[i]))
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert!(elev(&drones[k]) > top - 1e-6, "not the highest");
+            for &i in &live {
+                if elev(&drones[i]) > top - 1e-6 {
+                    assert!(t.pan_tilt_time(&s, &drones[k]) <= t.pan_tilt_time(&s, &drones[i]));
+                }
+            }
+        }
     }
 }

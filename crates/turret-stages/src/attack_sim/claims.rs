@@ -10,7 +10,9 @@ use turret_sim::search::FirstFailure;
 use turret_sim::{Formation, SearchResult, Strategy};
 
 use super::compute::{Results, ScalingRun};
+use super::high_latitude::{HighLatitudeCell, counters};
 use super::params::Params;
+use super::safety_entry::{EntryCell, entry_defeats};
 use turret_pipeline::prelude::*;
 
 /// The (xi, max distance) curve of one formation and strategy.
@@ -134,6 +136,8 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             profiles: &r.profiles,
             scaling: &r.scaling,
             first_failures: &r.first_failures,
+            entry: &r.entry,
+            high_latitude: &r.high_latitude,
         },
     );
     let others = every_claim(
@@ -143,6 +147,8 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             profiles: &other.profiles,
             scaling: &other.scaling,
             first_failures: &other.first_failures,
+            entry: &other.entry,
+            high_latitude: &other.high_latitude,
         },
     );
     let all: Vec<(&str, Reproduced)> = chosen
@@ -185,6 +191,11 @@ fn every_claim(p: &Params, run: Inputs<'_>) -> Vec<(&'static str, Reproduced)> {
         more_discontinuities(p, run.sweep, run.profiles),
     ));
     all.push(("sqrt-n-survivability", sqrt_n_survivability(p, run.scaling)));
+    all.push(("indirect-entry-defeats", entry_defeats(p, run.entry)));
+    all.push((
+        "indirect-high-latitude-counters",
+        counters(p, run.high_latitude),
+    ));
     all
 }
 
@@ -195,6 +206,8 @@ struct Inputs<'a> {
     profiles: &'a [SuccessProfile],
     scaling: &'a [ScalingRun],
     first_failures: &'a [FirstFailure],
+    entry: &'a [EntryCell],
+    high_latitude: &'a [HighLatitudeCell],
 }
 
 /// The sweep with each cell's distance its first failing one (the claims'

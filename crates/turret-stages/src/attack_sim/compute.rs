@@ -15,7 +15,9 @@ use turret_sim::exposure::{Exposure, repulsion_exposure};
 use turret_sim::search::{FirstFailure, Job, first_failure};
 use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setup, SimConfig};
 
+use super::high_latitude::{HighLatitudeCell, high_latitude_cells};
 use super::params::Params;
+use super::safety_entry::{EntryCell, entry_cells};
 use super::sweep::cases;
 
 pub struct Results {
@@ -41,6 +43,10 @@ pub struct Results {
     /// The claims' inputs under the other thrust policy (`full_effort`
     /// negated): every claim is judged under both readings of Sec. III-B.
     pub other_policy: PolicyRun,
+    /// The sweep's indirect engagements split by safety-region entry.
+    pub entry: Vec<EntryCell>,
+    /// The indirect sweep under the high-latitude target rule.
+    pub high_latitude: Vec<HighLatitudeCell>,
 }
 
 /// What the claims read, under one thrust policy: the sweep, the
@@ -52,6 +58,8 @@ pub struct PolicyRun {
     pub profiles: Vec<SuccessProfile>,
     pub scaling: Vec<ScalingRun>,
     pub first_failures: Vec<FirstFailure>,
+    pub entry: Vec<EntryCell>,
+    pub high_latitude: Vec<HighLatitudeCell>,
 }
 
 /// One formation and strategy's max start distance at one drone count.
@@ -142,7 +150,11 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let scaling = scaling_runs(p, &cfg, ctx);
     let first_failures = first_failures(p, &cfg, ctx);
     let other_policy = policy_run(p, !p.full_effort, ctx);
+    let entry = entry_cells(p, &sweep);
+    let high_latitude = high_latitude_cells(p, &sweep, ctx);
     Ok(Results {
+        entry,
+        high_latitude,
         first_failures,
         other_policy,
         scaling,
@@ -193,6 +205,8 @@ fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> PolicyRun 
     let scaling = scaling_runs(&params, &cfg, ctx);
     let first_failures = first_failures(&params, &cfg, ctx);
     PolicyRun {
+        entry: entry_cells(&params, &sweep),
+        high_latitude: high_latitude_cells(&params, &sweep, ctx),
         first_failures,
         params,
         sweep,

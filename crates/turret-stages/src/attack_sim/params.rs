@@ -45,6 +45,8 @@ pub enum TargetRuleName {
     PanTiltTime,
     Geodesic,
     Range,
+    /// Highest elevation first, ties by pan-tilt time (Sec. III-D's counter).
+    HighLatitude,
 }
 
 impl TargetRuleName {
@@ -53,6 +55,7 @@ impl TargetRuleName {
             TargetRuleName::PanTiltTime => TargetRule::PanTiltTime,
             TargetRuleName::Geodesic => TargetRule::Geodesic,
             TargetRuleName::Range => TargetRule::Range,
+            TargetRuleName::HighLatitude => TargetRule::HighLatitude,
         }
     }
 }

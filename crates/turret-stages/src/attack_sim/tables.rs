@@ -2,7 +2,9 @@
 //! `model`, `discontinuities` (with the grids in `distance_grid`) and
 //! `repulsion_exposure` (with `repulsion_exposure_summary`), `scaling`, and
 //! `thrust_policy` (the sweep and the drone-count searches under both
-//! thrust policies, the evidence of the claims' policy readings).
+//! thrust policies, the evidence of the claims' policy readings),
+//! `safety_region_entry` and `high_latitude` (Sec. III-D's two rows, under
+//! both policies).
 
 use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
@@ -11,7 +13,9 @@ use turret_sim::exposure::Exposure;
 use turret_sim::search::FirstFailure;
 
 use super::compute::{ExposureRun, ExposureSummary, Results, ScalingRun};
+use super::high_latitude::HighLatitudeCell;
 use super::params::Params;
+use super::safety_entry::EntryCell;
 
 pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("max_distance", &mut max_distance_table(&r.sweep)?)?;
@@ -33,6 +37,8 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("scaling", &mut scaling_table(&r.scaling)?)?;
     out.write_table("thrust_policy", &mut thrust_policy_table(p, r)?)?;
     out.write_table("first_failure", &mut first_failure_table(p, r)?)?;
+    out.write_table("safety_region_entry", &mut entry_table(p, r)?)?;
+    out.write_table("high_latitude", &mut high_latitude_table(p, r)?)?;
     if let Some(alt) = &r.alt_cone {
         out.write_table("max_distance_alt_cone", &mut max_distance_table(alt)?)?;
     }
@@ -61,6 +67,65 @@ fn first_failure_table(p: &Params, r: &Results) -> anyhow::Result<DataFrame> {
         "first_failure_m" => rows.iter().map(|r| r.2.first_failure).collect::<Vec<_>>(),
         "success_below_first_failure_m" => rows.iter().map(|r| r.2.success_below).collect::<Vec<_>>(),
         "resolution_m" => rows.iter().map(|r| r.0.search_resolution()).collect::<Vec<_>>(),
+    )?)
+}
+
+/// The indirect cells' engagements split by safety-region entry, under
+/// both thrust policies (the stage's first).
+fn entry_table(p: &Params, r: &Results) -> anyhow::Result<DataFrame> {
+    let runs = [
+        (p.full_effort, &r.entry),
+        (r.other_policy.params.full_effort, &r.other_policy.entry),
+    ];
+    let rows: Vec<(bool, &EntryCell)> = runs
+        .iter()
+        .flat_map(|&(policy, cells)| cells.iter().map(move |c| (policy, c)))
+        .collect();
+    let count =
+        |f: &dyn Fn(&EntryCell) -> usize| rows.iter().map(|r| f(r.1) as u32).collect::<Vec<_>>();
+    Ok(df!(
+        "full_effort" => rows.iter().map(|r| r.0).collect::<Vec<_>>(),
+        "formation" => rows.iter().map(|r| r.1.formation).collect::<Vec<_>>(),
+        "xi" => rows.iter().map(|r| r.1.xi).collect::<Vec<_>>(),
+        "engagements" => count(&|c| c.engagements),
+        "entered" => count(&|c| c.entered),
+        "entered_succeeded" => count(&|c| c.entered_succeeded),
+        "not_entered" => count(&|c| c.not_entered()),
+        "not_entered_succeeded" => count(&|c| c.not_entered_succeeded),
+        "hits_by_entered_drone" => count(&|c| c.hits_by_entered_drone),
+    )?)
+}
+
+/// Every indirect cell under the stage's target rule and the high-latitude
+/// rule, under both thrust policies (the stage's first), with the drone
+/// that hit the turret at each max distance.
+fn high_latitude_table(p: &Params, r: &Results) -> anyhow::Result<DataFrame> {
+    let runs = [
+        (p.full_effort, &r.high_latitude),
+        (
+            r.other_policy.params.full_effort,
+            &r.other_policy.high_latitude,
+        ),
+    ];
+    let rows: Vec<(bool, &HighLatitudeCell)> = runs
+        .iter()
+        .flat_map(|&(policy, cells)| cells.iter().map(move |c| (policy, c)))
+        .collect();
+    let col =
+        |f: &dyn Fn(&HighLatitudeCell) -> f64| rows.iter().map(|r| f(r.1)).collect::<Vec<_>>();
+    let flag = |f: &dyn Fn(&HighLatitudeCell) -> Option<bool>| {
+        rows.iter().map(|r| f(r.1)).collect::<Vec<_>>()
+    };
+    Ok(df!(
+        "full_effort" => rows.iter().map(|r| r.0).collect::<Vec<_>>(),
+        "formation" => rows.iter().map(|r| r.1.formation.name()).collect::<Vec<_>>(),
+        "xi" => col(&|c| c.xi),
+        "stage_rule_max_distance_m" => col(&|c| c.stage_rule_max),
+        "high_latitude_max_distance_m" => col(&|c| c.high_latitude_max),
+        "stage_rule_hitter_start_elevation_deg" => col(&|c| c.stage_rule_hitter.start_elevation_deg),
+        "stage_rule_hitter_entered" => flag(&|c| c.stage_rule_hitter.entered),
+        "high_latitude_hitter_start_elevation_deg" => col(&|c| c.high_latitude_hitter.start_elevation_deg),
+        "high_latitude_hitter_entered" => flag(&|c| c.high_latitude_hitter.entered),
     )?)
 }
 

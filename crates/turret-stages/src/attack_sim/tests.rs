@@ -255,6 +255,22 @@ fn bad_scaling_params_name_the_field() {
         with(|p| p.claim_scaling_max_slope = -1.0).field,
         "claim_scaling_max_slope"
     );
+    for (field, bad) in [
+        (
+            "claim_entry_min_difference",
+            with(|p| p.claim_entry_min_difference = f64::NAN),
+        ),
+        (
+            "claim_entry_min_difference",
+            with(|p| p.claim_entry_min_difference = 1.5),
+        ),
+        (
+            "claim_entry_min_count",
+            with(|p| p.claim_entry_min_count = 0),
+        ),
+    ] {
+        assert_eq!(bad.field, field);
+    }
     // Empty turns the searches off (the sensitivity and model-space bases).
     let mut p = params();
     p.scaling_drones.clear();
@@ -334,6 +350,7 @@ fn trial(distance: f64, outcome: Outcome, time: f64) -> EngagementResult {
         aim_path: 0.0,
         pan_travel: 0.0,
         drone_steps: 0,
+        entered_safety_region: vec![],
         events: vec![],
         frames: vec![],
     }
@@ -477,6 +494,8 @@ fn every_claim_is_judged_under_both_thrust_policies_on_their_own_sweeps() {
         profiles: vec![],
         scaling: vec![],
         first_failures: vec![],
+        entry: vec![],
+        high_latitude: vec![],
     };
     let chosen = super::claims::policy_name(p.full_effort);
     let judged = |sw: &[SearchResult], q: &Params| evaluate(q, sw);
@@ -537,4 +556,135 @@ fn the_search_resolution_is_its_last_step() {
     assert_eq!(at(0.5), 0.5);
     assert_eq!(at(0.3), 0.5);
     assert_eq!(at(2.0), 2.0);
+}
+
+/// An indirect trial at `d` with per-drone entry flags and an outcome.
+fn entry_trial(d: f64, entered: &[bool], outcome: Outcome) -> EngagementResult {
+    EngagementResult {
+        setup: Setup {
+            formation: Formation::Plane,
+            strategy: Strategy::Indirect,
+            xi: 0.0,
+            distance: d,
+        },
+        entered_safety_region: entered.to_vec(),
+        ..trial(d, outcome, 1.0)
+    }
+}
+
+#[test]
+fn entry_cells_count_each_distance_once_and_the_hitters_entry() {
+    use super::safety_entry::entry_cells;
+    let p = params();
+    let hit = |drone| Outcome::TurretHit { drone };
+    let trials = vec![
+        entry_trial(30.0, &[false, true], hit(1)),
+        entry_trial(46.0, &[false, false], Outcome::AllKilled),
+        entry_trial(38.0, &[true, false], hit(0)),
+        entry_trial(46.0, &[false, false], Outcome::AllKilled), // a return
+        entry_trial(42.0, &[true, false], hit(1)),
+    ];
+    let indirect = |xi: f64, trials: Vec<EngagementResult>| SearchResult {
+        case: Case {
+            formation: Formation::Plane,
+            strategy: Strategy::Indirect,
+            xi,
+        },
+        max_distance: 42.0,
+        trials,
+    };
+    let mut direct = indirect(0.0, trials.clone());
+    direct.case.strategy = Strategy::Direct;
+    let cells = entry_cells(
+        &p,
+        &[indirect(0.0, trials.clone()), direct, indirect(1.0, trials)],
+    );
+    // the direct search and xi = 1 are left out
+    assert_eq!(cells.len(), 1);
+    let c = &cells[0];
+    assert_eq!(
+        (
+            c.engagements,
+            c.entered,
+            c.entered_succeeded,
+            c.not_entered_succeeded
+        ),
+        (4, 3, 3, 0)
+    );
+    // drone 1 hit at 42 m without having entered
+    assert_eq!(c.hits_by_entered_drone, 2);
+}
+
+#[test]
+fn entry_claim_compares_success_shares_and_needs_enough_of_each_group() {
+    use super::safety_entry::{EntryCell, entry_defeats};
+    let p = params();
+    let cell = |entered, won_in, not_entered, won_out| EntryCell {
+        formation: "plane",
+        xi: 0.0,
+        engagements: entered + not_entered,
+        entered,
+        entered_succeeded: won_in,
+        not_entered_succeeded: won_out,
+        hits_by_entered_drone: won_in,
+    };
+    let value = |v: &Reproduced| match v {
+        Reproduced::HoldsAt { value, .. } => *value,
+        Reproduced::Unresolved { value, .. } => value.unwrap(),
+        other => panic!("{other:?}"),
+    };
+    // 60 % against 10 %: holds by 0.5
+    let v = entry_defeats(&p, &[cell(10, 6, 10, 1), cell(10, 6, 10, 1)]);
+    assert!(holds(&v), "{v:?}");
+    assert!((value(&v) - 0.5).abs() < 1e-12);
+    // 30 % against 20 %: a difference below claim_entry_min_difference fails
+    let v = entry_defeats(&p, &[cell(20, 6, 20, 4)]);
+    assert!(
+        !holds(&v) && matches!(v, Reproduced::HoldsAt { .. }),
+        "{v:?}"
+    );
+    // too few engagements without entry: unresolved, whatever the shares
+    let few = p.claim_entry_min_count - 1;
+    let v = entry_defeats(&p, &[cell(40, 30, few, 0)]);
+    assert!(matches!(v, Reproduced::Unresolved { .. }), "{v:?}");
+}
+
+#[test]
+fn high_latitude_claim_needs_every_formation_shorter_by_the_material_share() {
+    use super::high_latitude::{HighLatitudeCell, Hitter, counters};
+    let p = params();
+    let none = Hitter {
+        start_elevation_deg: f64::NAN,
+        entered: None,
+    };
+    let cells = |high: &dyn Fn(Formation) -> f64| -> Vec<HighLatitudeCell> {
+        Formation::ALL
+            .into_iter()
+            .flat_map(|f| {
+                [0.0, 0.5, 1.0].map(|xi| HighLatitudeCell {
+                    formation: f,
+                    xi,
+                    stage_rule_max: if xi < 1.0 { 40.0 } else { 0.0 },
+                    // xi = 1 is outside the claim's range: a large value there must not count
+                    high_latitude_max: if xi < 1.0 { high(f) } else { 500.0 },
+                    stage_rule_hitter: none,
+                    high_latitude_hitter: none,
+                })
+            })
+            .collect()
+    };
+    // 40 -> 20 m everywhere: holds, shorter by 20 m
+    let v = counters(&p, &cells(&|_| 20.0));
+    assert!(holds(&v), "{v:?}");
+    // one formation longer: fails, the value is that formation's (negative) shortening
+    let v = counters(
+        &p,
+        &cells(&|f| if f == Formation::Cylinder { 60.0 } else { 20.0 }),
+    );
+    assert!(!holds(&v), "{v:?}");
+    assert!(matches!(v, Reproduced::HoldsAt { value, .. } if (value + 20.0).abs() < 1e-12));
+    // shorter by exactly the threshold (5 % of 40 m = 2 m) is within a search
+    // step of it: unresolved
+    let v = counters(&p, &cells(&|_| 38.0));
+    assert!(matches!(v, Reproduced::Unresolved { .. }), "{v:?}");
 }
