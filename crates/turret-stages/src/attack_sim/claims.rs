@@ -11,7 +11,9 @@ use turret_sim::{Formation, SearchResult, Strategy};
 
 use super::compute::{Results, ScalingRun};
 use super::herding;
+use super::high_latitude::{HighLatitudeCell, counters};
 use super::params::Params;
+use super::safety_entry::{EntryCell, entry_defeats};
 use super::turret_path::{self, PathRun};
 use turret_pipeline::prelude::*;
 
@@ -137,6 +139,8 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             scaling: &r.scaling,
             first_failures: &r.first_failures,
             paths: &r.paths,
+            entry: &r.entry,
+            high_latitude: &r.high_latitude,
         },
     );
     let others = every_claim(
@@ -147,6 +151,8 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             scaling: &other.scaling,
             first_failures: &other.first_failures,
             paths: &other.paths,
+            entry: &other.entry,
+            high_latitude: &other.high_latitude,
         },
     );
     let all: Vec<(&str, Reproduced)> = chosen
@@ -197,6 +203,11 @@ fn every_claim(p: &Params, run: Inputs<'_>) -> Vec<(&'static str, Reproduced)> {
         "turret-path-changes",
         turret_path::path_changes(p, run.paths),
     ));
+    all.push(("indirect-entry-defeats", entry_defeats(p, run.entry)));
+    all.push((
+        "indirect-high-latitude-counters",
+        counters(p, run.high_latitude),
+    ));
     all
 }
 
@@ -208,6 +219,8 @@ struct Inputs<'a> {
     scaling: &'a [ScalingRun],
     first_failures: &'a [FirstFailure],
     paths: &'a [PathRun],
+    entry: &'a [EntryCell],
+    high_latitude: &'a [HighLatitudeCell],
 }
 
 /// The sweep with each cell's distance its first failing one (the claims'

@@ -16,7 +16,9 @@ use turret_sim::search::{FirstFailure, Job, first_failure};
 use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setup, SimConfig};
 
 use super::herding::{self, PolicyHarms};
+use super::high_latitude::{HighLatitudeCell, high_latitude_cells};
 use super::params::Params;
+use super::safety_entry::{EntryCell, entry_cells};
 use super::sweep::cases;
 use super::turret_path::{self, PathRun};
 
@@ -48,6 +50,10 @@ pub struct Results {
     pub herding: Vec<PolicyHarms>,
     /// The turret's path from each formation's d(0) at every swept xi.
     pub paths: Vec<PathRun>,
+    /// The sweep's indirect engagements split by safety-region entry.
+    pub entry: Vec<EntryCell>,
+    /// The indirect sweep under the high-latitude target rule.
+    pub high_latitude: Vec<HighLatitudeCell>,
 }
 
 /// What the claims read, under one thrust policy: the sweep, the
@@ -60,6 +66,8 @@ pub struct PolicyRun {
     pub scaling: Vec<ScalingRun>,
     pub first_failures: Vec<FirstFailure>,
     pub paths: Vec<PathRun>,
+    pub entry: Vec<EntryCell>,
+    pub high_latitude: Vec<HighLatitudeCell>,
 }
 
 /// One formation and strategy's max start distance at one drone count.
@@ -158,9 +166,13 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
             harms: herding::harms(q, s),
         })
         .into();
+    let entry = entry_cells(p, &sweep);
+    let high_latitude = high_latitude_cells(p, &sweep, ctx);
     Ok(Results {
         herding,
         paths,
+        entry,
+        high_latitude,
         first_failures,
         other_policy,
         scaling,
@@ -213,6 +225,8 @@ fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> PolicyRun 
     let paths = turret_paths(&params, &cfg, &sweep, ctx);
     PolicyRun {
         paths,
+        entry: entry_cells(&params, &sweep),
+        high_latitude: high_latitude_cells(&params, &sweep, ctx),
         first_failures,
         params,
         sweep,

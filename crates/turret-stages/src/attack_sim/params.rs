@@ -45,6 +45,8 @@ pub enum TargetRuleName {
     PanTiltTime,
     Geodesic,
     Range,
+    /// Highest elevation first, ties by pan-tilt time (Sec. III-D's counter).
+    HighLatitude,
 }
 
 impl TargetRuleName {
@@ -53,6 +55,7 @@ impl TargetRuleName {
             TargetRuleName::PanTiltTime => TargetRule::PanTiltTime,
             TargetRuleName::Geodesic => TargetRule::Geodesic,
             TargetRuleName::Range => TargetRule::Range,
+            TargetRuleName::HighLatitude => TargetRule::HighLatitude,
         }
     }
 }
@@ -151,6 +154,11 @@ pub struct Params {
     /// The least mean change of the turret's path (a share) that counts as
     /// "a difference in path".
     pub claim_path_min_change: f64,
+    /// Least difference of success shares, engagements with a drone in the
+    /// safety region above the turret minus those without (Sec. III-D).
+    pub claim_entry_min_difference: f64,
+    /// Fewer engagements than this in either group leave that claim unresolved.
+    pub claim_entry_min_count: usize,
 }
 
 /// Bound on the discontinuity grid's size per cell (a typo in the step
@@ -286,6 +294,18 @@ impl Validate for Params {
             self.claim_path_min_change,
             0.0,
             1.0,
+        )?;
+        ensure_range(
+            "claim_entry_min_difference",
+            self.claim_entry_min_difference,
+            0.0,
+            1.0,
+        )?;
+        ensure_count(
+            "claim_entry_min_count",
+            self.claim_entry_min_count,
+            1,
+            1_000_000,
         )?;
         self.validate_discontinuity_grid()?;
         self.validate_scaling()?;
