@@ -16,15 +16,19 @@ pub(crate) mod base;
 pub(crate) mod claims;
 mod compute;
 mod figures;
+mod herding;
+mod high_latitude;
 mod mcap_log;
 mod palette;
 mod params;
 mod recording;
+mod safety_entry;
 mod scaling_figure;
 pub(crate) mod sweep;
 mod tables;
 #[cfg(test)]
 mod tests;
+mod turret_path;
 pub(crate) mod verdicts;
 
 use turret_pipeline::prelude::*;

@@ -45,6 +45,8 @@ pub enum TargetRuleName {
     PanTiltTime,
     Geodesic,
     Range,
+    /// Highest elevation first, ties by pan-tilt time (Sec. III-D's counter).
+    HighLatitude,
 }
 
 impl TargetRuleName {
@@ -53,6 +55,7 @@ impl TargetRuleName {
             TargetRuleName::PanTiltTime => TargetRule::PanTiltTime,
             TargetRuleName::Geodesic => TargetRule::Geodesic,
             TargetRuleName::Range => TargetRule::Range,
+            TargetRuleName::HighLatitude => TargetRule::HighLatitude,
         }
     }
 }
@@ -145,6 +148,17 @@ pub struct Params {
     pub scaling_xi: f64,
     /// The largest ln(max distance)-on-ln(n) slope the claim allows.
     pub claim_scaling_max_slope: f64,
+    /// How far the plane's harm from high repulsion must exceed every other
+    /// formation's for "the plane suffers the most" (a share of d).
+    pub claim_rank_margin: f64,
+    /// The least mean change of the turret's path (a share) that counts as
+    /// "a difference in path".
+    pub claim_path_min_change: f64,
+    /// Least difference of success shares, engagements with a drone in the
+    /// safety region above the turret minus those without (Sec. III-D).
+    pub claim_entry_min_difference: f64,
+    /// Fewer engagements than this in either group leave that claim unresolved.
+    pub claim_entry_min_count: usize,
 }
 
 /// Bound on the discontinuity grid's size per cell (a typo in the step
@@ -274,6 +288,25 @@ impl Validate for Params {
                 ),
             ));
         }
+        ensure_range("claim_rank_margin", self.claim_rank_margin, 0.0, 1.0)?;
+        ensure_range(
+            "claim_path_min_change",
+            self.claim_path_min_change,
+            0.0,
+            1.0,
+        )?;
+        ensure_range(
+            "claim_entry_min_difference",
+            self.claim_entry_min_difference,
+            0.0,
+            1.0,
+        )?;
+        ensure_count(
+            "claim_entry_min_count",
+            self.claim_entry_min_count,
+            1,
+            1_000_000,
+        )?;
         self.validate_discontinuity_grid()?;
         self.validate_scaling()?;
         if !self.xis.contains(&0.0) {
