@@ -812,6 +812,7 @@ mod tests {
             cause_template: String::new(),
             cause: String::new(),
             evidence: Vec::new(),
+            readings_from: Vec::new(),
         }
     }
 

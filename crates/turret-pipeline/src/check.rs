@@ -220,6 +220,7 @@ pub fn read_ledger(out: &Path) -> anyhow::Result<Vec<ClaimResult>> {
                 class,
                 cause_template: get(&template, i),
                 cause: get(&cause_col, i),
+                readings_from: Vec::new(),
                 evidence: evidence[i]
                     .as_deref()
                     .map(|e| e.split(EVIDENCE_SEPARATOR).map(str::to_string).collect())
@@ -533,9 +534,19 @@ pub fn coverage_problems(claims: &[ClaimResult], declared: &Declared) -> Vec<Str
             ));
         }
     }
+    // A claim declared as another's reading (`readings_from`) is folded
+    // into that claim's row, so it has none of its own.
+    let folded: BTreeSet<&str> = declared
+        .specs
+        .iter()
+        .flat_map(|(_, specs)| specs.iter())
+        .flat_map(|c| c.readings_from.iter().map(|r| r.claim.as_str()))
+        .collect();
     let required = |stage: &String| declared.required.as_ref().is_none_or(|r| r.contains(stage));
     for (stage, ids) in declared.stages.iter().filter(|(s, _)| required(s)) {
-        for id in ids.iter().filter(|id| !in_ledger.contains(id.as_str())) {
+        let missing =
+            |id: &&String| !in_ledger.contains(id.as_str()) && !folded.contains(id.as_str());
+        for id in ids.iter().filter(missing) {
             out.push(format!(
                 "{id} is declared in pipelines/{stage}.toml but no stage reported it (run `turret stage {stage}`)"
             ));
@@ -744,6 +755,53 @@ mod tests {
         assert!(
             found[0].starts_with("st/x: pipelines/st.toml `cause` types `1.25` by hand"),
             "{found:?}"
+        );
+    }
+
+    #[test]
+    fn a_claim_folded_into_another_as_a_reading_needs_no_row_of_its_own() {
+        let host = ClaimSpec {
+            readings_from: vec![crate::claims::ReadingFrom {
+                claim: "b/donor".into(),
+                reading: "r".into(),
+            }],
+            ..ClaimSpec::new(
+                "host",
+                Published::Text("t".into()),
+                None,
+                Kind::PaperFinding,
+            )
+        };
+        let donor = ClaimSpec::new(
+            "donor",
+            Published::Text("t".into()),
+            None,
+            Kind::PaperFinding,
+        );
+        let lone = ClaimSpec::new(
+            "lone",
+            Published::Text("t".into()),
+            None,
+            Kind::PaperFinding,
+        );
+        let d = Declared {
+            stages: vec![
+                ("a".into(), vec!["a/host".into()]),
+                ("b".into(), vec!["b/donor".into(), "b/lone".into()]),
+            ],
+            specs: vec![
+                ("a".into(), vec![host.clone()]),
+                ("b".into(), vec![donor, lone]),
+            ],
+            ..Declared::default()
+        };
+        let row = judge("a", &host, Profile::Full, &Reproduced::holds(true, "x")).unwrap();
+        let problems = coverage_problems(&[row], &d);
+        // the donor is folded; the lone claim is still missing
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert!(
+            problems[0].starts_with("b/lone is declared"),
+            "{problems:?}"
         );
     }
 }

@@ -5,6 +5,8 @@
 //! the two. The stage never sees the published value, so it cannot steer
 //! toward it.
 
+use std::collections::BTreeSet;
+
 use serde::{Deserialize, Serialize};
 
 use crate::profile::Profile;
@@ -32,6 +34,23 @@ pub struct ClaimSpec {
     /// Declared when the quick profile cannot resolve the claim: quick's
     /// status is then `unresolved`, whatever its coarse run found.
     pub quick_unresolved: Option<Explanation>,
+    /// Readings of this claim that other claims compute (see [`ReadingFrom`]).
+    pub readings_from: Vec<ReadingFrom>,
+}
+
+/// A reading of a claim computed by another claim, typically of another
+/// stage (`readings_from = [{ claim = "stage/id", reading = "name" }]` in
+/// the host's TOML). Each stage judges its own claim as before; when the
+/// ledger is assembled ([`fold_readings_from`]) the other claim's row
+/// becomes one more, non-chosen, reading of the host (named `name (stage/id)`)
+/// and leaves the ledger, so the paper's sentence has one row whose
+/// `reading` says which reading its verdict rests on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReadingFrom {
+    /// The other claim, `stage/id`.
+    pub claim: String,
+    /// The reading's name.
+    pub reading: String,
 }
 
 impl ClaimSpec {
@@ -48,6 +67,7 @@ impl ClaimSpec {
             published_source: PublishedSource::Paper,
             deviation: None,
             quick_unresolved: None,
+            readings_from: Vec::new(),
         }
     }
 
@@ -326,6 +346,78 @@ pub struct ClaimResult {
     /// What the cause rests on: `<stage>/<table>:<column>` or
     /// `readings:<stage>/<claim>`.
     pub evidence: Vec<String>,
+    /// Readings computed by other claims, folded in by [`fold_readings_from`].
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub readings_from: Vec<ReadingFrom>,
+}
+
+/// The ledger's rows with every [`ReadingFrom`] folded in: each host gains
+/// the other claim's result as a non-chosen reading, and that claim's own
+/// other readings after it (named `name (stage/id); theirs`; a host without readings
+/// first gets its own result as the chosen one, named by its `reading` or
+/// "as stated"), and the other claim's row is dropped. A host whose other
+/// claim has no row (its stage did not run into this results dir) keeps its
+/// own readings. Verdicts rest on the chosen reading, so they do not change;
+/// a passing host whose new reading does not pass is marked as passing
+/// under its reading only, as [`judge`] marks its own readings.
+pub fn fold_readings_from(rows: Vec<ClaimResult>) -> Vec<ClaimResult> {
+    let folded: BTreeSet<String> = rows
+        .iter()
+        .flat_map(|host| host.readings_from.iter())
+        .filter(|rf| rows.iter().any(|r| r.claim_id == rf.claim))
+        .map(|rf| rf.claim.clone())
+        .collect();
+    let donors: Vec<ClaimResult> = rows
+        .iter()
+        .filter(|r| folded.contains(&r.claim_id))
+        .cloned()
+        .collect();
+    rows.into_iter()
+        .filter(|r| !folded.contains(&r.claim_id))
+        .map(|mut host| {
+            for rf in host.readings_from.clone() {
+                let Some(d) = donors.iter().find(|d| d.claim_id == rf.claim) else {
+                    continue;
+                };
+                if host.readings.is_empty() {
+                    if host.reading.is_empty() {
+                        host.reading = "as stated".into();
+                    }
+                    host.readings.push(ReadingResult {
+                        reading: host.reading.clone(),
+                        reproduced: host.reproduced.clone(),
+                        reproduced_value: host.reproduced_value,
+                        status: host.status,
+                        chosen: true,
+                    });
+                }
+                let name = format!("{} ({})", rf.reading, d.claim_id);
+                // The other claim's verdict, then its own other readings.
+                let theirs = d
+                    .readings
+                    .iter()
+                    .filter(|r| !r.chosen)
+                    .map(|r| ReadingResult {
+                        reading: format!("{name}; {}", r.reading),
+                        chosen: false,
+                        ..r.clone()
+                    });
+                let verdict = ReadingResult {
+                    reading: name.clone(),
+                    reproduced: d.reproduced.clone(),
+                    reproduced_value: d.reproduced_value,
+                    status: d.status,
+                    chosen: false,
+                };
+                let added: Vec<ReadingResult> = std::iter::once(verdict).chain(theirs).collect();
+                if added.iter().any(|r| !r.status.is_success()) {
+                    host.status = host.status.under_reading();
+                }
+                host.readings.extend(added);
+            }
+            host
+        })
+        .collect()
 }
 
 impl ClaimResult {
@@ -563,6 +655,7 @@ pub fn judge(
         cause_template,
         cause: String::new(),
         evidence,
+        readings_from: spec.readings_from.clone(),
     })
 }
 
@@ -862,5 +955,117 @@ mod tests {
         assert_eq!(decimals_for(Some(0.005)), 4);
         assert_eq!(decimals_for(Some(0.0005)), 5);
         assert_eq!(decimals_for(Some(0.05)), 3);
+    }
+
+    #[test]
+    fn a_claim_computed_elsewhere_folds_into_its_host_as_a_reading() {
+        let spec = |id: &str, from: Vec<ReadingFrom>| ClaimSpec {
+            readings_from: from,
+            ..ClaimSpec::new(id, Published::Text("t".into()), None, Kind::PaperFinding)
+        };
+        let host_spec = spec(
+            "host",
+            vec![ReadingFrom {
+                claim: "b/donor".into(),
+                reading: "the other way".into(),
+            }],
+        );
+        let host = judge(
+            "a",
+            &host_spec,
+            Profile::Full,
+            &Reproduced::holds(false, "no"),
+        )
+        .unwrap();
+        let donor = judge(
+            "b",
+            &spec("donor", vec![]),
+            Profile::Full,
+            &Reproduced::holds(true, "yes"),
+        )
+        .unwrap();
+        let other = judge(
+            "b",
+            &spec("other", vec![]),
+            Profile::Full,
+            &Reproduced::holds(true, "x"),
+        )
+        .unwrap();
+        let rows = fold_readings_from(vec![host.clone(), donor.clone(), other.clone()]);
+        let ids: Vec<&str> = rows.iter().map(|r| r.claim_id.as_str()).collect();
+        assert_eq!(ids, ["a/host", "b/other"]);
+        let h = &rows[0];
+        // the verdict is the host's own, now named as its chosen reading
+        assert_eq!((h.status, h.reading.as_str()), (host.status, "as stated"));
+        let names: Vec<(&str, bool, Status)> = h
+            .readings
+            .iter()
+            .map(|r| (r.reading.as_str(), r.chosen, r.status))
+            .collect();
+        assert_eq!(
+            names,
+            [
+                ("as stated", true, host.status),
+                ("the other way (b/donor)", false, donor.status)
+            ]
+        );
+        // without the donor's stage in the run, nothing is folded
+        let alone = fold_readings_from(vec![host.clone(), other]);
+        assert_eq!(alone[0], host);
+        // a host with readings of its own keeps them, chosen first
+        let read = judge(
+            "a",
+            &host_spec,
+            Profile::Full,
+            &Reproduced::holds(false, "p")
+                .under_reading("policy", [("q", Reproduced::holds(true, "q"))]),
+        )
+        .unwrap();
+        let rows = fold_readings_from(vec![read.clone(), donor]);
+        assert_eq!(rows.len(), 1);
+        assert_eq!(rows[0].readings.len(), 3);
+        assert_eq!(rows[0].readings[..2], read.readings[..]);
+        assert_eq!(rows[0].reading, read.reading);
+        // a passing host whose folded reading fails passes under its reading only
+        let passing = judge(
+            "a",
+            &host_spec,
+            Profile::Full,
+            &Reproduced::holds(true, "ok"),
+        )
+        .unwrap();
+        let failing = judge(
+            "b",
+            &spec("donor", vec![]),
+            Profile::Full,
+            &Reproduced::holds(false, "no"),
+        )
+        .unwrap();
+        let rows = fold_readings_from(vec![passing.clone(), failing]);
+        assert_eq!(rows[0].status, Status::HoldsUnderReading);
+        // the other claim's own readings come along, after its verdict
+        let read_donor = judge(
+            "b",
+            &spec("donor", vec![]),
+            Profile::Full,
+            &Reproduced::holds(true, "m")
+                .under_reading("metric", [("lit", Reproduced::holds(true, "l"))]),
+        )
+        .unwrap();
+        let rows = fold_readings_from(vec![passing, read_donor]);
+        let names: Vec<&str> = rows[0]
+            .readings
+            .iter()
+            .map(|r| r.reading.as_str())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "as stated",
+                "the other way (b/donor)",
+                "the other way (b/donor); lit"
+            ]
+        );
+        assert_eq!(rows[0].status, Status::Holds);
     }
 }

@@ -10,7 +10,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::claims::{ClaimSpec, Class, Deviation, Explanation, Kind, Published, PublishedSource};
+use crate::claims::{
+    ClaimSpec, Class, Deviation, Explanation, Kind, Published, PublishedSource, ReadingFrom,
+};
 use crate::error::InputError;
 pub use crate::profile::Profile;
 
@@ -45,6 +47,15 @@ struct RawClaim {
     #[serde(default)]
     evidence: Vec<String>,
     quick_unresolved: Option<RawExplanation>,
+    #[serde(default)]
+    readings_from: Vec<RawReadingFrom>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawReadingFrom {
+    claim: String,
+    reading: String,
 }
 
 #[derive(Debug, Deserialize)]
@@ -289,7 +300,35 @@ fn claim_spec(path: &Path, i: usize, c: RawClaim) -> Result<ClaimSpec, InputErro
         .quick_unresolved
         .map(|q| explanation("quick_unresolved.cause", q.cause, q.evidence, false))
         .transpose()?;
+    let own = c.id.clone();
+    let readings_from = c
+        .readings_from
+        .into_iter()
+        .map(|r| {
+            let (stage, id) = r.claim.split_once('/').unwrap_or(("", ""));
+            if stage.is_empty() || id.is_empty() || id.contains('/') {
+                return Err(err(
+                    "readings_from.claim",
+                    format!("`{}` must be `stage/id`", r.claim),
+                ));
+            }
+            if id == own {
+                return Err(err(
+                    "readings_from.claim",
+                    "a claim is not a reading of itself".into(),
+                ));
+            }
+            if r.reading.trim().is_empty() {
+                return Err(err("readings_from.reading", "must name the reading".into()));
+            }
+            Ok(ReadingFrom {
+                claim: r.claim,
+                reading: r.reading,
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(ClaimSpec {
+        readings_from,
         id: c.id,
         statement: c.statement,
         published: c.published,
@@ -486,5 +525,45 @@ kind = "paper-value"
         let bad = GOOD.replace("tolerance = 0.005\n", "");
         let err = StageConfig::parse(Path::new("x.toml"), &bad).unwrap_err();
         assert_eq!(err.field.as_deref(), Some("claims[0].tolerance"));
+    }
+
+    #[test]
+    fn readings_from_parse_and_bad_ones_name_the_field() {
+        let claim = |extra: &str| {
+            format!(
+                "seed = 1\n[params]\n[[claims]]\nid = \"a\"\nstatement = \"s\"\npublished = \"p\"\npaper_ref = \"r\"\nkind = \"paper-finding\"\n{extra}"
+            )
+        };
+        let ok = StageConfig::parse(
+            Path::new("x.toml"),
+            &claim("readings_from = [{ claim = \"other/b\", reading = \"path\" }]"),
+        )
+        .unwrap();
+        assert_eq!(
+            ok.claims[0].readings_from,
+            [ReadingFrom {
+                claim: "other/b".into(),
+                reading: "path".into()
+            }]
+        );
+        for (extra, field) in [
+            (
+                "readings_from = [{ claim = \"b\", reading = \"r\" }]",
+                "readings_from.claim",
+            ),
+            (
+                "readings_from = [{ claim = \"x/a\", reading = \"r\" }]",
+                "readings_from.claim",
+            ),
+            (
+                "readings_from = [{ claim = \"x/b\", reading = \" \" }]",
+                "readings_from.reading",
+            ),
+        ] {
+            let e = StageConfig::parse(Path::new("x.toml"), &claim(extra)).unwrap_err();
+            assert!(e.to_string().contains(field), "{extra}: {e}");
+        }
+        let unknown = claim("readings_from = [{ claim = \"x/b\", reading = \"r\", why = 1 }]");
+        assert!(StageConfig::parse(Path::new("x.toml"), &unknown).is_err());
     }
 }

@@ -13,15 +13,19 @@ use crate::prepared::DynStage;
 use crate::verdict::{Group, Kind, Summary};
 
 /// The report over `manifests`, one section per stage of `registry`, in its
-/// order; `claims` are the ledger's rows with their causes filled.
+/// order; `claims` are the ledger's rows with their causes filled, and
+/// `cited` every stage's rows, which the write-ups' placeholders name (a
+/// claim folded into another as a reading is still cited by its own id).
 pub fn render(
     paths: &Paths,
     registry: &[&'static dyn DynStage],
     manifests: &[(Manifest, PathBuf)],
     claims: &[ClaimResult],
+    cited: &[ClaimResult],
 ) -> anyhow::Result<String> {
-    let by_id: BTreeMap<&str, &ClaimResult> =
-        claims.iter().map(|c| (c.claim_id.as_str(), c)).collect();
+    let mut by_id: BTreeMap<&str, &ClaimResult> =
+        cited.iter().map(|c| (c.claim_id.as_str(), c)).collect();
+    by_id.extend(claims.iter().map(|c| (c.claim_id.as_str(), c)));
     let mut sections = Vec::new();
     let mut anchored = BTreeSet::new();
     for stage in registry {
@@ -387,6 +391,7 @@ mod tests {
             cause_template: String::new(),
             cause: String::new(),
             evidence: Vec::new(),
+            readings_from: Vec::new(),
         };
         let map = BTreeMap::from([(c.claim_id.as_str(), &c)]);
         let s = fill_placeholders("g = {{one-drone/gamma-max}}; x = {{nope/x}}.", &map);

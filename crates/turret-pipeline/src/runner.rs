@@ -268,24 +268,28 @@ pub fn write_ledger_and_report(
     registry: &[&'static dyn DynStage],
 ) -> Result<(), PipelineError> {
     let manifests = collect_ledger(paths, registry);
-    let mut claims: Vec<ClaimResult> = manifests
+    // Every stage's rows, and the ledger: the same with each claim that is
+    // another's reading folded into it (see `claims::fold_readings_from`).
+    let every: Vec<ClaimResult> = manifests
         .iter()
         .flat_map(|(m, _)| m.claims.clone())
         .collect();
+    let mut claims = crate::claims::fold_readings_from(every.clone());
     let staged = staging::tmp_dir(&paths.out, "ledger")?;
     let tmp = staged.path();
     let mut readings = crate::check::readings_frame(&claims)?;
-    // Causes fill from the stage tables on disk and from the ledger itself.
+    // Causes fill from the stage tables on disk and from every stage's rows
+    // (a cause may still cite a folded claim by its id).
     let sources = crate::cause::RunSources::new(
         paths.out.clone(),
-        crate::check::ledger_frame(&claims)?,
+        crate::check::ledger_frame(&every)?,
         readings.clone(),
     );
     crate::check::fill_causes(&mut claims, &sources);
     let mut df = crate::check::ledger_frame(&claims)?;
     crate::tables::write_table(tmp, "claims", &mut df)?;
     crate::tables::write_table(tmp, "readings", &mut readings)?;
-    let text = report::render(paths, registry, &manifests, &claims)?;
+    let text = report::render(paths, registry, &manifests, &claims, &every)?;
     std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
     let stages = crate::site::stage_names(registry);
     crate::site::render(paths, &stages, &manifests, &df, &tmp.join(crate::site::DIR))?;
