@@ -190,7 +190,13 @@ fn every_claim(p: &Params, run: Inputs<'_>) -> Vec<(&'static str, Reproduced)> {
         "more-discontinuities-indirect",
         more_discontinuities(p, run.sweep, run.profiles),
     ));
-    all.push(("sqrt-n-survivability", sqrt_n_survivability(p, run.scaling)));
+    // Named, because another stage computes a second reading of the same
+    // sentence (the turret's path; `readings_from` in the TOML).
+    all.push((
+        "sqrt-n-survivability",
+        sqrt_n_survivability(p, run.scaling)
+            .under_reading("max start distance", Vec::<(String, Reproduced)>::new()),
+    ));
     all.push(("indirect-entry-defeats", entry_defeats(p, run.entry)));
     all.push((
         "indirect-high-latitude-counters",
