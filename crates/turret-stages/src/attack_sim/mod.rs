@@ -16,6 +16,7 @@ pub(crate) mod base;
 pub(crate) mod claims;
 mod compute;
 mod figures;
+mod herding;
 mod high_latitude;
 mod mcap_log;
 mod palette;
@@ -27,6 +28,7 @@ pub(crate) mod sweep;
 mod tables;
 #[cfg(test)]
 mod tests;
+mod turret_path;
 pub(crate) mod verdicts;
 
 use turret_pipeline::prelude::*;
