@@ -853,6 +853,7 @@ mod tests {
             cause_template: String::new(),
             cause: String::new(),
             evidence: Vec::new(),
+            readings_from: Vec::new(),
         }
     }
 
