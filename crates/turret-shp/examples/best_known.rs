@@ -56,6 +56,7 @@ fn main() {
                     neighbours,
                     kick_window,
                     quadrant_neighbours,
+                    or_opt: std::env::var("OR_OPT").is_ok(),
                 };
                 let p = heuristic_shp(&inst, 0, &opts);
                 assert!(p.is_hamiltonian_from(0, n));

@@ -15,7 +15,8 @@
 //! Start: the greedy-edge path ([`greedy`]). Local search ([`three_opt`]):
 //! sequential 2- and 3-opt moves on candidate neighbour lists, chained
 //! Lin-Kernighan style up to `lk_depth` moves, with a work queue of "dirty"
-//! vertices (don't-look bits). Perturbation: a segment-local double bridge
+//! vertices (don't-look bits); optionally Or-opt segment moves ([`or_opt`])
+//! where the scan finds nothing. Perturbation: a segment-local double bridge
 //! (three consecutive tour segments of random length within a window
 //! reordered, which no sequential 3-opt move undoes), kept when the
 //! re-optimised tour is no longer. All randomness comes from a seeded
@@ -30,6 +31,7 @@ use std::collections::VecDeque;
 
 mod candidates;
 mod greedy;
+mod or_opt;
 mod three_opt;
 
 /// Knobs of the iterated local search.
@@ -47,6 +49,9 @@ pub struct HeuristicOptions {
     /// the second of two half-budget searches ([`candidates`]); 0: one
     /// search on the nearest lists, as for the geodesic metric.
     pub quadrant_neighbours: usize,
+    /// Or-opt moves ([`or_opt`]) for a vertex where the Lin-Kernighan scan
+    /// finds nothing.
+    pub or_opt: bool,
     pub seed: u64,
 }
 
@@ -58,6 +63,7 @@ impl Default for HeuristicOptions {
             kick_window: 50,
             lk_depth: 12,
             quadrant_neighbours: 1,
+            or_opt: false,
             seed: 0,
         }
     }
@@ -77,7 +83,11 @@ pub fn heuristic_shp(inst: &Instance, start: usize, opts: &HeuristicOptions) -> 
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
     let search = |cand: Vec<Vec<(usize, f64)>>, kicks: usize, rng: &mut ChaCha8Rng| {
         let init = greedy::greedy_path(inst, start, &cand);
-        Search::new(inst, start, &init, cand, opts.lk_depth).iterate(rng, kicks, opts.kick_window)
+        Search::new(inst, start, &init, cand, opts.lk_depth, opts.or_opt).iterate(
+            rng,
+            kicks,
+            opts.kick_window,
+        )
     };
     let nearest = candidates::nearest(inst, opts.neighbours);
     if inst.metric != Metric::PanTilt || opts.quadrant_neighbours == 0 {
@@ -110,6 +120,8 @@ struct Search<'a> {
     journal: Vec<[usize; 4]>,
     chain_removed: Vec<(usize, usize)>,
     chain_added: Vec<(usize, usize)>,
+    /// Or-opt moves when the Lin-Kernighan scan finds nothing.
+    or_opt: bool,
 }
 
 impl<'a> Search<'a> {
@@ -119,6 +131,7 @@ impl<'a> Search<'a> {
         path: &[usize],
         cand: Vec<Vec<(usize, f64)>>,
         lk_depth: usize,
+        or_opt: bool,
     ) -> Self {
         let n = inst.len();
         let phantom = n;
@@ -140,6 +153,7 @@ impl<'a> Search<'a> {
             journal: vec![],
             chain_removed: vec![],
             chain_added: vec![],
+            or_opt,
         };
         s.length = (0..=n)
             .map(|i| s.cost(s.order[i], s.order[(i + 1) % (n + 1)]))
@@ -249,7 +263,7 @@ impl<'a> Search<'a> {
     fn local_search(&mut self) {
         while let Some(a) = self.queue.pop_front() {
             self.queued[a] = false;
-            if self.improve_3opt(a) {
+            if self.improve_3opt(a) || (self.or_opt && self.improve_or_opt(a)) {
                 self.push(a);
             }
         }
@@ -337,7 +351,13 @@ mod tests {
             ..Default::default()
         };
         let mut cases = 0;
-        for metric in [Metric::Geodesic, Metric::PanTilt] {
+        for (metric, or_opt) in [
+            (Metric::Geodesic, false),
+            (Metric::Geodesic, true),
+            (Metric::PanTilt, false),
+            (Metric::PanTilt, true),
+        ] {
+            let opts = HeuristicOptions { or_opt, ..opts };
             for n in 2..=12 {
                 for trial in 0..6 {
                     let pts = if trial == 0 {
@@ -360,7 +380,7 @@ mod tests {
                 }
             }
         }
-        assert_eq!(cases, 2 * 11 * 6);
+        assert_eq!(cases, 4 * 11 * 6);
     }
 
     #[test]
@@ -409,7 +429,7 @@ mod tests {
     fn tracked_length_matches_recomputed_length() {
         let inst = Instance::new(fibonacci_sphere(120), Metric::PanTilt);
         let nn = nearest_neighbour(&inst, 3).order;
-        let mut s = Search::new(&inst, 3, &nn, candidates::nearest(&inst, 8), 12);
+        let mut s = Search::new(&inst, 3, &nn, candidates::nearest(&inst, 8), 12, true);
         s.local_search();
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         for _ in 0..50 {
@@ -433,7 +453,7 @@ mod tests {
     fn double_bridge_reorders_three_segments_in_place() {
         let inst = Instance::new(fibonacci_sphere(20), Metric::Geodesic);
         let path: Vec<usize> = (0..20).collect();
-        let mut s = Search::new(&inst, 0, &path, candidates::nearest(&inst, 5), 1);
+        let mut s = Search::new(&inst, 0, &path, candidates::nearest(&inst, 5), 1, false);
         // Tour: phantom 0 1 .. 19. After position 2: B = 2 3, C = 4, D = 5 6 7.
         s.double_bridge_at(2, 2, 3, 6);
         let want = [20, 0, 1, 5, 6, 7, 4, 2, 3, 8];

@@ -92,7 +92,7 @@ impl Search<'_> {
                 break;
             }
             let last = self.apply(t1, mv);
-            self.length = l0 - (g - self.cost(last, t1));
+            self.length = l0 - (g - self.cost(t1, last));
             t2 = Some(last);
             g0 = g;
         }
@@ -105,7 +105,7 @@ impl Search<'_> {
 
     /// Next and previous vertex when the tour is read so that `t2` follows `t1`.
     #[inline(always)]
-    fn step(&self, v: usize, forward: bool) -> (usize, usize) {
+    pub(super) fn step(&self, v: usize, forward: bool) -> (usize, usize) {
         if forward {
             (self.succ(v), self.pred(v))
         } else {
@@ -162,7 +162,7 @@ impl Search<'_> {
                 let gg1 = g1 + self.cost(t3, t4);
                 if !far {
                     let mv = Move::Two { t2, t3, t4 };
-                    let gain = gg1 - self.cost(t4, t1);
+                    let gain = gg1 - self.cost(t1, t4);
                     if gain > EPS {
                         return (Some((gain, mv)), None);
                     }
@@ -210,7 +210,7 @@ impl Search<'_> {
                             far,
                             t6_after,
                         };
-                        let gain = g3 - self.cost(t6, t1);
+                        let gain = g3 - self.cost(t1, t6);
                         if gain > EPS {
                             return (Some((gain, mv)), None);
                         }
@@ -295,7 +295,7 @@ mod tests {
             for n in [6, 9, 15, 40, 120] {
                 let inst = Instance::new(uniform_sphere(n, &mut rng), metric);
                 let nn = nearest_neighbour(&inst, 0).order;
-                let mut s = Search::new(&inst, 0, &nn, candidates::nearest(&inst, 6), 5);
+                let mut s = Search::new(&inst, 0, &nn, candidates::nearest(&inst, 6), 5, false);
                 for t1 in (0..n).cycle().take(20 * n) {
                     let before = s.length;
                     let order = s.order.clone();

@@ -328,7 +328,11 @@ fn solve(
     let nn = nearest_neighbour(&inst, START);
     let t_nn = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let heuristic = heuristic_shp(&inst, START, &heuristic_options(p, n, heuristic_seed));
+    let heuristic = heuristic_shp(
+        &inst,
+        START,
+        &heuristic_options(p, n, set, metric, heuristic_seed),
+    );
     let t_shp = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let b = BoundOptions {
@@ -367,14 +371,30 @@ fn solve(
     }
 }
 
-/// The heuristic's knobs for an instance of `n` points.
-fn heuristic_options(p: &Params, n: usize, seed: u64) -> HeuristicOptions {
+/// The heuristic's knobs for an instance of `n` points of `set` under
+/// `metric`: geodesic searches through Fibonacci points add Or-opt moves
+/// and take their own kick budget (paper/sphere-shp.md, "Solvers").
+fn heuristic_options(
+    p: &Params,
+    n: usize,
+    set: PointSet,
+    metric: Metric,
+    seed: u64,
+) -> HeuristicOptions {
+    let fibonacci_geodesic = set == PointSet::Fibonacci && metric == Metric::Geodesic;
+    let kicks = if fibonacci_geodesic && p.fibonacci_or_opt {
+        let per_point = (p.fibonacci_kicks_per_point * n as f64).round() as usize;
+        p.fibonacci_min_kicks.max(per_point)
+    } else {
+        p.heuristic_min_kicks.max(p.heuristic_kicks_per_point * n)
+    };
     HeuristicOptions {
         neighbours: p.heuristic_neighbours,
-        kicks: p.heuristic_min_kicks.max(p.heuristic_kicks_per_point * n),
+        kicks,
         kick_window: p.kick_window,
         lk_depth: p.heuristic_lk_depth,
         quadrant_neighbours: p.heuristic_quadrant_neighbours,
+        or_opt: fibonacci_geodesic && p.fibonacci_or_opt,
         seed,
     }
 }
@@ -404,7 +424,9 @@ fn start_sensitivity(p: &Params, ctx: &ComputeContext) -> Vec<StartRow> {
         let shp = if n <= p.exact_max_n {
             exact_shp(&inst, start).length
         } else {
-            heuristic_shp(&inst, start, &heuristic_options(p, n, start as u64)).length
+            let opts =
+                heuristic_options(p, n, PointSet::Fibonacci, p.metric.metric(), start as u64);
+            heuristic_shp(&inst, start, &opts).length
         };
         StartRow { n, start, nn, shp }
     })

@@ -53,6 +53,11 @@ pub struct Params {
     pub heuristic_neighbours: usize,
     pub heuristic_kicks_per_point: usize,
     pub heuristic_min_kicks: usize,
+    /// Geodesic searches through Fibonacci points (the sweep's, the caps'
+    /// and the start sensitivity's): Or-opt moves, and these kicks instead.
+    pub fibonacci_or_opt: bool,
+    pub fibonacci_kicks_per_point: f64,
+    pub fibonacci_min_kicks: usize,
     pub kick_window: usize,
     /// Most moves in one Lin-Kernighan chain of the heuristic.
     pub heuristic_lk_depth: usize,
@@ -118,6 +123,18 @@ impl Validate for Params {
         ensure_count(
             "heuristic_min_kicks",
             self.heuristic_min_kicks,
+            0,
+            10_000_000,
+        )?;
+        ensure_range(
+            "fibonacci_kicks_per_point",
+            self.fibonacci_kicks_per_point,
+            0.0,
+            10_000.0,
+        )?;
+        ensure_count(
+            "fibonacci_min_kicks",
+            self.fibonacci_min_kicks,
             0,
             10_000_000,
         )?;

@@ -23,6 +23,9 @@ fn quick() -> Params {
         heuristic_neighbours: 10,
         heuristic_kicks_per_point: 5,
         heuristic_min_kicks: 200,
+        fibonacci_or_opt: true,
+        fibonacci_kicks_per_point: 3.75,
+        fibonacci_min_kicks: 150,
         kick_window: 50,
         heuristic_lk_depth: 12,
         heuristic_quadrant_neighbours: 1,
@@ -58,6 +61,15 @@ fn bad_params_name_their_field() {
         ("n_min", |p| p.n_min = 1),
         ("n_max", |p| p.n_max = 10),
         ("lloyd_tolerance", |p| p.lloyd_tolerance = f64::NAN),
+        ("fibonacci_kicks_per_point", |p| {
+            p.fibonacci_kicks_per_point = f64::NAN
+        }),
+        ("fibonacci_kicks_per_point", |p| {
+            p.fibonacci_kicks_per_point = -1.0
+        }),
+        ("fibonacci_min_kicks", |p| {
+            p.fibonacci_min_kicks = usize::MAX
+        }),
         ("exact_max_n", |p| p.exact_max_n = 20),
         ("branch_cut_max_n", |p| p.branch_cut_max_n = 10_000),
         ("lloyd_branch_cut_max_n", |p| {
