@@ -15,8 +15,12 @@ use turret_sim::exposure::{Exposure, repulsion_exposure};
 use turret_sim::search::{FirstFailure, Job, first_failure};
 use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setup, SimConfig};
 
+use super::herding::{self, PolicyHarms};
+use super::high_latitude::{HighLatitudeCell, high_latitude_cells};
 use super::params::Params;
+use super::safety_entry::{EntryCell, entry_cells};
 use super::sweep::cases;
+use super::turret_path::{self, PathRun};
 
 pub struct Results {
     pub sweep: Vec<SearchResult>,
@@ -41,6 +45,15 @@ pub struct Results {
     /// The claims' inputs under the other thrust policy (`full_effort`
     /// negated): every claim is judged under both readings of Sec. III-B.
     pub other_policy: PolicyRun,
+    /// Every formation's harm from high repulsion, under each policy (the
+    /// stage's first).
+    pub herding: Vec<PolicyHarms>,
+    /// The turret's path from each formation's d(0) at every swept xi.
+    pub paths: Vec<PathRun>,
+    /// The sweep's indirect engagements split by safety-region entry.
+    pub entry: Vec<EntryCell>,
+    /// The indirect sweep under the high-latitude target rule.
+    pub high_latitude: Vec<HighLatitudeCell>,
 }
 
 /// What the claims read, under one thrust policy: the sweep, the
@@ -52,6 +65,9 @@ pub struct PolicyRun {
     pub profiles: Vec<SuccessProfile>,
     pub scaling: Vec<ScalingRun>,
     pub first_failures: Vec<FirstFailure>,
+    pub paths: Vec<PathRun>,
+    pub entry: Vec<EntryCell>,
+    pub high_latitude: Vec<HighLatitudeCell>,
 }
 
 /// One formation and strategy's max start distance at one drone count.
@@ -141,8 +157,22 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let exposure = exposures(p, &cfg, &sweep, ctx);
     let scaling = scaling_runs(p, &cfg, ctx);
     let first_failures = first_failures(p, &cfg, ctx);
+    let paths = turret_paths(p, &cfg, &sweep, ctx);
     let other_policy = policy_run(p, !p.full_effort, ctx);
+    let herding = [(p, &sweep), (&other_policy.params, &other_policy.sweep)]
+        .map(|(q, s)| PolicyHarms {
+            full_effort: q.full_effort,
+            step: q.search_resolution(),
+            harms: herding::harms(q, s),
+        })
+        .into();
+    let entry = entry_cells(p, &sweep);
+    let high_latitude = high_latitude_cells(p, &sweep, ctx);
     Ok(Results {
+        herding,
+        paths,
+        entry,
+        high_latitude,
         first_failures,
         other_policy,
         scaling,
@@ -192,13 +222,29 @@ fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> PolicyRun 
     let profiles = success_profiles(&params, &cfg, &sweep, ctx);
     let scaling = scaling_runs(&params, &cfg, ctx);
     let first_failures = first_failures(&params, &cfg, ctx);
+    let paths = turret_paths(&params, &cfg, &sweep, ctx);
     PolicyRun {
+        paths,
+        entry: entry_cells(&params, &sweep),
+        high_latitude: high_latitude_cells(&params, &sweep, ctx),
         first_failures,
         params,
         sweep,
         profiles,
         scaling,
     }
+}
+
+/// See [`turret_path::path_runs`]; the engagements run in parallel.
+fn turret_paths(
+    p: &Params,
+    cfg: &SimConfig,
+    sweep: &[SearchResult],
+    ctx: &ComputeContext,
+) -> Vec<PathRun> {
+    turret_path::path_runs(p, cfg, sweep, |setups| {
+        ctx.par_map(setups, "turret path", |&s| turret_path::engage(cfg, s))
+    })
 }
 
 /// The first failing start distance of every sweep cell (scan at
