@@ -55,5 +55,40 @@ fn bench_solvers(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_solvers);
+/// The searches sphere-shp runs, with the full profile's knobs
+/// (pipelines/sphere-shp.toml): the geodesic Fibonacci search with Or-opt
+/// and 3 kicks per point, and the pan-tilt sweep's two half-budget searches
+/// with 4 kicks per point. The Held-Karp bound the stage runs after each is
+/// `bound/fibonacci/1000` above.
+fn bench_stage_searches(c: &mut Criterion) {
+    let mut group = c.benchmark_group("stage");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(8));
+    let n = 1000;
+    let stage = |metric, kicks, or_opt| {
+        (
+            Instance::new(fibonacci_sphere(n), metric),
+            HeuristicOptions {
+                kicks,
+                or_opt,
+                seed: 1,
+                ..Default::default()
+            },
+        )
+    };
+    for (name, (inst, opts)) in [
+        ("geodesic-or-opt", stage(Metric::Geodesic, 3 * n, true)),
+        ("geodesic-plain", stage(Metric::Geodesic, 4 * n, false)),
+        ("pan-tilt", stage(Metric::PanTilt, 4 * n, false)),
+    ] {
+        group.bench_function(format!("heuristic/{name}/{n}"), |b| {
+            b.iter(|| heuristic_shp(black_box(&inst), 0, &opts))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_solvers, bench_stage_searches);
 criterion_main!(benches);
