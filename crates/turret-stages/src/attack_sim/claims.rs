@@ -4,12 +4,15 @@
 //! of their settings with the same code ([`super::verdicts`]);
 //! [`evaluate_benefits`] does the same for the findings added later.
 
+use std::collections::BTreeMap;
+
 use turret_numeric::stats::{log_log_least_squares, mean, median};
 use turret_sim::distance_grid::{SuccessProfile, curve_jumps};
 use turret_sim::search::FirstFailure;
 use turret_sim::{Formation, SearchResult, Strategy};
 
 use super::compute::{Results, ScalingRun};
+use super::cone;
 use super::herding;
 use super::params::Params;
 use super::turret_path::{self, PathRun};
@@ -126,7 +129,8 @@ fn gains(p: &Params, r: &[SearchResult]) -> Reproduced {
 
 /// Every claim of the TOML, by id, on the stage's own sweep, each under
 /// both thrust policies: the verdict rests on the default's (`full_effort`),
-/// and the readings table has the other's.
+/// and the readings table has the other's, and, for the claims the cone can
+/// move, the other cone's under the default policy ([`cone`]).
 pub fn claims(p: &Params, r: &Results) -> Claims {
     let other = &r.other_policy;
     let chosen = every_claim(
@@ -149,13 +153,25 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             paths: &other.paths,
         },
     );
+    // The other cone's readings of the claims it can move, by id.
+    let mut cone: BTreeMap<&str, Vec<(String, Reproduced)>> = r
+        .alt_cone
+        .iter()
+        .flat_map(|run| {
+            let name = cone::reading_name(run, policy_name(p.full_effort));
+            cone::claims(run)
+                .into_iter()
+                .map(move |(id, v)| (id, flat_readings(&name, v)))
+        })
+        .collect();
     let all: Vec<(&str, Reproduced)> = chosen
         .into_iter()
         .zip(others)
         .map(|((id, mine), (_, theirs))| {
-            let read = by_policy(
+            let read = by_readings(
                 (policy_name(p.full_effort), mine),
                 (policy_name(other.params.full_effort), theirs),
+                cone.remove(id).unwrap_or_default(),
             );
             (id, read)
         })
@@ -238,9 +254,20 @@ pub fn policy_name(full_effort: bool) -> &'static str {
 /// One claim under two thrust policies as one flat set of readings, the
 /// first policy's chosen: a claim already judged under readings of its own
 /// keeps them, each named `policy; reading` (readings do not nest).
+#[cfg(test)]
 pub fn by_policy(chosen: (&str, Reproduced), other: (&str, Reproduced)) -> Reproduced {
+    by_readings(chosen, other, Vec::new())
+}
+
+/// [`by_policy`] with the flat readings `extra` (the other cone's) last.
+pub(super) fn by_readings(
+    chosen: (&str, Reproduced),
+    other: (&str, Reproduced),
+    extra: Vec<(String, Reproduced)>,
+) -> Reproduced {
     let mut all = flat_readings(chosen.0, chosen.1);
     all.extend(flat_readings(other.0, other.1));
+    all.extend(extra);
     let (name, first) = all.remove(0);
     first.under_reading(name, all)
 }

@@ -15,6 +15,7 @@ use turret_sim::exposure::{Exposure, repulsion_exposure};
 use turret_sim::search::{FirstFailure, Job, first_failure};
 use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setup, SimConfig};
 
+use super::cone::ConeRun;
 use super::herding::{self, PolicyHarms};
 use super::params::Params;
 use super::sweep::cases;
@@ -22,8 +23,9 @@ use super::turret_path::{self, PathRun};
 
 pub struct Results {
     pub sweep: Vec<SearchResult>,
-    /// The sweep with `alt_repulsion_cone_deg`, when it is on.
-    pub alt_cone: Option<Vec<SearchResult>>,
+    /// The sweep and the turret-path engagements with
+    /// `alt_repulsion_cone_deg`, when it is on (the claims' cone reading).
+    pub alt_cone: Option<ConeRun>,
     /// Derived model constants, (quantity, value).
     pub model: Vec<(&'static str, f64)>,
     /// The engagement at the max distance of each formation and strategy at
@@ -138,11 +140,20 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let cfg = p.sim_config(ctx.seed());
     let cases = cases(p);
     let sweep = run_sweep(ctx, &cfg, &cases, "max distance");
-    // The text's cone reading, as a sensitivity table (no claims use it).
+    // The text's cone, a reading of the claims it can move.
     let alt_cone = (p.alt_repulsion_cone_deg > 0.0).then(|| {
-        let mut alt = cfg.clone();
-        alt.repulsion.cone = p.alt_repulsion_cone_deg.to_radians();
-        run_sweep(ctx, &alt, &cases, "alt cone")
+        let params = Params {
+            repulsion_cone_deg: p.alt_repulsion_cone_deg,
+            ..p.clone()
+        };
+        let alt = params.sim_config(ctx.seed());
+        let sweep = run_sweep(ctx, &alt, &cases, "alt cone");
+        let paths = turret_paths(&params, &alt, &sweep, ctx);
+        ConeRun {
+            params,
+            sweep,
+            paths,
+        }
     });
     let recorded = record_engagements(p, &cfg, &sweep, ctx);
     let profiles = success_profiles(p, &cfg, &sweep, ctx);

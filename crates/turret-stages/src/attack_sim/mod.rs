@@ -15,6 +15,7 @@
 pub(crate) mod base;
 pub(crate) mod claims;
 mod compute;
+mod cone;
 mod figures;
 mod herding;
 mod mcap_log;

@@ -4,7 +4,8 @@
 //! `thrust_policy` (the sweep and the drone-count searches under both
 //! thrust policies, the evidence of the claims' policy readings), `herding`
 //! (each formation's harm from high repulsion under both policies) and
-//! `turret_path` (the kill order from each formation's d(0) at every xi).
+//! `turret_path` (the kill order from each formation's d(0) at every xi;
+//! `turret_path_alt_cone` with the other cone).
 
 use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
@@ -45,7 +46,14 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     ];
     out.write_table("turret_path", &mut super::turret_path::table(&paths)?)?;
     if let Some(alt) = &r.alt_cone {
-        out.write_table("max_distance_alt_cone", &mut max_distance_table(alt)?)?;
+        out.write_table(
+            "max_distance_alt_cone",
+            &mut max_distance_table(&alt.sweep)?,
+        )?;
+        out.write_table(
+            "turret_path_alt_cone",
+            &mut super::turret_path::table(&[(p.full_effort, alt.paths.as_slice())])?,
+        )?;
     }
     Ok(())
 }
