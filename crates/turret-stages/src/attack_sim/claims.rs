@@ -13,6 +13,7 @@ use turret_sim::{Formation, SearchResult, Strategy};
 
 use super::compute::{Results, ScalingRun};
 use super::cone;
+use super::determinism::{self, Rerun};
 use super::herding;
 use super::params::Params;
 use super::turret_path::{self, PathRun};
@@ -141,6 +142,7 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             scaling: &r.scaling,
             first_failures: &r.first_failures,
             paths: &r.paths,
+            rerun: &r.rerun,
         },
     );
     let others = every_claim(
@@ -151,6 +153,7 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             scaling: &other.scaling,
             first_failures: &other.first_failures,
             paths: &other.paths,
+            rerun: &other.rerun,
         },
     );
     // The other cone's readings of the claims it can move, by id.
@@ -213,6 +216,10 @@ fn every_claim(p: &Params, run: Inputs<'_>) -> Vec<(&'static str, Reproduced)> {
         "turret-path-changes",
         turret_path::path_changes(p, run.paths),
     ));
+    all.push((
+        "deterministic",
+        determinism::deterministic(run.rerun, run.sweep.len()),
+    ));
     all
 }
 
@@ -224,6 +231,7 @@ struct Inputs<'a> {
     scaling: &'a [ScalingRun],
     first_failures: &'a [FirstFailure],
     paths: &'a [PathRun],
+    rerun: &'a Rerun,
 }
 
 /// The sweep with each cell's distance its first failing one (the claims'

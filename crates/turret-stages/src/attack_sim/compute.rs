@@ -16,6 +16,7 @@ use turret_sim::search::{FirstFailure, Job, first_failure};
 use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setup, SimConfig};
 
 use super::cone::ConeRun;
+use super::determinism::{self, Rerun};
 use super::herding::{self, PolicyHarms};
 use super::params::Params;
 use super::sweep::cases;
@@ -50,6 +51,8 @@ pub struct Results {
     pub herding: Vec<PolicyHarms>,
     /// The turret's path from each formation's d(0) at every swept xi.
     pub paths: Vec<PathRun>,
+    /// The sweep rerun in a thread pool of another size.
+    pub rerun: Rerun,
 }
 
 /// What the claims read, under one thrust policy: the sweep, the
@@ -62,6 +65,7 @@ pub struct PolicyRun {
     pub scaling: Vec<ScalingRun>,
     pub first_failures: Vec<FirstFailure>,
     pub paths: Vec<PathRun>,
+    pub rerun: Rerun,
 }
 
 /// One formation and strategy's max start distance at one drone count.
@@ -161,7 +165,8 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let scaling = scaling_runs(p, &cfg, ctx);
     let first_failures = first_failures(p, &cfg, ctx);
     let paths = turret_paths(p, &cfg, &sweep, ctx);
-    let other_policy = policy_run(p, !p.full_effort, ctx);
+    let rerun = determinism::rerun(p, ctx.seed(), &sweep)?;
+    let other_policy = policy_run(p, !p.full_effort, ctx)?;
     let herding = [(p, &sweep), (&other_policy.params, &other_policy.sweep)]
         .map(|(q, s)| PolicyHarms {
             full_effort: q.full_effort,
@@ -172,6 +177,7 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     Ok(Results {
         herding,
         paths,
+        rerun,
         first_failures,
         other_policy,
         scaling,
@@ -211,7 +217,7 @@ fn sweep_keeping(
 
 /// The claims' inputs with `full_effort` set to `full_effort`: the same
 /// sweep, grids and drone counts as the stage's own, nothing recorded.
-fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> PolicyRun {
+fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> anyhow::Result<PolicyRun> {
     let params = Params {
         full_effort,
         ..p.clone()
@@ -222,14 +228,16 @@ fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> PolicyRun 
     let scaling = scaling_runs(&params, &cfg, ctx);
     let first_failures = first_failures(&params, &cfg, ctx);
     let paths = turret_paths(&params, &cfg, &sweep, ctx);
-    PolicyRun {
+    let rerun = determinism::rerun(&params, ctx.seed(), &sweep)?;
+    Ok(PolicyRun {
+        rerun,
         paths,
         first_failures,
         params,
         sweep,
         profiles,
         scaling,
-    }
+    })
 }
 
 /// See [`turret_path::path_runs`]; the engagements run in parallel.

@@ -16,6 +16,7 @@ pub(crate) mod base;
 pub(crate) mod claims;
 mod compute;
 mod cone;
+mod determinism;
 mod figures;
 mod herding;
 mod mcap_log;

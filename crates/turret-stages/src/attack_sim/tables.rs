@@ -5,7 +5,8 @@
 //! thrust policies, the evidence of the claims' policy readings), `herding`
 //! (each formation's harm from high repulsion under both policies) and
 //! `turret_path` (the kill order from each formation's d(0) at every xi;
-//! `turret_path_alt_cone` with the other cone).
+//! `turret_path_alt_cone` with the other cone) and `determinism` (the
+//! sweep against its rerun in another thread pool).
 
 use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
@@ -45,6 +46,8 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
         ),
     ];
     out.write_table("turret_path", &mut super::turret_path::table(&paths)?)?;
+    let reruns = [&r.rerun, &r.other_policy.rerun];
+    out.write_table("determinism", &mut super::determinism::table(&reruns)?)?;
     if let Some(alt) = &r.alt_cone {
         out.write_table(
             "max_distance_alt_cone",

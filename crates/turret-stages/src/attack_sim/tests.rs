@@ -478,6 +478,10 @@ fn every_claim_is_judged_under_both_thrust_policies_on_their_own_sweeps() {
         scaling: vec![],
         first_failures: vec![],
         paths: vec![],
+        rerun: super::determinism::Rerun {
+            full_effort: !p.full_effort,
+            cells: vec![],
+        },
     };
     let chosen = super::claims::policy_name(p.full_effort);
     let judged = |sw: &[SearchResult], q: &Params| evaluate(q, sw);
