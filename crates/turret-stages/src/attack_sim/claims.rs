@@ -220,6 +220,10 @@ fn every_claim(p: &Params, run: Inputs<'_>) -> Vec<(&'static str, Reproduced)> {
         "deterministic",
         determinism::deterministic(run.rerun, run.sweep.len()),
     ));
+    all.push((
+        "direct-performance-decreases",
+        herding::performance_decreases(p, run.sweep),
+    ));
     all
 }
 

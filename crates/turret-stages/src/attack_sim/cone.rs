@@ -69,6 +69,10 @@ pub fn claims(run: &ConeRun) -> Vec<(&'static str, Reproduced)> {
         "turret-path-changes",
         turret_path::path_changes(p, &run.paths),
     ));
+    all.push((
+        "direct-performance-decreases",
+        herding::performance_decreases(p, &run.sweep),
+    ));
     all
 }
 
@@ -100,6 +104,7 @@ mod tests {
             "indirect-plane-half-cylinder-benefit",
             "direct-plane-suffers-most",
             "turret-path-changes",
+            "direct-performance-decreases",
         ]);
         assert_eq!(ids, expected);
         // Not the grids' claim, nor the drone counts' (no cone acts at xi = 0).

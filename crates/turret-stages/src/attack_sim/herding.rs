@@ -2,13 +2,15 @@
 //! (Sec. III-C's "the plane suffers the most from the herding effect"): each
 //! formation's *harm* from high repulsion, 1 - H/L with H and L its mean max
 //! start distance over `claim_high_xi` and over `claim_low_xi`, and the
-//! ranking claim built on it (table `herding` keeps the harms). Like the other sweep-only claims it reads the
+//! ranking claim built on it (table `herding` keeps the harms), and the
+//! Conclusions' "overall performance decreases with increasing repulsion",
+//! the same means pooled over the formations. Like the other sweep-only claims it reads the
 //! sweep alone and says when the search's resolution cannot decide it.
 
 use turret_numeric::stats::mean;
 use turret_sim::{Formation, SearchResult, Strategy};
 
-use super::claims::{Margin, compared, curve, resolved_as, values_in};
+use super::claims::{Margin, compared, curve, resolved, resolved_as, values_in};
 use super::params::Params;
 use turret_pipeline::prelude::*;
 
@@ -140,6 +142,35 @@ pub fn plane_suffers_most(p: &Params, r: &[SearchResult]) -> Reproduced {
     )
 }
 
+/// "Overall performance decreases with increasing repulsion" (direct,
+/// pooled over the formations): the pooled mean max distance over
+/// `claim_high_xi` is below the pooled mean over `claim_low_xi` by more
+/// than `claim_material_share` of the latter. Every formation is swept at
+/// the same xis, so the pooled means are the means of the formations'. The
+/// value is the drop, m, resolved at the search's resolution.
+pub fn performance_decreases(p: &Params, r: &[SearchResult]) -> Reproduced {
+    let harms = harms(p, r);
+    let pooled = |f: fn(&Harm) -> f64| mean(&harms.iter().map(f).collect::<Vec<_>>());
+    let (low, high) = (pooled(|h| h.low), pooled(|h| h.high));
+    let margin = Margin {
+        difference: low - high,
+        threshold: p.claim_material_share * low,
+    };
+    let (v, margin) = compared(
+        margin,
+        false,
+        format!(
+            "direct, pooled over the formations: mean max distance {low:.2} m over xi {:?}, {high:.2} m over xi {:?}; drop {:.2} m (needs > {:.2} m, {} of the low-xi mean)",
+            p.claim_low_xi,
+            p.claim_high_xi,
+            margin.difference,
+            margin.threshold,
+            p.claim_material_share
+        ),
+    );
+    resolved(v, margin, p.search_resolution())
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::tests::{params, sweep};
@@ -207,6 +238,30 @@ mod tests {
             _ => 20.0 - 12.0 * xi,
         };
         assert_eq!(holds(&judged(reversed, 0.125)), Some(false));
+    }
+
+    #[test]
+    fn pooled_performance_falls_only_if_the_pooled_means_do() {
+        let p = params();
+        let judge = |d: &dyn Fn(Formation, f64) -> f64| {
+            holds(&performance_decreases(&p, &sweep(|f, _, xi| d(f, xi))))
+        };
+        // The plane falls by 10 m, the others are flat: pooled low 35 m,
+        // high 31.67 m (xi >= 0.7), a drop of 3.3 m > 0.05 x 35 m.
+        let one_falls = |f: Formation, xi: f64| match f {
+            Formation::Plane if xi >= 0.65 => 20.0,
+            Formation::Plane => 30.0,
+            _ => 37.5,
+        };
+        assert_eq!(judge(&one_falls), Some(true));
+        // The plane falls as much as the cylinder rises: no pooled drop.
+        let cancel = |f: Formation, xi: f64| match f {
+            Formation::Plane if xi >= 0.65 => 20.0,
+            Formation::Cylinder if xi >= 0.65 => 50.0,
+            Formation::Cylinder => 40.0,
+            _ => 30.0,
+        };
+        assert_eq!(judge(&cancel), Some(false));
     }
 
     #[test]
