@@ -15,6 +15,8 @@ use turret_sim::exposure::{Exposure, repulsion_exposure};
 use turret_sim::search::{FirstFailure, Job, first_failure};
 use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setup, SimConfig};
 
+use super::cone::ConeRun;
+use super::determinism::{self, Rerun};
 use super::herding::{self, PolicyHarms};
 use super::high_latitude::{HighLatitudeCell, high_latitude_cells};
 use super::params::Params;
@@ -24,8 +26,9 @@ use super::turret_path::{self, PathRun};
 
 pub struct Results {
     pub sweep: Vec<SearchResult>,
-    /// The sweep with `alt_repulsion_cone_deg`, when it is on.
-    pub alt_cone: Option<Vec<SearchResult>>,
+    /// The sweep and the turret-path engagements with
+    /// `alt_repulsion_cone_deg`, when it is on (the claims' cone reading).
+    pub alt_cone: Option<ConeRun>,
     /// Derived model constants, (quantity, value).
     pub model: Vec<(&'static str, f64)>,
     /// The engagement at the max distance of each formation and strategy at
@@ -54,6 +57,8 @@ pub struct Results {
     pub entry: Vec<EntryCell>,
     /// The indirect sweep under the high-latitude target rule.
     pub high_latitude: Vec<HighLatitudeCell>,
+    /// The sweep rerun in a thread pool of another size.
+    pub rerun: Rerun,
 }
 
 /// What the claims read, under one thrust policy: the sweep, the
@@ -68,6 +73,7 @@ pub struct PolicyRun {
     pub paths: Vec<PathRun>,
     pub entry: Vec<EntryCell>,
     pub high_latitude: Vec<HighLatitudeCell>,
+    pub rerun: Rerun,
 }
 
 /// One formation and strategy's max start distance at one drone count.
@@ -146,11 +152,20 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let cfg = p.sim_config(ctx.seed());
     let cases = cases(p);
     let sweep = run_sweep(ctx, &cfg, &cases, "max distance");
-    // The text's cone reading, as a sensitivity table (no claims use it).
+    // The text's cone, a reading of the claims it can move.
     let alt_cone = (p.alt_repulsion_cone_deg > 0.0).then(|| {
-        let mut alt = cfg.clone();
-        alt.repulsion.cone = p.alt_repulsion_cone_deg.to_radians();
-        run_sweep(ctx, &alt, &cases, "alt cone")
+        let params = Params {
+            repulsion_cone_deg: p.alt_repulsion_cone_deg,
+            ..p.clone()
+        };
+        let alt = params.sim_config(ctx.seed());
+        let sweep = run_sweep(ctx, &alt, &cases, "alt cone");
+        let paths = turret_paths(&params, &alt, &sweep, ctx);
+        ConeRun {
+            params,
+            sweep,
+            paths,
+        }
     });
     let recorded = record_engagements(p, &cfg, &sweep, ctx);
     let profiles = success_profiles(p, &cfg, &sweep, ctx);
@@ -158,7 +173,8 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let scaling = scaling_runs(p, &cfg, ctx);
     let first_failures = first_failures(p, &cfg, ctx);
     let paths = turret_paths(p, &cfg, &sweep, ctx);
-    let other_policy = policy_run(p, !p.full_effort, ctx);
+    let rerun = determinism::rerun(p, ctx.seed(), &sweep)?;
+    let other_policy = policy_run(p, !p.full_effort, ctx)?;
     let herding = [(p, &sweep), (&other_policy.params, &other_policy.sweep)]
         .map(|(q, s)| PolicyHarms {
             full_effort: q.full_effort,
@@ -173,6 +189,7 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         paths,
         entry,
         high_latitude,
+        rerun,
         first_failures,
         other_policy,
         scaling,
@@ -212,7 +229,7 @@ fn sweep_keeping(
 
 /// The claims' inputs with `full_effort` set to `full_effort`: the same
 /// sweep, grids and drone counts as the stage's own, nothing recorded.
-fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> PolicyRun {
+fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> anyhow::Result<PolicyRun> {
     let params = Params {
         full_effort,
         ..p.clone()
@@ -223,7 +240,9 @@ fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> PolicyRun 
     let scaling = scaling_runs(&params, &cfg, ctx);
     let first_failures = first_failures(&params, &cfg, ctx);
     let paths = turret_paths(&params, &cfg, &sweep, ctx);
-    PolicyRun {
+    let rerun = determinism::rerun(&params, ctx.seed(), &sweep)?;
+    Ok(PolicyRun {
+        rerun,
         paths,
         entry: entry_cells(&params, &sweep),
         high_latitude: high_latitude_cells(&params, &sweep, ctx),
@@ -232,7 +251,7 @@ fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> PolicyRun 
         sweep,
         profiles,
         scaling,
-    }
+    })
 }
 
 /// See [`turret_path::path_runs`]; the engagements run in parallel.

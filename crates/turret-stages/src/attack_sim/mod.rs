@@ -15,6 +15,8 @@
 pub(crate) mod base;
 pub(crate) mod claims;
 mod compute;
+mod cone;
+mod determinism;
 mod figures;
 mod herding;
 mod high_latitude;

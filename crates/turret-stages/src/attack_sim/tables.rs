@@ -4,9 +4,10 @@
 //! `thrust_policy` (the sweep and the drone-count searches under both
 //! thrust policies, the evidence of the claims' policy readings), `herding`
 //! (each formation's harm from high repulsion under both policies),
-//! `turret_path` (the kill order from each formation's d(0) at every xi),
-//! `safety_region_entry` and `high_latitude` (Sec. III-D's two rows, under
-//! both policies).
+//! `turret_path` (the kill order from each formation's d(0) at every xi;
+//! `turret_path_alt_cone` with the other cone), `determinism` (the sweep
+//! against its rerun in another thread pool), `safety_region_entry` and
+//! `high_latitude` (Sec. III-D's two rows, under both policies).
 
 use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
@@ -50,8 +51,17 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
     out.write_table("turret_path", &mut super::turret_path::table(&paths)?)?;
     out.write_table("safety_region_entry", &mut entry_table(p, r)?)?;
     out.write_table("high_latitude", &mut high_latitude_table(p, r)?)?;
+    let reruns = [&r.rerun, &r.other_policy.rerun];
+    out.write_table("determinism", &mut super::determinism::table(&reruns)?)?;
     if let Some(alt) = &r.alt_cone {
-        out.write_table("max_distance_alt_cone", &mut max_distance_table(alt)?)?;
+        out.write_table(
+            "max_distance_alt_cone",
+            &mut max_distance_table(&alt.sweep)?,
+        )?;
+        out.write_table(
+            "turret_path_alt_cone",
+            &mut super::turret_path::table(&[(p.full_effort, alt.paths.as_slice())])?,
+        )?;
     }
     Ok(())
 }
