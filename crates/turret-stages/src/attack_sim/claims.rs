@@ -15,7 +15,9 @@ use super::compute::{Results, ScalingRun};
 use super::cone;
 use super::determinism::{self, Rerun};
 use super::herding;
+use super::high_latitude::{HighLatitudeCell, counters};
 use super::params::Params;
+use super::safety_entry::{EntryCell, entry_defeats};
 use super::turret_path::{self, PathRun};
 use turret_pipeline::prelude::*;
 
@@ -143,6 +145,8 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             first_failures: &r.first_failures,
             paths: &r.paths,
             rerun: &r.rerun,
+            entry: &r.entry,
+            high_latitude: &r.high_latitude,
         },
     );
     let others = every_claim(
@@ -154,6 +158,8 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             first_failures: &other.first_failures,
             paths: &other.paths,
             rerun: &other.rerun,
+            entry: &other.entry,
+            high_latitude: &other.high_latitude,
         },
     );
     // The other cone's readings of the claims it can move, by id.
@@ -224,6 +230,11 @@ fn every_claim(p: &Params, run: Inputs<'_>) -> Vec<(&'static str, Reproduced)> {
         "direct-performance-decreases",
         herding::performance_decreases(p, run.sweep),
     ));
+    all.push(("indirect-entry-defeats", entry_defeats(p, run.entry)));
+    all.push((
+        "indirect-high-latitude-counters",
+        counters(p, run.high_latitude),
+    ));
     all
 }
 
@@ -236,6 +247,8 @@ struct Inputs<'a> {
     first_failures: &'a [FirstFailure],
     paths: &'a [PathRun],
     rerun: &'a Rerun,
+    entry: &'a [EntryCell],
+    high_latitude: &'a [HighLatitudeCell],
 }
 
 /// The sweep with each cell's distance its first failing one (the claims'

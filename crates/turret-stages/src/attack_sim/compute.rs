@@ -18,7 +18,9 @@ use turret_sim::{Case, Engagement, EngagementResult, Outcome, SearchResult, Setu
 use super::cone::ConeRun;
 use super::determinism::{self, Rerun};
 use super::herding::{self, PolicyHarms};
+use super::high_latitude::{HighLatitudeCell, high_latitude_cells};
 use super::params::Params;
+use super::safety_entry::{EntryCell, entry_cells};
 use super::sweep::cases;
 use super::turret_path::{self, PathRun};
 
@@ -53,6 +55,10 @@ pub struct Results {
     pub paths: Vec<PathRun>,
     /// The sweep rerun in a thread pool of another size.
     pub rerun: Rerun,
+    /// The sweep's indirect engagements split by safety-region entry.
+    pub entry: Vec<EntryCell>,
+    /// The indirect sweep under the high-latitude target rule.
+    pub high_latitude: Vec<HighLatitudeCell>,
 }
 
 /// What the claims read, under one thrust policy: the sweep, the
@@ -66,6 +72,8 @@ pub struct PolicyRun {
     pub first_failures: Vec<FirstFailure>,
     pub paths: Vec<PathRun>,
     pub rerun: Rerun,
+    pub entry: Vec<EntryCell>,
+    pub high_latitude: Vec<HighLatitudeCell>,
 }
 
 /// One formation and strategy's max start distance at one drone count.
@@ -174,10 +182,14 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
             harms: herding::harms(q, s),
         })
         .into();
+    let entry = entry_cells(p, &sweep);
+    let high_latitude = high_latitude_cells(p, &sweep, ctx);
     Ok(Results {
         herding,
         paths,
         rerun,
+        entry,
+        high_latitude,
         first_failures,
         other_policy,
         scaling,
@@ -232,6 +244,8 @@ fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> anyhow::Re
     Ok(PolicyRun {
         rerun,
         paths,
+        entry: entry_cells(&params, &sweep),
+        high_latitude: high_latitude_cells(&params, &sweep, ctx),
         first_failures,
         params,
         sweep,
