@@ -34,7 +34,7 @@ pub fn curve(
         .collect()
 }
 
-fn within(xi: f64, range: &[f64]) -> bool {
+pub(super) fn within(xi: f64, range: &[f64]) -> bool {
     xi >= range[0] - 1e-9 && xi <= range[1] + 1e-9
 }
 

@@ -28,10 +28,12 @@ pub struct ConeRun {
 /// A cone half-angle as the readings name it: `pi/4`, `pi/8` for those,
 /// else in degrees.
 pub fn cone_name(deg: f64) -> String {
-    match deg {
-        d if d == 45.0 => "pi/4".to_string(),
-        d if d == 22.5 => "pi/8".to_string(),
-        d => format!("{d} deg"),
+    if deg == 45.0 {
+        "pi/4".to_string()
+    } else if deg == 22.5 {
+        "pi/8".to_string()
+    } else {
+        format!("{deg} deg")
     }
 }
 

@@ -10,6 +10,7 @@ use turret_pipeline::prelude::*;
 use turret_sim::engagement::EventKind;
 use turret_sim::{Formation, Outcome, SearchResult, Setup, SimConfig, Strategy, simulate};
 
+use super::claims::within;
 use super::params::Params;
 
 /// One engagement from a formation's d(0) at one xi, and how its path
@@ -129,13 +130,12 @@ pub fn engage(cfg: &SimConfig, setup: Setup) -> (Outcome, Vec<usize>, f64) {
 /// swept xis in `claim_high_xi`, per formation; holds if every formation's
 /// exceeds `claim_path_min_change`. The value is the least formation's.
 fn judged(p: &Params, runs: &[PathRun], change: fn(&PathRun) -> f64, what: &str) -> Reproduced {
-    let high = |xi: f64| xi >= p.claim_high_xi[0] - 1e-9 && xi <= p.claim_high_xi[1] + 1e-9;
     let mut least = f64::INFINITY;
     let mut parts = Vec::new();
     for f in Formation::ALL {
         let cs: Vec<f64> = runs
             .iter()
-            .filter(|r| r.setup.formation == f && high(r.setup.xi))
+            .filter(|r| r.setup.formation == f && within(r.setup.xi, &p.claim_high_xi))
             .map(change)
             .collect();
         let m = turret_numeric::stats::mean(&cs);
@@ -284,7 +284,7 @@ mod tests {
         let mut runs = Vec::new();
         for f in Formation::ALL {
             for &xi in &p.xis {
-                let high = xi >= 0.7 - 1e-9 && xi <= 0.9 + 1e-9;
+                let high = within(xi, &p.claim_high_xi);
                 let aim = if f == Formation::Cylinder { 0.1 } else { 0.5 };
                 runs.push(run(f, xi, if high { 0.5 } else { 0.0 }, aim));
             }
