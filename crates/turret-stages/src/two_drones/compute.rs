@@ -284,8 +284,29 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
     );
     let rd = p.readings();
     let limit = hybrid_limit(p.v, behind_radius(p.v, rd.survivor));
-    let peak = transition_peak(&rd, limit - 0.05, FRAC_PI_2);
-    let engagements = optimal_engagements(p, &rd, ctx);
+    // The transition peak is one serial Brent search; the other parts are
+    // parallel maps over few, uneven items. Run side by side, they keep
+    // both cores busy (each part depends on the params alone, so every
+    // number is the same as run one after the other).
+    let (peak, (engagements, (readings, (comparisons, (placements, further))))) = rayon::join(
+        || transition_peak(&rd, limit - 0.05, FRAC_PI_2),
+        || {
+            rayon::join(
+                || optimal_engagements(p, &rd, ctx),
+                || {
+                    rayon::join(
+                        || other_readings(p, ctx),
+                        || {
+                            rayon::join(
+                                || comparisons(p, ctx),
+                                || rayon::join(|| placements(p, ctx), || further(p, ctx)),
+                            )
+                        },
+                    )
+                },
+            )
+        },
+    );
     if let Some(bad) = engagements.iter().find(|e| !e.flips()) {
         anyhow::bail!(
             "replay of the {} engagement at alpha1 = {} does not flip at r_max = {}",
@@ -307,10 +328,10 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
         printed_heading: transition_at_heading(&rd, peak.alpha1, p.printed_transition_heading),
         transition_peak: peak,
         engagements,
-        readings: other_readings(p, ctx),
-        comparisons: comparisons(p, ctx),
-        placements: placements(p, ctx),
-        further: further(p, ctx),
+        readings,
+        comparisons,
+        placements,
+        further,
     })
 }
 
