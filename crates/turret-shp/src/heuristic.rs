@@ -443,7 +443,8 @@ mod tests {
         }
     }
 
-    fn tour_length(s: &Search) -> f64 {
+    /// The search's tour length summed afresh (the tracked one must match).
+    pub(super) fn tour_length(s: &Search) -> f64 {
         (0..s.size())
             .map(|i| s.cost(s.order[i], s.order[(i + 1) % s.size()]))
             .sum()

@@ -120,18 +120,13 @@ impl Search<'_> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::tour_length as recomputed;
     use super::super::{Search, candidates};
     use crate::metric::{Instance, Metric};
     use crate::nn::nearest_neighbour;
     use crate::points::{fibonacci_sphere, uniform_sphere};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
-
-    fn recomputed(s: &Search) -> f64 {
-        (0..s.size())
-            .map(|i| s.cost(s.order[i], s.order[(i + 1) % s.size()]))
-            .sum()
-    }
 
     /// The tour's edges as sorted pairs.
     fn edges(s: &Search) -> Vec<(usize, usize)> {

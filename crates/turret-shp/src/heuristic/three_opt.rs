@@ -275,18 +275,13 @@ impl Search<'_> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::tour_length as recomputed;
     use super::super::{Search, candidates};
     use crate::metric::{Instance, Metric};
     use crate::nn::nearest_neighbour;
     use crate::points::uniform_sphere;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
-
-    fn recomputed(s: &Search) -> f64 {
-        (0..s.size())
-            .map(|i| s.cost(s.order[i], s.order[(i + 1) % s.size()]))
-            .sum()
-    }
 
     #[test]
     fn every_applied_move_gains_what_it_promised() {
