@@ -199,3 +199,18 @@ pub fn label(column: &str) -> String {
         other => other.replace('_', " "),
     }
 }
+
+/// The anchor and statement of a claim the ledger judges as a reading of
+/// another claim (`readings_from`), pointing to the readings page.
+pub fn folded(c: &ClaimResult) -> String {
+    format!(
+        "<section class=\"claim\" id=\"{}\">\n<h3><code>{}</code> {}</h3>\n\
+         <p class=\"statement\">{}</p>\n<p>Judged in the ledger as a reading of another \
+         claim (its <code>readings_from</code>): see <a href=\"readings.html\">readings</a>.</p>\n\
+         </section>\n",
+        claim_anchor(&c.claim_id),
+        esc(&c.claim_id),
+        badge(c.status.as_str()),
+        esc(&c.statement),
+    )
+}

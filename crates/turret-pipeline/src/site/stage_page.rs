@@ -253,9 +253,19 @@ fn rest(
     embed: &mut dyn FnMut(&Embed) -> anyhow::Result<String>,
 ) -> anyhow::Result<String> {
     let mut html = String::from("<h2 id=\"claims\">Claims of this stage</h2>\n");
+    let mut in_ledger = std::collections::BTreeSet::new();
     for row in ledger.of_stage(s.name) {
         let id = ledger.get(row, "claim_id");
+        in_ledger.insert(id);
         html.push_str(&claim::block(ledger, row, claims.get(id).copied()));
+    }
+    // A claim folded into another as one of its readings (`readings_from`)
+    // has no ledger row, but links (write-up, readings) still point here.
+    for c in claims
+        .values()
+        .filter(|c| c.stage == s.name && !in_ledger.contains(c.claim_id.as_str()))
+    {
+        html.push_str(&claim::folded(c));
     }
     let figure_placed = |stem: &str| {
         placed

@@ -388,3 +388,19 @@ fn attributes(html: &str, name: &str) -> Vec<String> {
         })
         .collect()
 }
+
+/// A claim of the stage folded into another as a reading (`readings_from`)
+/// has no ledger row; its page still carries its anchor, which write-ups
+/// and the readings page link to.
+#[test]
+fn a_claim_folded_into_another_keeps_its_anchor() {
+    let f = Fixture::new(WRITEUP);
+    let mut kept = f.manifest.claims.clone();
+    let folded = kept.pop().unwrap();
+    let ledger = crate::check::ledger_frame(&kept).unwrap();
+    let dest = f.render_with(Some(ledger)).unwrap();
+    let page = read(&dest, &super::html::page_of(STAGE));
+    let anchor = format!("id=\"{}\"", super::html::claim_anchor(&folded.claim_id));
+    assert_eq!(page.matches(&anchor).count(), 1, "{page}");
+    assert!(page.contains("readings_from"), "{page}");
+}
