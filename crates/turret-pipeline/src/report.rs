@@ -6,25 +6,25 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::cause::Sources;
 use crate::claims::ClaimResult;
 use crate::manifest::Manifest;
 use crate::paths::Paths;
 use crate::prepared::DynStage;
 use crate::verdict::{Group, Kind, Summary};
+use crate::writeup::Writeup;
 
 /// The report over `manifests`, one section per stage of `registry`, in its
 /// order; `claims` are the ledger's rows with their causes filled, `cited`
 /// every stage's rows, which the write-ups' claim placeholders name (a claim
-/// folded into another as a reading is still cited by its own id), and `src`
-/// the run's tables for the write-ups' data placeholders.
+/// folded into another as a reading is still cited by its own id), and
+/// `writeups` the stages' write-ups, filled from the run.
 pub fn render(
     paths: &Paths,
     registry: &[&'static dyn DynStage],
     manifests: &[(Manifest, PathBuf)],
     claims: &[ClaimResult],
     cited: &[ClaimResult],
-    src: &dyn Sources,
+    writeups: &BTreeMap<&str, Writeup>,
 ) -> anyhow::Result<String> {
     let mut by_id: BTreeMap<&str, &ClaimResult> =
         cited.iter().map(|c| (c.claim_id.as_str(), c)).collect();
@@ -34,7 +34,7 @@ pub fn render(
     for stage in registry {
         let name = stage.name();
         let mut sec = format!("<a id=\"{}\"></a>\n\n", stage_anchor(name));
-        if let Some(w) = crate::writeup::read(paths, name, src) {
+        if let Some(w) = writeups.get(name) {
             writeln!(
                 sec,
                 "{}\n",

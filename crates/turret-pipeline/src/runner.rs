@@ -289,7 +289,9 @@ pub fn write_ledger_and_report(
     let mut df = crate::check::ledger_frame(&claims)?;
     crate::tables::write_table(tmp, "claims", &mut df)?;
     crate::tables::write_table(tmp, "readings", &mut readings)?;
-    let text = report::render(paths, registry, &manifests, &claims, &every, &sources)?;
+    // Each write-up is read and filled once, for the report and the site.
+    let writeups = crate::writeup::read_all(paths, registry.iter().map(|s| s.name()), &sources);
+    let text = report::render(paths, registry, &manifests, &claims, &every, &writeups)?;
     std::fs::write(tmp.join("REPORT.md"), text).map_err(|e| anyhow!("writing report: {e}"))?;
     let stages = crate::site::stage_names(registry);
     crate::site::render(
@@ -297,7 +299,7 @@ pub fn write_ledger_and_report(
         &stages,
         &manifests,
         &df,
-        &sources,
+        &writeups,
         &tmp.join(crate::site::DIR),
     )?;
     for f in [

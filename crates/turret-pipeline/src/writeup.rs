@@ -6,6 +6,7 @@
 //! than copies typed from an earlier one. Claim references `{{stage/id}}`
 //! are left for the renderers, which show the claim's value and verdict.
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use crate::cause::{self, Context, Sources};
@@ -30,6 +31,19 @@ pub fn read(paths: &Paths, stage: &str, src: &dyn Sources) -> Option<Writeup> {
         text,
         problems,
     })
+}
+
+/// Every stage's write-up of `stages`, each read and filled once per run, for
+/// the report and the site alike; a stage without one has no entry.
+pub fn read_all<'a>(
+    paths: &Paths,
+    stages: impl IntoIterator<Item = &'a str>,
+    src: &dyn Sources,
+) -> BTreeMap<&'a str, Writeup> {
+    stages
+        .into_iter()
+        .filter_map(|stage| read(paths, stage, src).map(|w| (stage, w)))
+        .collect()
 }
 
 /// `text` with every data placeholder filled in `stage`'s context. One that

@@ -73,7 +73,7 @@ pub fn render(
     stages: &[StageName],
     manifests: &[(Manifest, PathBuf)],
     ledger: &DataFrame,
-    src: &dyn crate::cause::Sources,
+    writeups: &BTreeMap<&str, crate::writeup::Writeup>,
     dest: &Path,
 ) -> anyhow::Result<()> {
     let ledger = Ledger::from_frame(ledger);
@@ -100,11 +100,12 @@ pub fn render(
             .iter()
             .find(|(m, _)| m.stage == name)
             .map(|(m, d)| (m, d.as_path()));
-        let writeup = crate::writeup::read(paths, name, src);
         let input = StageInput {
             name,
             title: stage.title,
-            writeup: writeup.as_ref().map(|w| (w.path.as_path(), w.text.clone())),
+            writeup: writeups
+                .get(name)
+                .map(|w| (w.path.as_path(), w.text.clone())),
             results,
         };
         let (body, found) = stage_page::render(&input, &paths.out, &ledger, &claims)?;

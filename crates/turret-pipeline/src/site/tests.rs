@@ -87,7 +87,15 @@ impl Fixture {
             },
         ];
         let src = crate::check::run_sources(&out).unwrap();
-        render(&self.paths(), &stages, &manifests, &ledger, &src, &dest)?;
+        let writeups = crate::writeup::read_all(&self.paths(), stages.iter().map(|s| s.name), &src);
+        render(
+            &self.paths(),
+            &stages,
+            &manifests,
+            &ledger,
+            &writeups,
+            &dest,
+        )?;
         Ok(dest)
     }
 
