@@ -83,14 +83,7 @@ pub fn run_quick(stage: &str, out: &Path) -> Vec<ClaimResult> {
 pub fn splat_available() -> bool {
     static FOUND: OnceLock<bool> = OnceLock::new();
     *FOUND.get_or_init(|| {
-        let found = || std::process::Command::new("splat").output().is_ok();
-        if found() {
-            return true;
-        }
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-        let _ = std::process::Command::new("bash")
-            .arg(root.join("tools/splat-install.sh"))
-            .status();
-        found()
+        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/splat-install.sh");
+        turret_terrain::splat::ensure_installed(&script).expect("tools/splat-install.sh")
     })
 }

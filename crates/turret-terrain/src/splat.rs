@@ -541,6 +541,36 @@ pub fn compare(ours: &[bool], splat: &[Option<bool>], nrows: usize, ncols: usize
     a
 }
 
+/// Whether `splat` is on PATH, first running the install script `script`
+/// (Debian's `splat` by `apt-get`, as CI does) when it is missing and this is
+/// root. `Ok(false)`: missing, and not root to install it. An install that
+/// runs and fails is an error, so a broken CI set-up is not read as "absent".
+pub fn ensure_installed(script: &std::path::Path) -> Result<bool, SplatError> {
+    let found = || Command::new("splat").output().is_ok();
+    if found() {
+        return Ok(true);
+    }
+    let root = Command::new("id")
+        .arg("-u")
+        .output()
+        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0");
+    if !root {
+        return Ok(false);
+    }
+    let fail = |detail: String| SplatError::Run {
+        program: script.display().to_string(),
+        detail,
+    };
+    let status = Command::new("bash")
+        .arg(script)
+        .status()
+        .map_err(|e| fail(e.to_string()))?;
+    if !status.success() {
+        return Err(fail(format!("exited with {status}")));
+    }
+    Ok(found())
+}
+
 /// The version SPLAT! prints in its banner (`splat` with no arguments).
 pub fn version(program: &str) -> Result<String, SplatError> {
     let out = Command::new(program)

@@ -31,7 +31,6 @@
 //! checks, so every cell must get a verdict.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use turret_terrain::splat::{
     Pixel, Ppm, SplatJob, classify, compare, explain_off_edge, pixels_on_dem, version,
     visibility_on_dem,
@@ -45,31 +44,10 @@ fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-fn splat_available() -> bool {
-    Command::new("splat").output().is_ok()
-}
-
-fn is_root() -> bool {
-    Command::new("id")
-        .arg("-u")
-        .output()
-        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
-}
-
 /// Installs SPLAT! when missing and possible; false when it stays missing.
 fn ensure_splat() -> bool {
-    if splat_available() {
-        return true;
-    }
-    if !is_root() {
-        return false;
-    }
-    let status = Command::new("bash")
-        .arg(repo().join("tools/splat-install.sh"))
-        .status()
-        .expect("run tools/splat-install.sh");
-    assert!(status.success(), "tools/splat-install.sh failed");
-    splat_available()
+    turret_terrain::splat::ensure_installed(&repo().join("tools/splat-install.sh"))
+        .expect("tools/splat-install.sh")
 }
 
 #[test]
