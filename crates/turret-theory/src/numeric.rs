@@ -56,18 +56,20 @@ fn brent_run(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64, tol: f64) -> Option<(f64,
 }
 
 /// Local minimum of `f` in `[lo, hi]` (Brent's parabolic/golden search).
+/// The closures here cannot fail, so argmin failing is a programming error
+/// (a bad bracket or tolerance) and panics, naming the input, rather than
+/// passing off `lo` as the minimum.
 pub fn minimise_1d(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64, tol: f64) -> (f64, f64) {
     let solver = BrentOpt::new(lo, hi).set_tolerance(f64::EPSILON.sqrt(), tol);
-    match Executor::new(Scalar(f), solver)
+    let res = Executor::new(Scalar(f), solver)
         .configure(|s| s.max_iters(200))
         .run()
-    {
-        Ok(res) => {
-            let x = res.state().get_best_param().copied().unwrap_or(lo);
-            (x, res.state().get_best_cost())
-        }
-        Err(_) => (lo, f(lo)),
-    }
+        .unwrap_or_else(|e| panic!("BrentOpt on [{lo}, {hi}], tol {tol}: {e}"));
+    let x = *res
+        .state()
+        .get_best_param()
+        .expect("BrentOpt keeps a best iterate");
+    (x, res.state().get_best_cost())
 }
 
 /// Nelder-Mead from an axis-aligned simplex of size `step` around `x0`.
@@ -84,25 +86,22 @@ pub fn nelder_mead(
         p[i] += step;
         simplex.push(p);
     }
-    let solver = match NelderMead::new(simplex).with_sd_tolerance(sd_tol) {
-        Ok(s) => s,
-        Err(_) => return (x0.to_vec(), f(x0)),
-    };
-    match Executor::new(Vector(f), solver)
+    // As in `minimise_1d`, a failure is a bad input (a negative tolerance, an
+    // empty start), not a result: panic rather than return the start.
+    let solver = NelderMead::new(simplex)
+        .with_sd_tolerance(sd_tol)
+        .unwrap_or_else(|e| panic!("Nelder-Mead sd tolerance {sd_tol}: {e}"));
+    let res = Executor::new(Vector(f), solver)
         .configure(|s| s.max_iters(max_iters))
         .run()
-    {
-        Ok(res) => {
-            let x = res
-                .state()
-                .get_best_param()
-                .cloned()
-                .unwrap_or_else(|| x0.to_vec());
-            let fx = f(&x);
-            (x, fx)
-        }
-        Err(_) => (x0.to_vec(), f(x0)),
-    }
+        .unwrap_or_else(|e| panic!("Nelder-Mead from {x0:?}, step {step}: {e}"));
+    let x = res
+        .state()
+        .get_best_param()
+        .cloned()
+        .expect("Nelder-Mead keeps a best iterate");
+    let fx = f(&x);
+    (x, fx)
 }
 
 /// Brent's tolerance for [`brent_root`]; argmin stops at 2 eps |x| + tol / 2.
