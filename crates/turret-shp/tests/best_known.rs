@@ -1,7 +1,8 @@
 //! The best known paths of `fixtures/best_known.csv` (how they were obtained
 //! is in its header): each is a valid path of the length it records, no
 //! Held-Karp bound of ours lies above it, and the stage's geodesic search on
-//! the Fibonacci lattice comes within 0.05 % of it where issue 25 asked.
+//! the Fibonacci lattice comes within 0.05 % of it where issue 25 asked; the
+//! pan-tilt search is held at its present distance from it (issue 27).
 
 use turret_shp::bound::{BoundOptions, held_karp_bound};
 use turret_shp::heuristic::{HeuristicOptions, heuristic_shp};
@@ -105,4 +106,38 @@ fn the_geodesic_fibonacci_search_is_within_five_hundredths_of_a_percent_at_n_543
         let excess = 100.0 * (h.length / best.path.length - 1.0);
         assert!(excess <= 0.05, "seed {seed}: {excess:.4} % above");
     }
+}
+
+#[test]
+fn the_pan_tilt_search_stays_at_todays_distance_from_the_best_known_paths() {
+    // A regression guard on issue 27's open goal (0.1 % of the best known at
+    // every size), test-sized: the full profile's pan-tilt budget (4 kicks
+    // per point, at least 500) at the fixture's sizes n <= 250, seeds 1-3.
+    // Today 5 of the 39 runs are above 0.1 % (n = 129, 147, 248; worst
+    // 0.46 %); the goal is none. A change to the search that lands more runs
+    // above 0.1 %, or any above 0.5 %, fails here; one that lands a run
+    // below a best known path shows the fixture is no longer the best known.
+    let (mut above, mut runs) = (0, 0);
+    for r in fixture()
+        .into_iter()
+        .filter(|r| r.metric == Metric::PanTilt && r.n <= 250)
+    {
+        let inst = Instance::new(fibonacci_sphere(r.n), Metric::PanTilt);
+        for seed in 1..=3 {
+            let opts = HeuristicOptions {
+                kicks: (4 * r.n).max(500),
+                seed,
+                ..Default::default()
+            };
+            let h = heuristic_shp(&inst, 0, &opts);
+            assert!(h.is_hamiltonian_from(0, r.n));
+            let excess = 100.0 * (h.length / r.path.length - 1.0);
+            assert!(excess > -1e-7, "n={} seed {seed}: {excess} % below", r.n);
+            assert!(excess <= 0.5, "n={} seed {seed}: {excess:.4} % above", r.n);
+            above += usize::from(excess > 0.1);
+            runs += 1;
+        }
+    }
+    assert_eq!(runs, 39);
+    assert!(above <= 5, "{above} of {runs} runs above 0.1 %");
 }
