@@ -4,9 +4,12 @@
 //! turret-shp --example pan_tilt_gaps -- 147 248 618` (no sizes: every
 //! pan-tilt size of the fixture). Environment: `QUICK=1` the quick
 //! profile's budget (max(200, n) kicks) instead of the full one's
-//! (max(500, 4 n)); `MUL` scales it; `KICK_WINDOW`; `SEEDS` (default
-//! "1 2 3 4"). Prints each size's excess per seed, then how many runs are
-//! above 0.1 % and the worst.
+//! (max(500, 4 n)); `MUL` scales it; `KICK_WINDOW`, or `WINDOW_PER_SQRT_N`
+//! for a window of that many sqrt(n); `RESTART_KICKS`: as many independent
+//! searches (seeds s, s + 1000, ...) as the budget fits into this many kicks,
+//! the shortest kept; `SEEDS` (default "1 2 3 4"); `DUMP=1` prints each
+//! path to stderr. Prints each size's excess per seed, then how many runs
+//! are above 0.1 % and the worst.
 
 use std::time::Instant;
 use turret_shp::heuristic::{HeuristicOptions, heuristic_shp};
@@ -40,6 +43,8 @@ fn main() {
     let quick = std::env::var("QUICK").is_ok();
     let mul: f64 = env("MUL", 1.0);
     let window: usize = env("KICK_WINDOW", HeuristicOptions::default().kick_window);
+    let window_per_sqrt_n: f64 = env("WINDOW_PER_SQRT_N", 0.0);
+    let restart_kicks: usize = env("RESTART_KICKS", 0);
     let seeds: Vec<u64> = std::env::var("SEEDS")
         .unwrap_or_else(|_| "1 2 3 4".into())
         .split_whitespace()
@@ -55,14 +60,30 @@ fn main() {
         let kicks = if quick { n.max(200) } else { (4 * n).max(500) };
         let kicks = (kicks as f64 * mul).round() as usize;
         let mut line = format!("n={n} kicks={kicks}:");
+        let kick_window = if window_per_sqrt_n > 0.0 {
+            ((window_per_sqrt_n * (n as f64).sqrt()).round() as usize).max(3)
+        } else {
+            window
+        };
+        let restarts = (restart_kicks / kicks).max(1) as u64;
         for &seed in &seeds {
-            let opts = HeuristicOptions {
-                kicks,
-                kick_window: window,
-                seed,
-                ..Default::default()
-            };
-            let excess = 100.0 * (heuristic_shp(&inst, 0, &opts).length / best - 1.0);
+            let length = (0..restarts)
+                .map(|k| {
+                    let opts = HeuristicOptions {
+                        kicks,
+                        kick_window,
+                        seed: seed + 1000 * k,
+                        ..Default::default()
+                    };
+                    let h = heuristic_shp(&inst, 0, &opts);
+                    if std::env::var("DUMP").is_ok() {
+                        let o: Vec<String> = h.order.iter().map(|v| v.to_string()).collect();
+                        eprintln!("ORDER {n} {seed} {}", o.join(" "));
+                    }
+                    h.length
+                })
+                .fold(f64::INFINITY, f64::min);
+            let excess = 100.0 * (length / best - 1.0);
             above += usize::from(excess > 0.1);
             runs += 1;
             worst = worst.max(excess);
