@@ -4,11 +4,9 @@
 //! unsharded run byte for byte. Needs root to start the cluster
 //! (`tools/slurm-local.sh`); skips otherwise, unless `CI` is set.
 
-mod common;
-
 use std::time::{Duration, Instant};
 
-use common::*;
+use crate::common::*;
 use turret_cluster::local::{LocalSlurm, job_state, wait_for_end};
 
 /// The stage the model-space study builds on; about 10 s unsharded here.

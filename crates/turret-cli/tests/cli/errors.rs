@@ -5,11 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const STAGE: &str = "one-drone";
+use crate::common::repo_root;
 
-fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+const STAGE: &str = "one-drone";
 
 /// A scratch copy of the repo's inputs, so a test can break one file.
 struct Sandbox {

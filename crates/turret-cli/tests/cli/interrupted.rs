@@ -5,9 +5,7 @@ use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-fn repo_root() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-}
+use crate::common::repo_root;
 
 fn turret(out: &Path) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_turret"));

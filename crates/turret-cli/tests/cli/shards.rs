@@ -7,12 +7,10 @@
 //! test-sized inputs (`common::TEST_SIZED`: two-drones' merge-time checks
 //! shrunk, its cells the quick ones); both sides of each comparison use them.
 
-mod common;
-
 use std::path::Path;
 use std::process::Stdio;
 
-use common::*;
+use crate::common::*;
 
 /// Runs every shard of a split into `n` into `out`, at most
 /// [`SHARDS_AT_ONCE`] processes at a time, the way array tasks run side by
