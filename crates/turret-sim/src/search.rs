@@ -6,7 +6,9 @@
 //! distance the walk returns to is not simulated again (the engagement is
 //! deterministic): about a fifth of a sweep's trials are such returns.
 //! [`sweep`] runs many searches in parallel: the one sweep the pipeline's
-//! attack stages and the example share.
+//! attack stages and the example share. A search that provably repeats an
+//! earlier one of the same sweep (at xi = 1 the strategy does not act, see
+//! [`repeats`]) is not run again but copied.
 
 use rayon::prelude::*;
 
@@ -146,9 +148,16 @@ pub type Job<'a> = (&'a SimConfig, Case);
 /// per finished search, from any thread (a progress tick). With
 /// `keep_events` false each trial's event list is dropped as soon as its
 /// search ends, for callers that use only outcomes and distances.
+///
+/// A job that [`repeats`] an earlier one is not searched: it gets the earlier
+/// search's result with its own case (every number the same, bit for bit).
 pub fn sweep(jobs: &[Job<'_>], keep_events: bool, done: &(dyn Fn() + Sync)) -> Vec<SearchResult> {
-    jobs.par_iter()
-        .map(|&(cfg, case)| {
+    let source: Vec<Option<usize>> = (0..jobs.len()).map(|k| repeats(jobs, k)).collect();
+    let run: Vec<usize> = (0..jobs.len()).filter(|&k| source[k].is_none()).collect();
+    let searched: Vec<SearchResult> = run
+        .par_iter()
+        .map(|&k| {
+            let (cfg, case) = jobs[k];
             let mut r = max_start_distance(cfg, case);
             if !keep_events {
                 r.trials.iter_mut().for_each(|t| t.events.clear());
@@ -156,7 +165,53 @@ pub fn sweep(jobs: &[Job<'_>], keep_events: bool, done: &(dyn Fn() + Sync)) -> V
             done();
             r
         })
-        .collect()
+        .collect();
+    let mut by_job: Vec<Option<SearchResult>> = vec![None; jobs.len()];
+    for (k, r) in run.into_iter().zip(searched) {
+        by_job[k] = Some(r);
+    }
+    for k in 0..jobs.len() {
+        if let Some(j) = source[k] {
+            let copy = by_job[j].as_ref().map(|r| relabelled(r, jobs[k].1));
+            by_job[k] = copy;
+            done();
+        }
+    }
+    by_job.into_iter().flatten().collect()
+}
+
+/// The earlier job of `jobs` whose search `jobs[k]` repeats exactly, if any:
+/// one with the same config (the same one, not an equal copy), formation and
+/// xi = 1.
+///
+/// At xi = 1 the blend `(1 - xi) F_g + xi F_r` gives the goal force the
+/// weight `+0.0`, so the strategy (which only chooses `F_g`, a unit or zero
+/// vector) cannot act: each component of the blend is `F_r`'s, exactly,
+/// except that a zero may take the other sign. No sign of zero reaches the
+/// motors: the command reads the blend's norm and squares, and adds the
+/// hover thrust `(+0, +0, W)` to the net force, which turns a `-0` into
+/// `+0`. So direct and indirect attack fly the same engagement bit for bit
+/// at xi = 1 (`tests::at_xi_one_the_strategy_does_not_act` checks it on
+/// every choice of the fingerprint configs), and so do their searches.
+pub fn repeats(jobs: &[Job<'_>], k: usize) -> Option<usize> {
+    let (cfg, case) = jobs[k];
+    if case.xi != 1.0 {
+        return None;
+    }
+    jobs[..k].iter().position(|&(c, other)| {
+        other.xi == 1.0 && other.formation == case.formation && std::ptr::eq(c, cfg)
+    })
+}
+
+/// `r` as the search of `case`, which flies the same engagements (see
+/// [`repeats`]): only the case and each trial's setup name the other cell.
+fn relabelled(r: &SearchResult, case: Case) -> SearchResult {
+    let mut copy = r.clone();
+    copy.case = case;
+    for t in &mut copy.trials {
+        t.setup.strategy = case.strategy;
+    }
+    copy
 }
 
 /// The grid of a sweep: every formation x strategy x xi, in that nesting.
@@ -216,6 +271,100 @@ mod tests {
         let one = run(1);
         assert_eq!(one.len(), 12);
         assert_eq!(one, run(2));
+    }
+
+    #[test]
+    fn at_xi_one_the_strategy_does_not_act() {
+        // Independent of `repeats`: direct and indirect attack simulated
+        // separately, under the default and under choices that change the
+        // thrust policy, the cone, the turret and the indirect legs, give the
+        // same engagement in every field but the strategy's name.
+        let mut configs = vec![small(), SimConfig::default()];
+        let variants: [fn(&mut SimConfig); 5] = [
+            |c| c.repulsion.full_effort = false,
+            |c| c.repulsion.cone = std::f64::consts::FRAC_PI_3,
+            |c| {
+                c.indirect.dive_height = 0.0;
+                c.indirect.horizontal_unit_offset = true;
+            },
+            |c| c.turret.tilt_limits = Some((-std::f64::consts::FRAC_PI_2, std::f64::consts::PI)),
+            |c| c.turret.slew_acceleration = Some((3.0, 3.0)),
+        ];
+        for f in variants {
+            let mut c = small();
+            f(&mut c);
+            configs.push(c);
+        }
+        let mut compared = 0;
+        for cfg in &configs {
+            for formation in Formation::ALL {
+                for d in [5.0, 12.5, 30.0] {
+                    let at = |strategy| {
+                        simulate(
+                            cfg,
+                            Setup {
+                                formation,
+                                strategy,
+                                xi: 1.0,
+                                distance: d,
+                            },
+                        )
+                    };
+                    let (direct, mut indirect) = (at(Strategy::Direct), at(Strategy::Indirect));
+                    indirect.setup.strategy = Strategy::Direct;
+                    assert_eq!(direct, indirect, "{formation:?} at {d} m");
+                    compared += 1;
+                }
+            }
+        }
+        assert_eq!(compared, 7 * 3 * 3);
+        // The check has teeth: below xi = 1 the strategies do differ.
+        let cfg = small();
+        let at = |strategy| {
+            simulate(
+                &cfg,
+                Setup {
+                    formation: Formation::Cylinder,
+                    strategy,
+                    xi: 0.9,
+                    distance: 20.0,
+                },
+            )
+            .drone_steps
+        };
+        assert_ne!(at(Strategy::Direct), at(Strategy::Indirect));
+    }
+
+    #[test]
+    fn a_sweep_that_copies_a_repeated_search_equals_searching_it() {
+        // Two configs in one job list (as the sensitivity study builds
+        // them): only xi = 1 jobs of the same config and formation repeat.
+        let (a, mut b) = (small(), small());
+        b.repulsion.full_effort = false;
+        let mut jobs: Vec<Job> = Vec::new();
+        for cfg in [&a, &b] {
+            jobs.extend(
+                grid(&Formation::ALL, &[0.5, 1.0])
+                    .into_iter()
+                    .map(|c| (cfg, c)),
+            );
+        }
+        let copied: Vec<usize> = (0..jobs.len())
+            .filter(|&k| repeats(&jobs, k).is_some())
+            .collect();
+        // Per config: formation x (direct, indirect) x (0.5, 1): the indirect
+        // xi = 1 job of each formation repeats the direct one.
+        assert_eq!(copied, vec![3, 7, 11, 15, 19, 23]);
+        let ticks = std::sync::atomic::AtomicUsize::new(0);
+        let swept = sweep(&jobs, true, &|| {
+            ticks.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        });
+        assert_eq!(ticks.into_inner(), jobs.len());
+        let searched: Vec<SearchResult> = jobs
+            .iter()
+            .map(|&(cfg, case)| max_start_distance(cfg, case))
+            .collect();
+        assert_eq!(swept, searched);
     }
 
     #[test]
