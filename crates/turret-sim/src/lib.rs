@@ -69,6 +69,7 @@ pub mod prefilter;
 pub mod repulsion;
 pub mod search;
 pub mod separation;
+pub mod spread;
 pub mod strategy;
 pub mod turret;
 

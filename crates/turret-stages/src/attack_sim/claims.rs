@@ -18,6 +18,7 @@ use super::herding;
 use super::high_latitude::{HighLatitudeCell, counters};
 use super::params::Params;
 use super::safety_entry::{EntryCell, entry_defeats};
+use super::spread::{self, SpreadRun};
 use super::turret_path::{self, PathRun};
 use turret_pipeline::prelude::*;
 
@@ -84,33 +85,142 @@ fn hurt(p: &Params, r: &[SearchResult], formation: Formation) -> Reproduced {
     )
 }
 
-fn beats(p: &Params, r: &[SearchResult]) -> Reproduced {
-    let mut losses = Vec::new();
-    let mut cells = 0;
+/// One cell of the indirect-beats-direct comparison: formation, xi,
+/// direct and indirect max distance, and the lead that counts (the
+/// material share of the formation's direct d(0)).
+struct LeadCell {
+    formation: Formation,
+    xi: f64,
+    direct: f64,
+    indirect: f64,
+    material: f64,
+}
+
+impl LeadCell {
+    fn lead(&self) -> f64 {
+        self.indirect - self.direct
+    }
+
+    /// How far the lead exceeds its threshold (NaN without a value).
+    fn over(&self) -> f64 {
+        self.lead() - self.material
+    }
+
+    /// Indirect is significantly ahead here (false for NaN).
+    fn ahead(&self) -> bool {
+        self.over() > 0.0
+    }
+}
+
+/// Every formation's cells at the swept xi below `claim_beats_xi_below`.
+fn lead_cells(p: &Params, r: &[SearchResult]) -> Vec<LeadCell> {
+    let mut cells = Vec::new();
     for f in Formation::ALL {
+        let dir = curve(r, f, Strategy::Direct);
+        let material = p.claim_material_share * d_at_zero(&dir);
         let ind = curve(r, f, Strategy::Indirect);
-        for ((xi, d_dir), (_, d_ind)) in curve(r, f, Strategy::Direct).into_iter().zip(ind) {
+        for ((xi, direct), (_, indirect)) in dir.into_iter().zip(ind) {
             if xi < p.claim_beats_xi_below {
-                cells += 1;
-                if d_ind <= d_dir {
-                    losses.push(format!(
-                        "{} xi={xi:.1}: {d_ind:.1} vs {d_dir:.1} m",
-                        f.name()
-                    ));
-                }
+                cells.push(LeadCell {
+                    formation: f,
+                    xi,
+                    direct,
+                    indirect,
+                    material,
+                });
             }
         }
     }
-    let detail = if losses.is_empty() {
-        format!("indirect ahead in all {cells} cells")
+    cells
+}
+
+/// The share of the cells of [`beats_margin`] in which indirect attack is
+/// significantly ahead (NaN for none): how far a setting is from the claim,
+/// which needs all of them.
+pub fn indirect_ahead_share(p: &Params, r: &[SearchResult]) -> f64 {
+    let cells = lead_cells(p, r);
+    if cells.is_empty() {
+        return f64::NAN;
+    }
+    cells.iter().filter(|c| c.ahead()).count() as f64 / cells.len() as f64
+}
+
+/// "Indirect attack performs significantly better across all weights": in
+/// every formation and swept xi below `claim_beats_xi_below`, indirect's max
+/// distance leads direct's by more than `claim_material_share` of the
+/// formation's direct d(0). The value and the margin are the worst cell's
+/// (the one with the least lead over its threshold; NaN is the worst).
+pub fn beats_margin(p: &Params, r: &[SearchResult]) -> (Reproduced, Margin) {
+    let cells = lead_cells(p, r);
+    let worst = cells.iter().reduce(|w, c| {
+        if c.over().is_nan() || c.over() < w.over() {
+            c
+        } else {
+            w
+        }
+    });
+    let short: Vec<String> = cells
+        .iter()
+        .filter(|c| !c.ahead())
+        .map(|c| {
+            format!(
+                "{} xi={:.1}: {:.1} vs {:.1} m (lead {:+.2} m, needs > {:.2} m)",
+                c.formation.name(),
+                c.xi,
+                c.indirect,
+                c.direct,
+                c.lead(),
+                c.material
+            )
+        })
+        .collect();
+    let (lead, material) = worst.map_or((f64::NAN, f64::NAN), |w| (w.lead(), w.material));
+    let detail = if short.is_empty() {
+        format!(
+            "indirect ahead by more than {} of the direct d(0) in all {} cells; least lead {lead:+.2} m (needs > {material:.2} m)",
+            p.claim_material_share,
+            cells.len()
+        )
     } else {
         format!(
-            "indirect not ahead in {} of {cells} cells: {}",
-            losses.len(),
-            losses.join("; ")
+            "indirect not ahead by more than {} of the direct d(0) in {} of {} cells: {}",
+            p.claim_material_share,
+            short.len(),
+            cells.len(),
+            short.join("; ")
         )
     };
-    Reproduced::holds(losses.is_empty(), detail)
+    compared(
+        Margin {
+            difference: lead,
+            threshold: material,
+        },
+        false,
+        detail,
+    )
+}
+
+/// [`beats_margin`]'s verdict without its value, as the family's tables
+/// keep the Fig. 9 findings (holds or not, and the detail).
+fn beats(p: &Params, r: &[SearchResult]) -> Reproduced {
+    match beats_margin(p, r).0 {
+        Reproduced::HoldsAt { holds, detail, .. } => Reproduced::holds(holds, detail),
+        other => other,
+    }
+}
+
+/// The Fig. 9 findings on `results` ([`evaluate`]), with
+/// indirect-beats-direct as this search resolves it ([`resolved`]): the
+/// stage's own verdicts (the family's settings keep [`evaluate`]'s).
+pub fn evaluate_resolved(p: &Params, results: &[SearchResult]) -> Vec<(&'static str, Reproduced)> {
+    let mut all = evaluate(p, results);
+    for (id, v) in &mut all {
+        if *id == "indirect-beats-direct" {
+            let (with_value, margin) = beats_margin(p, results);
+            *v = resolved(with_value, margin, p.search_resolution());
+        }
+    }
+    all
 }
 
 fn gains(p: &Params, r: &[SearchResult]) -> Reproduced {
@@ -144,6 +254,7 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             scaling: &r.scaling,
             first_failures: &r.first_failures,
             paths: &r.paths,
+            spread: &r.spread,
             entry: &r.entry,
             high_latitude: &r.high_latitude,
             rerun: &r.rerun,
@@ -157,6 +268,7 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
             scaling: &other.scaling,
             first_failures: &other.first_failures,
             paths: &other.paths,
+            spread: &other.spread,
             entry: &other.entry,
             high_latitude: &other.high_latitude,
             rerun: &other.rerun,
@@ -194,7 +306,7 @@ pub fn claims(p: &Params, r: &Results) -> Claims {
 /// discontinuities and the drone counts.
 fn every_claim(p: &Params, run: Inputs<'_>) -> Vec<(&'static str, Reproduced)> {
     let resolution = p.search_resolution();
-    let mut all = evaluate(p, run.sweep);
+    let mut all = evaluate_resolved(p, run.sweep);
     let first = first_failure_sweep(run.sweep, run.first_failures);
     for (id, v, margin) in benefits_with_margins(p, run.sweep) {
         let v = resolved(v, margin, resolution);
@@ -241,6 +353,7 @@ fn every_claim(p: &Params, run: Inputs<'_>) -> Vec<(&'static str, Reproduced)> {
         "direct-performance-decreases",
         herding::performance_decreases(p, run.sweep),
     ));
+    all.push(("repulsion-spreads-drones", spread::spreads(p, run.spread)));
     all
 }
 
@@ -252,6 +365,7 @@ struct Inputs<'a> {
     scaling: &'a [ScalingRun],
     first_failures: &'a [FirstFailure],
     paths: &'a [PathRun],
+    spread: &'a [SpreadRun],
     entry: &'a [EntryCell],
     high_latitude: &'a [HighLatitudeCell],
     rerun: &'a Rerun,

@@ -21,6 +21,8 @@ use super::herding::{self, PolicyHarms};
 use super::high_latitude::{HighLatitudeCell, high_latitude_cells};
 use super::params::Params;
 use super::safety_entry::{EntryCell, entry_cells};
+use super::slowdown::Slowdown;
+use super::spread::{self, SpreadRun};
 use super::sweep::cases;
 use super::turret_path::{self, PathRun};
 
@@ -53,12 +55,17 @@ pub struct Results {
     pub herding: Vec<PolicyHarms>,
     /// The turret's path from each formation's d(0) at every swept xi.
     pub paths: Vec<PathRun>,
+    /// The drones' spread from each formation and strategy's d(0) at every
+    /// swept xi.
+    pub spread: Vec<SpreadRun>,
     /// The sweep's indirect engagements split by safety-region entry.
     pub entry: Vec<EntryCell>,
     /// The indirect sweep under the high-latitude target rule.
     pub high_latitude: Vec<HighLatitudeCell>,
     /// The sweep rerun in a thread pool of another size.
     pub rerun: Rerun,
+    /// The force-balance sweep with the repulsion force removed.
+    pub slowdown: Slowdown,
 }
 
 /// What the claims read, under one thrust policy: the sweep, the
@@ -71,6 +78,7 @@ pub struct PolicyRun {
     pub scaling: Vec<ScalingRun>,
     pub first_failures: Vec<FirstFailure>,
     pub paths: Vec<PathRun>,
+    pub spread: Vec<SpreadRun>,
     pub entry: Vec<EntryCell>,
     pub high_latitude: Vec<HighLatitudeCell>,
     pub rerun: Rerun,
@@ -161,10 +169,12 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
         let alt = params.sim_config(ctx.seed());
         let sweep = run_sweep(ctx, &alt, &cases, "alt cone");
         let paths = turret_paths(&params, &alt, &sweep, ctx);
+        let spread = spread_runs(&params, &alt, &sweep, ctx);
         ConeRun {
             params,
             sweep,
             paths,
+            spread,
         }
     });
     let recorded = record_engagements(p, &cfg, &sweep, ctx);
@@ -173,8 +183,10 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let scaling = scaling_runs(p, &cfg, ctx);
     let first_failures = first_failures(p, &cfg, ctx);
     let paths = turret_paths(p, &cfg, &sweep, ctx);
+    let spread = spread_runs(p, &cfg, &sweep, ctx);
     let rerun = determinism::rerun(p, ctx.seed(), &sweep)?;
     let other_policy = policy_run(p, !p.full_effort, ctx)?;
+    let slowdown = slowdown(p, &sweep, &other_policy, ctx);
     let herding = [(p, &sweep), (&other_policy.params, &other_policy.sweep)]
         .map(|(q, s)| PolicyHarms {
             full_effort: q.full_effort,
@@ -185,8 +197,10 @@ pub fn compute(p: &Params, ctx: &ComputeContext) -> anyhow::Result<Results> {
     let entry = entry_cells(p, &sweep);
     let high_latitude = high_latitude_cells(p, &sweep, ctx);
     Ok(Results {
+        slowdown,
         herding,
         paths,
+        spread,
         entry,
         high_latitude,
         rerun,
@@ -240,10 +254,12 @@ fn policy_run(p: &Params, full_effort: bool, ctx: &ComputeContext) -> anyhow::Re
     let scaling = scaling_runs(&params, &cfg, ctx);
     let first_failures = first_failures(&params, &cfg, ctx);
     let paths = turret_paths(&params, &cfg, &sweep, ctx);
+    let spread = spread_runs(&params, &cfg, &sweep, ctx);
     let rerun = determinism::rerun(&params, ctx.seed(), &sweep)?;
     Ok(PolicyRun {
         rerun,
         paths,
+        spread,
         entry: entry_cells(&params, &sweep),
         high_latitude: high_latitude_cells(&params, &sweep, ctx),
         first_failures,
@@ -263,6 +279,41 @@ fn turret_paths(
 ) -> Vec<PathRun> {
     turret_path::path_runs(p, cfg, sweep, |setups| {
         ctx.par_map(setups, "turret path", |&s| turret_path::engage(cfg, s))
+    })
+}
+
+/// The force-balance sweep (the stage's or the other policy's) again with
+/// the repulsion force removed (see [`super::slowdown`]).
+fn slowdown(
+    p: &Params,
+    sweep: &[SearchResult],
+    other: &PolicyRun,
+    ctx: &ComputeContext,
+) -> Slowdown {
+    let (params, with) = if p.full_effort {
+        (&other.params, &other.sweep)
+    } else {
+        (p, &sweep.to_vec())
+    };
+    let mut cfg = params.sim_config(ctx.seed());
+    cfg.repulsion.cone = 0.0;
+    let without = sweep_keeping(ctx, &cfg, &cases(params), "slowdown alone", false);
+    Slowdown {
+        params: params.clone(),
+        with_repulsion: with.clone(),
+        without_repulsion: without,
+    }
+}
+
+/// See [`spread::spread_runs`]; the engagements run in parallel.
+fn spread_runs(
+    p: &Params,
+    cfg: &SimConfig,
+    sweep: &[SearchResult],
+    ctx: &ComputeContext,
+) -> Vec<SpreadRun> {
+    spread::spread_runs(p, cfg, sweep, |setups| {
+        ctx.par_map(setups, "spread", |&s| spread::engage(cfg, s))
     })
 }
 

@@ -12,9 +12,10 @@
 use turret_pipeline::prelude::*;
 use turret_sim::SearchResult;
 
-use super::claims::{benefits_with_margins, evaluate, resolved};
+use super::claims::{benefits_with_margins, evaluate_resolved, resolved};
 use super::herding;
 use super::params::Params;
+use super::spread::{self, SpreadRun};
 use super::turret_path::{self, PathRun};
 
 /// The claims' inputs under the other cone.
@@ -23,6 +24,7 @@ pub struct ConeRun {
     pub params: Params,
     pub sweep: Vec<SearchResult>,
     pub paths: Vec<PathRun>,
+    pub spread: Vec<SpreadRun>,
 }
 
 /// A cone half-angle as the readings name it: `pi/4`, `pi/8` for those,
@@ -52,7 +54,7 @@ pub fn reading_name(run: &ConeRun, policy: &str) -> String {
 /// reading needs the scans).
 pub fn claims(run: &ConeRun) -> Vec<(&'static str, Reproduced)> {
     let p = &run.params;
-    let mut all = evaluate(p, &run.sweep);
+    let mut all = evaluate_resolved(p, &run.sweep);
     let resolution = p.search_resolution();
     for (id, v, margin) in benefits_with_margins(p, &run.sweep) {
         let v = resolved(v, margin, resolution);
@@ -75,6 +77,7 @@ pub fn claims(run: &ConeRun) -> Vec<(&'static str, Reproduced)> {
         "direct-performance-decreases",
         herding::performance_decreases(p, &run.sweep),
     ));
+    all.push(("repulsion-spreads-drones", spread::spreads(p, &run.spread)));
     all
 }
 
@@ -96,6 +99,7 @@ mod tests {
             params: params(),
             sweep: sweep(|_, _, xi| 40.0 - 10.0 * xi),
             paths: Vec::new(),
+            spread: Vec::new(),
         };
         let ids: Vec<&str> = claims(&run).into_iter().map(|(id, _)| id).collect();
         let mut expected: Vec<&str> = super::super::claims::FINDINGS.to_vec();
@@ -107,6 +111,7 @@ mod tests {
             "direct-plane-suffers-most",
             "turret-path-changes",
             "direct-performance-decreases",
+            "repulsion-spreads-drones",
         ]);
         assert_eq!(ids, expected);
         // Not the grids' claim, nor the drone counts' (no cone acts at xi = 0).

@@ -26,6 +26,8 @@ mod params;
 mod recording;
 mod safety_entry;
 mod scaling_figure;
+mod slowdown;
+mod spread;
 pub(crate) mod sweep;
 mod tables;
 #[cfg(test)]

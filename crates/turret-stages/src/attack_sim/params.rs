@@ -159,6 +159,10 @@ pub struct Params {
     pub claim_entry_min_difference: f64,
     /// Fewer engagements than this in either group leave that claim unresolved.
     pub claim_entry_min_count: usize,
+    /// The least mean relative change of the live drones' angular spread
+    /// (or of their largest empty gap) that counts as "repulsion spreads
+    /// the drones".
+    pub claim_spread_min_change: f64,
 }
 
 /// Bound on the discontinuity grid's size per cell (a typo in the step
@@ -298,6 +302,12 @@ impl Validate for Params {
         ensure_range(
             "claim_entry_min_difference",
             self.claim_entry_min_difference,
+            0.0,
+            1.0,
+        )?;
+        ensure_range(
+            "claim_spread_min_change",
+            self.claim_spread_min_change,
             0.0,
             1.0,
         )?;

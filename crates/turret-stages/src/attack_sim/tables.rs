@@ -5,7 +5,10 @@
 //! thrust policies, the evidence of the claims' policy readings), `herding`
 //! (each formation's harm from high repulsion under both policies),
 //! `turret_path` (the kill order from each formation's d(0) at every xi;
-//! `turret_path_alt_cone` with the other cone), `determinism` (the sweep
+//! `turret_path_alt_cone` with the other cone), `spread` and
+//! `spread_samples` (the live drones' spread from each d(0) at every xi;
+//! `spread_alt_cone` with the other cone), `slowdown` and `slowdown_harm`
+//! (the force-balance sweep without the repulsion force), `determinism` (the sweep
 //! against its rerun in another thread pool), `safety_region_entry` and
 //! `high_latitude` (Sec. III-D's two rows, under both policies).
 
@@ -49,6 +52,23 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
         ),
     ];
     out.write_table("turret_path", &mut super::turret_path::table(&paths)?)?;
+    let spread = [
+        (p.full_effort, r.spread.as_slice()),
+        (
+            r.other_policy.params.full_effort,
+            r.other_policy.spread.as_slice(),
+        ),
+    ];
+    out.write_table("spread", &mut super::spread::table(&spread)?)?;
+    out.write_table(
+        "spread_samples",
+        &mut super::spread::samples_table(&spread)?,
+    )?;
+    out.write_table("slowdown", &mut super::slowdown::table(&r.slowdown)?)?;
+    out.write_table(
+        "slowdown_harm",
+        &mut super::slowdown::harm_table(&r.slowdown)?,
+    )?;
     out.write_table("safety_region_entry", &mut entry_table(p, r)?)?;
     out.write_table("high_latitude", &mut high_latitude_table(p, r)?)?;
     let reruns = [&r.rerun, &r.other_policy.rerun];
@@ -61,6 +81,10 @@ pub fn write(p: &Params, r: &Results, out: &mut Outputs) -> anyhow::Result<()> {
         out.write_table(
             "turret_path_alt_cone",
             &mut super::turret_path::table(&[(p.full_effort, alt.paths.as_slice())])?,
+        )?;
+        out.write_table(
+            "spread_alt_cone",
+            &mut super::spread::table(&[(p.full_effort, alt.spread.as_slice())])?,
         )?;
     }
     Ok(())

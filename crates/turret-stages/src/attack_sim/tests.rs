@@ -495,6 +495,7 @@ fn every_claim_is_judged_under_both_thrust_policies_on_their_own_sweeps() {
         scaling: vec![],
         first_failures: vec![],
         paths: vec![],
+        spread: vec![],
         entry: vec![],
         high_latitude: vec![],
         rerun: super::determinism::Rerun {
@@ -692,4 +693,41 @@ fn high_latitude_claim_needs_every_formation_shorter_by_the_material_share() {
     // step of it: unresolved
     let v = counters(&p, &cells(&|_| 38.0));
     assert!(matches!(v, Reproduced::Unresolved { .. }), "{v:?}");
+}
+
+#[test]
+fn indirect_must_lead_direct_by_the_material_share_in_every_cell() {
+    use super::claims::{beats_margin, evaluate_resolved};
+    // Direct 40 m everywhere, so the material lead is 0.05 x 40 = 2 m.
+    // Indirect 43 m leads by 3 m (holds); one plane cell at 41.5 m leads
+    // by 1.5 m, ahead but not significantly (fails, and that cell is the
+    // margin's); the same world at a 1 m step leaves 1.5 m within one step
+    // of the 2 m threshold (unresolved).
+    let p = params();
+    let lead = |short: f64| {
+        sweep(move |f, s, xi| match s {
+            Strategy::Direct => 40.0,
+            _ if f == Formation::Plane && (xi - 0.4).abs() < 1e-9 => 40.0 + short,
+            _ => 43.0,
+        })
+    };
+    let (v, m) = beats_margin(&p, &lead(3.0));
+    assert!(holds(&v), "{v:?}");
+    assert!((m.difference - 3.0).abs() < 1e-9 && (m.threshold - 2.0).abs() < 1e-9);
+    let (v, m) = beats_margin(&p, &lead(1.5));
+    assert!(!holds(&v), "{v:?}");
+    assert!((m.difference - 1.5).abs() < 1e-9);
+    // The family's Fig. 9 verdict is the same, as a plain verdict.
+    assert!(!verdicts(&lead(1.5))[3]);
+    assert!(verdicts(&lead(3.0))[3]);
+    let coarse = Params {
+        step_min_m: 1.0,
+        ..params()
+    };
+    let judged = evaluate_resolved(&coarse, &lead(1.5));
+    assert!(
+        matches!(judged[3].1, Reproduced::Unresolved { .. }),
+        "{:?}",
+        judged[3]
+    );
 }

@@ -65,7 +65,7 @@ pub fn path_runs(
     let setups: Vec<Setup> = Formation::ALL
         .into_iter()
         .flat_map(|f| {
-            let d0 = start_distance(cfg, sweep, f);
+            let d0 = start_distance(cfg, sweep, f, Strategy::Direct);
             p.xis.iter().map(move |&xi| Setup {
                 formation: f,
                 strategy: Strategy::Direct,
@@ -103,12 +103,17 @@ pub fn path_runs(
     runs
 }
 
-/// A formation's d(0): its direct max distance at xi = 0 (d_min if no
-/// start distance succeeded).
-fn start_distance(cfg: &SimConfig, sweep: &[SearchResult], f: Formation) -> f64 {
+/// A formation's d(0) under `strategy`: its max distance at xi = 0 (d_min
+/// if no start distance succeeded).
+pub(super) fn start_distance(
+    cfg: &SimConfig,
+    sweep: &[SearchResult],
+    f: Formation,
+    strategy: Strategy,
+) -> f64 {
     sweep
         .iter()
-        .find(|r| r.case.formation == f && r.case.strategy == Strategy::Direct && r.case.xi == 0.0)
+        .find(|r| r.case.formation == f && r.case.strategy == strategy && r.case.xi == 0.0)
         .map(|r| r.max_distance)
         .filter(|&d| d > 0.0)
         .unwrap_or(cfg.search.d_min)

@@ -14,7 +14,8 @@ use super::analysis::{self, Effect, Share};
 use super::design::{Factor, Setting};
 use super::params::Params;
 use super::setting_run::SettingRun;
-use crate::attack_sim::sweep::{summaries_of, summarise, sweep};
+use crate::attack_sim::claims::indirect_ahead_share;
+use crate::attack_sim::sweep::{SearchSummary, summaries_of, summarise, sweep};
 use crate::attack_sim::verdicts::findings;
 
 /// One cell: one setting's searches as (max distance, trials), in case order;
@@ -35,6 +36,9 @@ pub struct Results {
     pub nearest: Vec<(usize, f64)>,
     /// Each run's [`analysis::distance_to_default`], in `runs` order.
     pub distances_to_default: Vec<f64>,
+    /// Each run's share of cells in which indirect attack is significantly
+    /// ahead ([`indirect_ahead_share`]; None for a degenerate setting).
+    pub indirect_ahead_shares: Vec<Option<f64>>,
 }
 
 /// Cell `index`: setting `index`'s sweep (nothing for a degenerate one).
@@ -77,7 +81,17 @@ pub fn analysed(p: &Params, runs: Vec<SettingRun>, factors: Vec<Factor>) -> Resu
         .iter()
         .map(|x| analysis::distance_to_default(&factors, default, &x.setting.values))
         .collect();
+    let indirect_ahead_shares = runs
+        .iter()
+        .map(|x| {
+            (!x.results.is_empty()).then(|| {
+                let sweep: Vec<_> = x.results.iter().map(SearchSummary::for_claims).collect();
+                indirect_ahead_share(&x.setting.params, &sweep)
+            })
+        })
+        .collect();
     Results {
+        indirect_ahead_shares,
         distances_to_default,
         runs,
         factors,

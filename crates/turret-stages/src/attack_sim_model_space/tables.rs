@@ -90,6 +90,10 @@ fn settings_table(findings: &[String], r: &Results) -> anyhow::Result<DataFrame>
             .map(|x| (!x.verdicts.is_empty()).then(|| x.all_hold()))
             .collect::<Vec<_>>(),
     ));
+    cols.push(Column::new(
+        "indirect_ahead_share".into(),
+        &r.indirect_ahead_shares,
+    ));
     Ok(DataFrame::new_infer_height(cols)?)
 }
 
