@@ -46,7 +46,9 @@ pub(super) fn values_in(c: &[(f64, f64)], range: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-fn flat(p: &Params, r: &[SearchResult]) -> Reproduced {
+/// The direct cylinder's least, largest and median max distance over
+/// `claim_flat_xi`.
+fn flat_range(p: &Params, r: &[SearchResult]) -> (f64, f64, f64) {
     let v = values_in(
         &curve(r, Formation::Cylinder, Strategy::Direct),
         &p.claim_flat_xi,
@@ -56,7 +58,12 @@ fn flat(p: &Params, r: &[SearchResult]) -> Reproduced {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
             (a.min(x), b.max(x))
         });
-    let spread = (hi - lo) / median(&v);
+    (lo, hi, median(&v))
+}
+
+fn flat(p: &Params, r: &[SearchResult]) -> Reproduced {
+    let (lo, hi, m) = flat_range(p, r);
+    let spread = (hi - lo) / m;
     Reproduced::holds(
         spread <= p.claim_flat_max_spread,
         format!(
@@ -214,13 +221,103 @@ fn beats(p: &Params, r: &[SearchResult]) -> Reproduced {
 /// stage's own verdicts (the family's settings keep [`evaluate`]'s).
 pub fn evaluate_resolved(p: &Params, results: &[SearchResult]) -> Vec<(&'static str, Reproduced)> {
     let mut all = evaluate(p, results);
+    let ratios = ratio_margins(p, results);
     for (id, v) in &mut all {
         if *id == "indirect-beats-direct" {
             let (with_value, margin) = beats_margin(p, results);
             *v = resolved(with_value, margin, p.search_resolution());
+        } else if let Some(r) = ratios.iter().find(|r| r.id == *id) {
+            *v = r.resolve(v.clone());
         }
     }
     all
+}
+
+/// A ratio claim's ratio, its threshold and how far one search step can
+/// move the ratio.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RatioMargin {
+    pub id: &'static str,
+    pub ratio: f64,
+    pub threshold: f64,
+    pub step_bound: f64,
+}
+
+impl RatioMargin {
+    /// `v` unresolved when the threshold lies within `step_bound` of the
+    /// ratio (the step could carry it across), else `v`.
+    pub fn resolve(&self, v: Reproduced) -> Reproduced {
+        let near = (self.ratio - self.threshold).abs() < self.step_bound;
+        if !near {
+            return v;
+        }
+        let detail = match &v {
+            Reproduced::Holds { detail, .. } | Reproduced::HoldsAt { detail, .. } => detail.clone(),
+            other => format!("{other:?}"),
+        };
+        Reproduced::Unresolved {
+            value: Some(self.ratio),
+            detail: format!(
+                "{detail}; unresolved: the ratio {:.3} is within what one search step moves it ({:.3}) of its threshold {}",
+                self.ratio, self.step_bound, self.threshold
+            ),
+        }
+    }
+}
+
+/// How far one search step `s` moves A / B, A and B means of max distances
+/// each known to `s` (infinite when B <= s).
+pub fn ratio_step_bound(a: f64, b: f64, s: f64) -> f64 {
+    if b <= s {
+        return f64::INFINITY;
+    }
+    s * (a + b) / (b * (b - s))
+}
+
+/// The four ratio claims of [`evaluate`] with their margins, at this
+/// search's resolution.
+pub fn ratio_margins(p: &Params, r: &[SearchResult]) -> Vec<RatioMargin> {
+    let s = p.search_resolution();
+    let flat = {
+        let (lo, hi, m) = flat_range(p, r);
+        let spread = (hi - lo) / m;
+        let bound = if m <= s {
+            f64::INFINITY
+        } else {
+            (hi - lo + 2.0 * s) / (m - s) - spread
+        };
+        RatioMargin {
+            id: "direct-cylinder-flat",
+            ratio: spread,
+            threshold: p.claim_flat_max_spread,
+            step_bound: bound,
+        }
+    };
+    let hurt = |id, f| {
+        let h = herding::Harm::of(p, r, f);
+        RatioMargin {
+            id,
+            ratio: h.high / h.low,
+            threshold: p.claim_hurt_max_ratio,
+            step_bound: ratio_step_bound(h.high, h.low, s),
+        }
+    };
+    let gains = {
+        let c = curve(r, Formation::Cylinder, Strategy::Indirect);
+        let (with, d0) = (mean(&values_in(&c, &p.claim_gain_xi)), d_at_zero(&c));
+        RatioMargin {
+            id: "indirect-cylinder-gains",
+            ratio: with / d0,
+            threshold: p.claim_gain_min_ratio,
+            step_bound: ratio_step_bound(with, d0, s),
+        }
+    };
+    vec![
+        flat,
+        hurt("direct-plane-hurt", Formation::Plane),
+        hurt("direct-half-cylinder-hurt", Formation::HalfCylinder),
+        gains,
+    ]
 }
 
 fn gains(p: &Params, r: &[SearchResult]) -> Reproduced {

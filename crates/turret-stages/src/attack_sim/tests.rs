@@ -731,3 +731,39 @@ fn indirect_must_lead_direct_by_the_material_share_in_every_cell() {
         judged[3]
     );
 }
+
+#[test]
+fn a_ratio_within_one_steps_reach_of_its_threshold_is_unresolved() {
+    use super::claims::{evaluate_resolved, ratio_step_bound};
+    // Brute force: every mean of A and B moved by -s, 0 or +s; A / B never
+    // moves by more than the bound, and the corner attains it.
+    let (a, b, s): (f64, f64, f64) = (16.0, 14.0, 2.0);
+    let mut largest: f64 = 0.0;
+    for da in [-s, 0.0, s] {
+        for db in [-s, 0.0, s] {
+            largest = largest.max(((a + da) / (b + db) - a / b).abs());
+        }
+    }
+    let bound = ratio_step_bound(a, b, s);
+    assert!(largest <= bound + 1e-12 && (largest - bound).abs() < 1e-12);
+    // The plane at 14 m for low xi and 16 m for high xi: ratio 1.14 against
+    // the limit 0.9, decided at a fine step, unresolved at 2 m.
+    let world = sweep(|f, _, xi| match f {
+        Formation::Plane if xi >= 0.65 => 16.0,
+        Formation::Plane => 14.0,
+        _ => 40.0,
+    });
+    let at = |step_min_m: f64| {
+        let p = Params {
+            step_min_m,
+            ..params()
+        };
+        evaluate_resolved(&p, &world)[1].1.clone()
+    };
+    assert!(!holds(&at(0.125)));
+    assert!(
+        matches!(at(2.0), Reproduced::Unresolved { .. }),
+        "{:?}",
+        at(2.0)
+    );
+}
