@@ -258,7 +258,7 @@ pub fn samples_table(runs: &[(bool, &[SpreadRun])]) -> anyhow::Result<DataFrame>
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::params;
+    use super::super::tests::{holds_per_reading as holds, params};
     use super::*;
     use turret_sim::engagement::EventKind;
     use turret_sim::simulate;
@@ -339,16 +339,6 @@ mod tests {
             spread_change,
             gap_change,
         }
-    }
-
-    fn holds(v: &Reproduced) -> Vec<bool> {
-        let Reproduced::Read(r) = v else {
-            panic!("{v:?}")
-        };
-        std::iter::once(&r.result)
-            .chain(r.others.iter().map(|o| &o.1))
-            .map(|x| matches!(x, Reproduced::HoldsAt { holds: true, .. }))
-            .collect()
     }
 
     #[test]

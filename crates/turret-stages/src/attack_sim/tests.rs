@@ -97,6 +97,18 @@ fn bad_discontinuity_params_name_the_field() {
     assert_eq!(p.validate().unwrap_err().field, "discontinuity_extent");
 }
 
+/// A claim's verdict under its chosen reading, then under each other
+/// reading in order: whether each holds.
+pub(super) fn holds_per_reading(v: &Reproduced) -> Vec<bool> {
+    let Reproduced::Read(r) = v else {
+        panic!("{v:?}")
+    };
+    std::iter::once(&r.result)
+        .chain(r.others.iter().map(|o| &o.1))
+        .map(|x| matches!(x, Reproduced::HoldsAt { holds: true, .. }))
+        .collect()
+}
+
 fn holds(v: &Reproduced) -> bool {
     match v {
         Reproduced::Holds { holds, .. } | Reproduced::HoldsAt { holds, .. } => *holds,

@@ -216,7 +216,7 @@ pub fn table(runs: &[(bool, &[PathRun])]) -> anyhow::Result<DataFrame> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::params;
+    use super::super::tests::{holds_per_reading as holds, params};
     use super::*;
     use turret_sim::exposure::repulsion_exposure;
 
@@ -269,16 +269,6 @@ mod tests {
             order_change,
             aim_change,
         }
-    }
-
-    fn holds(v: &Reproduced) -> Vec<bool> {
-        let Reproduced::Read(r) = v else {
-            panic!("{v:?}")
-        };
-        std::iter::once(&r.result)
-            .chain(r.others.iter().map(|o| &o.1))
-            .map(|x| matches!(x, Reproduced::HoldsAt { holds: true, .. }))
-            .collect()
     }
 
     #[test]
