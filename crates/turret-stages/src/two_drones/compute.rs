@@ -304,8 +304,22 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
     );
     let rd = p.readings();
     let limit = hybrid_limit(p.v, behind_radius(p.v, rd.survivor));
-    let peak = transition_peak(&rd, limit - 0.05, FRAC_PI_2);
-    let engagements = optimal_engagements(p, &rd, ctx);
+    // The transition peak is one serial Brent search over alpha1; the parts
+    // that do not need it are parallel maps over few, uneven items. Run side
+    // by side they keep both cores busy, and as each depends on the params
+    // alone, every number is the one a serial run gives.
+    let (peak, (engagements, readings, comparisons, placements, further)) = rayon::join(
+        || transition_peak(&rd, limit - 0.05, FRAC_PI_2),
+        || {
+            (
+                optimal_engagements(p, &rd, ctx),
+                other_readings(p, ctx),
+                comparisons(p, ctx),
+                placements(p, ctx),
+                further(p, &rd, Search::Full, ctx),
+            )
+        },
+    );
     if let Some(bad) = engagements.iter().find(|e| !e.flips()) {
         anyhow::bail!(
             "replay of the {} engagement at alpha1 = {} does not flip at r_max = {}",
@@ -333,10 +347,10 @@ pub fn reduce(p: &Params, rows: Vec<RMaxRow>, ctx: &ComputeContext) -> anyhow::R
         printed_heading: transition_at_heading(&rd, peak.alpha1, p.printed_transition_heading),
         transition_peak: peak,
         engagements,
-        readings: other_readings(p, ctx),
-        comparisons: comparisons(p, ctx),
-        placements: placements(p, ctx),
-        further: further(p, &rd, Search::Full, ctx),
+        readings,
+        comparisons,
+        placements,
+        further,
     })
 }
 
