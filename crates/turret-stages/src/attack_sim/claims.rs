@@ -39,6 +39,16 @@ pub(super) fn within(xi: f64, range: &[f64]) -> bool {
     xi >= range[0] - 1e-9 && xi <= range[1] + 1e-9
 }
 
+/// The smaller of a running least and `m`, where NaN (nothing to compare)
+/// wins: a claim judged on its least formation fails when one has no value.
+pub(super) fn least_or_nan(least: f64, m: f64) -> f64 {
+    if m.is_nan() || least.is_nan() {
+        f64::NAN
+    } else {
+        least.min(m)
+    }
+}
+
 pub(super) fn values_in(c: &[(f64, f64)], range: &[f64]) -> Vec<f64> {
     c.iter()
         .filter(|(xi, _)| within(*xi, range))

@@ -14,9 +14,9 @@ use turret_pipeline::prelude::*;
 use turret_sim::spread::{directions, largest_gap, nearest_neighbour_spread};
 use turret_sim::{Engagement, Formation, Outcome, SearchResult, Setup, SimConfig, Strategy};
 
-use super::claims::within;
+use super::claims::{least_or_nan, within};
 use super::params::Params;
-use super::turret_path::start_distance;
+use super::turret_path::start_setups;
 
 /// The live drones' spread when at most `live` of them live.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,19 +91,7 @@ pub fn spread_runs(
     sweep: &[SearchResult],
     map: impl Fn(&[Setup]) -> Vec<(Outcome, Vec<SpreadSample>)>,
 ) -> Vec<SpreadRun> {
-    let setups: Vec<Setup> = Formation::ALL
-        .into_iter()
-        .flat_map(|f| Strategy::ALL.into_iter().map(move |s| (f, s)))
-        .flat_map(|(f, s)| {
-            let d0 = start_distance(cfg, sweep, f, s);
-            p.xis.iter().map(move |&xi| Setup {
-                formation: f,
-                strategy: s,
-                xi,
-                distance: d0,
-            })
-        })
-        .collect();
+    let setups = start_setups(p, cfg, sweep, &Strategy::ALL);
     let ran = map(&setups);
     let mut runs: Vec<SpreadRun> = setups
         .into_iter()
@@ -166,11 +154,7 @@ fn judged(p: &Params, runs: &[SpreadRun], change: fn(&SpreadRun) -> f64, what: &
             .map(change)
             .collect();
         let m = if cs.is_empty() { f64::NAN } else { mean(&cs) };
-        least = if m.is_nan() || least.is_nan() {
-            f64::NAN
-        } else {
-            least.min(m)
-        };
+        least = least_or_nan(least, m);
         parts.push(format!("{} {m:+.3}", f.name()));
     }
     Reproduced::holds_at(

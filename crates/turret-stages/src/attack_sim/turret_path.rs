@@ -10,7 +10,7 @@ use turret_pipeline::prelude::*;
 use turret_sim::engagement::EventKind;
 use turret_sim::{Formation, Outcome, SearchResult, Setup, SimConfig, Strategy, simulate};
 
-use super::claims::within;
+use super::claims::{least_or_nan, within};
 use super::params::Params;
 
 /// One engagement from a formation's d(0) at one xi, and how its path
@@ -62,18 +62,7 @@ pub fn path_runs(
     sweep: &[SearchResult],
     map: impl Fn(&[Setup]) -> Vec<(Outcome, Vec<usize>, f64)>,
 ) -> Vec<PathRun> {
-    let setups: Vec<Setup> = Formation::ALL
-        .into_iter()
-        .flat_map(|f| {
-            let d0 = start_distance(cfg, sweep, f, Strategy::Direct);
-            p.xis.iter().map(move |&xi| Setup {
-                formation: f,
-                strategy: Strategy::Direct,
-                xi,
-                distance: d0,
-            })
-        })
-        .collect();
+    let setups = start_setups(p, cfg, sweep, &[Strategy::Direct]);
     let ran = map(&setups);
     let mut runs: Vec<PathRun> = setups
         .into_iter()
@@ -101,6 +90,29 @@ pub fn path_runs(
         }
     }
     runs
+}
+
+/// Every formation under each of `strategies` from its d(0), at every swept
+/// xi: formation, then strategy, then xi ascending.
+pub(super) fn start_setups(
+    p: &Params,
+    cfg: &SimConfig,
+    sweep: &[SearchResult],
+    strategies: &[Strategy],
+) -> Vec<Setup> {
+    Formation::ALL
+        .into_iter()
+        .flat_map(|f| strategies.iter().map(move |&s| (f, s)))
+        .flat_map(|(f, s)| {
+            let d0 = start_distance(cfg, sweep, f, s);
+            p.xis.iter().map(move |&xi| Setup {
+                formation: f,
+                strategy: s,
+                xi,
+                distance: d0,
+            })
+        })
+        .collect()
 }
 
 /// A formation's d(0) under `strategy`: its max distance at xi = 0 (d_min
@@ -145,11 +157,7 @@ fn judged(p: &Params, runs: &[PathRun], change: fn(&PathRun) -> f64, what: &str)
             .collect();
         let m = turret_numeric::stats::mean(&cs);
         // NaN (no kill to compare) is the least: it fails the claim.
-        least = if m.is_nan() || least.is_nan() {
-            f64::NAN
-        } else {
-            least.min(m)
-        };
+        least = least_or_nan(least, m);
         let d0 = runs
             .iter()
             .find(|r| r.setup.formation == f)
